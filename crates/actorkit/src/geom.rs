@@ -1,0 +1,200 @@
+//! Small geometric helpers shared by the stages.
+
+use glam::{DVec3, Vec3};
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Aabb {
+    pub min: Vec3,
+    pub max: Vec3,
+}
+
+impl Aabb {
+    pub const EMPTY: Aabb = Aabb { min: Vec3::splat(f32::INFINITY), max: Vec3::splat(f32::NEG_INFINITY) };
+
+    pub fn of(points: impl IntoIterator<Item = Vec3>) -> Aabb {
+        let mut b = Aabb::EMPTY;
+        for p in points {
+            b.add(p);
+        }
+        b
+    }
+    pub fn add(&mut self, p: Vec3) {
+        self.min = self.min.min(p);
+        self.max = self.max.max(p);
+    }
+    pub fn union(&self, o: &Aabb) -> Aabb {
+        Aabb { min: self.min.min(o.min), max: self.max.max(o.max) }
+    }
+    pub fn intersection(&self, o: &Aabb) -> Aabb {
+        Aabb { min: self.min.max(o.min), max: self.max.min(o.max) }
+    }
+    pub fn is_empty(&self) -> bool {
+        self.min.x > self.max.x || self.min.y > self.max.y || self.min.z > self.max.z
+    }
+    pub fn expand(&self, by: f32) -> Aabb {
+        Aabb { min: self.min - Vec3::splat(by), max: self.max + Vec3::splat(by) }
+    }
+    pub fn size(&self) -> Vec3 {
+        if self.is_empty() {
+            Vec3::ZERO
+        } else {
+            self.max - self.min
+        }
+    }
+    pub fn center(&self) -> Vec3 {
+        (self.min + self.max) * 0.5
+    }
+    pub fn diagonal(&self) -> f32 {
+        self.size().length()
+    }
+    pub fn contains(&self, p: Vec3) -> bool {
+        p.cmpge(self.min).all() && p.cmple(self.max).all()
+    }
+    /// Distance between two boxes (0 when they overlap).
+    pub fn distance(&self, o: &Aabb) -> f32 {
+        let gap = (o.min - self.max).max(self.min - o.max).max(Vec3::ZERO);
+        gap.length()
+    }
+}
+
+/// Area-weighted centroid of a triangle surface and its total area; falls back to the vertex mean
+/// for a surface of zero area.
+pub fn surface_centroid(positions: &[Vec3], triangles: &[[u32; 3]]) -> (Vec3, f64) {
+    let mut sum = DVec3::ZERO;
+    let mut area = 0.0f64;
+    for t in triangles {
+        let [a, b, c] = t.map(|i| positions[i as usize].as_dvec3());
+        let w = (b - a).cross(c - a).length() * 0.5;
+        sum += (a + b + c) * (w / 3.0);
+        area += w;
+    }
+    if area > 0.0 {
+        ((sum / area).as_vec3(), area)
+    } else {
+        (mean(positions), 0.0)
+    }
+}
+
+pub fn mean(points: &[Vec3]) -> Vec3 {
+    if points.is_empty() {
+        return Vec3::ZERO;
+    }
+    let s: DVec3 = points.iter().map(|p| p.as_dvec3()).sum();
+    (s / points.len() as f64).as_vec3()
+}
+
+/// Closest point to `p` on triangle `abc` (Ericson, Real-Time Collision Detection §5.1.5).
+pub fn closest_on_triangle(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
+    let ab = b - a;
+    let ac = c - a;
+    let ap = p - a;
+    let d1 = ab.dot(ap);
+    let d2 = ac.dot(ap);
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return a;
+    }
+    let bp = p - b;
+    let d3 = ab.dot(bp);
+    let d4 = ac.dot(bp);
+    if d3 >= 0.0 && d4 <= d3 {
+        return b;
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        let v = d1 / (d1 - d3);
+        return a + ab * v;
+    }
+    let cp = p - c;
+    let d5 = ab.dot(cp);
+    let d6 = ac.dot(cp);
+    if d6 >= 0.0 && d5 <= d6 {
+        return c;
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        let w = d2 / (d2 - d6);
+        return a + ac * w;
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
+        let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+        return b + (c - b) * w;
+    }
+    let denom = 1.0 / (va + vb + vc);
+    let v = vb * denom;
+    let w = vc * denom;
+    a + ab * v + ac * w
+}
+
+/// Signed solid angle of triangle abc seen from p (Van Oosterom & Strackee), in steradians.
+pub fn solid_angle(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> f64 {
+    let (a, b, c) = ((a - p).as_dvec3(), (b - p).as_dvec3(), (c - p).as_dvec3());
+    let (la, lb, lc) = (a.length(), b.length(), c.length());
+    let num = a.dot(b.cross(c));
+    let den = la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;
+    2.0 * num.atan2(den)
+}
+
+/// Generalised winding number of a triangle surface around `p`: ≈1 inside a closed surface,
+/// ≈0 outside, and a graceful in-between for surfaces with holes (Jacobson et al. 2013).
+pub fn winding_number(p: Vec3, positions: &[Vec3], triangles: &[[u32; 3]]) -> f64 {
+    let mut w = 0.0;
+    for t in triangles {
+        let [a, b, c] = t.map(|i| positions[i as usize]);
+        w += solid_angle(p, a, b, c);
+    }
+    w / (4.0 * std::f64::consts::PI)
+}
+
+/// Principal axis (largest variance) of a point set, by power iteration on its covariance.
+pub fn principal_axis(points: &[Vec3]) -> Vec3 {
+    let m = mean(points).as_dvec3();
+    let mut cov = [[0.0f64; 3]; 3];
+    for p in points {
+        let d = p.as_dvec3() - m;
+        let d = [d.x, d.y, d.z];
+        for i in 0..3 {
+            for j in 0..3 {
+                cov[i][j] += d[i] * d[j];
+            }
+        }
+    }
+    let mut v = DVec3::new(0.577, 0.577, 0.577);
+    for _ in 0..64 {
+        let n = DVec3::new(
+            cov[0][0] * v.x + cov[0][1] * v.y + cov[0][2] * v.z,
+            cov[1][0] * v.x + cov[1][1] * v.y + cov[1][2] * v.z,
+            cov[2][0] * v.x + cov[2][1] * v.y + cov[2][2] * v.z,
+        );
+        let l = n.length();
+        if l < 1e-30 {
+            return Vec3::Y;
+        }
+        v = n / l;
+    }
+    v.as_vec3()
+}
+
+/// Splits every triangle into four at its edge midpoints (shared edges share their midpoint, so a
+/// closed or open surface keeps its boundary). Used to make large test meshes.
+pub fn subdivide(positions: &[Vec3], triangles: &[[u32; 3]]) -> (Vec<Vec3>, Vec<[u32; 3]>) {
+    let mut pos = positions.to_vec();
+    let mut mid: std::collections::HashMap<(u32, u32), u32> = std::collections::HashMap::new();
+    let mut out = Vec::with_capacity(triangles.len() * 4);
+    for t in triangles {
+        let mut m = [0u32; 3];
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            let key = (a.min(b), a.max(b));
+            m[k] = *mid.entry(key).or_insert_with(|| {
+                pos.push((positions[a as usize] + positions[b as usize]) * 0.5);
+                pos.len() as u32 - 1
+            });
+        }
+        out.push([t[0], m[0], m[2]]);
+        out.push([m[0], t[1], m[1]]);
+        out.push([m[2], m[1], t[2]]);
+        out.push([m[0], m[1], m[2]]);
+    }
+    (pos, out)
+}

@@ -1,0 +1,16 @@
+//! actorkit core: virtual actors from chunked surface models.
+//!
+//! Pure data in, data out: no file system, no clock. Stages (see ARCHITECTURE.md):
+//! [`import`] bytes → [`Model`]; [`rig`] Model → [`Rig`]; [`export`] Rig → glTF bytes.
+
+pub mod error;
+pub mod export;
+pub mod geom;
+pub mod import;
+pub mod mannequin;
+pub mod model;
+pub mod rig;
+
+pub use error::{Error, Result};
+pub use model::{Model, Part};
+pub use rig::{Rig, RigOptions};

@@ -1,0 +1,234 @@
+//! Joint kinds, anatomical frames, rest angles and limits.
+//!
+//! Every joint turns about three axes fixed in its parent's *neutral* frame (standing, arms hanging,
+//! feet forward): bend (front/back), askew (left/right) and roll (about the bone). A joint's
+//! rotation from neutral is `R(bend) · R(askew) · R(roll)`. The bind pose of a model is some set of
+//! these angles — the rest angles (a T-pose shoulder is ≈ 90° askew) — so the limit table means the
+//! same thing on any model.
+
+use glam::{Quat, Vec3};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JointKind {
+    Root,
+    Neck,
+    Waist,
+    Shoulder,
+    Elbow,
+    Wrist,
+    Hip,
+    Knee,
+    Ankle,
+    Generic,
+}
+
+impl JointKind {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            JointKind::Root => "root",
+            JointKind::Neck => "neck",
+            JointKind::Waist => "waist",
+            JointKind::Shoulder => "shoulder",
+            JointKind::Elbow => "elbow",
+            JointKind::Wrist => "wrist",
+            JointKind::Hip => "hip",
+            JointKind::Knee => "knee",
+            JointKind::Ankle => "ankle",
+            JointKind::Generic => "generic",
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Side {
+    Left,
+    Right,
+    Center,
+}
+
+impl Side {
+    /// +1 for left and center, −1 for right: mirrors the askew and roll axes.
+    pub fn sign(self) -> f32 {
+        if self == Side::Right {
+            -1.0
+        } else {
+            1.0
+        }
+    }
+}
+
+/// Limits of one joint kind in degrees; `None` = locked axis.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Limits {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bend: Option<[f32; 2]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub askew: Option<[f32; 2]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roll: Option<[f32; 2]>,
+    /// The bend value that means "neutral" (90 for the ankle's absolute angle, else 0).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub bend_zero: f32,
+}
+
+fn is_zero(v: &f32) -> bool {
+    *v == 0.0
+}
+
+/// A limit table keyed by joint kind, loaded from JSON.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Profile {
+    pub name: String,
+    pub source: String,
+    pub kinds: BTreeMap<JointKind, Limits>,
+}
+
+const HUMAN: &str = include_str!("../../data/limits-gb10000.json");
+
+impl Profile {
+    /// The human table of GB 10000-88 (via the paper).
+    pub fn human() -> Profile {
+        Profile::from_json(HUMAN).expect("the bundled limit table is valid")
+    }
+    pub fn from_json(text: &str) -> crate::Result<Profile> {
+        let p: Profile = serde_json::from_str(text).map_err(|e| crate::Error::Input(format!("limit profile: {e}")))?;
+        for (k, l) in &p.kinds {
+            for (axis, r) in [("bend", l.bend), ("askew", l.askew), ("roll", l.roll)] {
+                if let Some([lo, hi]) = r {
+                    if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+                        return Err(crate::Error::Input(format!("limit profile: {}.{axis} must be [min, max] with min ≤ max", k.as_str())));
+                    }
+                }
+            }
+        }
+        Ok(p)
+    }
+    /// Limits for a kind; kinds the profile lacks fall back to its `generic` entry, then to free.
+    pub fn limits(&self, kind: JointKind) -> Limits {
+        let free = Limits { bend: Some([-180.0, 180.0]), askew: Some([-180.0, 180.0]), roll: Some([-180.0, 180.0]), bend_zero: 0.0 };
+        self.kinds.get(&kind).or_else(|| self.kinds.get(&JointKind::Generic)).copied().unwrap_or(free)
+    }
+}
+
+/// A joint's three axes in its parent's neutral frame (unit, mutually perpendicular).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Frame {
+    pub bend: Vec3,
+    pub askew: Vec3,
+    /// The bone's neutral direction; roll turns about it.
+    pub roll: Vec3,
+}
+
+/// Anatomical angles in radians, relative to neutral (no `bend_zero` offset).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Angles {
+    pub bend: f32,
+    pub askew: f32,
+    pub roll: f32,
+}
+
+impl Frame {
+    /// The neutral frame of a humanoid joint kind; for `Root` and `Generic`, a frame built around
+    /// `bind_dir` (the bone as modelled), so that the bind pose is neutral.
+    /// Signs: positive bend is flexion (arm/thigh forward, shank back, head forward, toes down);
+    /// positive askew moves a limb away from the midline, and tilts head or trunk to the left.
+    pub fn neutral(kind: JointKind, side: Side, bind_dir: Vec3) -> Frame {
+        let s = side.sign();
+        let (bend, askew, roll) = match kind {
+            JointKind::Neck => (Vec3::X, -Vec3::Z, Vec3::Y),
+            JointKind::Waist => (-Vec3::X, -Vec3::Z, -Vec3::Y),
+            JointKind::Shoulder | JointKind::Elbow | JointKind::Wrist | JointKind::Hip => (-Vec3::X, Vec3::Z * s, -Vec3::Y * s),
+            JointKind::Knee => (Vec3::X, Vec3::Z * s, -Vec3::Y * s),
+            JointKind::Ankle => (Vec3::X, Vec3::Y * s, Vec3::Z * s),
+            JointKind::Root | JointKind::Generic => {
+                let d = bind_dir.try_normalize().unwrap_or(Vec3::Y);
+                let seed = if d.x.abs() < 0.9 { Vec3::X } else { Vec3::Z };
+                let b = (seed - d * seed.dot(d)).normalize();
+                (b, d.cross(b), d)
+            }
+        };
+        Frame { bend, askew, roll }
+    }
+
+    /// The bone's neutral direction (roll axis without the mirror sign).
+    pub fn bone(&self, kind: JointKind, side: Side) -> Vec3 {
+        match kind {
+            JointKind::Root | JointKind::Generic | JointKind::Neck | JointKind::Waist => self.roll,
+            _ => self.roll * side.sign(),
+        }
+    }
+
+    /// Rotation from neutral for the given angles: R(bend)·R(askew)·R(roll).
+    pub fn rotation(&self, a: Angles) -> Quat {
+        Quat::from_axis_angle(self.bend, a.bend) * Quat::from_axis_angle(self.askew, a.askew) * Quat::from_axis_angle(self.roll, a.roll)
+    }
+
+    /// The bend and askew (roll 0) that turn the neutral bone `n` onto direction `v` (both in the
+    /// parent's neutral frame): with σ = (askew × n)·bend, sin askew = σ (v·bend) and
+    /// bend = atan2(v·(bend × n), v·n).
+    pub fn angles_to(&self, n: Vec3, v: Vec3) -> Angles {
+        let v = v.try_normalize().unwrap_or(n);
+        let sigma = self.askew.cross(n).dot(self.bend).signum();
+        let askew = (sigma * v.dot(self.bend)).clamp(-1.0, 1.0).asin();
+        // At askew ±90° the bone lies along the bend axis and any bend gives the same direction:
+        // call it 0 rather than let rounding pick an angle.
+        let bend = if askew.cos() < 1e-4 { 0.0 } else { v.dot(self.bend.cross(n)).atan2(v.dot(n)) };
+        Angles { bend, askew, roll: 0.0 }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: f32, b: f32) -> bool {
+        (a - b).abs() < 1e-4
+    }
+
+    #[test]
+    fn a_t_pose_shoulder_is_ninety_degrees_askew() {
+        for (side, dir) in [(Side::Left, Vec3::X), (Side::Right, -Vec3::X)] {
+            let f = Frame::neutral(JointKind::Shoulder, side, dir);
+            let a = f.angles_to(f.bone(JointKind::Shoulder, side), dir);
+            assert!(close(a.askew.to_degrees(), 90.0), "{side:?} {a:?}");
+            assert!(close(a.bend.to_degrees(), 0.0));
+            // And the rotation of those angles really takes the neutral bone onto the T-pose arm.
+            let r = f.rotation(a) * f.bone(JointKind::Shoulder, side);
+            assert!(r.distance(dir) < 1e-5, "{r}");
+        }
+    }
+
+    #[test]
+    fn flexion_signs_follow_the_body() {
+        // Arm raised forward (+Z) is positive shoulder bend; shank kicked back (−Z) is positive knee bend.
+        let f = Frame::neutral(JointKind::Shoulder, Side::Left, Vec3::NEG_Y);
+        assert!(close(f.angles_to(-Vec3::Y, Vec3::Z).bend.to_degrees(), 90.0));
+        let k = Frame::neutral(JointKind::Knee, Side::Right, Vec3::NEG_Y);
+        assert!(close(k.angles_to(-Vec3::Y, -Vec3::Z).bend.to_degrees(), 90.0));
+        let n = Frame::neutral(JointKind::Neck, Side::Center, Vec3::Y);
+        let r = n.rotation(Angles { bend: 0.3, ..Default::default() }) * Vec3::Y;
+        assert!(r.z > 0.0, "head bends forward: {r}");
+        // Toes down is positive ankle bend.
+        let a = Frame::neutral(JointKind::Ankle, Side::Left, Vec3::Z);
+        let r = a.rotation(Angles { bend: 0.3, ..Default::default() }) * Vec3::Z;
+        assert!(r.y < 0.0, "{r}");
+    }
+
+    #[test]
+    fn the_human_table_is_the_papers() {
+        let p = Profile::human();
+        assert_eq!(p.limits(JointKind::Knee).bend, Some([0.0, 135.0]));
+        assert_eq!(p.limits(JointKind::Knee).askew, None);
+        assert_eq!(p.limits(JointKind::Ankle).bend_zero, 90.0);
+        assert_eq!(p.limits(JointKind::Shoulder).askew, Some([-45.0, 180.0]));
+        assert_eq!(p.limits(JointKind::Wrist).roll, Some([-20.0, 30.0]));
+        assert!(Profile::from_json(r#"{"name":"x","source":"y","kinds":{"knee":{"bend":[10,0]}}}"#).is_err());
+        assert!(Profile::from_json(r#"{"name":"x","source":"y","kinds":{},"extra":1}"#).is_err());
+    }
+}

@@ -1,0 +1,201 @@
+//! Where closed parts meet (our extension of paper §2.2): a part with no matching boundary loop
+//! is joined where its surface touches or passes into another's. Both surfaces are sampled evenly;
+//! the contact region is every sample inside the other part or within a small distance of it
+//! (measured from the closest approach, so parts with a small gap still meet), and the joint is the
+//! region's centre.
+
+use crate::geom::{closest_on_triangle, winding_number, Aabb};
+use glam::{DVec3, Vec3};
+
+/// A part's surface for contact queries.
+#[derive(Debug, Clone)]
+pub struct Surface<'a> {
+    pub positions: &'a [Vec3],
+    pub triangles: &'a [[u32; 3]],
+    pub bounds: Aabb,
+    /// Evenly spread points, each standing for the same area.
+    pub samples: Vec<Vec3>,
+}
+
+impl<'a> Surface<'a> {
+    pub fn new(positions: &'a [Vec3], triangles: &'a [[u32; 3]], spacing: f32, max_samples: usize) -> Self {
+        let bounds = Aabb::of(positions.iter().copied());
+        Surface { positions, triangles, bounds, samples: sample_surface(positions, triangles, spacing, max_samples) }
+    }
+}
+
+/// Samples a triangle surface at about `spacing`: each triangle is cut into k² similar pieces
+/// (k from its longest edge) and each piece contributes its centroid, so every sample covers the
+/// same share of its triangle. The spacing grows when the count would pass `max_samples`.
+pub fn sample_surface(positions: &[Vec3], triangles: &[[u32; 3]], spacing: f32, max_samples: usize) -> Vec<Vec3> {
+    let longest = |t: &[u32; 3]| {
+        let [a, b, c] = t.map(|i| positions[i as usize]);
+        a.distance(b).max(b.distance(c)).max(c.distance(a))
+    };
+    let mut s = spacing.max(1e-9);
+    let count = |s: f32| triangles.iter().map(|t| ((longest(t) / s).ceil().max(1.0) as usize).pow(2)).sum::<usize>();
+    let mut guard = 0;
+    while count(s) > max_samples.max(triangles.len()) && guard < 60 {
+        s *= 1.25;
+        guard += 1;
+    }
+    let mut out = Vec::new();
+    for t in triangles {
+        let [a, b, c] = t.map(|i| positions[i as usize]);
+        let k = (longest(t) / s).ceil().max(1.0).min(4096.0) as usize;
+        let kf = k as f32;
+        let (u, v) = ((b - a) / kf, (c - a) / kf);
+        for i in 0..k {
+            for j in 0..k - i {
+                let (fi, fj) = (i as f32, j as f32);
+                out.push(a + u * (fi + 1.0 / 3.0) + v * (fj + 1.0 / 3.0));
+                if i + j + 1 < k {
+                    out.push(a + u * (fi + 2.0 / 3.0) + v * (fj + 2.0 / 3.0));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// How two parts meet.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Contact {
+    /// Closest approach of the surfaces (0 when they touch or overlap).
+    pub gap: f32,
+    /// Centre of the contact region: where the joint goes.
+    pub centre: Vec3,
+    /// Share of each part's samples that lie in the region.
+    pub share: [f32; 2],
+    /// Share of each part's samples that lie inside the other part.
+    pub inside: [f32; 2],
+    /// Diagonal of the region's extent on each part.
+    pub extent: [f32; 2],
+}
+
+/// Distance from `p` to the nearest of `tris` (∞ when the list is empty).
+fn distance_to(p: Vec3, s: &Surface, tris: &[usize]) -> f32 {
+    let mut best = f32::INFINITY;
+    for &t in tris {
+        let [a, b, c] = s.triangles[t].map(|i| s.positions[i as usize]);
+        best = best.min(closest_on_triangle(p, a, b, c).distance_squared(p));
+    }
+    best.sqrt()
+}
+
+/// Finds the contact between two surfaces if they come within `reach` of each other.
+/// `tolerance` is how far past the closest approach a sample may lie and still count as touching.
+/// Cost: samples near the overlap × triangles near it, plus one winding number per such sample.
+pub fn contact(a: &Surface, b: &Surface, reach: f32, tolerance: f32) -> Option<Contact> {
+    let zone = a.bounds.intersection(&b.bounds).expand(reach);
+    if zone.is_empty() {
+        return None;
+    }
+    let near_tris = |s: &Surface| -> Vec<usize> {
+        let wide = zone.expand(reach);
+        (0..s.triangles.len())
+            .filter(|&t| {
+                let bb = Aabb::of(s.triangles[t].map(|i| s.positions[i as usize]));
+                !bb.intersection(&wide).is_empty()
+            })
+            .collect()
+    };
+    let (ta, tb) = (near_tris(a), near_tris(b));
+    // Distance of each sample near the zone to the other surface; 0 when inside it.
+    let measure = |from: &Surface, to: &Surface, tris: &[usize]| -> Vec<(Vec3, f32, bool)> {
+        from.samples
+            .iter()
+            .filter(|p| zone.contains(**p))
+            .map(|&p| {
+                let inside = to.bounds.contains(p) && winding_number(p, to.positions, to.triangles) > 0.5;
+                (p, if inside { 0.0 } else { distance_to(p, to, tris) }, inside)
+            })
+            .collect()
+    };
+    let da = measure(a, b, &tb);
+    let db = measure(b, a, &ta);
+    let gap = da.iter().chain(db.iter()).map(|x| x.1).fold(f32::INFINITY, f32::min);
+    if gap > reach {
+        return None;
+    }
+    let limit = gap + tolerance;
+    let region = |d: &[(Vec3, f32, bool)]| -> Vec<Vec3> { d.iter().filter(|x| x.1 <= limit).map(|x| x.0).collect() };
+    let (ra, rb) = (region(&da), region(&db));
+    let all: Vec<Vec3> = ra.iter().chain(rb.iter()).copied().collect();
+    if all.is_empty() {
+        return None;
+    }
+    let centre = (all.iter().map(|p| p.as_dvec3()).sum::<DVec3>() / all.len() as f64).as_vec3();
+    let share = |r: &[Vec3], s: &Surface| r.len() as f32 / s.samples.len().max(1) as f32;
+    let inside = |d: &[(Vec3, f32, bool)], s: &Surface| d.iter().filter(|x| x.2).count() as f32 / s.samples.len().max(1) as f32;
+    let extent = |r: &[Vec3]| Aabb::of(r.iter().copied()).diagonal();
+    Some(Contact {
+        gap,
+        centre,
+        share: [share(&ra, a), share(&rb, b)],
+        inside: [inside(&da, b), inside(&db, a)],
+        extent: [extent(&ra), extent(&rb)],
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A closed axis-aligned box as 12 triangles, wound outward.
+    pub fn cube(min: Vec3, max: Vec3) -> (Vec<Vec3>, Vec<[u32; 3]>) {
+        let p: Vec<Vec3> = (0..8).map(|i| Vec3::new(if i & 1 == 0 { min.x } else { max.x }, if i & 2 == 0 { min.y } else { max.y }, if i & 4 == 0 { min.z } else { max.z })).collect();
+        let q = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+        let t = q.iter().flat_map(|f| [[f[0], f[1], f[2]], [f[0], f[2], f[3]]]).collect();
+        (p, t)
+    }
+
+    #[test]
+    fn samples_cover_the_area_evenly() {
+        let (p, t) = cube(Vec3::ZERO, Vec3::ONE);
+        let s = sample_surface(&p, &t, 0.1, 100_000);
+        // Each unit-square face is two triangles with longest edge √2 → k = 15, 225 samples each.
+        assert_eq!(s.len(), 12 * 225);
+        let c = crate::geom::mean(&s);
+        assert!(c.distance(Vec3::splat(0.5)) < 1e-4, "{c}");
+    }
+
+    #[test]
+    fn touching_boxes_meet_at_the_centre_of_their_shared_face() {
+        // A 1 m box on the ground and a 0.4 m box standing on its top, off centre.
+        let (pa, ta) = cube(Vec3::ZERO, Vec3::ONE);
+        let (pb, tb) = cube(Vec3::new(0.5, 1.0, 0.2), Vec3::new(0.9, 1.4, 0.6));
+        let a = Surface::new(&pa, &ta, 0.02, 1_000_000);
+        let b = Surface::new(&pb, &tb, 0.02, 1_000_000);
+        let c = contact(&a, &b, 0.05, 0.01).expect("they touch");
+        assert!(c.gap < 1e-6);
+        assert!(c.centre.distance(Vec3::new(0.7, 1.0, 0.4)) < 0.01, "{}", c.centre);
+        // The small box touches with one of its six faces.
+        assert!((c.share[1] - 1.0 / 6.0).abs() < 0.03, "{:?}", c.share);
+    }
+
+    #[test]
+    fn overlapping_boxes_meet_at_the_centre_of_the_overlap() {
+        let (pa, ta) = cube(Vec3::ZERO, Vec3::ONE);
+        let (pb, tb) = cube(Vec3::new(0.8, 0.3, 0.3), Vec3::new(1.6, 0.7, 0.7));
+        let a = Surface::new(&pa, &ta, 0.02, 1_000_000);
+        let b = Surface::new(&pb, &tb, 0.02, 1_000_000);
+        let c = contact(&a, &b, 0.05, 0.01).expect("they overlap");
+        assert_eq!(c.gap, 0.0);
+        // The overlap is x 0.8..1.0, y and z 0.3..0.7: its centre (0.9, 0.5, 0.5).
+        assert!(c.centre.distance(Vec3::new(0.9, 0.5, 0.5)) < 0.02, "{}", c.centre);
+        assert!(c.inside[1] > 0.0);
+    }
+
+    #[test]
+    fn boxes_apart_do_not_meet_beyond_reach() {
+        let (pa, ta) = cube(Vec3::ZERO, Vec3::ONE);
+        let (pb, tb) = cube(Vec3::new(1.2, 0.0, 0.0), Vec3::new(2.0, 1.0, 1.0));
+        let a = Surface::new(&pa, &ta, 0.05, 1_000_000);
+        let b = Surface::new(&pb, &tb, 0.05, 1_000_000);
+        assert!(contact(&a, &b, 0.1, 0.01).is_none());
+        let near = contact(&a, &b, 0.3, 0.01).expect("within reach");
+        assert!((near.gap - 0.2).abs() < 0.03, "{}", near.gap);
+        assert!((near.centre.x - 1.1).abs() < 0.03, "{}", near.centre);
+    }
+}

@@ -1,0 +1,297 @@
+//! Names, kinds and sides (design step 5): humanoid chains from topology and geometry — legs are
+//! the two chains that reach the ground, arms the two that leave the chest sideways, the head the
+//! one that rises — with part names as side hints (Le/Ri, L/R, Left/Right, Li/Re).
+
+use super::anatomy::{JointKind, Side};
+use glam::Vec3;
+
+/// What naming needs to know of one joint of the tree.
+#[derive(Debug, Clone)]
+pub struct Node {
+    pub parent: Option<usize>,
+    pub part_name: String,
+    /// Where the joint is (the root: its part's centre).
+    pub joint: Vec3,
+    pub centre: Vec3,
+    /// Lowest point of the part.
+    pub low: f32,
+    /// Length of the part from its joint to its far end.
+    pub length: f32,
+    /// Centre of the accessories riding on this part, if any (eyes, glasses).
+    pub accessories: Option<Vec3>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Naming {
+    pub kinds: Vec<JointKind>,
+    pub sides: Vec<Side>,
+    pub names: Vec<String>,
+    pub humanoid: bool,
+    /// Forward direction found (snapped to ±X/±Z) and the cue that gave it.
+    pub facing: Option<(Vec3, String)>,
+}
+
+/// Side named by a part name, from its words: "Bein1Li" → Li, "upper_arm_L" → L, "LeftFoot" → Left.
+pub fn side_from_name(name: &str) -> Option<Side> {
+    let mut words: Vec<String> = Vec::new();
+    let mut cur = String::new();
+    let mut prev: Option<char> = None;
+    for c in name.chars() {
+        let split = match prev {
+            None => false,
+            Some(p) => !c.is_alphanumeric() || (c.is_uppercase() && p.is_lowercase()) || (c.is_ascii_digit() != p.is_ascii_digit()),
+        };
+        if split && !cur.is_empty() {
+            words.push(std::mem::take(&mut cur));
+        }
+        if c.is_alphanumeric() {
+            cur.push(c);
+        }
+        prev = Some(c);
+    }
+    if !cur.is_empty() {
+        words.push(cur);
+    }
+    let mut found = None;
+    for w in &words {
+        let s = match w.to_lowercase().as_str() {
+            "l" | "le" | "li" | "left" | "links" | "lft" => Some(Side::Left),
+            "r" | "ri" | "re" | "right" | "rechts" | "rt" | "rgt" => Some(Side::Right),
+            _ => None,
+        };
+        if let Some(s) = s {
+            if found.is_some_and(|f| f != s) {
+                return None; // contradictory words: no hint
+            }
+            found = Some(s);
+        }
+    }
+    found
+}
+
+/// Makes a joint name from a part name: lower case, words joined by '_'.
+pub fn slug(name: &str) -> String {
+    let mut s = String::new();
+    for c in name.trim().chars() {
+        if c.is_alphanumeric() {
+            s.extend(c.to_lowercase());
+        } else if !s.ends_with('_') && !s.is_empty() {
+            s.push('_');
+        }
+    }
+    let s = s.trim_end_matches('_').to_string();
+    if s.is_empty() {
+        "part".into()
+    } else {
+        s
+    }
+}
+
+fn children(nodes: &[Node], i: usize) -> Vec<usize> {
+    (0..nodes.len()).filter(|&j| nodes[j].parent == Some(i)).collect()
+}
+
+fn subtree(nodes: &[Node], i: usize) -> Vec<usize> {
+    let mut out = vec![i];
+    let mut k = 0;
+    while k < out.len() {
+        out.extend(children(nodes, out[k]));
+        k += 1;
+    }
+    out
+}
+
+/// Follows a limb outward from `start`, always into the child with the largest subtree.
+fn chain(nodes: &[Node], start: usize) -> Vec<usize> {
+    let mut out = vec![start];
+    let mut cur = start;
+    loop {
+        let kids = children(nodes, cur);
+        let Some(&next) = kids.iter().max_by_key(|&&k| subtree(nodes, k).len()) else { break };
+        out.push(next);
+        cur = next;
+    }
+    out
+}
+
+fn snap(d: Vec3) -> Option<Vec3> {
+    let h = Vec3::new(d.x, 0.0, d.z);
+    if h.length() < 1e-9 {
+        return None;
+    }
+    Some(if h.x.abs() > h.z.abs() { Vec3::X * h.x.signum() } else { Vec3::Z * h.z.signum() })
+}
+
+/// Names the tree. `root` is node 0's index in `nodes`; `height` the actor's height.
+pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
+    let n = nodes.len();
+    let mut out = Naming { kinds: vec![JointKind::Generic; n], sides: vec![Side::Center; n], names: vec![String::new(); n], humanoid: false, facing: None };
+    out.kinds[root] = JointKind::Root;
+    let ground = nodes.iter().map(|x| x.low).fold(f32::INFINITY, f32::min);
+    let reaches_ground = |i: usize| subtree(nodes, i).iter().any(|&k| nodes[k].low < ground + 0.08 * height);
+    let name_side = |ids: &[usize]| -> Option<Side> {
+        let (mut l, mut r) = (0, 0);
+        for &i in ids {
+            match side_from_name(&nodes[i].part_name) {
+                Some(Side::Left) => l += 1,
+                Some(Side::Right) => r += 1,
+                _ => {}
+            }
+        }
+        match l.cmp(&r) {
+            std::cmp::Ordering::Greater => Some(Side::Left),
+            std::cmp::Ordering::Less => Some(Side::Right),
+            _ => None,
+        }
+    };
+
+    // Spine: from the root down the single ground-reaching child until the legs fork.
+    let mut spine = Vec::new();
+    let mut fork = root;
+    let legs: Vec<usize> = loop {
+        let down: Vec<usize> = children(nodes, fork).into_iter().filter(|&c| reaches_ground(c)).collect();
+        if down.len() == 1 && spine.len() < 4 {
+            fork = down[0];
+            spine.push(fork);
+            continue;
+        }
+        break down;
+    };
+    let root_kids: Vec<usize> = children(nodes, root).into_iter().filter(|c| !spine.contains(c) && !legs.contains(c)).collect();
+    let lateral = |i: usize| (nodes[i].joint.x - nodes[root].joint.x).abs().max((nodes[i].centre.x - nodes[root].joint.x).abs()) > 0.06 * height;
+    let arms: Vec<usize> = root_kids.iter().copied().filter(|&c| lateral(c)).collect();
+    let head = root_kids.iter().copied().filter(|&c| !lateral(c) && nodes[c].centre.y > nodes[root].joint.y).max_by(|a, b| nodes[*a].centre.y.total_cmp(&nodes[*b].centre.y));
+
+    let opposite = |a: usize, b: usize| (nodes[a].joint.x - nodes[root].joint.x) * (nodes[b].joint.x - nodes[root].joint.x) < 0.0;
+    out.humanoid = legs.len() == 2 && arms.len() == 2 && opposite(arms[0], arms[1]) && opposite(legs[0], legs[1]);
+
+    if !out.humanoid {
+        for i in 0..n {
+            out.names[i] = slug(&nodes[i].part_name);
+            out.sides[i] = side_from_name(&nodes[i].part_name).unwrap_or(Side::Center);
+        }
+        unique(&mut out.names);
+        return out;
+    }
+
+    let arm_chains: Vec<Vec<usize>> = arms.iter().map(|&a| chain(nodes, a)).collect();
+    let leg_chains: Vec<Vec<usize>> = legs.iter().map(|&l| chain(nodes, l)).collect();
+
+    // Facing: feet point forward; else the face (accessories ahead of the head); else names.
+    let mut facing = None;
+    if leg_chains.iter().all(|c| c.len() >= 3) {
+        let d: Vec3 = leg_chains.iter().map(|c| nodes[c[2]].centre - nodes[c[2]].joint).sum();
+        facing = snap(d).map(|f| (f, "feet".to_string()));
+    }
+    if facing.is_none() {
+        if let Some(h) = head {
+            if let Some(acc) = nodes[h].accessories {
+                facing = snap(acc - nodes[h].centre).map(|f| (f, "face".to_string()));
+            }
+        }
+    }
+    if facing.is_none() {
+        for c in arm_chains.iter().chain(leg_chains.iter()) {
+            if let Some(s) = name_side(c) {
+                let left = (nodes[c[0]].joint - nodes[root].joint) * s.sign();
+                facing = snap(left.cross(Vec3::Y)).map(|f| (f, "part names".to_string()));
+                break;
+            }
+        }
+    }
+    out.facing = facing;
+
+    // Sides: by position (left = +X when facing +Z); names only as a check, since the rig turns the
+    // model to face +Z before naming.
+    let side_of = |c: &[usize]| if nodes[c[0]].joint.x > nodes[root].joint.x { Side::Left } else { Side::Right };
+    let suffix = |s: Side| if s == Side::Left { "_l" } else { "_r" };
+
+    out.names[root] = "chest".into();
+    for (k, &s) in spine.iter().enumerate() {
+        out.kinds[s] = JointKind::Waist;
+        out.names[s] = if k == 0 { "waist".into() } else { format!("waist_{}", k + 1) };
+    }
+    let assign = |c: &[usize], kinds: &[(JointKind, &str)], extra: &str, out: &mut Naming, side: Side| {
+        for (k, &i) in c.iter().enumerate() {
+            out.sides[i] = side;
+            match kinds.get(k) {
+                Some((kind, nm)) => {
+                    out.kinds[i] = *kind;
+                    out.names[i] = format!("{nm}{}", if side == Side::Center { "" } else { suffix(side) });
+                }
+                None => {
+                    out.kinds[i] = JointKind::Generic;
+                    out.names[i] = format!("{extra}{}{}", k + 1 - kinds.len(), if side == Side::Center { "" } else { suffix(side) });
+                }
+            }
+        }
+    };
+    for c in &arm_chains {
+        let side = side_of(c);
+        // A limb of fewer chunks skips the joints it lacks: one long chunk from shoulder to wrist
+        // has no elbow.
+        let kinds: Vec<(JointKind, &str)> = match c.len() {
+            1 => vec![(JointKind::Shoulder, "shoulder")],
+            2 if nodes[c[0]].length > 0.26 * height => vec![(JointKind::Shoulder, "shoulder"), (JointKind::Wrist, "wrist")],
+            _ => vec![(JointKind::Shoulder, "shoulder"), (JointKind::Elbow, "elbow"), (JointKind::Wrist, "wrist")],
+        };
+        assign(c, &kinds, "hand", &mut out, side);
+    }
+    for c in &leg_chains {
+        let side = side_of(c);
+        let kinds: Vec<(JointKind, &str)> = match c.len() {
+            1 => vec![(JointKind::Hip, "hip")],
+            2 if nodes[c[0]].length > 0.4 * height => vec![(JointKind::Hip, "hip"), (JointKind::Ankle, "ankle")],
+            _ => vec![(JointKind::Hip, "hip"), (JointKind::Knee, "knee"), (JointKind::Ankle, "ankle")],
+        };
+        assign(c, &kinds, "toe", &mut out, side);
+    }
+    if let Some(h) = head {
+        let c = chain(nodes, h);
+        assign(&c, &[(JointKind::Neck, "neck")], "head", &mut out, Side::Center);
+    }
+    for i in 0..n {
+        if out.names[i].is_empty() {
+            out.names[i] = slug(&nodes[i].part_name);
+            out.sides[i] = side_from_name(&nodes[i].part_name).unwrap_or(Side::Center);
+        }
+    }
+    unique(&mut out.names);
+    out
+}
+
+fn unique(names: &mut [String]) {
+    let mut seen = std::collections::HashMap::new();
+    for nm in names.iter_mut() {
+        let k = seen.entry(nm.clone()).or_insert(0);
+        *k += 1;
+        if *k > 1 {
+            *nm = format!("{nm}_{k}");
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sides_from_names() {
+        assert_eq!(side_from_name("Bein1Li"), Some(Side::Left));
+        assert_eq!(side_from_name("Bein4Re"), Some(Side::Right));
+        assert_eq!(side_from_name("LowerLegL_1"), Some(Side::Left));
+        assert_eq!(side_from_name("upper_arm_R"), Some(Side::Right));
+        assert_eq!(side_from_name("LeftFoot"), Some(Side::Left));
+        assert_eq!(side_from_name("Le_Hand"), Some(Side::Left));
+        assert_eq!(side_from_name("Head"), None);
+        assert_eq!(side_from_name("upper arm "), None);
+        assert_eq!(side_from_name("HLeib01"), None);
+    }
+
+    #[test]
+    fn slugs() {
+        assert_eq!(slug("upper arm "), "upper_arm");
+        assert_eq!(slug("H-Shaft"), "h_shaft");
+        assert_eq!(slug("  "), "part");
+    }
+}

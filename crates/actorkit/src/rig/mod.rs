@@ -1,0 +1,616 @@
+//! Rig: [`Model`] → [`Rig`] — the automatic skeleton of paper §2, extended to closed parts.
+//!
+//! 1. Per part: open boundary loops (edge-use counting), centre, bounds. Flat parts far larger than
+//!    the body are scenery.
+//! 2. Joints where loops of two parts coincide; parts still apart meet where their surfaces touch
+//!    or interpenetrate (the centre of the contact region). Small parts sitting on or inside another
+//!    are accessories and ride on it.
+//! 3. Root = the chest-like part (most joints, nearest the centre of mass); the tree grows from it
+//!    by the closest link first (paper §2.2: the child is the chunk whose boundary centre is nearest).
+//! 4. Names, kinds and sides; the model is turned to face +Z; anatomical frames, rest angles, limits.
+
+pub mod anatomy;
+pub mod boundary;
+pub mod contact;
+pub mod humanoid;
+pub mod report;
+
+use crate::error::{Error, Result};
+use crate::geom::{principal_axis, surface_centroid, Aabb};
+use crate::model::Model;
+use anatomy::{Angles, Frame, JointKind, Limits, Profile, Side};
+use boundary::Loop;
+use contact::{contact, Contact, Surface};
+use glam::{Quat, Vec3};
+
+#[derive(Debug, Clone, Default)]
+pub struct RigOptions {
+    /// Name of the part to use as root (matched against part and object names, case-insensitively).
+    pub root: Option<String>,
+    /// Rescale the model so that the actor is this tall (metres).
+    pub height: Option<f32>,
+    /// Limit profile; the human table of GB 10000-88 when absent.
+    pub profile: Option<Profile>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    Body,
+    Accessory,
+    Scenery,
+}
+
+/// How a joint was found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FoundBy {
+    /// Coinciding open boundary loops of the two parts (the paper's method).
+    Boundary,
+    /// Where the surfaces touch, overlap or come closest.
+    Contact,
+    /// The file's own hierarchy (the parts do not meet).
+    File,
+    /// The root: its part's centre.
+    Centre,
+}
+
+impl FoundBy {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            FoundBy::Boundary => "boundary",
+            FoundBy::Contact => "contact",
+            FoundBy::File => "file",
+            FoundBy::Centre => "centre",
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Joint {
+    pub name: String,
+    pub kind: JointKind,
+    pub side: Side,
+    pub parent: Option<usize>,
+    /// The part this joint moves (its accessories ride along).
+    pub part: usize,
+    /// World position in the bind pose.
+    pub position: Vec3,
+    pub found_by: FoundBy,
+    /// End point for a leaf: the far end of its part (top of the head, tip of a hand).
+    pub end: Option<Vec3>,
+    /// Axes in the parent's neutral frame.
+    pub frame: Frame,
+    pub limits: Limits,
+    /// The bind pose's angles from neutral (radians; `limits.bend_zero` not added).
+    pub rest: Angles,
+    /// World rotation from the neutral pose to the bind pose of this joint's bone.
+    pub rest_world: Quat,
+}
+
+/// Joints in parent-before-child order.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Skeleton {
+    pub joints: Vec<Joint>,
+}
+
+impl Skeleton {
+    pub fn find(&self, name: &str) -> Option<usize> {
+        self.joints.iter().position(|j| j.name == name)
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct PartInfo {
+    pub name: String,
+    pub object: String,
+    pub triangles: usize,
+    pub open_loops: usize,
+    pub role: Role,
+    /// The joint that moves this part (for an accessory, its host's joint).
+    pub joint: Option<usize>,
+    pub centre: Vec3,
+}
+
+#[derive(Debug, Clone)]
+pub struct Rig {
+    /// The model as rigged: rescaled and turned to face +Z where that was asked or needed.
+    pub model: Model,
+    pub skeleton: Skeleton,
+    pub parts: Vec<PartInfo>,
+    pub height: f32,
+    /// Which way the actor faces after rigging, and why.
+    pub facing: String,
+    pub humanoid: bool,
+    pub warnings: Vec<String>,
+    pub profile: String,
+}
+
+/// Per-part geometry that every later step reads.
+struct Geo {
+    bounds: Aabb,
+    centre: Vec3,
+    area: f64,
+    loops: Vec<Loop>,
+    non_manifold: usize,
+}
+
+fn analyse(model: &Model) -> Vec<Geo> {
+    model
+        .parts
+        .iter()
+        .map(|p| {
+            let counts = boundary::count_edges(p.positions.len(), &p.triangles);
+            let loops = boundary::loops(&p.positions, &counts.boundary);
+            let (centre, area) = surface_centroid(&p.positions, &p.triangles);
+            Geo { bounds: Aabb::of(p.positions.iter().copied()), centre, area, loops, non_manifold: counts.non_manifold }
+        })
+        .collect()
+}
+
+/// A flat part much wider than everything else together (a floor) is scenery.
+fn find_scenery(geo: &[Geo]) -> Vec<bool> {
+    (0..geo.len())
+        .map(|i| {
+            let s = geo[i].bounds.size();
+            let wide = s.x.max(s.z);
+            let others = geo.iter().enumerate().filter(|(j, _)| *j != i).fold(Aabb::EMPTY, |b, (_, g)| b.union(&g.bounds));
+            let o = others.size();
+            geo.len() > 1 && s.y < 0.05 * wide && wide > 2.0 * o.max_element()
+        })
+        .collect()
+}
+
+fn body_bounds(geo: &[Geo], scenery: &[bool]) -> Aabb {
+    geo.iter().zip(scenery).filter(|(_, s)| !**s).fold(Aabb::EMPTY, |b, (g, _)| b.union(&g.bounds))
+}
+
+/// One candidate link between two parts.
+#[derive(Debug, Clone)]
+struct Link {
+    a: usize,
+    b: usize,
+    at: Vec3,
+    /// Lower is tighter: loop-centre distance, or the contact gap.
+    cost: f32,
+    found_by: FoundBy,
+    contact: Option<Contact>,
+}
+
+/// Rigs a model. Fails only on input it cannot use (no body, an unknown `--root` name, a bad
+/// height); everything else it notices becomes a warning in the rig.
+pub fn rig(model: &Model, opts: &RigOptions) -> Result<Rig> {
+    let profile = opts.profile.clone().unwrap_or_else(Profile::human);
+    if model.parts.is_empty() {
+        return Err(Error::Input("the model has no parts".into()));
+    }
+    let mut model = model.clone();
+    let mut geo = analyse(&model);
+    let scenery = find_scenery(&geo);
+    if scenery.iter().all(|s| *s) {
+        return Err(Error::Input("the model holds only scenery".into()));
+    }
+    let mut height = body_bounds(&geo, &scenery).size().y;
+    if let Some(target) = opts.height {
+        if !(target.is_finite() && target > 0.0) {
+            return Err(Error::Input(format!("height must be a positive number of metres, not {target}")));
+        }
+        if height <= 0.0 {
+            return Err(Error::Input("the model is flat, so it cannot be scaled to a height".into()));
+        }
+        model.scale(target / height);
+        geo = analyse(&model);
+        height = target;
+    }
+    if height <= 0.0 {
+        height = body_bounds(&geo, &scenery).size().max_element();
+    }
+    if height <= 0.0 {
+        return Err(Error::Input("the model has no extent".into()));
+    }
+    let mut tree = build_tree(&model, &geo, &scenery, height, opts)?;
+    let mut facing = "+Z (as in the file; no facing cue)".to_string();
+    if let Some((f, cue)) = tree.naming.facing.clone() {
+        let quarters = if f == Vec3::Z {
+            0
+        } else if f == -Vec3::Z {
+            2
+        } else if f == Vec3::X {
+            3
+        } else {
+            1
+        };
+        let was = axis_name(f);
+        if quarters != 0 {
+            model.turn_y(quarters);
+            geo = analyse(&model);
+            tree = build_tree(&model, &geo, &scenery, height, opts)?;
+            facing = format!("+Z (from the {cue}; the file faced {was}, turned to +Z)");
+        } else {
+            facing = format!("+Z (from the {cue})");
+        }
+    }
+    finish(model, geo, scenery, tree, height, profile, facing)
+}
+
+fn axis_name(f: Vec3) -> &'static str {
+    match (f.x, f.z) {
+        (x, _) if x > 0.5 => "+X",
+        (x, _) if x < -0.5 => "-X",
+        (_, z) if z < -0.5 => "-Z",
+        _ => "+Z",
+    }
+}
+
+struct Tree {
+    /// Body parts in parent-before-child order.
+    order: Vec<usize>,
+    parent: Vec<Option<usize>>,
+    link_at: Vec<Option<(Vec3, FoundBy)>>,
+    host: Vec<Option<usize>>,
+    root: usize,
+    naming: humanoid::Naming,
+    warnings: Vec<String>,
+}
+
+fn build_tree(model: &Model, geo: &[Geo], scenery: &[bool], height: f32, opts: &RigOptions) -> Result<Tree> {
+    let n = model.parts.len();
+    let body: Vec<usize> = (0..n).filter(|&i| !scenery[i]).collect();
+    let mut warnings = Vec::new();
+    let mut links: Vec<Link> = Vec::new();
+
+    // Coinciding loops (paper §2.1), greedily from the closest pair.
+    let mut cands = Vec::new();
+    for (ai, &a) in body.iter().enumerate() {
+        for &b in &body[ai + 1..] {
+            for (la, x) in geo[a].loops.iter().enumerate() {
+                for (lb, y) in geo[b].loops.iter().enumerate() {
+                    let d = x.centre.distance(y.centre);
+                    let r = x.radius.max(y.radius);
+                    let ratio = x.radius.min(y.radius) / r.max(1e-12);
+                    if d <= 0.25 * r + 1e-4 * height && ratio > 0.5 {
+                        cands.push((d, a, la, b, lb));
+                    }
+                }
+            }
+        }
+    }
+    cands.sort_by(|p, q| p.0.total_cmp(&q.0));
+    let mut loop_used = std::collections::HashSet::new();
+    let mut comp: Vec<usize> = (0..n).collect();
+    fn root_of(c: &mut [usize], mut x: usize) -> usize {
+        while c[x] != x {
+            c[x] = c[c[x]];
+            x = c[x];
+        }
+        x
+    }
+    for (d, a, la, b, lb) in cands {
+        if loop_used.contains(&(a, la)) || loop_used.contains(&(b, lb)) {
+            continue;
+        }
+        loop_used.insert((a, la));
+        loop_used.insert((b, lb));
+        let at = (geo[a].loops[la].centre + geo[b].loops[lb].centre) * 0.5;
+        links.push(Link { a, b, at, cost: d, found_by: FoundBy::Boundary, contact: None });
+        let (ra, rb) = (root_of(&mut comp, a), root_of(&mut comp, b));
+        comp[ra] = rb;
+    }
+
+    // Contacts between parts that the loops left apart.
+    let reach = 0.04 * height;
+    let spacing = height / 150.0;
+    let mut surfaces: Vec<Option<Surface>> = (0..n).map(|_| None).collect();
+    for (ai, &a) in body.iter().enumerate() {
+        for &b in &body[ai + 1..] {
+            if root_of(&mut comp, a) == root_of(&mut comp, b) || geo[a].bounds.distance(&geo[b].bounds) > reach {
+                continue;
+            }
+            for i in [a, b] {
+                if surfaces[i].is_none() {
+                    let p = &model.parts[i];
+                    surfaces[i] = Some(Surface::new(&p.positions, &p.triangles, spacing, 6000));
+                }
+            }
+            let (Some(sa), Some(sb)) = (&surfaces[a], &surfaces[b]) else { continue };
+            if let Some(c) = contact(sa, sb, reach, 0.01 * height) {
+                links.push(Link { a, b, at: c.centre, cost: c.gap, found_by: FoundBy::Contact, contact: Some(c) });
+            }
+        }
+    }
+
+    // Accessories: parts that sit on or inside a larger part rather than hang from it.
+    let degree = |i: usize, links: &[Link]| {
+        let mut nb: Vec<usize> = links.iter().filter_map(|l| if l.a == i { Some(l.b) } else if l.b == i { Some(l.a) } else { None }).collect();
+        nb.sort();
+        nb.dedup();
+        nb.len()
+    };
+    let mut host: Vec<Option<usize>> = vec![None; n];
+    for &i in &body {
+        if geo[i].loops.iter().enumerate().any(|(k, _)| loop_used.contains(&(i, k))) {
+            continue;
+        }
+        let mut best: Option<(f32, usize)> = None;
+        for l in &links {
+            let Some(c) = &l.contact else { continue };
+            let (me, other, k) = if l.a == i { (i, l.b, 0) } else if l.b == i { (i, l.a, 1) } else { continue };
+            if geo[me].area >= geo[other].area {
+                continue;
+            }
+            let contained = c.inside[k] >= 0.8;
+            let sits = degree(i, &links) == 1 && (c.share[k] >= 0.5 || c.extent[k] >= 0.7 * geo[me].bounds.diagonal());
+            if (contained || sits) && best.is_none_or(|b| c.share[k] > b.0) {
+                best = Some((c.share[k], other));
+            }
+        }
+        host[i] = best.map(|b| b.1);
+    }
+    // An accessory on an accessory rides on the final host.
+    for i in 0..n {
+        let mut h = host[i];
+        let mut steps = 0;
+        while let Some(x) = h {
+            if host[x].is_none() || steps > n {
+                break;
+            }
+            h = host[x];
+            steps += 1;
+        }
+        host[i] = h;
+    }
+    let members: Vec<usize> = body.iter().copied().filter(|&i| host[i].is_none()).collect();
+    links.retain(|l| host[l.a].is_none() && host[l.b].is_none());
+
+    // Root.
+    let mass: Vec3 = {
+        let w: f64 = members.iter().map(|&i| geo[i].area).sum();
+        if w > 0.0 {
+            (members.iter().map(|&i| geo[i].centre.as_dvec3() * geo[i].area).sum::<glam::DVec3>() / w).as_vec3()
+        } else {
+            crate::geom::mean(&members.iter().map(|&i| geo[i].centre).collect::<Vec<_>>())
+        }
+    };
+    let root = match &opts.root {
+        Some(want) => {
+            let w = want.trim().to_lowercase();
+            let found = (0..n).find(|&i| model.parts[i].name.trim().to_lowercase() == w).or_else(|| (0..n).find(|&i| model.parts[i].object.trim().to_lowercase() == w));
+            match found {
+                Some(i) if members.contains(&i) => i,
+                Some(i) => return Err(Error::Input(format!("--root \"{want}\": part \"{}\" is {}, not a body part", model.parts[i].name, if scenery[i] { "scenery" } else { "an accessory" }))),
+                None => {
+                    let names: Vec<&str> = members.iter().map(|&i| model.parts[i].name.as_str()).collect();
+                    return Err(Error::Input(format!("--root \"{want}\": no part of that name; the body parts are: {}", names.join(", "))));
+                }
+            }
+        }
+        None => {
+            let best = members
+                .iter()
+                .copied()
+                .max_by(|&x, &y| degree(x, &links).cmp(&degree(y, &links)).then(geo[y].centre.distance(mass).total_cmp(&geo[x].centre.distance(mass))))
+                .unwrap_or(0);
+            // A plain chain (a robot arm) has no chest: the file's own root is the better guess.
+            let chain = members.iter().all(|&i| degree(i, &links) <= 2);
+            let hint_root = members.iter().copied().find(|&i| {
+                let p = &model.parts[i];
+                p.parent_hint.is_none() && members.iter().any(|&j| model.parts[j].parent_hint.as_deref() == Some(p.object.as_str()))
+            });
+            match hint_root {
+                Some(h) if chain => h,
+                _ => best,
+            }
+        }
+    };
+
+    // Prim's tree from the root: always take the tightest link to a part not yet in the tree.
+    let mut parent: Vec<Option<usize>> = vec![None; n];
+    let mut link_at: Vec<Option<(Vec3, FoundBy)>> = vec![None; n];
+    let mut in_tree = vec![false; n];
+    in_tree[root] = true;
+    let mut order = vec![root];
+    loop {
+        let mut best: Option<(&Link, usize, usize)> = None;
+        for l in &links {
+            let (from, to) = match (in_tree[l.a], in_tree[l.b]) {
+                (true, false) => (l.a, l.b),
+                (false, true) => (l.b, l.a),
+                _ => continue,
+            };
+            let better = match best {
+                None => true,
+                Some((b, _, _)) => {
+                    let share = |x: &Link| x.contact.as_ref().map(|c| c.share[0] + c.share[1]).unwrap_or(2.0);
+                    (l.cost, -share(l)) < (b.cost, -share(b))
+                }
+            };
+            if better {
+                best = Some((l, from, to));
+            }
+        }
+        let Some((l, from, to)) = best else { break };
+        parent[to] = Some(from);
+        link_at[to] = Some((l.at, l.found_by));
+        in_tree[to] = true;
+        order.push(to);
+    }
+    // Parts that meet nothing: the file's hierarchy if it names a parent, else the nearest part.
+    loop {
+        let rest: Vec<usize> = members.iter().copied().filter(|&i| !in_tree[i]).collect();
+        if rest.is_empty() {
+            break;
+        }
+        let by_hint = rest.iter().find_map(|&i| {
+            let h = model.parts[i].parent_hint.as_deref()?;
+            let p = (0..n).find(|&j| in_tree[j] && (model.parts[j].object == h || model.parts[j].name == h))?;
+            let p = host[p].unwrap_or(p);
+            Some((i, p, FoundBy::File))
+        });
+        let (i, p, how) = by_hint.unwrap_or_else(|| {
+            let mut best = (f32::INFINITY, rest[0], root);
+            for &i in &rest {
+                for &j in &order {
+                    let d = geo[i].bounds.distance(&geo[j].bounds);
+                    if d < best.0 {
+                        best = (d, i, j);
+                    }
+                }
+            }
+            warnings.push(format!(
+                "part \"{}\" does not touch the body (gap {:.3} m); attached to the nearest part, \"{}\"",
+                model.parts[best.1].name, best.0, model.parts[best.2].name
+            ));
+            (best.1, best.2, FoundBy::Contact)
+        });
+        let target = geo[p].centre;
+        let at = model.parts[i].positions.iter().copied().min_by(|a, b| a.distance(target).total_cmp(&b.distance(target))).unwrap_or(geo[i].centre);
+        parent[i] = Some(p);
+        link_at[i] = Some((at, how));
+        in_tree[i] = true;
+        order.push(i);
+    }
+
+    // Name the tree.
+    let index_of = |part: usize| order.iter().position(|&x| x == part);
+    let nodes: Vec<humanoid::Node> = order
+        .iter()
+        .map(|&i| {
+            let joint = link_at[i].map(|x| x.0).unwrap_or(geo[i].centre);
+            let far = model.parts[i].positions.iter().map(|p| p.distance(joint)).fold(0.0f32, f32::max);
+            let acc: Vec<Vec3> = (0..n).filter(|&a| host[a] == Some(i)).map(|a| geo[a].centre).collect();
+            humanoid::Node {
+                parent: parent[i].and_then(index_of),
+                part_name: model.parts[i].name.clone(),
+                joint,
+                centre: geo[i].centre,
+                low: geo[i].bounds.min.y,
+                length: far,
+                accessories: if acc.is_empty() { None } else { Some(crate::geom::mean(&acc)) },
+            }
+        })
+        .collect();
+    let naming = humanoid::name(&nodes, 0, height);
+    Ok(Tree { order, parent, link_at, host, root, naming, warnings })
+}
+
+fn finish(model: Model, geo: Vec<Geo>, scenery: Vec<bool>, tree: Tree, height: f32, profile: Profile, facing: String) -> Result<Rig> {
+    let n = model.parts.len();
+    let mut warnings = tree.warnings.clone();
+    let order = &tree.order;
+    let joint_of_part = |p: usize| order.iter().position(|&x| x == p);
+    let naming = &tree.naming;
+
+    // Joint positions and leaf end points.
+    let positions: Vec<Vec3> = order.iter().map(|&p| tree.link_at[p].map(|x| x.0).unwrap_or(geo[p].centre)).collect();
+    let parents: Vec<Option<usize>> = order.iter().map(|&p| tree.parent[p].and_then(joint_of_part)).collect();
+    let kids = |j: usize| (0..order.len()).filter(|&k| parents[k] == Some(j)).collect::<Vec<_>>();
+    let mut joints: Vec<Joint> = Vec::with_capacity(order.len());
+    let mut world: Vec<Quat> = Vec::with_capacity(order.len());
+    for (j, &p) in order.iter().enumerate() {
+        let ch = kids(j);
+        let pos = positions[j];
+        // A leaf's bone runs from its joint through its part's centre to the far end of the part
+        // along that line (the top of the head, the tip of a hand).
+        let end = if ch.is_empty() && j != 0 {
+            let d = (geo[p].centre - pos).try_normalize().unwrap_or(Vec3::Y);
+            let reach = model.parts[p].positions.iter().map(|v| (*v - pos).dot(d)).fold(0.0f32, f32::max);
+            Some(pos + d * reach)
+        } else {
+            None
+        };
+        let distal = if !ch.is_empty() { crate::geom::mean(&ch.iter().map(|&k| positions[k]).collect::<Vec<_>>()) } else { end.unwrap_or(geo[p].centre) };
+        let kind = naming.kinds[j];
+        let side = naming.sides[j];
+        let mut dir = (distal - pos).try_normalize().unwrap_or(Vec3::Y);
+        if kind == JointKind::Ankle {
+            // A foot's bone is its long axis (the sole), not the line from ankle to toe tip.
+            let a = principal_axis(&model.parts[p].positions);
+            dir = if a.dot(dir) < 0.0 { -a } else { a };
+        }
+        let up = parents[j].map(|q| world[q]).unwrap_or(Quat::IDENTITY);
+        let local = up.inverse() * dir;
+        let (frame, rest) = if j == 0 {
+            (Frame::neutral(JointKind::Root, Side::Center, Vec3::Y), Angles::default())
+        } else if matches!(kind, JointKind::Generic | JointKind::Root) {
+            (Frame::neutral(kind, side, local), Angles::default())
+        } else {
+            let f = Frame::neutral(kind, side, local);
+            let r = f.angles_to(f.bone(kind, side), local);
+            (f, r)
+        };
+        let w = up * frame.rotation(rest);
+        world.push(w);
+        let limits = profile.limits(kind);
+        let name = naming.names[j].clone();
+        for (axis, range, value) in [("bend", limits.bend, rest.bend.to_degrees() + limits.bend_zero), ("askew", limits.askew, rest.askew.to_degrees())] {
+            let v = value;
+            let outside = match range {
+                Some([lo, hi]) => v < lo - 0.5 || v > hi + 0.5,
+                None => (v - if axis == "bend" { limits.bend_zero } else { 0.0 }).abs() > 0.5,
+            };
+            if outside && j != 0 {
+                warnings.push(format!("joint \"{name}\": the model's rest pose has {axis} {v:.1}°, outside its limits"));
+            }
+        }
+        joints.push(Joint {
+            name,
+            kind,
+            side,
+            parent: parents[j],
+            part: p,
+            position: pos,
+            found_by: if j == 0 { FoundBy::Centre } else { tree.link_at[p].map(|x| x.1).unwrap_or(FoundBy::Contact) },
+            end,
+            frame,
+            limits,
+            rest,
+            rest_world: w,
+        });
+    }
+
+    let parts: Vec<PartInfo> = (0..n)
+        .map(|i| {
+            let role = if scenery[i] {
+                Role::Scenery
+            } else if tree.host[i].is_some() {
+                Role::Accessory
+            } else {
+                Role::Body
+            };
+            let joint = match role {
+                Role::Scenery => None,
+                Role::Accessory => tree.host[i].and_then(joint_of_part),
+                Role::Body => joint_of_part(i),
+            };
+            PartInfo {
+                name: model.parts[i].name.clone(),
+                object: model.parts[i].object.clone(),
+                triangles: model.parts[i].triangles.len(),
+                open_loops: geo[i].loops.len(),
+                role,
+                joint,
+                centre: geo[i].centre,
+            }
+        })
+        .collect();
+
+    if parts.iter().filter(|p| p.role == Role::Body).count() == 1 {
+        warnings.insert(0, "the model is a single part: the method needs a model made of separate chunks, so the skeleton is the root alone".into());
+    }
+    for (i, g) in geo.iter().enumerate() {
+        if g.non_manifold > 0 {
+            warnings.push(format!("part \"{}\" has {} non-manifold edges (used by three or more faces)", model.parts[i].name, g.non_manifold));
+        }
+    }
+    // Compare with the file's own hierarchy.
+    for (j, jt) in joints.iter().enumerate() {
+        let part = &model.parts[jt.part];
+        let Some(h) = part.parent_hint.as_deref() else { continue };
+        let Some(hp) = (0..n).find(|&i| model.parts[i].object == h || model.parts[i].name == h) else { continue };
+        let hp_joint = parts[hp].joint;
+        if j != 0 && hp_joint.is_some() && jt.parent != hp_joint && Some(j) != hp_joint {
+            let ours = jt.parent.map(|q| model.parts[joints[q].part].name.clone()).unwrap_or_default();
+            warnings.push(format!("the file puts \"{}\" under \"{}\"; the geometry puts it under \"{}\"", part.name, h, ours));
+        }
+    }
+    let _ = tree.root;
+    Ok(Rig { model, skeleton: Skeleton { joints }, parts, height, facing, humanoid: naming.humanoid, warnings, profile: profile.name })
+}
