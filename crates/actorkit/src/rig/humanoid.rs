@@ -191,11 +191,14 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
         }
     }
     if facing.is_none() {
-        for c in arm_chains.iter().chain(leg_chains.iter()) {
-            if let Some(s) = name_side(c) {
-                let left = (nodes[c[0]].joint - nodes[root].joint) * s.sign();
-                facing = snap(left.cross(Vec3::Y)).map(|f| (f, "part names".to_string()));
-                break;
+        // Names count only when both limbs of a pair name opposite sides ("upper le01" is no "Le").
+        for pair in [&arm_chains, &leg_chains] {
+            if let (Some(a), Some(b)) = (name_side(&pair[0]), name_side(&pair[1])) {
+                if a != b {
+                    let left = (nodes[pair[0][0]].joint - nodes[pair[1][0]].joint) * a.sign();
+                    facing = snap(left.cross(Vec3::Y)).map(|f| (f, "part names".to_string()));
+                    break;
+                }
             }
         }
     }
@@ -232,7 +235,7 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
         // has no elbow.
         let kinds: Vec<(JointKind, &str)> = match c.len() {
             1 => vec![(JointKind::Shoulder, "shoulder")],
-            2 if nodes[c[0]].length > 0.26 * height => vec![(JointKind::Shoulder, "shoulder"), (JointKind::Wrist, "wrist")],
+            2 if nodes[c[1]].length < 0.5 * nodes[c[0]].length => vec![(JointKind::Shoulder, "shoulder"), (JointKind::Wrist, "wrist")],
             _ => vec![(JointKind::Shoulder, "shoulder"), (JointKind::Elbow, "elbow"), (JointKind::Wrist, "wrist")],
         };
         assign(c, &kinds, "hand", &mut out, side);
@@ -241,7 +244,7 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
         let side = side_of(c);
         let kinds: Vec<(JointKind, &str)> = match c.len() {
             1 => vec![(JointKind::Hip, "hip")],
-            2 if nodes[c[0]].length > 0.4 * height => vec![(JointKind::Hip, "hip"), (JointKind::Ankle, "ankle")],
+            2 if nodes[c[1]].length < 0.5 * nodes[c[0]].length => vec![(JointKind::Hip, "hip"), (JointKind::Ankle, "ankle")],
             _ => vec![(JointKind::Hip, "hip"), (JointKind::Knee, "knee"), (JointKind::Ankle, "ankle")],
         };
         assign(c, &kinds, "toe", &mut out, side);

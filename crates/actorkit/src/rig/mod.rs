@@ -317,33 +317,17 @@ fn build_tree(model: &Model, geo: &[Geo], scenery: &[bool], height: f32, opts: &
         }
     }
 
-    // Accessories: parts that sit on or inside a larger part rather than hang from it.
-    let degree = |i: usize, links: &[Link]| {
-        let mut nb: Vec<usize> = links.iter().filter_map(|l| if l.a == i { Some(l.b) } else if l.b == i { Some(l.a) } else { None }).collect();
-        nb.sort();
-        nb.dedup();
-        nb.len()
-    };
-    let mut host: Vec<Option<usize>> = vec![None; n];
-    for &i in &body {
-        if geo[i].loops.iter().enumerate().any(|(k, _)| loop_used.contains(&(i, k))) {
-            continue;
-        }
-        let mut best: Option<(f32, usize)> = None;
+    if std::env::var_os("ACTORKIT_DEBUG").is_some() {
         for l in &links {
-            let Some(c) = &l.contact else { continue };
-            let (me, other, k) = if l.a == i { (i, l.b, 0) } else if l.b == i { (i, l.a, 1) } else { continue };
-            if geo[me].area >= geo[other].area {
-                continue;
-            }
-            let contained = c.inside[k] >= 0.8;
-            let sits = degree(i, &links) == 1 && (c.share[k] >= 0.5 || c.extent[k] >= 0.7 * geo[me].bounds.diagonal());
-            if (contained || sits) && best.is_none_or(|b| c.share[k] > b.0) {
-                best = Some((c.share[k], other));
+            let (a, b) = (&model.parts[l.a].name, &model.parts[l.b].name);
+            match &l.contact {
+                Some(c) => eprintln!("contact {a} ~ {b}: gap {:.4} share {:.2}/{:.2} inside {:.2}/{:.2} extent {:.3}/{:.3} diag {:.3}/{:.3} area {:.4}/{:.4}", c.gap, c.share[0], c.share[1], c.inside[0], c.inside[1], c.extent[0], c.extent[1], geo[l.a].bounds.diagonal(), geo[l.b].bounds.diagonal(), geo[l.a].area, geo[l.b].area),
+                None => eprintln!("loops {a} ~ {b}: {:.5}", l.cost),
             }
         }
-        host[i] = best.map(|b| b.1);
     }
+    // Accessories: parts that sit on or inside a larger part rather than hang from it.
+    let mut host = find_accessories(model, geo, &body, &links, &loop_used, reach);
     // An accessory on an accessory rides on the final host.
     for i in 0..n {
         let mut h = host[i];
@@ -360,7 +344,28 @@ fn build_tree(model: &Model, geo: &[Geo], scenery: &[bool], height: f32, opts: &
     let members: Vec<usize> = body.iter().copied().filter(|&i| host[i].is_none()).collect();
     links.retain(|l| host[l.a].is_none() && host[l.b].is_none());
 
-    // Root.
+    // The strongest links that join the parts without a cycle (a maximum spanning forest), so a
+    // finger brushing a thigh never beats the wrist that holds the hand.
+    // Where geometry is ambiguous (a hand resting on a thigh), a link the file's own hierarchy
+    // also draws counts double.
+    let in_hint = |l: &Link| {
+        let named = |c: usize, p: usize| model.parts[c].parent_hint.as_deref().is_some_and(|h| h == model.parts[p].object || h == model.parts[p].name);
+        named(l.a, l.b) || named(l.b, l.a)
+    };
+    let weight = |l: &Link| strength(l, reach) * if in_hint(l) { 2.0 } else { 1.0 };
+    let mut by_strength: Vec<&Link> = links.iter().collect();
+    by_strength.sort_by(|x, y| weight(y).total_cmp(&weight(x)).then(x.cost.total_cmp(&y.cost)));
+    let mut forest: Vec<usize> = (0..n).collect();
+    let mut tree_links: Vec<Link> = Vec::new();
+    for l in by_strength {
+        let (ra, rb) = (root_of(&mut forest, l.a), root_of(&mut forest, l.b));
+        if ra != rb {
+            forest[ra] = rb;
+            tree_links.push(l.clone());
+        }
+    }
+
+    // Root: the chest-like part — most joints, then nearest the centre of mass.
     let mass: Vec3 = {
         let w: f64 = members.iter().map(|&i| geo[i].area).sum();
         if w > 0.0 {
@@ -369,6 +374,7 @@ fn build_tree(model: &Model, geo: &[Geo], scenery: &[bool], height: f32, opts: &
             crate::geom::mean(&members.iter().map(|&i| geo[i].centre).collect::<Vec<_>>())
         }
     };
+    let degree = |i: usize| neighbours(i, &tree_links).len();
     let root = match &opts.root {
         Some(want) => {
             let w = want.trim().to_lowercase();
@@ -383,13 +389,12 @@ fn build_tree(model: &Model, geo: &[Geo], scenery: &[bool], height: f32, opts: &
             }
         }
         None => {
-            let best = members
-                .iter()
-                .copied()
-                .max_by(|&x, &y| degree(x, &links).cmp(&degree(y, &links)).then(geo[y].centre.distance(mass).total_cmp(&geo[x].centre.distance(mass))))
-                .unwrap_or(0);
+            // Only parts near the centre of mass qualify, so a head crowded with small pieces does not.
+            let near: Vec<usize> = members.iter().copied().filter(|&i| geo[i].centre.distance(mass) < 0.25 * height).collect();
+            let pool = if near.is_empty() { &members } else { &near };
+            let best = pool.iter().copied().max_by(|&x, &y| degree(x).cmp(&degree(y)).then(geo[y].centre.distance(mass).total_cmp(&geo[x].centre.distance(mass)))).unwrap_or(0);
             // A plain chain (a robot arm) has no chest: the file's own root is the better guess.
-            let chain = members.iter().all(|&i| degree(i, &links) <= 2);
+            let chain = members.iter().all(|&i| degree(i) <= 2);
             let hint_root = members.iter().copied().find(|&i| {
                 let p = &model.parts[i];
                 p.parent_hint.is_none() && members.iter().any(|&j| model.parts[j].parent_hint.as_deref() == Some(p.object.as_str()))
@@ -401,38 +406,32 @@ fn build_tree(model: &Model, geo: &[Geo], scenery: &[bool], height: f32, opts: &
         }
     };
 
-    // Prim's tree from the root: always take the tightest link to a part not yet in the tree.
+    // Hang the tree from the root (paper §2.2: children outward from the root).
     let mut parent: Vec<Option<usize>> = vec![None; n];
     let mut link_at: Vec<Option<(Vec3, FoundBy)>> = vec![None; n];
     let mut in_tree = vec![false; n];
-    in_tree[root] = true;
-    let mut order = vec![root];
-    loop {
-        let mut best: Option<(&Link, usize, usize)> = None;
-        for l in &links {
-            let (from, to) = match (in_tree[l.a], in_tree[l.b]) {
-                (true, false) => (l.a, l.b),
-                (false, true) => (l.b, l.a),
-                _ => continue,
-            };
-            let better = match best {
-                None => true,
-                Some((b, _, _)) => {
-                    let share = |x: &Link| x.contact.as_ref().map(|c| c.share[0] + c.share[1]).unwrap_or(2.0);
-                    (l.cost, -share(l)) < (b.cost, -share(b))
+    let mut order = Vec::new();
+    let grow = |start: usize, order: &mut Vec<usize>, in_tree: &mut Vec<bool>, parent: &mut Vec<Option<usize>>, link_at: &mut Vec<Option<(Vec3, FoundBy)>>| {
+        in_tree[start] = true;
+        order.push(start);
+        let mut k = order.len() - 1;
+        while k < order.len() {
+            let x = order[k];
+            for l in &tree_links {
+                let y = if l.a == x { l.b } else if l.b == x { l.a } else { continue };
+                if !in_tree[y] {
+                    in_tree[y] = true;
+                    parent[y] = Some(x);
+                    link_at[y] = Some((l.at, l.found_by));
+                    order.push(y);
                 }
-            };
-            if better {
-                best = Some((l, from, to));
             }
+            k += 1;
         }
-        let Some((l, from, to)) = best else { break };
-        parent[to] = Some(from);
-        link_at[to] = Some((l.at, l.found_by));
-        in_tree[to] = true;
-        order.push(to);
-    }
-    // Parts that meet nothing: the file's hierarchy if it names a parent, else the nearest part.
+    };
+    grow(root, &mut order, &mut in_tree, &mut parent, &mut link_at);
+    // Parts that meet nothing: the file's hierarchy if it names a parent, else the nearest part;
+    // whatever hangs on such a part comes along.
     loop {
         let rest: Vec<usize> = members.iter().copied().filter(|&i| !in_tree[i]).collect();
         if rest.is_empty() {
@@ -455,17 +454,16 @@ fn build_tree(model: &Model, geo: &[Geo], scenery: &[bool], height: f32, opts: &
                 }
             }
             warnings.push(format!(
-                "part \"{}\" does not touch the body (gap {:.3} m); attached to the nearest part, \"{}\"",
+                "part \"{}\" does not touch the body (gap {:.3}); attached to the nearest part, \"{}\"",
                 model.parts[best.1].name, best.0, model.parts[best.2].name
             ));
             (best.1, best.2, FoundBy::Contact)
         });
         let target = geo[p].centre;
         let at = model.parts[i].positions.iter().copied().min_by(|a, b| a.distance(target).total_cmp(&b.distance(target))).unwrap_or(geo[i].centre);
+        grow(i, &mut order, &mut in_tree, &mut parent, &mut link_at);
         parent[i] = Some(p);
         link_at[i] = Some((at, how));
-        in_tree[i] = true;
-        order.push(i);
     }
 
     // Name the tree.
@@ -521,8 +519,12 @@ fn finish(model: Model, geo: Vec<Geo>, scenery: Vec<bool>, tree: Tree, height: f
         let side = naming.sides[j];
         let mut dir = (distal - pos).try_normalize().unwrap_or(Vec3::Y);
         if kind == JointKind::Ankle {
-            // A foot's bone is its long axis (the sole), not the line from ankle to toe tip.
-            let a = principal_axis(&model.parts[p].positions);
+            // A foot's bone is the line of its sole (its lowest quarter), not ankle to toe tip, so
+            // a foot flat on the ground is neutral (90°).
+            let pts = &model.parts[p].positions;
+            let b = &geo[p].bounds;
+            let sole: Vec<Vec3> = pts.iter().copied().filter(|v| v.y <= b.min.y + 0.25 * b.size().y).collect();
+            let a = principal_axis(if sole.len() >= 2 { &sole } else { pts });
             dir = if a.dot(dir) < 0.0 { -a } else { a };
         }
         let up = parents[j].map(|q| world[q]).unwrap_or(Quat::IDENTITY);
@@ -613,4 +615,97 @@ fn finish(model: Model, geo: Vec<Geo>, scenery: Vec<bool>, tree: Tree, height: f
     }
     let _ = tree.root;
     Ok(Rig { model, skeleton: Skeleton { joints }, parts, height, facing, humanoid: naming.humanoid, warnings, profile: profile.name })
+}
+
+/// How firmly a link holds two parts together: coinciding loops most; a contact by the share of
+/// the surfaces in it, weakened by any gap (0 at the edge of reach).
+fn strength(l: &Link, reach: f32) -> f32 {
+    match &l.contact {
+        None => 10.0,
+        // The smaller share: a fingertip pressed into a shin is most of the fingertip but almost
+        // none of the shin, and must not outweigh a knee.
+        Some(c) => c.share[0].min(c.share[1]) * (1.0 - c.gap / reach.max(1e-12)).max(0.0) + 1e-6,
+    }
+}
+
+fn link_between(a: usize, b: usize, links: &[Link]) -> Option<&Link> {
+    links.iter().filter(|l| (l.a == a && l.b == b) || (l.a == b && l.b == a)).max_by(|x, y| x.cost.total_cmp(&y.cost).reverse())
+}
+
+fn neighbours(i: usize, links: &[Link]) -> Vec<usize> {
+    let mut nb: Vec<usize> = links.iter().filter_map(|l| if l.a == i { Some(l.b) } else if l.b == i { Some(l.a) } else { None }).collect();
+    nb.sort();
+    nb.dedup();
+    nb
+}
+
+/// Decides which parts are accessories and the part each rides on. Smallest parts first, so an
+/// accessory's own accessories are settled before it. A part is an accessory of a larger part it
+/// touches when removing it leaves its other neighbours connected to that host, and either
+///  - most of it lies inside the host (eyes in a head), or on it (glasses: half its surface within
+///    the contact tolerance), or
+///  - it is a leaf whose contact spans most of its size (a crest of hair along the scalp), or
+///  - it is a small leaf pushed into its host (fangs in a head).
+/// The last two never apply to parts on the body's core (the chunk with most links): what is
+/// attached to the chest is a limb unless it lies on or in it (the legs of an insect stay legs).
+fn find_accessories(model: &Model, geo: &[Geo], body: &[usize], links: &[Link], loop_used: &std::collections::HashSet<(usize, usize)>, reach: f32) -> Vec<Option<usize>> {
+    let n = model.parts.len();
+    let core = body.iter().copied().max_by_key(|&i| neighbours(i, links).len());
+    let mut host: Vec<Option<usize>> = vec![None; n];
+    let mut order: Vec<usize> = body.iter().copied().filter(|&i| !geo[i].loops.iter().enumerate().any(|(k, _)| loop_used.contains(&(i, k)))).collect();
+    order.sort_by(|&a, &b| geo[a].area.total_cmp(&geo[b].area));
+    for i in order {
+        let live: Vec<&Link> = links.iter().filter(|l| host[l.a].is_none() && host[l.b].is_none()).collect();
+        let live_owned: Vec<Link> = live.iter().map(|l| (*l).clone()).collect();
+        let nbrs = neighbours(i, &live_owned);
+        // Touching neighbours: a boundary link or a contact with no gap.
+        let touching: Vec<usize> = live_owned.iter().filter(|l| (l.a == i || l.b == i) && l.contact.as_ref().is_none_or(|c| c.gap == 0.0)).map(|l| if l.a == i { l.b } else { l.a }).collect();
+        let mut best: Option<(f32, usize)> = None;
+        for l in &live {
+            let Some(c) = &l.contact else { continue };
+            let (h, k) = if l.a == i { (l.b, 0) } else if l.b == i { (l.a, 1) } else { continue };
+            if geo[i].area >= geo[h].area {
+                continue;
+            }
+            let leaf = touching.iter().all(|&t| t == h);
+            let diag = geo[i].bounds.diagonal();
+            let contained = c.inside[k] >= 0.8;
+            let covered = c.share[k] >= 0.5;
+            let sits = leaf && c.gap == 0.0 && c.extent[k] >= 0.6 * diag && geo[i].area < 0.7 * geo[h].area && Some(h) != core;
+            let detail = leaf && c.gap == 0.0 && c.inside[k] > 0.0 && geo[i].area < 0.35 * geo[h].area && diag < 0.75 * geo[h].bounds.diagonal() && Some(h) != core;
+            // Removing the part must not cut anything loose: every other neighbour must hold to the
+            // host at least as firmly as to this part (an arm holds to its shoulder ball, not the chest).
+            let anchors_other = nbrs.iter().any(|&o| {
+                o != h && {
+                    let via_me = link_between(i, o, &live_owned).filter(|l| l.contact.as_ref().is_none_or(|c| c.gap == 0.0)).map(|l| strength(l, reach)).unwrap_or(0.0);
+                    let via_host = link_between(h, o, &live_owned).map(|l| strength(l, reach)).unwrap_or(0.0);
+                    via_me > via_host
+                }
+            });
+            if !(contained || covered || sits || detail) || anchors_other || !still_connected(i, h, &nbrs, &live_owned) {
+                continue;
+            }
+            if best.is_none_or(|b| c.share[k] > b.0) {
+                best = Some((c.share[k], h));
+            }
+        }
+        host[i] = best.map(|b| b.1);
+    }
+    host
+}
+
+/// Whether every part in `nbrs` still reaches `host` through the links when part `gone` is removed.
+fn still_connected(gone: usize, host: usize, nbrs: &[usize], links: &[Link]) -> bool {
+    let mut seen = vec![host];
+    let mut k = 0;
+    while k < seen.len() {
+        let x = seen[k];
+        for y in neighbours(x, links) {
+            if y != gone && !seen.contains(&y) {
+                seen.push(y);
+            }
+        }
+        k += 1;
+    }
+    nbrs.iter().all(|v| seen.contains(v))
 }

@@ -18,8 +18,10 @@ pub fn report(rig: &Rig) -> Value {
     let parts: Vec<Value> = rig
         .parts
         .iter()
-        .map(|p| {
-            json!({
+        .enumerate()
+        .map(|(i, p)| {
+            let file = &rig.model.parts[i];
+            let mut o = json!({
                 "name": p.name,
                 "object": p.object,
                 "triangles": p.triangles,
@@ -27,7 +29,14 @@ pub fn report(rig: &Rig) -> Value {
                 "role": match p.role { Role::Body => "body", Role::Accessory => "accessory", Role::Scenery => "scenery" },
                 "joint": p.joint.map(|j| joints[j].name.clone()),
                 "centre": v3(p.centre),
-            })
+            });
+            if let Some(h) = &file.parent_hint {
+                o["file_parent"] = json!(h);
+            }
+            if let Some((name, at)) = &file.anchor_hint {
+                o["file_bone"] = json!({"name": name, "origin": v3(*at)});
+            }
+            o
         })
         .collect();
     let js: Vec<Value> = joints

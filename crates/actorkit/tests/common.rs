@@ -1,0 +1,44 @@
+//! Shared helpers for tests that read the third-party models in `../shared/assets/`.
+
+use actorkit::import::{import, Format};
+use actorkit::rig::{rig, Rig, RigOptions};
+use std::path::PathBuf;
+
+pub fn assets_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets")
+}
+
+/// Reads an asset. Missing: fails under CI (`CI=true`), skips with a printed reason elsewhere.
+pub fn asset(rel: &str) -> Option<Vec<u8>> {
+    let path = assets_dir().join(rel);
+    match std::fs::read(&path) {
+        Ok(b) => Some(b),
+        Err(e) => {
+            if std::env::var("CI").map(|v| v == "true").unwrap_or(false) {
+                panic!("asset {} is missing under CI: {e}", path.display());
+            }
+            eprintln!("SKIP: asset {} is missing ({e}); see shared/assets/README.md", path.display());
+            None
+        }
+    }
+}
+
+pub fn rig_asset(rel: &str) -> Option<Rig> {
+    let bytes = asset(rel)?;
+    let dir = assets_dir().join(rel).parent().unwrap().to_path_buf();
+    let companion = move |name: &str| std::fs::read(dir.join(name)).ok();
+    let model = import(Format::from_file_name(rel).unwrap(), &bytes, &companion).expect("imports");
+    Some(rig(&model, &RigOptions::default()).expect("rigs"))
+}
+
+/// The name of the part whose joint is the parent of the joint that moves `part`.
+pub fn parent_part(r: &Rig, part: &str) -> Option<String> {
+    let p = r.parts.iter().find(|p| p.name == part || p.object == part)?;
+    let j = p.joint?;
+    let parent = r.skeleton.joints[j].parent?;
+    Some(r.parts[r.skeleton.joints[parent].part].name.clone())
+}
+
+pub fn joint_of(r: &Rig, part: &str) -> Option<usize> {
+    r.parts.iter().find(|p| p.name == part || p.object == part).and_then(|p| p.joint)
+}
