@@ -18,7 +18,12 @@ pub enum Error {
 
 impl Error {
     pub fn format(format: &'static str, message: impl Into<String>) -> Self {
-        Error::Format { format, part: None, offset: None, message: message.into() }
+        Error::Format {
+            format,
+            part: None,
+            offset: None,
+            message: message.into(),
+        }
     }
     pub fn at(mut self, offset: u64) -> Self {
         if let Error::Format { offset: o, .. } = &mut self {
@@ -37,7 +42,12 @@ impl Error {
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Error::Format { format, part, offset, message } => {
+            Error::Format {
+                format,
+                part,
+                offset,
+                message,
+            } => {
                 write!(f, "{format}")?;
                 if let Some(p) = part {
                     write!(f, ", object \"{p}\"")?;

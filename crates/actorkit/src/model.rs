@@ -42,7 +42,6 @@ impl Model {
             }
         }
     }
-
 }
 
 impl Model {

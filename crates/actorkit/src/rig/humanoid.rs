@@ -39,7 +39,11 @@ pub fn side_from_name(name: &str) -> Option<Side> {
     for c in name.chars() {
         let split = match prev {
             None => false,
-            Some(p) => !c.is_alphanumeric() || (c.is_uppercase() && p.is_lowercase()) || (c.is_ascii_digit() != p.is_ascii_digit()),
+            Some(p) => {
+                !c.is_alphanumeric()
+                    || (c.is_uppercase() && p.is_lowercase())
+                    || (c.is_ascii_digit() != p.is_ascii_digit())
+            }
         };
         if split && !cur.is_empty() {
             words.push(std::mem::take(&mut cur));
@@ -88,7 +92,9 @@ pub fn slug(name: &str) -> String {
 }
 
 fn children(nodes: &[Node], i: usize) -> Vec<usize> {
-    (0..nodes.len()).filter(|&j| nodes[j].parent == Some(i)).collect()
+    (0..nodes.len())
+        .filter(|&j| nodes[j].parent == Some(i))
+        .collect()
 }
 
 fn subtree(nodes: &[Node], i: usize) -> Vec<usize> {
@@ -107,7 +113,9 @@ fn chain(nodes: &[Node], start: usize) -> Vec<usize> {
     let mut cur = start;
     loop {
         let kids = children(nodes, cur);
-        let Some(&next) = kids.iter().max_by_key(|&&k| subtree(nodes, k).len()) else { break };
+        let Some(&next) = kids.iter().max_by_key(|&&k| subtree(nodes, k).len()) else {
+            break;
+        };
         out.push(next);
         cur = next;
     }
@@ -119,16 +127,30 @@ fn snap(d: Vec3) -> Option<Vec3> {
     if h.length() < 1e-9 {
         return None;
     }
-    Some(if h.x.abs() > h.z.abs() { Vec3::X * h.x.signum() } else { Vec3::Z * h.z.signum() })
+    Some(if h.x.abs() > h.z.abs() {
+        Vec3::X * h.x.signum()
+    } else {
+        Vec3::Z * h.z.signum()
+    })
 }
 
 /// Names the tree. `root` is node 0's index in `nodes`; `height` the actor's height.
 pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
     let n = nodes.len();
-    let mut out = Naming { kinds: vec![JointKind::Generic; n], sides: vec![Side::Center; n], names: vec![String::new(); n], humanoid: false, facing: None };
+    let mut out = Naming {
+        kinds: vec![JointKind::Generic; n],
+        sides: vec![Side::Center; n],
+        names: vec![String::new(); n],
+        humanoid: false,
+        facing: None,
+    };
     out.kinds[root] = JointKind::Root;
     let ground = nodes.iter().map(|x| x.low).fold(f32::INFINITY, f32::min);
-    let reaches_ground = |i: usize| subtree(nodes, i).iter().any(|&k| nodes[k].low < ground + 0.08 * height);
+    let reaches_ground = |i: usize| {
+        subtree(nodes, i)
+            .iter()
+            .any(|&k| nodes[k].low < ground + 0.08 * height)
+    };
     let name_side = |ids: &[usize]| -> Option<Side> {
         let (mut l, mut r) = (0, 0);
         for &i in ids {
@@ -149,7 +171,10 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
     let mut spine = Vec::new();
     let mut fork = root;
     let legs: Vec<usize> = loop {
-        let down: Vec<usize> = children(nodes, fork).into_iter().filter(|&c| reaches_ground(c)).collect();
+        let down: Vec<usize> = children(nodes, fork)
+            .into_iter()
+            .filter(|&c| reaches_ground(c))
+            .collect();
         if down.len() == 1 && spine.len() < 4 {
             fork = down[0];
             spine.push(fork);
@@ -157,13 +182,30 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
         }
         break down;
     };
-    let root_kids: Vec<usize> = children(nodes, root).into_iter().filter(|c| !spine.contains(c) && !legs.contains(c)).collect();
-    let lateral = |i: usize| (nodes[i].joint.x - nodes[root].joint.x).abs().max((nodes[i].centre.x - nodes[root].joint.x).abs()) > 0.06 * height;
+    let root_kids: Vec<usize> = children(nodes, root)
+        .into_iter()
+        .filter(|c| !spine.contains(c) && !legs.contains(c))
+        .collect();
+    let lateral = |i: usize| {
+        (nodes[i].joint.x - nodes[root].joint.x)
+            .abs()
+            .max((nodes[i].centre.x - nodes[root].joint.x).abs())
+            > 0.06 * height
+    };
     let arms: Vec<usize> = root_kids.iter().copied().filter(|&c| lateral(c)).collect();
-    let head = root_kids.iter().copied().filter(|&c| !lateral(c) && nodes[c].centre.y > nodes[root].joint.y).max_by(|a, b| nodes[*a].centre.y.total_cmp(&nodes[*b].centre.y));
+    let head = root_kids
+        .iter()
+        .copied()
+        .filter(|&c| !lateral(c) && nodes[c].centre.y > nodes[root].joint.y)
+        .max_by(|a, b| nodes[*a].centre.y.total_cmp(&nodes[*b].centre.y));
 
-    let opposite = |a: usize, b: usize| (nodes[a].joint.x - nodes[root].joint.x) * (nodes[b].joint.x - nodes[root].joint.x) < 0.0;
-    out.humanoid = legs.len() == 2 && arms.len() == 2 && opposite(arms[0], arms[1]) && opposite(legs[0], legs[1]);
+    let opposite = |a: usize, b: usize| {
+        (nodes[a].joint.x - nodes[root].joint.x) * (nodes[b].joint.x - nodes[root].joint.x) < 0.0
+    };
+    out.humanoid = legs.len() == 2
+        && arms.len() == 2
+        && opposite(arms[0], arms[1])
+        && opposite(legs[0], legs[1]);
 
     if !out.humanoid {
         for i in 0..n {
@@ -180,7 +222,10 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
     // Facing: feet point forward; else the face (accessories ahead of the head); else names.
     let mut facing = None;
     if leg_chains.iter().all(|c| c.len() >= 3) {
-        let d: Vec3 = leg_chains.iter().map(|c| nodes[c[2]].centre - nodes[c[2]].joint).sum();
+        let d: Vec3 = leg_chains
+            .iter()
+            .map(|c| nodes[c[2]].centre - nodes[c[2]].joint)
+            .sum();
         facing = snap(d).map(|f| (f, "feet".to_string()));
     }
     if facing.is_none() {
@@ -206,37 +251,70 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
 
     // Sides: by position (left = +X when facing +Z); names only as a check, since the rig turns the
     // model to face +Z before naming.
-    let side_of = |c: &[usize]| if nodes[c[0]].joint.x > nodes[root].joint.x { Side::Left } else { Side::Right };
+    let side_of = |c: &[usize]| {
+        if nodes[c[0]].joint.x > nodes[root].joint.x {
+            Side::Left
+        } else {
+            Side::Right
+        }
+    };
     let suffix = |s: Side| if s == Side::Left { "_l" } else { "_r" };
 
     out.names[root] = "chest".into();
     for (k, &s) in spine.iter().enumerate() {
         out.kinds[s] = JointKind::Waist;
-        out.names[s] = if k == 0 { "waist".into() } else { format!("waist_{}", k + 1) };
+        out.names[s] = if k == 0 {
+            "waist".into()
+        } else {
+            format!("waist_{}", k + 1)
+        };
     }
-    let assign = |c: &[usize], kinds: &[(JointKind, &str)], extra: &str, out: &mut Naming, side: Side| {
-        for (k, &i) in c.iter().enumerate() {
-            out.sides[i] = side;
-            match kinds.get(k) {
-                Some((kind, nm)) => {
-                    out.kinds[i] = *kind;
-                    out.names[i] = format!("{nm}{}", if side == Side::Center { "" } else { suffix(side) });
-                }
-                None => {
-                    out.kinds[i] = JointKind::Generic;
-                    out.names[i] = format!("{extra}{}{}", k + 1 - kinds.len(), if side == Side::Center { "" } else { suffix(side) });
+    let assign =
+        |c: &[usize], kinds: &[(JointKind, &str)], extra: &str, out: &mut Naming, side: Side| {
+            for (k, &i) in c.iter().enumerate() {
+                out.sides[i] = side;
+                match kinds.get(k) {
+                    Some((kind, nm)) => {
+                        out.kinds[i] = *kind;
+                        out.names[i] = format!(
+                            "{nm}{}",
+                            if side == Side::Center {
+                                ""
+                            } else {
+                                suffix(side)
+                            }
+                        );
+                    }
+                    None => {
+                        out.kinds[i] = JointKind::Generic;
+                        out.names[i] = format!(
+                            "{extra}{}{}",
+                            k + 1 - kinds.len(),
+                            if side == Side::Center {
+                                ""
+                            } else {
+                                suffix(side)
+                            }
+                        );
+                    }
                 }
             }
-        }
-    };
+        };
     for c in &arm_chains {
         let side = side_of(c);
         // A limb of fewer chunks skips the joints it lacks: one long chunk from shoulder to wrist
         // has no elbow.
         let kinds: Vec<(JointKind, &str)> = match c.len() {
             1 => vec![(JointKind::Shoulder, "shoulder")],
-            2 if nodes[c[1]].length < 0.5 * nodes[c[0]].length => vec![(JointKind::Shoulder, "shoulder"), (JointKind::Wrist, "wrist")],
-            _ => vec![(JointKind::Shoulder, "shoulder"), (JointKind::Elbow, "elbow"), (JointKind::Wrist, "wrist")],
+            2 if nodes[c[1]].length < 0.5 * nodes[c[0]].length => vec![
+                (JointKind::Shoulder, "shoulder"),
+                (JointKind::Wrist, "wrist"),
+            ],
+            _ => vec![
+                (JointKind::Shoulder, "shoulder"),
+                (JointKind::Elbow, "elbow"),
+                (JointKind::Wrist, "wrist"),
+            ],
         };
         assign(c, &kinds, "hand", &mut out, side);
     }
@@ -244,14 +322,26 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
         let side = side_of(c);
         let kinds: Vec<(JointKind, &str)> = match c.len() {
             1 => vec![(JointKind::Hip, "hip")],
-            2 if nodes[c[1]].length < 0.5 * nodes[c[0]].length => vec![(JointKind::Hip, "hip"), (JointKind::Ankle, "ankle")],
-            _ => vec![(JointKind::Hip, "hip"), (JointKind::Knee, "knee"), (JointKind::Ankle, "ankle")],
+            2 if nodes[c[1]].length < 0.5 * nodes[c[0]].length => {
+                vec![(JointKind::Hip, "hip"), (JointKind::Ankle, "ankle")]
+            }
+            _ => vec![
+                (JointKind::Hip, "hip"),
+                (JointKind::Knee, "knee"),
+                (JointKind::Ankle, "ankle"),
+            ],
         };
         assign(c, &kinds, "toe", &mut out, side);
     }
     if let Some(h) = head {
         let c = chain(nodes, h);
-        assign(&c, &[(JointKind::Neck, "neck")], "head", &mut out, Side::Center);
+        assign(
+            &c,
+            &[(JointKind::Neck, "neck")],
+            "head",
+            &mut out,
+            Side::Center,
+        );
     }
     for i in 0..n {
         if out.names[i].is_empty() {

@@ -141,7 +141,13 @@ fn analyse(model: &Model) -> Vec<Geo> {
             let counts = boundary::count_edges(p.positions.len(), &p.triangles);
             let loops = boundary::loops(&p.positions, &counts.boundary);
             let (centre, area) = surface_centroid(&p.positions, &p.triangles);
-            Geo { bounds: Aabb::of(p.positions.iter().copied()), centre, area, loops, non_manifold: counts.non_manifold }
+            Geo {
+                bounds: Aabb::of(p.positions.iter().copied()),
+                centre,
+                area,
+                loops,
+                non_manifold: counts.non_manifold,
+            }
         })
         .collect()
 }
@@ -152,7 +158,11 @@ fn find_scenery(geo: &[Geo]) -> Vec<bool> {
         .map(|i| {
             let s = geo[i].bounds.size();
             let wide = s.x.max(s.z);
-            let others = geo.iter().enumerate().filter(|(j, _)| *j != i).fold(Aabb::EMPTY, |b, (_, g)| b.union(&g.bounds));
+            let others = geo
+                .iter()
+                .enumerate()
+                .filter(|(j, _)| *j != i)
+                .fold(Aabb::EMPTY, |b, (_, g)| b.union(&g.bounds));
             let o = others.size();
             geo.len() > 1 && s.y < 0.05 * wide && wide > 2.0 * o.max_element()
         })
@@ -160,7 +170,10 @@ fn find_scenery(geo: &[Geo]) -> Vec<bool> {
 }
 
 fn body_bounds(geo: &[Geo], scenery: &[bool]) -> Aabb {
-    geo.iter().zip(scenery).filter(|(_, s)| !**s).fold(Aabb::EMPTY, |b, (g, _)| b.union(&g.bounds))
+    geo.iter()
+        .zip(scenery)
+        .filter(|(_, s)| !**s)
+        .fold(Aabb::EMPTY, |b, (g, _)| b.union(&g.bounds))
 }
 
 /// One candidate link between two parts.
@@ -191,10 +204,14 @@ pub fn rig(model: &Model, opts: &RigOptions) -> Result<Rig> {
     let mut height = body_bounds(&geo, &scenery).size().y;
     if let Some(target) = opts.height {
         if !(target.is_finite() && target > 0.0) {
-            return Err(Error::Input(format!("height must be a positive number of metres, not {target}")));
+            return Err(Error::Input(format!(
+                "height must be a positive number of metres, not {target}"
+            )));
         }
         if height <= 0.0 {
-            return Err(Error::Input("the model is flat, so it cannot be scaled to a height".into()));
+            return Err(Error::Input(
+                "the model is flat, so it cannot be scaled to a height".into(),
+            ));
         }
         model.scale(target / height);
         geo = analyse(&model);
@@ -251,7 +268,13 @@ struct Tree {
     warnings: Vec<String>,
 }
 
-fn build_tree(model: &Model, geo: &[Geo], scenery: &[bool], height: f32, opts: &RigOptions) -> Result<Tree> {
+fn build_tree(
+    model: &Model,
+    geo: &[Geo],
+    scenery: &[bool],
+    height: f32,
+    opts: &RigOptions,
+) -> Result<Tree> {
     let n = model.parts.len();
     let body: Vec<usize> = (0..n).filter(|&i| !scenery[i]).collect();
     let mut warnings = Vec::new();
@@ -290,7 +313,14 @@ fn build_tree(model: &Model, geo: &[Geo], scenery: &[bool], height: f32, opts: &
         loop_used.insert((a, la));
         loop_used.insert((b, lb));
         let at = (geo[a].loops[la].centre + geo[b].loops[lb].centre) * 0.5;
-        links.push(Link { a, b, at, cost: d, found_by: FoundBy::Boundary, contact: None });
+        links.push(Link {
+            a,
+            b,
+            at,
+            cost: d,
+            found_by: FoundBy::Boundary,
+            contact: None,
+        });
         let (ra, rb) = (root_of(&mut comp, a), root_of(&mut comp, b));
         comp[ra] = rb;
     }
@@ -301,7 +331,9 @@ fn build_tree(model: &Model, geo: &[Geo], scenery: &[bool], height: f32, opts: &
     let mut surfaces: Vec<Option<Surface>> = (0..n).map(|_| None).collect();
     for (ai, &a) in body.iter().enumerate() {
         for &b in &body[ai + 1..] {
-            if root_of(&mut comp, a) == root_of(&mut comp, b) || geo[a].bounds.distance(&geo[b].bounds) > reach {
+            if root_of(&mut comp, a) == root_of(&mut comp, b)
+                || geo[a].bounds.distance(&geo[b].bounds) > reach
+            {
                 continue;
             }
             for i in [a, b] {
@@ -310,9 +342,18 @@ fn build_tree(model: &Model, geo: &[Geo], scenery: &[bool], height: f32, opts: &
                     surfaces[i] = Some(Surface::new(&p.positions, &p.triangles, spacing, 6000));
                 }
             }
-            let (Some(sa), Some(sb)) = (&surfaces[a], &surfaces[b]) else { continue };
+            let (Some(sa), Some(sb)) = (&surfaces[a], &surfaces[b]) else {
+                continue;
+            };
             if let Some(c) = contact(sa, sb, reach, 0.01 * height) {
-                links.push(Link { a, b, at: c.centre, cost: c.gap, found_by: FoundBy::Contact, contact: Some(c) });
+                links.push(Link {
+                    a,
+                    b,
+                    at: c.centre,
+                    cost: c.gap,
+                    found_by: FoundBy::Contact,
+                    contact: Some(c),
+                });
             }
         }
     }
@@ -341,7 +382,11 @@ fn build_tree(model: &Model, geo: &[Geo], scenery: &[bool], height: f32, opts: &
         }
         host[i] = h;
     }
-    let members: Vec<usize> = body.iter().copied().filter(|&i| host[i].is_none()).collect();
+    let members: Vec<usize> = body
+        .iter()
+        .copied()
+        .filter(|&i| host[i].is_none())
+        .collect();
     links.retain(|l| host[l.a].is_none() && host[l.b].is_none());
 
     // The strongest links that join the parts without a cycle (a maximum spanning forest), so a
@@ -349,12 +394,21 @@ fn build_tree(model: &Model, geo: &[Geo], scenery: &[bool], height: f32, opts: &
     // Where geometry is ambiguous (a hand resting on a thigh), a link the file's own hierarchy
     // also draws counts double.
     let in_hint = |l: &Link| {
-        let named = |c: usize, p: usize| model.parts[c].parent_hint.as_deref().is_some_and(|h| h == model.parts[p].object || h == model.parts[p].name);
+        let named = |c: usize, p: usize| {
+            model.parts[c]
+                .parent_hint
+                .as_deref()
+                .is_some_and(|h| h == model.parts[p].object || h == model.parts[p].name)
+        };
         named(l.a, l.b) || named(l.b, l.a)
     };
     let weight = |l: &Link| strength(l, reach) * if in_hint(l) { 2.0 } else { 1.0 };
     let mut by_strength: Vec<&Link> = links.iter().collect();
-    by_strength.sort_by(|x, y| weight(y).total_cmp(&weight(x)).then(x.cost.total_cmp(&y.cost)));
+    by_strength.sort_by(|x, y| {
+        weight(y)
+            .total_cmp(&weight(x))
+            .then(x.cost.total_cmp(&y.cost))
+    });
     let mut forest: Vec<usize> = (0..n).collect();
     let mut tree_links: Vec<Link> = Vec::new();
     for l in by_strength {
@@ -369,7 +423,12 @@ fn build_tree(model: &Model, geo: &[Geo], scenery: &[bool], height: f32, opts: &
     let mass: Vec3 = {
         let w: f64 = members.iter().map(|&i| geo[i].area).sum();
         if w > 0.0 {
-            (members.iter().map(|&i| geo[i].centre.as_dvec3() * geo[i].area).sum::<glam::DVec3>() / w).as_vec3()
+            (members
+                .iter()
+                .map(|&i| geo[i].centre.as_dvec3() * geo[i].area)
+                .sum::<glam::DVec3>()
+                / w)
+                .as_vec3()
         } else {
             crate::geom::mean(&members.iter().map(|&i| geo[i].centre).collect::<Vec<_>>())
         }
@@ -378,26 +437,62 @@ fn build_tree(model: &Model, geo: &[Geo], scenery: &[bool], height: f32, opts: &
     let root = match &opts.root {
         Some(want) => {
             let w = want.trim().to_lowercase();
-            let found = (0..n).find(|&i| model.parts[i].name.trim().to_lowercase() == w).or_else(|| (0..n).find(|&i| model.parts[i].object.trim().to_lowercase() == w));
+            let found = (0..n)
+                .find(|&i| model.parts[i].name.trim().to_lowercase() == w)
+                .or_else(|| (0..n).find(|&i| model.parts[i].object.trim().to_lowercase() == w));
             match found {
                 Some(i) if members.contains(&i) => i,
-                Some(i) => return Err(Error::Input(format!("--root \"{want}\": part \"{}\" is {}, not a body part", model.parts[i].name, if scenery[i] { "scenery" } else { "an accessory" }))),
+                Some(i) => {
+                    return Err(Error::Input(format!(
+                        "--root \"{want}\": part \"{}\" is {}, not a body part",
+                        model.parts[i].name,
+                        if scenery[i] {
+                            "scenery"
+                        } else {
+                            "an accessory"
+                        }
+                    )))
+                }
                 None => {
-                    let names: Vec<&str> = members.iter().map(|&i| model.parts[i].name.as_str()).collect();
-                    return Err(Error::Input(format!("--root \"{want}\": no part of that name; the body parts are: {}", names.join(", "))));
+                    let names: Vec<&str> = members
+                        .iter()
+                        .map(|&i| model.parts[i].name.as_str())
+                        .collect();
+                    return Err(Error::Input(format!(
+                        "--root \"{want}\": no part of that name; the body parts are: {}",
+                        names.join(", ")
+                    )));
                 }
             }
         }
         None => {
             // Only parts near the centre of mass qualify, so a head crowded with small pieces does not.
-            let near: Vec<usize> = members.iter().copied().filter(|&i| geo[i].centre.distance(mass) < 0.25 * height).collect();
+            let near: Vec<usize> = members
+                .iter()
+                .copied()
+                .filter(|&i| geo[i].centre.distance(mass) < 0.25 * height)
+                .collect();
             let pool = if near.is_empty() { &members } else { &near };
-            let best = pool.iter().copied().max_by(|&x, &y| degree(x).cmp(&degree(y)).then(geo[y].centre.distance(mass).total_cmp(&geo[x].centre.distance(mass)))).unwrap_or(0);
+            let best = pool
+                .iter()
+                .copied()
+                .max_by(|&x, &y| {
+                    degree(x).cmp(&degree(y)).then(
+                        geo[y]
+                            .centre
+                            .distance(mass)
+                            .total_cmp(&geo[x].centre.distance(mass)),
+                    )
+                })
+                .unwrap_or(0);
             // A plain chain (a robot arm) has no chest: the file's own root is the better guess.
             let chain = members.iter().all(|&i| degree(i) <= 2);
             let hint_root = members.iter().copied().find(|&i| {
                 let p = &model.parts[i];
-                p.parent_hint.is_none() && members.iter().any(|&j| model.parts[j].parent_hint.as_deref() == Some(p.object.as_str()))
+                p.parent_hint.is_none()
+                    && members
+                        .iter()
+                        .any(|&j| model.parts[j].parent_hint.as_deref() == Some(p.object.as_str()))
             });
             match hint_root {
                 Some(h) if chain => h,
@@ -411,14 +506,24 @@ fn build_tree(model: &Model, geo: &[Geo], scenery: &[bool], height: f32, opts: &
     let mut link_at: Vec<Option<(Vec3, FoundBy)>> = vec![None; n];
     let mut in_tree = vec![false; n];
     let mut order = Vec::new();
-    let grow = |start: usize, order: &mut Vec<usize>, in_tree: &mut Vec<bool>, parent: &mut Vec<Option<usize>>, link_at: &mut Vec<Option<(Vec3, FoundBy)>>| {
+    let grow = |start: usize,
+                order: &mut Vec<usize>,
+                in_tree: &mut Vec<bool>,
+                parent: &mut Vec<Option<usize>>,
+                link_at: &mut Vec<Option<(Vec3, FoundBy)>>| {
         in_tree[start] = true;
         order.push(start);
         let mut k = order.len() - 1;
         while k < order.len() {
             let x = order[k];
             for l in &tree_links {
-                let y = if l.a == x { l.b } else if l.b == x { l.a } else { continue };
+                let y = if l.a == x {
+                    l.b
+                } else if l.b == x {
+                    l.a
+                } else {
+                    continue;
+                };
                 if !in_tree[y] {
                     in_tree[y] = true;
                     parent[y] = Some(x);
@@ -439,7 +544,9 @@ fn build_tree(model: &Model, geo: &[Geo], scenery: &[bool], height: f32, opts: &
         }
         let by_hint = rest.iter().find_map(|&i| {
             let h = model.parts[i].parent_hint.as_deref()?;
-            let p = (0..n).find(|&j| in_tree[j] && (model.parts[j].object == h || model.parts[j].name == h))?;
+            let p = (0..n).find(|&j| {
+                in_tree[j] && (model.parts[j].object == h || model.parts[j].name == h)
+            })?;
             let p = host[p].unwrap_or(p);
             Some((i, p, FoundBy::File))
         });
@@ -460,7 +567,12 @@ fn build_tree(model: &Model, geo: &[Geo], scenery: &[bool], height: f32, opts: &
             (best.1, best.2, FoundBy::Contact)
         });
         let target = geo[p].centre;
-        let at = model.parts[i].positions.iter().copied().min_by(|a, b| a.distance(target).total_cmp(&b.distance(target))).unwrap_or(geo[i].centre);
+        let at = model.parts[i]
+            .positions
+            .iter()
+            .copied()
+            .min_by(|a, b| a.distance(target).total_cmp(&b.distance(target)))
+            .unwrap_or(geo[i].centre);
         grow(i, &mut order, &mut in_tree, &mut parent, &mut link_at);
         parent[i] = Some(p);
         link_at[i] = Some((at, how));
@@ -472,8 +584,15 @@ fn build_tree(model: &Model, geo: &[Geo], scenery: &[bool], height: f32, opts: &
         .iter()
         .map(|&i| {
             let joint = link_at[i].map(|x| x.0).unwrap_or(geo[i].centre);
-            let far = model.parts[i].positions.iter().map(|p| p.distance(joint)).fold(0.0f32, f32::max);
-            let acc: Vec<Vec3> = (0..n).filter(|&a| host[a] == Some(i)).map(|a| geo[a].centre).collect();
+            let far = model.parts[i]
+                .positions
+                .iter()
+                .map(|p| p.distance(joint))
+                .fold(0.0f32, f32::max);
+            let acc: Vec<Vec3> = (0..n)
+                .filter(|&a| host[a] == Some(i))
+                .map(|a| geo[a].centre)
+                .collect();
             humanoid::Node {
                 parent: parent[i].and_then(index_of),
                 part_name: model.parts[i].name.clone(),
@@ -481,15 +600,35 @@ fn build_tree(model: &Model, geo: &[Geo], scenery: &[bool], height: f32, opts: &
                 centre: geo[i].centre,
                 low: geo[i].bounds.min.y,
                 length: far,
-                accessories: if acc.is_empty() { None } else { Some(crate::geom::mean(&acc)) },
+                accessories: if acc.is_empty() {
+                    None
+                } else {
+                    Some(crate::geom::mean(&acc))
+                },
             }
         })
         .collect();
     let naming = humanoid::name(&nodes, 0, height);
-    Ok(Tree { order, parent, link_at, host, root, naming, warnings })
+    Ok(Tree {
+        order,
+        parent,
+        link_at,
+        host,
+        root,
+        naming,
+        warnings,
+    })
 }
 
-fn finish(model: Model, geo: Vec<Geo>, scenery: Vec<bool>, tree: Tree, height: f32, profile: Profile, facing: String) -> Result<Rig> {
+fn finish(
+    model: Model,
+    geo: Vec<Geo>,
+    scenery: Vec<bool>,
+    tree: Tree,
+    height: f32,
+    profile: Profile,
+    facing: String,
+) -> Result<Rig> {
     let n = model.parts.len();
     let mut warnings = tree.warnings.clone();
     let order = &tree.order;
@@ -497,9 +636,19 @@ fn finish(model: Model, geo: Vec<Geo>, scenery: Vec<bool>, tree: Tree, height: f
     let naming = &tree.naming;
 
     // Joint positions and leaf end points.
-    let positions: Vec<Vec3> = order.iter().map(|&p| tree.link_at[p].map(|x| x.0).unwrap_or(geo[p].centre)).collect();
-    let parents: Vec<Option<usize>> = order.iter().map(|&p| tree.parent[p].and_then(joint_of_part)).collect();
-    let kids = |j: usize| (0..order.len()).filter(|&k| parents[k] == Some(j)).collect::<Vec<_>>();
+    let positions: Vec<Vec3> = order
+        .iter()
+        .map(|&p| tree.link_at[p].map(|x| x.0).unwrap_or(geo[p].centre))
+        .collect();
+    let parents: Vec<Option<usize>> = order
+        .iter()
+        .map(|&p| tree.parent[p].and_then(joint_of_part))
+        .collect();
+    let kids = |j: usize| {
+        (0..order.len())
+            .filter(|&k| parents[k] == Some(j))
+            .collect::<Vec<_>>()
+    };
     let mut joints: Vec<Joint> = Vec::with_capacity(order.len());
     let mut world: Vec<Quat> = Vec::with_capacity(order.len());
     for (j, &p) in order.iter().enumerate() {
@@ -509,12 +658,20 @@ fn finish(model: Model, geo: Vec<Geo>, scenery: Vec<bool>, tree: Tree, height: f
         // along that line (the top of the head, the tip of a hand).
         let end = if ch.is_empty() && j != 0 {
             let d = (geo[p].centre - pos).try_normalize().unwrap_or(Vec3::Y);
-            let reach = model.parts[p].positions.iter().map(|v| (*v - pos).dot(d)).fold(0.0f32, f32::max);
+            let reach = model.parts[p]
+                .positions
+                .iter()
+                .map(|v| (*v - pos).dot(d))
+                .fold(0.0f32, f32::max);
             Some(pos + d * reach)
         } else {
             None
         };
-        let distal = if !ch.is_empty() { crate::geom::mean(&ch.iter().map(|&k| positions[k]).collect::<Vec<_>>()) } else { end.unwrap_or(geo[p].centre) };
+        let distal = if !ch.is_empty() {
+            crate::geom::mean(&ch.iter().map(|&k| positions[k]).collect::<Vec<_>>())
+        } else {
+            end.unwrap_or(geo[p].centre)
+        };
         let kind = naming.kinds[j];
         let side = naming.sides[j];
         let mut dir = (distal - pos).try_normalize().unwrap_or(Vec3::Y);
@@ -523,14 +680,21 @@ fn finish(model: Model, geo: Vec<Geo>, scenery: Vec<bool>, tree: Tree, height: f
             // a foot flat on the ground is neutral (90°).
             let pts = &model.parts[p].positions;
             let b = &geo[p].bounds;
-            let sole: Vec<Vec3> = pts.iter().copied().filter(|v| v.y <= b.min.y + 0.25 * b.size().y).collect();
+            let sole: Vec<Vec3> = pts
+                .iter()
+                .copied()
+                .filter(|v| v.y <= b.min.y + 0.25 * b.size().y)
+                .collect();
             let a = principal_axis(if sole.len() >= 2 { &sole } else { pts });
             dir = if a.dot(dir) < 0.0 { -a } else { a };
         }
         let up = parents[j].map(|q| world[q]).unwrap_or(Quat::IDENTITY);
         let local = up.inverse() * dir;
         let (frame, rest) = if j == 0 {
-            (Frame::neutral(JointKind::Root, Side::Center, Vec3::Y), Angles::default())
+            (
+                Frame::neutral(JointKind::Root, Side::Center, Vec3::Y),
+                Angles::default(),
+            )
         } else if matches!(kind, JointKind::Generic | JointKind::Root) {
             (Frame::neutral(kind, side, local), Angles::default())
         } else {
@@ -542,11 +706,26 @@ fn finish(model: Model, geo: Vec<Geo>, scenery: Vec<bool>, tree: Tree, height: f
         world.push(w);
         let limits = profile.limits(kind);
         let name = naming.names[j].clone();
-        for (axis, range, value) in [("bend", limits.bend, rest.bend.to_degrees() + limits.bend_zero), ("askew", limits.askew, rest.askew.to_degrees())] {
+        for (axis, range, value) in [
+            (
+                "bend",
+                limits.bend,
+                rest.bend.to_degrees() + limits.bend_zero,
+            ),
+            ("askew", limits.askew, rest.askew.to_degrees()),
+        ] {
             let v = value;
             let outside = match range {
                 Some([lo, hi]) => v < lo - 0.5 || v > hi + 0.5,
-                None => (v - if axis == "bend" { limits.bend_zero } else { 0.0 }).abs() > 0.5,
+                None => {
+                    (v - if axis == "bend" {
+                        limits.bend_zero
+                    } else {
+                        0.0
+                    })
+                    .abs()
+                        > 0.5
+                }
             };
             if outside && j != 0 {
                 warnings.push(format!("joint \"{name}\": the model's rest pose has {axis} {v:.1}°, outside its limits"));
@@ -559,7 +738,11 @@ fn finish(model: Model, geo: Vec<Geo>, scenery: Vec<bool>, tree: Tree, height: f
             parent: parents[j],
             part: p,
             position: pos,
-            found_by: if j == 0 { FoundBy::Centre } else { tree.link_at[p].map(|x| x.1).unwrap_or(FoundBy::Contact) },
+            found_by: if j == 0 {
+                FoundBy::Centre
+            } else {
+                tree.link_at[p].map(|x| x.1).unwrap_or(FoundBy::Contact)
+            },
             end,
             frame,
             limits,
@@ -599,22 +782,45 @@ fn finish(model: Model, geo: Vec<Geo>, scenery: Vec<bool>, tree: Tree, height: f
     }
     for (i, g) in geo.iter().enumerate() {
         if g.non_manifold > 0 {
-            warnings.push(format!("part \"{}\" has {} non-manifold edges (used by three or more faces)", model.parts[i].name, g.non_manifold));
+            warnings.push(format!(
+                "part \"{}\" has {} non-manifold edges (used by three or more faces)",
+                model.parts[i].name, g.non_manifold
+            ));
         }
     }
     // Compare with the file's own hierarchy.
     for (j, jt) in joints.iter().enumerate() {
         let part = &model.parts[jt.part];
-        let Some(h) = part.parent_hint.as_deref() else { continue };
-        let Some(hp) = (0..n).find(|&i| model.parts[i].object == h || model.parts[i].name == h) else { continue };
+        let Some(h) = part.parent_hint.as_deref() else {
+            continue;
+        };
+        let Some(hp) = (0..n).find(|&i| model.parts[i].object == h || model.parts[i].name == h)
+        else {
+            continue;
+        };
         let hp_joint = parts[hp].joint;
         if j != 0 && hp_joint.is_some() && jt.parent != hp_joint && Some(j) != hp_joint {
-            let ours = jt.parent.map(|q| model.parts[joints[q].part].name.clone()).unwrap_or_default();
-            warnings.push(format!("the file puts \"{}\" under \"{}\"; the geometry puts it under \"{}\"", part.name, h, ours));
+            let ours = jt
+                .parent
+                .map(|q| model.parts[joints[q].part].name.clone())
+                .unwrap_or_default();
+            warnings.push(format!(
+                "the file puts \"{}\" under \"{}\"; the geometry puts it under \"{}\"",
+                part.name, h, ours
+            ));
         }
     }
     let _ = tree.root;
-    Ok(Rig { model, skeleton: Skeleton { joints }, parts, height, facing, humanoid: naming.humanoid, warnings, profile: profile.name })
+    Ok(Rig {
+        model,
+        skeleton: Skeleton { joints },
+        parts,
+        height,
+        facing,
+        humanoid: naming.humanoid,
+        warnings,
+        profile: profile.name,
+    })
 }
 
 /// How firmly a link holds two parts together: coinciding loops most; a contact by the share of
@@ -629,11 +835,25 @@ fn strength(l: &Link, reach: f32) -> f32 {
 }
 
 fn link_between(a: usize, b: usize, links: &[Link]) -> Option<&Link> {
-    links.iter().filter(|l| (l.a == a && l.b == b) || (l.a == b && l.b == a)).max_by(|x, y| x.cost.total_cmp(&y.cost).reverse())
+    links
+        .iter()
+        .filter(|l| (l.a == a && l.b == b) || (l.a == b && l.b == a))
+        .max_by(|x, y| x.cost.total_cmp(&y.cost).reverse())
 }
 
 fn neighbours(i: usize, links: &[Link]) -> Vec<usize> {
-    let mut nb: Vec<usize> = links.iter().filter_map(|l| if l.a == i { Some(l.b) } else if l.b == i { Some(l.a) } else { None }).collect();
+    let mut nb: Vec<usize> = links
+        .iter()
+        .filter_map(|l| {
+            if l.a == i {
+                Some(l.b)
+            } else if l.b == i {
+                Some(l.a)
+            } else {
+                None
+            }
+        })
+        .collect();
     nb.sort();
     nb.dedup();
     nb
@@ -648,22 +868,55 @@ fn neighbours(i: usize, links: &[Link]) -> Vec<usize> {
 ///  - it is a small leaf pushed into its host (fangs in a head).
 /// The last two never apply to parts on the body's core (the chunk with most links): what is
 /// attached to the chest is a limb unless it lies on or in it (the legs of an insect stay legs).
-fn find_accessories(model: &Model, geo: &[Geo], body: &[usize], links: &[Link], loop_used: &std::collections::HashSet<(usize, usize)>, reach: f32) -> Vec<Option<usize>> {
+fn find_accessories(
+    model: &Model,
+    geo: &[Geo],
+    body: &[usize],
+    links: &[Link],
+    loop_used: &std::collections::HashSet<(usize, usize)>,
+    reach: f32,
+) -> Vec<Option<usize>> {
     let n = model.parts.len();
-    let core = body.iter().copied().max_by_key(|&i| neighbours(i, links).len());
+    let core = body
+        .iter()
+        .copied()
+        .max_by_key(|&i| neighbours(i, links).len());
     let mut host: Vec<Option<usize>> = vec![None; n];
-    let mut order: Vec<usize> = body.iter().copied().filter(|&i| !geo[i].loops.iter().enumerate().any(|(k, _)| loop_used.contains(&(i, k)))).collect();
+    let mut order: Vec<usize> = body
+        .iter()
+        .copied()
+        .filter(|&i| {
+            !geo[i]
+                .loops
+                .iter()
+                .enumerate()
+                .any(|(k, _)| loop_used.contains(&(i, k)))
+        })
+        .collect();
     order.sort_by(|&a, &b| geo[a].area.total_cmp(&geo[b].area));
     for i in order {
-        let live: Vec<&Link> = links.iter().filter(|l| host[l.a].is_none() && host[l.b].is_none()).collect();
+        let live: Vec<&Link> = links
+            .iter()
+            .filter(|l| host[l.a].is_none() && host[l.b].is_none())
+            .collect();
         let live_owned: Vec<Link> = live.iter().map(|l| (*l).clone()).collect();
         let nbrs = neighbours(i, &live_owned);
         // Touching neighbours: a boundary link or a contact with no gap.
-        let touching: Vec<usize> = live_owned.iter().filter(|l| (l.a == i || l.b == i) && l.contact.as_ref().is_none_or(|c| c.gap == 0.0)).map(|l| if l.a == i { l.b } else { l.a }).collect();
+        let touching: Vec<usize> = live_owned
+            .iter()
+            .filter(|l| (l.a == i || l.b == i) && l.contact.as_ref().is_none_or(|c| c.gap == 0.0))
+            .map(|l| if l.a == i { l.b } else { l.a })
+            .collect();
         let mut best: Option<(f32, usize)> = None;
         for l in &live {
             let Some(c) = &l.contact else { continue };
-            let (h, k) = if l.a == i { (l.b, 0) } else if l.b == i { (l.a, 1) } else { continue };
+            let (h, k) = if l.a == i {
+                (l.b, 0)
+            } else if l.b == i {
+                (l.a, 1)
+            } else {
+                continue;
+            };
             if geo[i].area >= geo[h].area {
                 continue;
             }
@@ -671,18 +924,35 @@ fn find_accessories(model: &Model, geo: &[Geo], body: &[usize], links: &[Link], 
             let diag = geo[i].bounds.diagonal();
             let contained = c.inside[k] >= 0.8;
             let covered = c.share[k] >= 0.5;
-            let sits = leaf && c.gap == 0.0 && c.extent[k] >= 0.6 * diag && geo[i].area < 0.7 * geo[h].area && Some(h) != core;
-            let detail = leaf && c.gap == 0.0 && c.inside[k] > 0.0 && geo[i].area < 0.35 * geo[h].area && diag < 0.75 * geo[h].bounds.diagonal() && Some(h) != core;
+            let sits = leaf
+                && c.gap == 0.0
+                && c.extent[k] >= 0.6 * diag
+                && geo[i].area < 0.7 * geo[h].area
+                && Some(h) != core;
+            let detail = leaf
+                && c.gap == 0.0
+                && c.inside[k] > 0.0
+                && geo[i].area < 0.35 * geo[h].area
+                && diag < 0.75 * geo[h].bounds.diagonal()
+                && Some(h) != core;
             // Removing the part must not cut anything loose: every other neighbour must hold to the
             // host at least as firmly as to this part (an arm holds to its shoulder ball, not the chest).
             let anchors_other = nbrs.iter().any(|&o| {
                 o != h && {
-                    let via_me = link_between(i, o, &live_owned).filter(|l| l.contact.as_ref().is_none_or(|c| c.gap == 0.0)).map(|l| strength(l, reach)).unwrap_or(0.0);
-                    let via_host = link_between(h, o, &live_owned).map(|l| strength(l, reach)).unwrap_or(0.0);
+                    let via_me = link_between(i, o, &live_owned)
+                        .filter(|l| l.contact.as_ref().is_none_or(|c| c.gap == 0.0))
+                        .map(|l| strength(l, reach))
+                        .unwrap_or(0.0);
+                    let via_host = link_between(h, o, &live_owned)
+                        .map(|l| strength(l, reach))
+                        .unwrap_or(0.0);
                     via_me > via_host
                 }
             });
-            if !(contained || covered || sits || detail) || anchors_other || !still_connected(i, h, &nbrs, &live_owned) {
+            if !(contained || covered || sits || detail)
+                || anchors_other
+                || !still_connected(i, h, &nbrs, &live_owned)
+            {
                 continue;
             }
             if best.is_none_or(|b| c.share[k] > b.0) {
