@@ -13,14 +13,10 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 fn main() {
-    let base = import(Format::Tds, &actorkit::mannequin::tds_bytes(), &|_| None)
-        .expect("mannequin imports");
+    let base = import(Format::Tds, &actorkit::mannequin::tds_bytes(), &|_| None).expect("mannequin imports");
     let mut model = base.clone();
     println!("rig benchmark: default mannequin, subdivided (1 core, median of runs)");
-    println!(
-        "{:>10} {:>12} {:>14} {:>14} {:>10}",
-        "triangles", "rig ms", "triangles/s", "plain pass ms", "ratio"
-    );
+    println!("{:>10} {:>12} {:>14} {:>14} {:>10}", "triangles", "rig ms", "triangles/s", "plain pass ms", "ratio");
     for level in 1..=5 {
         for p in &mut model.parts {
             let (pos, tris) = actorkit::geom::subdivide(&p.positions, &p.triangles);
@@ -47,13 +43,6 @@ fn main() {
             pass_ms.push(t.elapsed().as_secs_f64() * 1e3);
         }
         let (r, p) = (median(rig_ms), median(pass_ms));
-        println!(
-            "{:>10} {:>12.2} {:>14.0} {:>14.3} {:>10.0}",
-            n,
-            r,
-            n as f64 / (r / 1e3),
-            p,
-            r / p
-        );
+        println!("{:>10} {:>12.2} {:>14.0} {:>14.3} {:>10.0}", n, r, n as f64 / (r / 1e3), p, r / p);
     }
 }

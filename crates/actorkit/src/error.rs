@@ -6,24 +6,14 @@ use std::fmt;
 #[derive(Debug, Clone, PartialEq)]
 pub enum Error {
     /// The bytes are not a valid file of the format being read.
-    Format {
-        format: &'static str,
-        part: Option<String>,
-        offset: Option<u64>,
-        message: String,
-    },
+    Format { format: &'static str, part: Option<String>, offset: Option<u64>, message: String },
     /// The input is well formed but cannot be used (empty model, unknown root name, bad option).
     Input(String),
 }
 
 impl Error {
     pub fn format(format: &'static str, message: impl Into<String>) -> Self {
-        Error::Format {
-            format,
-            part: None,
-            offset: None,
-            message: message.into(),
-        }
+        Error::Format { format, part: None, offset: None, message: message.into() }
     }
     pub fn at(mut self, offset: u64) -> Self {
         if let Error::Format { offset: o, .. } = &mut self {
@@ -42,12 +32,7 @@ impl Error {
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Error::Format {
-                format,
-                part,
-                offset,
-                message,
-            } => {
+            Error::Format { format, part, offset, message } => {
                 write!(f, "{format}")?;
                 if let Some(p) = part {
                     write!(f, ", object \"{p}\"")?;

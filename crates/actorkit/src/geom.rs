@@ -9,10 +9,7 @@ pub struct Aabb {
 }
 
 impl Aabb {
-    pub const EMPTY: Aabb = Aabb {
-        min: Vec3::splat(f32::INFINITY),
-        max: Vec3::splat(f32::NEG_INFINITY),
-    };
+    pub const EMPTY: Aabb = Aabb { min: Vec3::splat(f32::INFINITY), max: Vec3::splat(f32::NEG_INFINITY) };
 
     pub fn of(points: impl IntoIterator<Item = Vec3>) -> Aabb {
         let mut b = Aabb::EMPTY;
@@ -26,25 +23,16 @@ impl Aabb {
         self.max = self.max.max(p);
     }
     pub fn union(&self, o: &Aabb) -> Aabb {
-        Aabb {
-            min: self.min.min(o.min),
-            max: self.max.max(o.max),
-        }
+        Aabb { min: self.min.min(o.min), max: self.max.max(o.max) }
     }
     pub fn intersection(&self, o: &Aabb) -> Aabb {
-        Aabb {
-            min: self.min.max(o.min),
-            max: self.max.min(o.max),
-        }
+        Aabb { min: self.min.max(o.min), max: self.max.min(o.max) }
     }
     pub fn is_empty(&self) -> bool {
         self.min.x > self.max.x || self.min.y > self.max.y || self.min.z > self.max.z
     }
     pub fn expand(&self, by: f32) -> Aabb {
-        Aabb {
-            min: self.min - Vec3::splat(by),
-            max: self.max + Vec3::splat(by),
-        }
+        Aabb { min: self.min - Vec3::splat(by), max: self.max + Vec3::splat(by) }
     }
     pub fn size(&self) -> Vec3 {
         if self.is_empty() {

@@ -21,10 +21,7 @@ pub fn expected_joints() -> Vec<(&'static str, Vec3)> {
     ];
     for (s, sx) in [("l", 1.0f32), ("r", -1.0)] {
         let name = |n: &str| -> &'static str { Box::leak(format!("{n}_{s}").into_boxed_str()) };
-        v.push((
-            name("shoulder"),
-            Vec3::new(sx * SHOULDER_X, SHOULDER_Y, 0.0),
-        ));
+        v.push((name("shoulder"), Vec3::new(sx * SHOULDER_X, SHOULDER_Y, 0.0)));
         v.push((name("elbow"), Vec3::new(sx * ELBOW_X, SHOULDER_Y, 0.0)));
         v.push((name("wrist"), Vec3::new(sx * WRIST_X, SHOULDER_Y, 0.0)));
         v.push((name("hip"), Vec3::new(sx * HIP_X, HIP_Y, 0.0)));
@@ -92,9 +89,7 @@ impl Ring {
         } else {
             return vec![];
         };
-        (0..=2 * K)
-            .map(|k| self.centre[axis] - h + h * k as f32 / K as f32)
-            .collect()
+        (0..=2 * K).map(|k| self.centre[axis] - h + h * k as f32 / K as f32).collect()
     }
 }
 
@@ -115,23 +110,12 @@ fn box_with_holes(min: Vec3, max: Vec3, holes: &[Ring]) -> (Vec<Vec3>, Vec<[u32;
     let mut tris = Vec::new();
     let mut vert = |ix: [usize; 3], pos: &mut Vec<Vec3>| -> u32 {
         *index.entry(ix).or_insert_with(|| {
-            pos.push(Vec3::new(
-                breaks[0][ix[0]],
-                breaks[1][ix[1]],
-                breaks[2][ix[2]],
-            ));
+            pos.push(Vec3::new(breaks[0][ix[0]], breaks[1][ix[1]], breaks[2][ix[2]]));
             pos.len() as u32 - 1
         })
     };
     // Each face: its axis, which end, and (u, v) axes with u × v pointing outward.
-    let faces = [
-        (0, 0, 2, 1),
-        (0, 1, 1, 2),
-        (1, 0, 0, 2),
-        (1, 1, 2, 0),
-        (2, 0, 1, 0),
-        (2, 1, 0, 1),
-    ];
+    let faces = [(0, 0, 2, 1), (0, 1, 1, 2), (1, 0, 0, 2), (1, 1, 2, 0), (2, 0, 1, 0), (2, 1, 0, 1)];
     for (axis, end, u, v) in faces {
         let fixed = if end == 0 { 0 } else { breaks[axis].len() - 1 };
         for i in 0..breaks[u].len() - 1 {
@@ -148,11 +132,7 @@ fn box_with_holes(min: Vec3, max: Vec3, holes: &[Ring]) -> (Vec<Vec3>, Vec<[u32;
                         let half = if a == hu { h.half[0] } else { h.half[1] };
                         (m - h.centre[a]).abs() < half
                     };
-                    let (mu, mv) = if u == hu && v == hv {
-                        (mid_u, mid_v)
-                    } else {
-                        (mid_v, mid_u)
-                    };
+                    let (mu, mv) = if u == hu && v == hv { (mid_u, mid_v) } else { (mid_v, mid_u) };
                     along(hu, mu) && along(hv, mv)
                 });
                 if in_hole {
@@ -165,13 +145,8 @@ fn box_with_holes(min: Vec3, max: Vec3, holes: &[Ring]) -> (Vec<Vec3>, Vec<[u32;
                     ix[v] = b;
                     ix
                 };
-                let q = [
-                    corner(i, j),
-                    corner(i + 1, j),
-                    corner(i + 1, j + 1),
-                    corner(i, j + 1),
-                ]
-                .map(|c| vert(c, &mut pos));
+                let q =
+                    [corner(i, j), corner(i + 1, j), corner(i + 1, j + 1), corner(i, j + 1)].map(|c| vert(c, &mut pos));
                 tris.push([q[0], q[1], q[2]]);
                 tris.push([q[0], q[2], q[3]]);
             }
@@ -204,18 +179,8 @@ fn tube(a: Ring, b: Ring) -> (Vec<Vec3>, Vec<[u32; 3]>) {
     (pos, tris)
 }
 
-fn part(
-    name: &str,
-    color: [f32; 3],
-    (positions, triangles): (Vec<Vec3>, Vec<[u32; 3]>),
-) -> RawObject {
-    RawObject {
-        name: name.into(),
-        positions,
-        triangles,
-        color: Some(color),
-        ..Default::default()
-    }
+fn part(name: &str, color: [f32; 3], (positions, triangles): (Vec<Vec3>, Vec<[u32; 3]>)) -> RawObject {
+    RawObject { name: name.into(), positions, triangles, color: Some(color), ..Default::default() }
 }
 
 /// The mannequin's parts (16 chunks), in a fixed order so the written file is reproducible.
@@ -230,15 +195,7 @@ pub fn parts() -> Vec<RawObject> {
     let chest_bottom = ring(Vec3::new(0.0, CHEST_Y0, 0.0), 1, [0.15, 0.095]);
     let waist = ring(Vec3::new(0.0, PELVIS_Y1, 0.0), 1, [0.165, 0.09]);
     let mut out = vec![
-        part(
-            "head",
-            skin,
-            box_with_holes(
-                Vec3::new(-0.08, NECK_Y, -0.1),
-                Vec3::new(0.08, STATURE, 0.1),
-                &[neck],
-            ),
-        ),
+        part("head", skin, box_with_holes(Vec3::new(-0.08, NECK_Y, -0.1), Vec3::new(0.08, STATURE, 0.1), &[neck])),
         part("chest", shirt, {
             let sl = ring(Vec3::new(SHOULDER_X, SHOULDER_Y, 0.0), 0, [0.05, 0.05]);
             let sr = ring(Vec3::new(-SHOULDER_X, SHOULDER_Y, 0.0), 0, [0.05, 0.05]);
@@ -252,11 +209,7 @@ pub fn parts() -> Vec<RawObject> {
         part("pelvis", trousers, {
             let hl = ring(Vec3::new(HIP_X, HIP_Y, 0.0), 1, [0.075, 0.075]);
             let hr = ring(Vec3::new(-HIP_X, HIP_Y, 0.0), 1, [0.075, 0.075]);
-            box_with_holes(
-                Vec3::new(-0.17, HIP_Y, -0.1),
-                Vec3::new(0.17, PELVIS_Y1, 0.1),
-                &[waist, hl, hr],
-            )
+            box_with_holes(Vec3::new(-0.17, HIP_Y, -0.1), Vec3::new(0.17, PELVIS_Y1, 0.1), &[waist, hl, hr])
         }),
     ];
     for (s, sx) in [("l", 1.0f32), ("r", -1.0)] {
@@ -264,16 +217,8 @@ pub fn parts() -> Vec<RawObject> {
         let elbow = ring(Vec3::new(sx * ELBOW_X, SHOULDER_Y, 0.0), 0, [0.04, 0.04]);
         let wrist = ring(Vec3::new(sx * WRIST_X, SHOULDER_Y, 0.0), 0, [0.025, 0.035]);
         let hand_far = sx * (WRIST_X + HAND_LEN);
-        let (hx0, hx1) = if sx > 0.0 {
-            (WRIST_X, hand_far)
-        } else {
-            (hand_far, -WRIST_X)
-        };
-        out.push(part(
-            &format!("upper_arm_{s}"),
-            shirt,
-            tube(shoulder, elbow),
-        ));
+        let (hx0, hx1) = if sx > 0.0 { (WRIST_X, hand_far) } else { (hand_far, -WRIST_X) };
+        out.push(part(&format!("upper_arm_{s}"), shirt, tube(shoulder, elbow)));
         out.push(part(&format!("forearm_{s}"), skin, tube(elbow, wrist)));
         out.push(part(
             &format!("hand_{s}"),
@@ -295,11 +240,7 @@ pub fn parts() -> Vec<RawObject> {
         out.push(part(
             &format!("foot_{s}"),
             shoes,
-            box_with_holes(
-                Vec3::new(x - 0.045, 0.0, -0.05),
-                Vec3::new(x + 0.045, ANKLE_Y, 0.197),
-                &[ankle],
-            ),
+            box_with_holes(Vec3::new(x - 0.045, 0.0, -0.05), Vec3::new(x + 0.045, ANKLE_Y, 0.197), &[ankle]),
         ));
     }
     out

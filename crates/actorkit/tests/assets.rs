@@ -6,11 +6,7 @@ use actorkit::rig::Role;
 use common::*;
 
 fn role(r: &actorkit::Rig, part: &str) -> Role {
-    r.parts
-        .iter()
-        .find(|p| p.name == part)
-        .unwrap_or_else(|| panic!("no part {part}"))
-        .role
+    r.parts.iter().find(|p| p.name == part).unwrap_or_else(|| panic!("no part {part}")).role
 }
 
 /// Every link of the file's keyframer between body parts is a joint link, and an accessory rides
@@ -40,11 +36,7 @@ fn knight_closed_boxes_join_by_contact_and_floor_is_scenery() {
     for file in ["3ds/knight.prj", "3ds/knight.3ds"] {
         let Some(r) = rig_asset(file) else { return };
         assert_eq!(role(&r, "FLOOR"), Role::Scenery, "{file}");
-        assert_eq!(
-            check_file_links(&r),
-            10,
-            "{file}: the keyframer has 10 parent links"
-        );
+        assert_eq!(check_file_links(&r), 10, "{file}: the keyframer has 10 parent links");
         assert_eq!(r.parts[r.skeleton.joints[0].part].name, "Uppertorso");
         assert!(r.humanoid);
         assert_eq!(role(&r, "glasses01"), Role::Accessory);
@@ -54,12 +46,7 @@ fn knight_closed_boxes_join_by_contact_and_floor_is_scenery() {
         assert_eq!(elbow, actorkit::rig::anatomy::JointKind::Elbow);
         // 3DS front (−Y) is +Z after import: the glasses sit in front of the head.
         let head = r.parts.iter().find(|p| p.name == "Head").unwrap().centre;
-        let glasses = r
-            .parts
-            .iter()
-            .find(|p| p.name == "glasses01")
-            .unwrap()
-            .centre;
+        let glasses = r.parts.iter().find(|p| p.name == "glasses01").unwrap().centre;
         assert!(glasses.z > head.z, "{file}: the face looks to +Z");
         assert_eq!(r.skeleton.joints.len(), 11);
     }
@@ -71,23 +58,11 @@ fn robot_arm_is_a_chain_from_its_base() {
         return;
     };
     assert_eq!(role(&r, "Floor"), Role::Scenery);
-    assert!(
-        r.model.notes.iter().any(|n| n.contains("camera")),
-        "{:?}",
-        r.model.notes
-    );
-    let chain = [
-        "Base", "V-Shaft", "Hinge", "H-Arm", "H-Shaft", "Hand", "Box",
-    ];
+    assert!(r.model.notes.iter().any(|n| n.contains("camera")), "{:?}", r.model.notes);
+    let chain = ["Base", "V-Shaft", "Hinge", "H-Arm", "H-Shaft", "Hand", "Box"];
     assert_eq!(r.parts[r.skeleton.joints[0].part].name, "Base");
     for w in chain.windows(2) {
-        assert_eq!(
-            parent_part(&r, w[1]).as_deref(),
-            Some(w[0]),
-            "{} should hang from {}",
-            w[1],
-            w[0]
-        );
+        assert_eq!(parent_part(&r, w[1]).as_deref(), Some(w[0]), "{} should hang from {}", w[1], w[0]);
     }
     assert!(!r.humanoid);
     assert_eq!(check_file_links(&r), 6);
@@ -95,44 +70,25 @@ fn robot_arm_is_a_chain_from_its_base() {
 
 fn check_spider(file: &str) {
     let Some(r) = rig_asset(file) else { return };
-    let legs: Vec<_> = r
-        .parts
-        .iter()
-        .filter(|p| p.object.starts_with("Bein"))
-        .collect();
+    let legs: Vec<_> = r.parts.iter().filter(|p| p.object.starts_with("Bein")).collect();
     assert_eq!(legs.len(), 8, "{file}");
     for leg in &legs {
         assert_eq!(leg.role, Role::Body, "{file}: {}", leg.name);
         let j = &r.skeleton.joints[leg.joint.unwrap()];
         // A leg hangs from the body (cephalothorax or sternum) where it meets it.
         let parent = &r.parts[r.skeleton.joints[j.parent.unwrap()].part].object;
-        assert!(
-            parent.starts_with("OK") || parent.starts_with("Brust"),
-            "{file}: {} hangs from {parent}",
-            leg.name
-        );
-        let want = if leg.object.contains("Li") {
-            Side::Left
-        } else {
-            Side::Right
-        };
+        assert!(parent.starts_with("OK") || parent.starts_with("Brust"), "{file}: {} hangs from {parent}", leg.name);
+        let want = if leg.object.contains("Li") { Side::Left } else { Side::Right };
         assert_eq!(j.side, want, "{file}: {}", leg.name);
         // The joint is on the leg's surface near the body, not at its far end.
         let body = r.parts[r.skeleton.joints[0].part].centre;
-        assert!(
-            j.position.distance(body) < leg.centre.distance(body) + 1.0,
-            "{file}: {}",
-            leg.name
-        );
+        assert!(j.position.distance(body) < leg.centre.distance(body) + 1.0, "{file}: {}", leg.name);
     }
     for acc in ["Auge", "Duplicate05", "Zahn", "Zahn2", "klZahn", "klZahn2"] {
         let p = r
             .parts
             .iter()
-            .find(|p| {
-                p.object.starts_with(acc) && p.object[acc.len()..].starts_with(['_', '\0'])
-                    || p.object == acc
-            })
+            .find(|p| p.object.starts_with(acc) && p.object[acc.len()..].starts_with(['_', '\0']) || p.object == acc)
             .unwrap();
         assert_eq!(p.role, Role::Accessory, "{file}: {}", p.name);
     }
@@ -154,12 +110,7 @@ fn ant_has_eight_limbs_on_one_body() {
         return;
     };
     assert_eq!(r.parts[r.skeleton.joints[0].part].name, "mesh01");
-    let limbs: Vec<_> = r
-        .skeleton
-        .joints
-        .iter()
-        .filter(|j| j.parent == Some(0))
-        .collect();
+    let limbs: Vec<_> = r.skeleton.joints.iter().filter(|j| j.parent == Some(0)).collect();
     assert_eq!(limbs.len(), 8);
     assert_eq!(r.skeleton.joints.len(), 9);
 }

@@ -16,10 +16,7 @@ fn every_joint_is_found_where_the_generator_put_it() {
     let expected = actorkit::mannequin::expected_joints();
     assert_eq!(r.skeleton.joints.len(), 16, "15 joints + the root");
     for (name, at) in expected {
-        let j = r
-            .skeleton
-            .find(name)
-            .unwrap_or_else(|| panic!("joint {name} missing"));
+        let j = r.skeleton.find(name).unwrap_or_else(|| panic!("joint {name} missing"));
         let d = r.skeleton.joints[j].position.distance(at);
         assert!(d < 0.01, "{name} is {d} m from where the generator put it");
         assert_eq!(r.skeleton.joints[j].found_by, FoundBy::Boundary);
@@ -51,12 +48,7 @@ fn kinds_sides_and_root_are_humanoid() {
     assert_eq!(side("knee_r"), Side::Right);
     assert_eq!(side("neck"), Side::Center);
     // Left is +X (glTF convention).
-    assert!(
-        r.skeleton.joints[r.skeleton.find("hip_l").unwrap()]
-            .position
-            .x
-            > 0.0
-    );
+    assert!(r.skeleton.joints[r.skeleton.find("hip_l").unwrap()].position.x > 0.0);
     assert!((r.height - 1.678).abs() < 1e-4);
     assert!(r.facing.starts_with("+Z (from the feet"), "{}", r.facing);
     assert!(r.warnings.is_empty(), "{:?}", r.warnings);
@@ -67,19 +59,11 @@ fn t_pose_rest_angles_and_limits() {
     let r = rigged();
     let j = |n: &str| &r.skeleton.joints[r.skeleton.find(n).unwrap()];
     for s in ["shoulder_l", "shoulder_r"] {
-        assert!(
-            (j(s).rest.askew.to_degrees() - 90.0).abs() < 0.5,
-            "{s}: {:?}",
-            j(s).rest
-        );
+        assert!((j(s).rest.askew.to_degrees() - 90.0).abs() < 0.5, "{s}: {:?}", j(s).rest);
         assert!(j(s).rest.bend.abs() < 1e-3);
     }
     for n in ["elbow_l", "wrist_r", "hip_l", "knee_r", "neck", "waist"] {
-        assert!(
-            j(n).rest.bend.abs() < 1e-3 && j(n).rest.askew.abs() < 1e-3,
-            "{n}: {:?}",
-            j(n).rest
-        );
+        assert!(j(n).rest.bend.abs() < 1e-3 && j(n).rest.askew.abs() < 1e-3, "{n}: {:?}", j(n).rest);
     }
     // The ankle's absolute angle is 90° for a foot flat on the ground.
     let a = j("ankle_l");
@@ -95,14 +79,7 @@ fn t_pose_rest_angles_and_limits() {
 #[test]
 fn rescaling_to_a_height_scales_the_joints() {
     let model = import(Format::Tds, &actorkit::mannequin::tds_bytes(), &|_| None).unwrap();
-    let r = rig(
-        &model,
-        &RigOptions {
-            height: Some(1.8),
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let r = rig(&model, &RigOptions { height: Some(1.8), ..Default::default() }).unwrap();
     assert!((r.height - 1.8).abs() < 1e-5);
     let knee = r.skeleton.joints[r.skeleton.find("knee_l").unwrap()].position;
     assert!((knee.y - 0.439 * 1.8 / 1.678).abs() < 0.005, "{knee}");
@@ -111,23 +88,9 @@ fn rescaling_to_a_height_scales_the_joints() {
 #[test]
 fn a_chosen_root_is_honoured_and_a_wrong_one_named() {
     let model = import(Format::Tds, &actorkit::mannequin::tds_bytes(), &|_| None).unwrap();
-    let r = rig(
-        &model,
-        &RigOptions {
-            root: Some("Pelvis".into()),
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let r = rig(&model, &RigOptions { root: Some("Pelvis".into()), ..Default::default() }).unwrap();
     assert_eq!(r.parts[r.skeleton.joints[0].part].name, "pelvis");
-    let e = rig(
-        &model,
-        &RigOptions {
-            root: Some("tail".into()),
-            ..Default::default()
-        },
-    )
-    .unwrap_err();
+    let e = rig(&model, &RigOptions { root: Some("tail".into()), ..Default::default() }).unwrap_err();
     assert!(e.to_string().contains("no part of that name"), "{e}");
 }
 
@@ -148,10 +111,7 @@ fn the_glb_holds_one_node_per_joint_and_a_skin() {
     let skin = g.skins().next().unwrap();
     assert_eq!(skin.joints().count(), 16);
     assert_eq!(g.meshes().count(), 16);
-    let names: Vec<_> = g
-        .nodes()
-        .filter_map(|n| n.name().map(str::to_string))
-        .collect();
+    let names: Vec<_> = g.nodes().filter_map(|n| n.name().map(str::to_string)).collect();
     assert!(names.contains(&"knee_l".to_string()));
 }
 

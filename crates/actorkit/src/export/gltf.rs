@@ -40,16 +40,8 @@ impl Bin {
         self.views.push(v);
         self.views.len() - 1
     }
-    fn accessor(
-        &mut self,
-        view: usize,
-        component: u32,
-        count: usize,
-        kind: &str,
-        extra: Value,
-    ) -> usize {
-        let mut a =
-            json!({"bufferView": view, "componentType": component, "count": count, "type": kind});
+    fn accessor(&mut self, view: usize, component: u32, count: usize, kind: &str, extra: Value) -> usize {
+        let mut a = json!({"bufferView": view, "componentType": component, "count": count, "type": kind});
         if let Value::Object(m) = extra {
             for (k, v) in m {
                 a[k] = v;
@@ -75,19 +67,13 @@ pub fn write_glb(rig: &Rig) -> Vec<u8> {
             None => j.position,
         };
         let mut node = json!({"name": j.name, "translation": [t.x, t.y, t.z]});
-        let kids: Vec<usize> = (0..joints.len())
-            .filter(|&k| joints[k].parent == Some(i))
-            .collect();
+        let kids: Vec<usize> = (0..joints.len()).filter(|&k| joints[k].parent == Some(i)).collect();
         if !kids.is_empty() {
             node["children"] = json!(kids);
         }
         nodes.push(node);
     }
-    let ibm = f32_bytes(
-        joints
-            .iter()
-            .flat_map(|j| glam::Mat4::from_translation(-j.position).to_cols_array()),
-    );
+    let ibm = f32_bytes(joints.iter().flat_map(|j| glam::Mat4::from_translation(-j.position).to_cols_array()));
     let ibm_view = bin.view(&ibm, None);
     let ibm_acc = bin.accessor(ibm_view, 5126, joints.len(), "MAT4", json!({}));
 
@@ -109,58 +95,26 @@ pub fn write_glb(rig: &Rig) -> Vec<u8> {
             nrm.extend([n, n, n]);
         }
         let count = pos.len();
-        let (lo, hi) = pos.iter().fold(
-            (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
-            |(l, h), p| (l.min(*p), h.max(*p)),
-        );
-        let pv = bin.view(
-            &f32_bytes(pos.iter().flat_map(|p| p.to_array())),
-            Some(34962),
-        );
-        let pa = bin.accessor(
-            pv,
-            5126,
-            count,
-            "VEC3",
-            json!({"min": lo.to_array(), "max": hi.to_array()}),
-        );
-        let nv = bin.view(
-            &f32_bytes(nrm.iter().flat_map(|p| p.to_array())),
-            Some(34962),
-        );
+        let (lo, hi) = pos
+            .iter()
+            .fold((Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)), |(l, h), p| (l.min(*p), h.max(*p)));
+        let pv = bin.view(&f32_bytes(pos.iter().flat_map(|p| p.to_array())), Some(34962));
+        let pa = bin.accessor(pv, 5126, count, "VEC3", json!({"min": lo.to_array(), "max": hi.to_array()}));
+        let nv = bin.view(&f32_bytes(nrm.iter().flat_map(|p| p.to_array())), Some(34962));
         let na = bin.accessor(nv, 5126, count, "VEC3", json!({}));
         let (jbytes, jtype): (Vec<u8>, u32) = if wide_joints {
-            (
-                (0..count)
-                    .flat_map(|_| [joint as u16, 0, 0, 0].map(u16::to_le_bytes).concat())
-                    .collect(),
-                5123,
-            )
+            ((0..count).flat_map(|_| [joint as u16, 0, 0, 0].map(u16::to_le_bytes).concat()).collect(), 5123)
         } else {
-            (
-                (0..count).flat_map(|_| [joint as u8, 0, 0, 0]).collect(),
-                5121,
-            )
+            ((0..count).flat_map(|_| [joint as u8, 0, 0, 0]).collect(), 5121)
         };
         let jv = bin.view(&jbytes, Some(34962));
         let ja = bin.accessor(jv, jtype, count, "VEC4", json!({}));
-        let wv = bin.view(
-            &f32_bytes((0..count).flat_map(|_| [1.0, 0.0, 0.0, 0.0])),
-            Some(34962),
-        );
+        let wv = bin.view(&f32_bytes((0..count).flat_map(|_| [1.0, 0.0, 0.0, 0.0])), Some(34962));
         let wa = bin.accessor(wv, 5126, count, "VEC4", json!({}));
         let (ibytes, itype): (Vec<u8>, u32) = if count <= 65536 {
-            (
-                (0..count as u32)
-                    .flat_map(|i| (i as u16).to_le_bytes())
-                    .collect(),
-                5123,
-            )
+            ((0..count as u32).flat_map(|i| (i as u16).to_le_bytes()).collect(), 5123)
         } else {
-            (
-                (0..count as u32).flat_map(|i| i.to_le_bytes()).collect(),
-                5125,
-            )
+            ((0..count as u32).flat_map(|i| i.to_le_bytes()).collect(), 5125)
         };
         let iv = bin.view(&ibytes, Some(34963));
         let ia = bin.accessor(iv, itype, count, "SCALAR", json!({}));

@@ -14,11 +14,7 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<(Vec<RawObject>, Vec<S
     let looks_binary = bytes.starts_with(b"glTF");
     let looks_json = bytes.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'{');
     if !looks_binary && !looks_json {
-        return Err(Error::format(
-            FMT,
-            "not a glTF file: it neither starts with \"glTF\" (GLB) nor is JSON",
-        )
-        .at(0));
+        return Err(Error::format(FMT, "not a glTF file: it neither starts with \"glTF\" (GLB) nor is JSON").at(0));
     }
     let g = ::gltf::Gltf::from_slice(bytes).map_err(|e| Error::format(FMT, e.to_string()))?;
     let doc = &g.document;
@@ -27,32 +23,20 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<(Vec<RawObject>, Vec<S
     let mut buffers: Vec<Vec<u8>> = Vec::new();
     for b in doc.buffers() {
         let data = match b.source() {
-            ::gltf::buffer::Source::Bin => g.blob.clone().ok_or_else(|| {
-                Error::format(FMT, "buffer 0 refers to a GLB binary chunk that is missing")
-            })?,
+            ::gltf::buffer::Source::Bin => g
+                .blob
+                .clone()
+                .ok_or_else(|| Error::format(FMT, "buffer 0 refers to a GLB binary chunk that is missing"))?,
             ::gltf::buffer::Source::Uri(uri) => {
                 if let Some(rest) = uri.strip_prefix("data:") {
                     let b64 = rest.split_once(";base64,").map(|(_, d)| d).ok_or_else(|| {
-                        Error::format(
-                            FMT,
-                            format!("buffer {} has a data URI that is not base64", b.index()),
-                        )
+                        Error::format(FMT, format!("buffer {} has a data URI that is not base64", b.index()))
                     })?;
-                    decode_base64(b64).ok_or_else(|| {
-                        Error::format(
-                            FMT,
-                            format!("buffer {} has malformed base64 data", b.index()),
-                        )
-                    })?
+                    decode_base64(b64)
+                        .ok_or_else(|| Error::format(FMT, format!("buffer {} has malformed base64 data", b.index())))?
                 } else {
                     companion(uri).ok_or_else(|| {
-                        Error::format(
-                            FMT,
-                            format!(
-                                "buffer {} refers to \"{uri}\", which could not be read",
-                                b.index()
-                            ),
-                        )
+                        Error::format(FMT, format!("buffer {} refers to \"{uri}\", which could not be read", b.index()))
                     })?
                 }
             }
@@ -60,12 +44,7 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<(Vec<RawObject>, Vec<S
         if data.len() < b.length() {
             return Err(Error::format(
                 FMT,
-                format!(
-                    "buffer {} should hold {} bytes but has {}",
-                    b.index(),
-                    b.length(),
-                    data.len()
-                ),
+                format!("buffer {} should hold {} bytes but has {}", b.index(), b.length(), data.len()),
             ));
         }
         buffers.push(data);
@@ -73,32 +52,18 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<(Vec<RawObject>, Vec<S
     for v in doc.views() {
         let end = v.offset().checked_add(v.length());
         if end.is_none_or(|e| e > buffers[v.buffer().index()].len()) {
-            return Err(Error::format(
-                FMT,
-                format!(
-                    "buffer view {} reaches past the end of its buffer",
-                    v.index()
-                ),
-            ));
+            return Err(Error::format(FMT, format!("buffer view {} reaches past the end of its buffer", v.index())));
         }
     }
     for a in doc.accessors() {
         if let Some(v) = a.view() {
             let elem = a.size();
             let stride = v.stride().unwrap_or(elem);
-            let need = a
-                .count()
-                .checked_sub(1)
-                .map(|n| n.saturating_mul(stride).saturating_add(elem))
-                .unwrap_or(0);
+            let need = a.count().checked_sub(1).map(|n| n.saturating_mul(stride).saturating_add(elem)).unwrap_or(0);
             if a.offset().saturating_add(need) > v.length() {
                 return Err(Error::format(
                     FMT,
-                    format!(
-                        "accessor {} needs more bytes than its buffer view {} holds",
-                        a.index(),
-                        v.index()
-                    ),
+                    format!("accessor {} needs more bytes than its buffer view {} holds", a.index(), v.index()),
                 ));
             }
         }
@@ -112,18 +77,14 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<(Vec<RawObject>, Vec<S
         .default_scene()
         .or_else(|| doc.scenes().next())
         .ok_or_else(|| Error::format(FMT, "the file has no scene"))?;
-    let mut stack: Vec<(::gltf::Node, Mat4)> =
-        scene.nodes().map(|nd| (nd, Mat4::IDENTITY)).collect();
+    let mut stack: Vec<(::gltf::Node, Mat4)> = scene.nodes().map(|nd| (nd, Mat4::IDENTITY)).collect();
     let mut visits = 0;
     while let Some((node, up)) = stack.pop() {
         visits += 1;
         if visits > n || world[node.index()].is_some() {
             return Err(Error::format(
                 FMT,
-                format!(
-                    "node {} is reached twice: the node tree has a cycle",
-                    node.index()
-                ),
+                format!("node {} is reached twice: the node tree has a cycle", node.index()),
             ));
         }
         let m = up * Mat4::from_cols_array_2d(&node.transform().matrix());
@@ -133,15 +94,9 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<(Vec<RawObject>, Vec<S
             stack.push((c, m));
         }
     }
-    let joints: HashSet<usize> = doc
-        .skins()
-        .flat_map(|s| s.joints().map(|j| j.index()).collect::<Vec<_>>())
-        .collect();
+    let joints: HashSet<usize> = doc.skins().flat_map(|s| s.joints().map(|j| j.index()).collect::<Vec<_>>()).collect();
     let node_name = |i: usize| {
-        doc.nodes()
-            .nth(i)
-            .and_then(|nd| nd.name().map(str::to_string))
-            .unwrap_or_else(|| format!("node{i}"))
+        doc.nodes().nth(i).and_then(|nd| nd.name().map(str::to_string)).unwrap_or_else(|| format!("node{i}"))
     };
     let origin = |i: usize| world[i].map(|m| m.w_axis.truncate()).unwrap_or(Vec3::ZERO);
 
@@ -152,23 +107,12 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<(Vec<RawObject>, Vec<S
         let (Some(mesh), Some(m)) = (node.mesh(), world[node.index()]) else {
             continue;
         };
-        let base = node
-            .name()
-            .or(mesh.name())
-            .map(str::to_string)
-            .unwrap_or_else(|| format!("mesh{}", mesh.index()));
+        let base = node.name().or(mesh.name()).map(str::to_string).unwrap_or_else(|| format!("mesh{}", mesh.index()));
         let prims: Vec<_> = mesh.primitives().collect();
         for (k, prim) in prims.iter().enumerate() {
-            let name = if prims.len() > 1 {
-                format!("{base}.p{k}")
-            } else {
-                base.clone()
-            };
+            let name = if prims.len() > 1 { format!("{base}.p{k}") } else { base.clone() };
             if prim.mode() != ::gltf::mesh::Mode::Triangles {
-                notes.push(format!(
-                    "skipped \"{name}\": primitive mode {:?} is not triangles",
-                    prim.mode()
-                ));
+                notes.push(format!("skipped \"{name}\": primitive mode {:?} is not triangles", prim.mode()));
                 continue;
             }
             let reader = prim.reader(|b| buffers.get(b.index()).map(|d| d.as_slice()));
@@ -182,23 +126,11 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<(Vec<RawObject>, Vec<S
                     let ix: Vec<u32> = ix.into_u32().collect();
                     ix.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()
                 }
-                None => (0..local.len() as u32 / 3)
-                    .map(|t| [3 * t, 3 * t + 1, 3 * t + 2])
-                    .collect(),
+                None => (0..local.len() as u32 / 3).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect(),
             };
-            if let Some(bad) = triangles
-                .iter()
-                .flatten()
-                .find(|&&i| i as usize >= local.len())
-            {
-                return Err(Error::format(
-                    FMT,
-                    format!(
-                        "an index {bad} is out of range for {} vertices",
-                        local.len()
-                    ),
-                )
-                .in_part(&name));
+            if let Some(bad) = triangles.iter().flatten().find(|&&i| i as usize >= local.len()) {
+                return Err(Error::format(FMT, format!("an index {bad} is out of range for {} vertices", local.len()))
+                    .in_part(&name));
             }
             let skin = node.skin();
             let (positions, anchor) = match (skin, reader.read_joints(0), reader.read_weights(0)) {
@@ -221,20 +153,14 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<(Vec<RawObject>, Vec<S
                     let mut weight_of = vec![0f32; jnodes.len()];
                     let mut out = Vec::with_capacity(local.len());
                     for (i, p) in local.iter().enumerate() {
-                        let (j, w) = (
-                            js.get(i).copied().unwrap_or([0; 4]),
-                            ws.get(i).copied().unwrap_or([1.0, 0.0, 0.0, 0.0]),
-                        );
+                        let (j, w) =
+                            (js.get(i).copied().unwrap_or([0; 4]), ws.get(i).copied().unwrap_or([1.0, 0.0, 0.0, 0.0]));
                         let mut acc = Vec4::ZERO;
                         for c in 0..4 {
                             let Some(mat) = skinning.get(j[c] as usize) else {
                                 return Err(Error::format(
                                     FMT,
-                                    format!(
-                                        "vertex {i} names joint {} but the skin has {}",
-                                        j[c],
-                                        jnodes.len()
-                                    ),
+                                    format!("vertex {i} names joint {} but the skin has {}", j[c], jnodes.len()),
                                 )
                                 .in_part(&name));
                             };
@@ -319,10 +245,7 @@ fn decode_base64(s: &str) -> Option<Vec<u8>> {
         } as u32)
     };
     let bytes: Vec<u8> = s.bytes().filter(|b| !b.is_ascii_whitespace()).collect();
-    let trimmed = bytes
-        .strip_suffix(b"==")
-        .or_else(|| bytes.strip_suffix(b"="))
-        .unwrap_or(&bytes);
+    let trimmed = bytes.strip_suffix(b"==").or_else(|| bytes.strip_suffix(b"=")).unwrap_or(&bytes);
     let mut out = Vec::with_capacity(trimmed.len() * 3 / 4);
     for chunk in trimmed.chunks(4) {
         let mut acc = 0u32;

@@ -68,36 +68,23 @@ pub fn import(format: Format, bytes: &[u8], companion: Companion) -> Result<Mode
         Format::Gltf => "glTF",
     };
     let model = tidy(fmt, objects, &mut notes)?;
-    Ok(Model {
-        parts: model,
-        notes,
-    })
+    Ok(Model { parts: model, notes })
 }
 
 /// Checks, welds, cleans and splits raw objects into parts.
-pub fn tidy(
-    fmt: &'static str,
-    objects: Vec<RawObject>,
-    notes: &mut Vec<String>,
-) -> Result<Vec<Part>> {
+pub fn tidy(fmt: &'static str, objects: Vec<RawObject>, notes: &mut Vec<String>) -> Result<Vec<Part>> {
     let mut parts = Vec::new();
     for o in objects {
         if let Some(i) = o.positions.iter().position(|p| !p.is_finite()) {
             return Err(Error::format(
                 fmt,
-                format!(
-                    "vertex {i} has a coordinate that is not a finite number ({:?})",
-                    o.positions[i]
-                ),
+                format!("vertex {i} has a coordinate that is not a finite number ({:?})", o.positions[i]),
             )
             .in_part(&o.name));
         }
         let (positions, triangles, dropped) = weld(&o.positions, &o.triangles);
         if dropped > 0 {
-            notes.push(format!(
-                "\"{}\": dropped {dropped} degenerate faces",
-                o.name
-            ));
+            notes.push(format!("\"{}\": dropped {dropped} degenerate faces", o.name));
         }
         if triangles.is_empty() {
             notes.push(format!("\"{}\" has no faces; skipped", o.name));
@@ -106,11 +93,7 @@ pub fn tidy(
         let pieces = split_components(&positions, &triangles);
         let many = pieces.len() > 1;
         for (k, (pos, tris)) in pieces.into_iter().enumerate() {
-            let name = if many {
-                format!("{}.{}", o.name, k + 1)
-            } else {
-                o.name.clone()
-            };
+            let name = if many { format!("{}.{}", o.name, k + 1) } else { o.name.clone() };
             parts.push(Part {
                 name,
                 object: o.name.clone(),
@@ -143,11 +126,7 @@ fn make_names_unique(parts: &mut [Part]) {
 /// Merges vertices with bit-identical positions (3DS splits them at UV seams) and drops faces that
 /// collapse. Returns compacted positions, triangles and the number of faces dropped.
 pub fn weld(positions: &[Vec3], triangles: &[[u32; 3]]) -> (Vec<Vec3>, Vec<[u32; 3]>, usize) {
-    let key = |p: Vec3| {
-        (p + Vec3::ZERO)
-            .to_array()
-            .map(|v| if v == 0.0 { 0u32 } else { v.to_bits() })
-    };
+    let key = |p: Vec3| (p + Vec3::ZERO).to_array().map(|v| if v == 0.0 { 0u32 } else { v.to_bits() });
     let mut map: HashMap<[u32; 3], u32> = HashMap::with_capacity(positions.len());
     let mut remap = Vec::with_capacity(positions.len());
     let mut out = Vec::new();
@@ -183,10 +162,7 @@ fn find(parent: &mut [u32], mut x: u32) -> u32 {
 
 /// Splits a mesh into its edge-or-vertex-connected pieces, each with compacted vertex indices,
 /// in the order of their first triangle.
-pub fn split_components(
-    positions: &[Vec3],
-    triangles: &[[u32; 3]],
-) -> Vec<(Vec<Vec3>, Vec<[u32; 3]>)> {
+pub fn split_components(positions: &[Vec3], triangles: &[[u32; 3]]) -> Vec<(Vec<Vec3>, Vec<[u32; 3]>)> {
     let mut parent: Vec<u32> = (0..positions.len() as u32).collect();
     for t in triangles {
         let a = find(&mut parent, t[0]);

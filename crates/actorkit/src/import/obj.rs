@@ -32,35 +32,20 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<Vec<RawObject>> {
         let line = raw.split('#').next().unwrap_or("").trim();
         let mut words = line.split_whitespace();
         let Some(tag) = words.next() else { continue };
-        let here =
-            |msg: String| Error::format(FMT, format!("line {}: {msg}", lineno + 1)).at(at as u64);
+        let here = |msg: String| Error::format(FMT, format!("line {}: {msg}", lineno + 1)).at(at as u64);
         match tag {
             "v" => {
                 let mut c = [0f32; 3];
                 for slot in &mut c {
-                    let w = words
-                        .next()
-                        .ok_or_else(|| here("a vertex needs three coordinates".into()))?;
-                    *slot = w
-                        .parse::<f32>()
-                        .map_err(|_| here(format!("\"{w}\" is not a number")))?;
+                    let w = words.next().ok_or_else(|| here("a vertex needs three coordinates".into()))?;
+                    *slot = w.parse::<f32>().map_err(|_| here(format!("\"{w}\" is not a number")))?;
                 }
                 positions.push(Vec3::from_array(c));
             }
             "o" | "g" => {
                 let name = words.collect::<Vec<_>>().join(" ");
-                let name = if name.is_empty() {
-                    "default".to_string()
-                } else {
-                    name
-                };
-                current = Some(open(
-                    &name,
-                    &mut objects,
-                    &mut faces,
-                    &mut face_material,
-                    &mut index_of,
-                ));
+                let name = if name.is_empty() { "default".to_string() } else { name };
+                current = Some(open(&name, &mut objects, &mut faces, &mut face_material, &mut index_of));
             }
             "usemtl" => material = words.next().map(str::to_string),
             "mtllib" => {
@@ -74,13 +59,7 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<Vec<RawObject>> {
                 let k = match current {
                     Some(k) => k,
                     None => {
-                        let k = open(
-                            "default",
-                            &mut objects,
-                            &mut faces,
-                            &mut face_material,
-                            &mut index_of,
-                        );
+                        let k = open("default", &mut objects, &mut faces, &mut face_material, &mut index_of);
                         current = Some(k);
                         k
                     }
@@ -88,9 +67,7 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<Vec<RawObject>> {
                 let mut poly: Vec<u32> = Vec::new();
                 for w in words {
                     let first = w.split('/').next().unwrap_or("");
-                    let i: i64 = first
-                        .parse()
-                        .map_err(|_| here(format!("\"{w}\" is not a vertex reference")))?;
+                    let i: i64 = first.parse().map_err(|_| here(format!("\"{w}\" is not a vertex reference")))?;
                     let n = positions.len() as i64;
                     let idx = if i > 0 { i - 1 } else { n + i };
                     if i == 0 || idx < 0 || idx >= n {
@@ -101,10 +78,7 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<Vec<RawObject>> {
                     poly.push(idx as u32);
                 }
                 if poly.len() < 3 {
-                    return Err(here(format!(
-                        "a face needs 3 vertices, this one has {}",
-                        poly.len()
-                    )));
+                    return Err(here(format!("a face needs 3 vertices, this one has {}", poly.len())));
                 }
                 for j in 1..poly.len() - 1 {
                     faces[k].push([poly[0], poly[j], poly[j + 1]]);
@@ -129,10 +103,7 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<Vec<RawObject>> {
             });
             o.triangles.push(tri);
         }
-        o.material = face_material[k]
-            .iter()
-            .max_by_key(|(_, n)| **n)
-            .map(|(m, _)| m.clone());
+        o.material = face_material[k].iter().max_by_key(|(_, n)| **n).map(|(m, _)| m.clone());
         o.color = o.material.as_ref().and_then(|m| colors.get(m).copied());
     }
     objects.retain(|o| !o.triangles.is_empty());
@@ -147,10 +118,7 @@ fn open(
     index_of: &mut HashMap<String, usize>,
 ) -> usize {
     *index_of.entry(name.to_string()).or_insert_with(|| {
-        objects.push(RawObject {
-            name: name.to_string(),
-            ..Default::default()
-        });
+        objects.push(RawObject { name: name.to_string(), ..Default::default() });
         faces.push(Vec::new());
         face_material.push(HashMap::new());
         objects.len() - 1

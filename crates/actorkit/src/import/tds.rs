@@ -83,44 +83,27 @@ impl<'a> Reader<'a> {
         let tail = &self.bytes[at.min(end)..end];
         match tail.iter().position(|&b| b == 0) {
             Some(n) => Ok((tail[..n].iter().map(|&b| b as char).collect(), at + n + 1)),
-            None => Err(Error::format(
-                FMT,
-                format!("{what} has no terminating NUL inside its chunk"),
-            )
-            .at(at as u64)),
+            None => Err(Error::format(FMT, format!("{what} has no terminating NUL inside its chunk")).at(at as u64)),
         }
     }
     fn header(&self, at: usize, parent_end: usize) -> Result<Chunk> {
         let id = self.u16(at, parent_end, "a chunk header")?;
         let len = self.u32(at + 2, parent_end, "a chunk header")? as usize;
         if len < 6 {
-            return Err(Error::format(
-                FMT,
-                format!("chunk 0x{id:04X} has length {len}, under the 6-byte header"),
-            )
-            .at(at as u64));
+            return Err(
+                Error::format(FMT, format!("chunk 0x{id:04X} has length {len}, under the 6-byte header")).at(at as u64)
+            );
         }
         let end = at.checked_add(len).unwrap_or(usize::MAX);
         if end > parent_end {
-            let whose = if parent_end == self.bytes.len() {
-                "the file ends"
-            } else {
-                "its parent chunk ends"
-            };
+            let whose = if parent_end == self.bytes.len() { "the file ends" } else { "its parent chunk ends" };
             return Err(Error::format(
                 FMT,
-                format!(
-                    "chunk 0x{id:04X} claims {len} bytes, past where {whose} (byte {parent_end})"
-                ),
+                format!("chunk 0x{id:04X} claims {len} bytes, past where {whose} (byte {parent_end})"),
             )
             .at(at as u64));
         }
-        Ok(Chunk {
-            id,
-            start: at,
-            data: at + 6,
-            end,
-        })
+        Ok(Chunk { id, start: at, data: at + 6, end })
     }
     /// The sub-chunks laid between `from` and `end`.
     fn children(&self, from: usize, end: usize) -> Result<Vec<Chunk>> {
@@ -128,11 +111,8 @@ impl<'a> Reader<'a> {
         let mut at = from;
         while at < end {
             if end - at < 6 {
-                return Err(Error::format(
-                    FMT,
-                    format!("{} stray bytes where a chunk header should be", end - at),
-                )
-                .at(at as u64));
+                return Err(Error::format(FMT, format!("{} stray bytes where a chunk header should be", end - at))
+                    .at(at as u64));
             }
             let c = self.header(at, end)?;
             out.push(c);
@@ -146,19 +126,15 @@ impl<'a> Reader<'a> {
 pub fn read(bytes: &[u8]) -> Result<TdsFile> {
     let r = Reader { bytes };
     if bytes.len() < 6 {
-        return Err(Error::format(
-            FMT,
-            format!(
-                "the file is {} bytes long, too short for a 3DS header",
-                bytes.len()
-            ),
-        ));
+        return Err(Error::format(FMT, format!("the file is {} bytes long, too short for a 3DS header", bytes.len())));
     }
     let id = r.u16(0, bytes.len(), "the header")?;
     if id != MAIN && id != PROJECT {
         return Err(Error::format(
             FMT,
-            format!("not a 3DS file: it starts with chunk id 0x{id:04X}, not 0x4D4D (3DS) or 0xC23D (3D Studio project)"),
+            format!(
+                "not a 3DS file: it starts with chunk id 0x{id:04X}, not 0x4D4D (3DS) or 0xC23D (3D Studio project)"
+            ),
         )
         .at(0));
     }
@@ -182,12 +158,7 @@ pub fn read(bytes: &[u8]) -> Result<TdsFile> {
     Ok(file)
 }
 
-fn read_editor(
-    r: &Reader,
-    ed: Chunk,
-    file: &mut TdsFile,
-    materials: &mut HashMap<String, [f32; 3]>,
-) -> Result<()> {
+fn read_editor(r: &Reader, ed: Chunk, file: &mut TdsFile, materials: &mut HashMap<String, [f32; 3]>) -> Result<()> {
     for c in r.children(ed.data, ed.end)? {
         match c.id {
             MASTER_SCALE => file.master_scale = Some(r.f32(c.data, c.end, "MASTER_SCALE")?),
@@ -201,17 +172,9 @@ fn read_editor(
                 let name_trim = name.trim().to_string();
                 let mut mesh = None;
                 let mut kind = None;
-                for s in r
-                    .children(after, c.end)
-                    .map_err(|e| e.in_part(&name_trim))?
-                {
+                for s in r.children(after, c.end).map_err(|e| e.in_part(&name_trim))? {
                     match s.id {
-                        TRIMESH => {
-                            mesh = Some(
-                                read_trimesh(r, s, &name_trim)
-                                    .map_err(|e| e.in_part(&name_trim))?,
-                            )
-                        }
+                        TRIMESH => mesh = Some(read_trimesh(r, s, &name_trim).map_err(|e| e.in_part(&name_trim))?),
                         LIGHT => kind = Some("light"),
                         CAMERA => kind = Some("camera"),
                         _ => {}
@@ -248,11 +211,7 @@ fn read_material(r: &Reader, m: Chunk) -> Result<Option<(String, [f32; 3])>> {
                         ],
                         COLOR_24 | COLOR_LIN_24 => {
                             let b = r.slice(k.data, 3, k.end, "a colour")?;
-                            [
-                                b[0] as f32 / 255.0,
-                                b[1] as f32 / 255.0,
-                                b[2] as f32 / 255.0,
-                            ]
+                            [b[0] as f32 / 255.0, b[1] as f32 / 255.0, b[2] as f32 / 255.0]
                         }
                         _ => continue,
                     };
@@ -269,10 +228,7 @@ fn read_material(r: &Reader, m: Chunk) -> Result<Option<(String, [f32; 3])>> {
 }
 
 fn read_trimesh(r: &Reader, mesh: Chunk, name: &str) -> Result<RawObject> {
-    let mut obj = RawObject {
-        name: name.to_string(),
-        ..Default::default()
-    };
+    let mut obj = RawObject { name: name.to_string(), ..Default::default() };
     let mut face_materials: Vec<(String, usize)> = Vec::new();
     for c in r.children(mesh.data, mesh.end)? {
         match c.id {
@@ -282,10 +238,7 @@ fn read_trimesh(r: &Reader, mesh: Chunk, name: &str) -> Result<RawObject> {
                 if c.data + need > c.end {
                     return Err(Error::format(
                         FMT,
-                        format!(
-                            "vertex count {n} needs {need} bytes but chunk 0x4110 holds {}",
-                            c.end - c.data
-                        ),
+                        format!("vertex count {n} needs {need} bytes but chunk 0x4110 holds {}", c.end - c.data),
                     )
                     .at(c.start as u64));
                 }
@@ -305,10 +258,7 @@ fn read_trimesh(r: &Reader, mesh: Chunk, name: &str) -> Result<RawObject> {
                 if c.data + need > c.end {
                     return Err(Error::format(
                         FMT,
-                        format!(
-                            "face count {n} needs {need} bytes but chunk 0x4120 holds {}",
-                            c.end - c.data
-                        ),
+                        format!("face count {n} needs {need} bytes but chunk 0x4120 holds {}", c.end - c.data),
                     )
                     .at(c.start as u64));
                 }
@@ -331,43 +281,28 @@ fn read_trimesh(r: &Reader, mesh: Chunk, name: &str) -> Result<RawObject> {
             UVS => {
                 let n = r.u16(c.data, c.end, "the UV count")? as usize;
                 if c.data + 2 + n * 8 > c.end {
-                    return Err(Error::format(
-                        FMT,
-                        format!("UV count {n} is more than chunk 0x4140 holds"),
-                    )
-                    .at(c.start as u64));
+                    return Err(
+                        Error::format(FMT, format!("UV count {n} is more than chunk 0x4140 holds")).at(c.start as u64)
+                    );
                 }
             }
             LOCAL_AXES => {
                 if c.end - c.data < 48 {
-                    return Err(Error::format(
-                        FMT,
-                        "local axes chunk 0x4160 is shorter than 48 bytes",
-                    )
-                    .at(c.start as u64));
+                    return Err(
+                        Error::format(FMT, "local axes chunk 0x4160 is shorter than 48 bytes").at(c.start as u64)
+                    );
                 }
             }
             _ => {}
         }
     }
     // The material covering most faces gives the part its colour.
-    obj.material = face_materials
-        .into_iter()
-        .max_by_key(|(_, n)| *n)
-        .map(|(m, _)| m);
+    obj.material = face_materials.into_iter().max_by_key(|(_, n)| *n).map(|(m, _)| m);
     let nv = obj.positions.len();
-    if let Some((i, t)) = obj
-        .triangles
-        .iter()
-        .enumerate()
-        .find(|(_, t)| t.iter().any(|&v| v as usize >= nv))
-    {
+    if let Some((i, t)) = obj.triangles.iter().enumerate().find(|(_, t)| t.iter().any(|&v| v as usize >= nv)) {
         let bad = t.iter().find(|&&v| v as usize >= nv).copied().unwrap_or(0);
-        return Err(Error::format(
-            FMT,
-            format!("face {i} uses vertex {bad} but the object has {nv} vertices"),
-        )
-        .at(mesh.start as u64));
+        return Err(Error::format(FMT, format!("face {i} uses vertex {bad} but the object has {nv} vertices"))
+            .at(mesh.start as u64));
     }
     Ok(obj)
 }
@@ -384,11 +319,7 @@ fn read_keyframer(r: &Reader, kf: Chunk, nodes: &mut Vec<Node>) -> Result<()> {
         if !(NODE_FIRST..=NODE_LAST).contains(&c.id) {
             continue;
         }
-        let mut node = Node {
-            id: nodes.len() as u16,
-            name: String::new(),
-            parent: 0xFFFF,
-        };
+        let mut node = Node { id: nodes.len() as u16, name: String::new(), parent: 0xFFFF };
         let mut instance = None;
         for s in r.children(c.data, c.end)? {
             match s.id {
@@ -465,10 +396,7 @@ pub fn write(objects: &[RawObject]) -> Result<Vec<u8>> {
         }
         if let Some(c) = o.color {
             let mut col = Vec::new();
-            col.extend(chunk(
-                COLOR_24,
-                &c.map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8),
-            ));
+            col.extend(chunk(COLOR_24, &c.map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8)));
             let mut mat = chunk(MAT_NAME, &cstr(&format!("{}-mat", o.name)));
             mat.extend(chunk(MAT_DIFFUSE, &col));
             editor.extend(chunk(MATERIAL, &mat));
@@ -498,9 +426,7 @@ pub fn write(objects: &[RawObject]) -> Result<Vec<u8>> {
             faces.extend(chunk(FACE_MATERIAL, &group));
         }
         let mut axes = Vec::new();
-        for v in [
-            1.0f32, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0,
-        ] {
+        for v in [1.0f32, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0] {
             axes.extend_from_slice(&v.to_le_bytes());
         }
         let mut mesh = chunk(POINTS, &pts);

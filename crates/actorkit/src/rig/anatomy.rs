@@ -97,8 +97,7 @@ impl Profile {
         Profile::from_json(HUMAN).expect("the bundled limit table is valid")
     }
     pub fn from_json(text: &str) -> crate::Result<Profile> {
-        let p: Profile = serde_json::from_str(text)
-            .map_err(|e| crate::Error::Input(format!("limit profile: {e}")))?;
+        let p: Profile = serde_json::from_str(text).map_err(|e| crate::Error::Input(format!("limit profile: {e}")))?;
         for (k, l) in &p.kinds {
             for (axis, r) in [("bend", l.bend), ("askew", l.askew), ("roll", l.roll)] {
                 if let Some([lo, hi]) = r {
@@ -121,11 +120,7 @@ impl Profile {
             roll: Some([-180.0, 180.0]),
             bend_zero: 0.0,
         };
-        self.kinds
-            .get(&kind)
-            .or_else(|| self.kinds.get(&JointKind::Generic))
-            .copied()
-            .unwrap_or(free)
+        self.kinds.get(&kind).or_else(|| self.kinds.get(&JointKind::Generic)).copied().unwrap_or(free)
     }
 }
 
@@ -195,16 +190,8 @@ impl Frame {
         let askew = (sigma * v.dot(self.bend)).clamp(-1.0, 1.0).asin();
         // At askew ±90° the bone lies along the bend axis and any bend gives the same direction:
         // call it 0 rather than let rounding pick an angle.
-        let bend = if askew.cos() < 1e-4 {
-            0.0
-        } else {
-            v.dot(self.bend.cross(n)).atan2(v.dot(n))
-        };
-        Angles {
-            bend,
-            askew,
-            roll: 0.0,
-        }
+        let bend = if askew.cos() < 1e-4 { 0.0 } else { v.dot(self.bend.cross(n)).atan2(v.dot(n)) };
+        Angles { bend, askew, roll: 0.0 }
     }
 }
 
@@ -233,27 +220,15 @@ mod tests {
     fn flexion_signs_follow_the_body() {
         // Arm raised forward (+Z) is positive shoulder bend; shank kicked back (−Z) is positive knee bend.
         let f = Frame::neutral(JointKind::Shoulder, Side::Left, Vec3::NEG_Y);
-        assert!(close(
-            f.angles_to(-Vec3::Y, Vec3::Z).bend.to_degrees(),
-            90.0
-        ));
+        assert!(close(f.angles_to(-Vec3::Y, Vec3::Z).bend.to_degrees(), 90.0));
         let k = Frame::neutral(JointKind::Knee, Side::Right, Vec3::NEG_Y);
-        assert!(close(
-            k.angles_to(-Vec3::Y, -Vec3::Z).bend.to_degrees(),
-            90.0
-        ));
+        assert!(close(k.angles_to(-Vec3::Y, -Vec3::Z).bend.to_degrees(), 90.0));
         let n = Frame::neutral(JointKind::Neck, Side::Center, Vec3::Y);
-        let r = n.rotation(Angles {
-            bend: 0.3,
-            ..Default::default()
-        }) * Vec3::Y;
+        let r = n.rotation(Angles { bend: 0.3, ..Default::default() }) * Vec3::Y;
         assert!(r.z > 0.0, "head bends forward: {r}");
         // Toes down is positive ankle bend.
         let a = Frame::neutral(JointKind::Ankle, Side::Left, Vec3::Z);
-        let r = a.rotation(Angles {
-            bend: 0.3,
-            ..Default::default()
-        }) * Vec3::Z;
+        let r = a.rotation(Angles { bend: 0.3, ..Default::default() }) * Vec3::Z;
         assert!(r.y < 0.0, "{r}");
     }
 
@@ -265,10 +240,7 @@ mod tests {
         assert_eq!(p.limits(JointKind::Ankle).bend_zero, 90.0);
         assert_eq!(p.limits(JointKind::Shoulder).askew, Some([-45.0, 180.0]));
         assert_eq!(p.limits(JointKind::Wrist).roll, Some([-20.0, 30.0]));
-        assert!(Profile::from_json(
-            r#"{"name":"x","source":"y","kinds":{"knee":{"bend":[10,0]}}}"#
-        )
-        .is_err());
+        assert!(Profile::from_json(r#"{"name":"x","source":"y","kinds":{"knee":{"bend":[10,0]}}}"#).is_err());
         assert!(Profile::from_json(r#"{"name":"x","source":"y","kinds":{},"extra":1}"#).is_err());
     }
 }

@@ -118,10 +118,7 @@ pub fn loops(positions: &[Vec3], boundary: &[[u32; 2]]) -> Vec<Loop> {
         while cur != a {
             verts.push(cur);
             let l = local(cur);
-            let next = incident[start[l]..start[l + 1]]
-                .iter()
-                .copied()
-                .find(|&e| !used[e]);
+            let next = incident[start[l]..start[l + 1]].iter().copied().find(|&e| !used[e]);
             let Some(e) = next else { break };
             used[e] = true;
             let [x, y] = boundary[e];
@@ -133,27 +130,15 @@ pub fn loops(positions: &[Vec3], boundary: &[[u32; 2]]) -> Vec<Loop> {
 }
 
 fn describe(positions: &[Vec3], vertices: Vec<u32>) -> Loop {
-    let pts: Vec<DVec3> = vertices
-        .iter()
-        .map(|&v| positions[v as usize].as_dvec3())
-        .collect();
+    let pts: Vec<DVec3> = vertices.iter().map(|&v| positions[v as usize].as_dvec3()).collect();
     let centre = pts.iter().sum::<DVec3>() / pts.len() as f64;
     let radius = pts.iter().map(|p| (*p - centre).length()).sum::<f64>() / pts.len() as f64;
     let mut n = DVec3::ZERO;
     for i in 0..pts.len() {
         let (p, q) = (pts[i], pts[(i + 1) % pts.len()]);
-        n += DVec3::new(
-            (p.y - q.y) * (p.z + q.z),
-            (p.z - q.z) * (p.x + q.x),
-            (p.x - q.x) * (p.y + q.y),
-        );
+        n += DVec3::new((p.y - q.y) * (p.z + q.z), (p.z - q.z) * (p.x + q.x), (p.x - q.x) * (p.y + q.y));
     }
-    Loop {
-        vertices,
-        centre: centre.as_vec3(),
-        radius: radius as f32,
-        normal: n.normalize_or_zero().as_vec3(),
-    }
+    Loop { vertices, centre: centre.as_vec3(), radius: radius as f32, normal: n.normalize_or_zero().as_vec3() }
 }
 
 #[cfg(test)]

@@ -18,42 +18,22 @@ pub struct Surface<'a> {
 }
 
 impl<'a> Surface<'a> {
-    pub fn new(
-        positions: &'a [Vec3],
-        triangles: &'a [[u32; 3]],
-        spacing: f32,
-        max_samples: usize,
-    ) -> Self {
+    pub fn new(positions: &'a [Vec3], triangles: &'a [[u32; 3]], spacing: f32, max_samples: usize) -> Self {
         let bounds = Aabb::of(positions.iter().copied());
-        Surface {
-            positions,
-            triangles,
-            bounds,
-            samples: sample_surface(positions, triangles, spacing, max_samples),
-        }
+        Surface { positions, triangles, bounds, samples: sample_surface(positions, triangles, spacing, max_samples) }
     }
 }
 
 /// Samples a triangle surface at about `spacing`: each triangle is cut into k² similar pieces
 /// (k from its longest edge) and each piece contributes its centroid, so every sample covers the
 /// same share of its triangle. The spacing grows when the count would pass `max_samples`.
-pub fn sample_surface(
-    positions: &[Vec3],
-    triangles: &[[u32; 3]],
-    spacing: f32,
-    max_samples: usize,
-) -> Vec<Vec3> {
+pub fn sample_surface(positions: &[Vec3], triangles: &[[u32; 3]], spacing: f32, max_samples: usize) -> Vec<Vec3> {
     let longest = |t: &[u32; 3]| {
         let [a, b, c] = t.map(|i| positions[i as usize]);
         a.distance(b).max(b.distance(c)).max(c.distance(a))
     };
     let mut s = spacing.max(1e-9);
-    let count = |s: f32| {
-        triangles
-            .iter()
-            .map(|t| ((longest(t) / s).ceil().max(1.0) as usize).pow(2))
-            .sum::<usize>()
-    };
+    let count = |s: f32| triangles.iter().map(|t| ((longest(t) / s).ceil().max(1.0) as usize).pow(2)).sum::<usize>();
     let mut guard = 0;
     while count(s) > max_samples.max(triangles.len()) && guard < 60 {
         s *= 1.25;
@@ -127,34 +107,19 @@ pub fn contact(a: &Surface, b: &Surface, reach: f32, tolerance: f32) -> Option<C
             .iter()
             .filter(|p| zone.contains(**p))
             .map(|&p| {
-                let inside =
-                    to.bounds.contains(p) && winding_number(p, to.positions, to.triangles) > 0.5;
-                (
-                    p,
-                    if inside {
-                        0.0
-                    } else {
-                        distance_to(p, to, tris)
-                    },
-                    inside,
-                )
+                let inside = to.bounds.contains(p) && winding_number(p, to.positions, to.triangles) > 0.5;
+                (p, if inside { 0.0 } else { distance_to(p, to, tris) }, inside)
             })
             .collect()
     };
     let da = measure(a, b, &tb);
     let db = measure(b, a, &ta);
-    let gap = da
-        .iter()
-        .chain(db.iter())
-        .map(|x| x.1)
-        .fold(f32::INFINITY, f32::min);
+    let gap = da.iter().chain(db.iter()).map(|x| x.1).fold(f32::INFINITY, f32::min);
     if gap > reach {
         return None;
     }
     let limit = gap + tolerance;
-    let region = |d: &[(Vec3, f32, bool)]| -> Vec<Vec3> {
-        d.iter().filter(|x| x.1 <= limit).map(|x| x.0).collect()
-    };
+    let region = |d: &[(Vec3, f32, bool)]| -> Vec<Vec3> { d.iter().filter(|x| x.1 <= limit).map(|x| x.0).collect() };
     let (ra, rb) = (region(&da), region(&db));
     let all: Vec<Vec3> = ra.iter().chain(rb.iter()).copied().collect();
     if all.is_empty() {
@@ -162,9 +127,8 @@ pub fn contact(a: &Surface, b: &Surface, reach: f32, tolerance: f32) -> Option<C
     }
     let centre = (all.iter().map(|p| p.as_dvec3()).sum::<DVec3>() / all.len() as f64).as_vec3();
     let share = |r: &[Vec3], s: &Surface| r.len() as f32 / s.samples.len().max(1) as f32;
-    let inside = |d: &[(Vec3, f32, bool)], s: &Surface| {
-        d.iter().filter(|x| x.2).count() as f32 / s.samples.len().max(1) as f32
-    };
+    let inside =
+        |d: &[(Vec3, f32, bool)], s: &Surface| d.iter().filter(|x| x.2).count() as f32 / s.samples.len().max(1) as f32;
     let extent = |r: &[Vec3]| Aabb::of(r.iter().copied()).diagonal();
     Some(Contact {
         gap,
@@ -190,18 +154,8 @@ mod tests {
                 )
             })
             .collect();
-        let q = [
-            [0, 2, 3, 1],
-            [4, 5, 7, 6],
-            [0, 1, 5, 4],
-            [2, 6, 7, 3],
-            [0, 4, 6, 2],
-            [1, 3, 7, 5],
-        ];
-        let t = q
-            .iter()
-            .flat_map(|f| [[f[0], f[1], f[2]], [f[0], f[2], f[3]]])
-            .collect();
+        let q = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+        let t = q.iter().flat_map(|f| [[f[0], f[1], f[2]], [f[0], f[2], f[3]]]).collect();
         (p, t)
     }
 
@@ -224,11 +178,7 @@ mod tests {
         let b = Surface::new(&pb, &tb, 0.02, 1_000_000);
         let c = contact(&a, &b, 0.05, 0.01).expect("they touch");
         assert!(c.gap < 1e-6);
-        assert!(
-            c.centre.distance(Vec3::new(0.7, 1.0, 0.4)) < 0.01,
-            "{}",
-            c.centre
-        );
+        assert!(c.centre.distance(Vec3::new(0.7, 1.0, 0.4)) < 0.01, "{}", c.centre);
         // The small box touches with one of its six faces.
         assert!((c.share[1] - 1.0 / 6.0).abs() < 0.03, "{:?}", c.share);
     }
@@ -242,11 +192,7 @@ mod tests {
         let c = contact(&a, &b, 0.05, 0.01).expect("they overlap");
         assert_eq!(c.gap, 0.0);
         // The overlap is x 0.8..1.0, y and z 0.3..0.7: its centre (0.9, 0.5, 0.5).
-        assert!(
-            c.centre.distance(Vec3::new(0.9, 0.5, 0.5)) < 0.02,
-            "{}",
-            c.centre
-        );
+        assert!(c.centre.distance(Vec3::new(0.9, 0.5, 0.5)) < 0.02, "{}", c.centre);
         assert!(c.inside[1] > 0.0);
     }
 

@@ -92,9 +92,7 @@ pub fn slug(name: &str) -> String {
 }
 
 fn children(nodes: &[Node], i: usize) -> Vec<usize> {
-    (0..nodes.len())
-        .filter(|&j| nodes[j].parent == Some(i))
-        .collect()
+    (0..nodes.len()).filter(|&j| nodes[j].parent == Some(i)).collect()
 }
 
 fn subtree(nodes: &[Node], i: usize) -> Vec<usize> {
@@ -127,11 +125,7 @@ fn snap(d: Vec3) -> Option<Vec3> {
     if h.length() < 1e-9 {
         return None;
     }
-    Some(if h.x.abs() > h.z.abs() {
-        Vec3::X * h.x.signum()
-    } else {
-        Vec3::Z * h.z.signum()
-    })
+    Some(if h.x.abs() > h.z.abs() { Vec3::X * h.x.signum() } else { Vec3::Z * h.z.signum() })
 }
 
 /// Names the tree. `root` is node 0's index in `nodes`; `height` the actor's height.
@@ -146,11 +140,7 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
     };
     out.kinds[root] = JointKind::Root;
     let ground = nodes.iter().map(|x| x.low).fold(f32::INFINITY, f32::min);
-    let reaches_ground = |i: usize| {
-        subtree(nodes, i)
-            .iter()
-            .any(|&k| nodes[k].low < ground + 0.08 * height)
-    };
+    let reaches_ground = |i: usize| subtree(nodes, i).iter().any(|&k| nodes[k].low < ground + 0.08 * height);
     let name_side = |ids: &[usize]| -> Option<Side> {
         let (mut l, mut r) = (0, 0);
         for &i in ids {
@@ -171,10 +161,7 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
     let mut spine = Vec::new();
     let mut fork = root;
     let legs: Vec<usize> = loop {
-        let down: Vec<usize> = children(nodes, fork)
-            .into_iter()
-            .filter(|&c| reaches_ground(c))
-            .collect();
+        let down: Vec<usize> = children(nodes, fork).into_iter().filter(|&c| reaches_ground(c)).collect();
         if down.len() == 1 && spine.len() < 4 {
             fork = down[0];
             spine.push(fork);
@@ -182,14 +169,10 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
         }
         break down;
     };
-    let root_kids: Vec<usize> = children(nodes, root)
-        .into_iter()
-        .filter(|c| !spine.contains(c) && !legs.contains(c))
-        .collect();
+    let root_kids: Vec<usize> =
+        children(nodes, root).into_iter().filter(|c| !spine.contains(c) && !legs.contains(c)).collect();
     let lateral = |i: usize| {
-        (nodes[i].joint.x - nodes[root].joint.x)
-            .abs()
-            .max((nodes[i].centre.x - nodes[root].joint.x).abs())
+        (nodes[i].joint.x - nodes[root].joint.x).abs().max((nodes[i].centre.x - nodes[root].joint.x).abs())
             > 0.06 * height
     };
     let arms: Vec<usize> = root_kids.iter().copied().filter(|&c| lateral(c)).collect();
@@ -199,13 +182,9 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
         .filter(|&c| !lateral(c) && nodes[c].centre.y > nodes[root].joint.y)
         .max_by(|a, b| nodes[*a].centre.y.total_cmp(&nodes[*b].centre.y));
 
-    let opposite = |a: usize, b: usize| {
-        (nodes[a].joint.x - nodes[root].joint.x) * (nodes[b].joint.x - nodes[root].joint.x) < 0.0
-    };
-    out.humanoid = legs.len() == 2
-        && arms.len() == 2
-        && opposite(arms[0], arms[1])
-        && opposite(legs[0], legs[1]);
+    let opposite =
+        |a: usize, b: usize| (nodes[a].joint.x - nodes[root].joint.x) * (nodes[b].joint.x - nodes[root].joint.x) < 0.0;
+    out.humanoid = legs.len() == 2 && arms.len() == 2 && opposite(arms[0], arms[1]) && opposite(legs[0], legs[1]);
 
     if !out.humanoid {
         for i in 0..n {
@@ -222,10 +201,11 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
     // Facing: feet point forward; else the face (accessories ahead of the head); else names.
     let mut facing = None;
     if leg_chains.iter().all(|c| c.len() >= 3) {
-        let d: Vec3 = leg_chains
-            .iter()
-            .map(|c| nodes[c[2]].centre - nodes[c[2]].joint)
-            .sum();
+        // Each leg's foot is its chain's lowest part beyond the knee; toes point ahead of its joint.
+        let foot = |c: &[usize]| {
+            c[2..].iter().copied().min_by(|a, b| nodes[*a].centre.y.total_cmp(&nodes[*b].centre.y)).unwrap_or(c[2])
+        };
+        let d: Vec3 = leg_chains.iter().map(|c| nodes[foot(c)].centre - nodes[foot(c)].joint).sum();
         facing = snap(d).map(|f| (f, "feet".to_string()));
     }
     if facing.is_none() {
@@ -258,90 +238,28 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
             Side::Right
         }
     };
-    let suffix = |s: Side| if s == Side::Left { "_l" } else { "_r" };
 
     out.names[root] = "chest".into();
     for (k, &s) in spine.iter().enumerate() {
         out.kinds[s] = JointKind::Waist;
-        out.names[s] = if k == 0 {
-            "waist".into()
-        } else {
-            format!("waist_{}", k + 1)
-        };
+        out.names[s] = if k == 0 { "waist".into() } else { format!("waist_{}", k + 1) };
     }
-    let assign =
-        |c: &[usize], kinds: &[(JointKind, &str)], extra: &str, out: &mut Naming, side: Side| {
-            for (k, &i) in c.iter().enumerate() {
-                out.sides[i] = side;
-                match kinds.get(k) {
-                    Some((kind, nm)) => {
-                        out.kinds[i] = *kind;
-                        out.names[i] = format!(
-                            "{nm}{}",
-                            if side == Side::Center {
-                                ""
-                            } else {
-                                suffix(side)
-                            }
-                        );
-                    }
-                    None => {
-                        out.kinds[i] = JointKind::Generic;
-                        out.names[i] = format!(
-                            "{extra}{}{}",
-                            k + 1 - kinds.len(),
-                            if side == Side::Center {
-                                ""
-                            } else {
-                                suffix(side)
-                            }
-                        );
-                    }
-                }
-            }
-        };
     for c in &arm_chains {
         let side = side_of(c);
-        // A limb of fewer chunks skips the joints it lacks: one long chunk from shoulder to wrist
-        // has no elbow.
-        let kinds: Vec<(JointKind, &str)> = match c.len() {
-            1 => vec![(JointKind::Shoulder, "shoulder")],
-            2 if nodes[c[1]].length < 0.5 * nodes[c[0]].length => vec![
-                (JointKind::Shoulder, "shoulder"),
-                (JointKind::Wrist, "wrist"),
-            ],
-            _ => vec![
-                (JointKind::Shoulder, "shoulder"),
-                (JointKind::Elbow, "elbow"),
-                (JointKind::Wrist, "wrist"),
-            ],
-        };
-        assign(c, &kinds, "hand", &mut out, side);
+        let kinds =
+            limb_kinds(nodes, c, 0.1 * height, [JointKind::Shoulder, JointKind::Elbow, JointKind::Wrist], false);
+        name_limb(c, &kinds, "arm", side, &mut out);
     }
     for c in &leg_chains {
         let side = side_of(c);
-        let kinds: Vec<(JointKind, &str)> = match c.len() {
-            1 => vec![(JointKind::Hip, "hip")],
-            2 if nodes[c[1]].length < 0.5 * nodes[c[0]].length => {
-                vec![(JointKind::Hip, "hip"), (JointKind::Ankle, "ankle")]
-            }
-            _ => vec![
-                (JointKind::Hip, "hip"),
-                (JointKind::Knee, "knee"),
-                (JointKind::Ankle, "ankle"),
-            ],
-        };
-        assign(c, &kinds, "toe", &mut out, side);
+        let kinds = limb_kinds(nodes, c, 0.12 * height, [JointKind::Hip, JointKind::Knee, JointKind::Ankle], true);
+        name_limb(c, &kinds, "leg", side, &mut out);
     }
     if let Some(h) = head {
         let c = chain(nodes, h);
-        assign(
-            &c,
-            &[(JointKind::Neck, "neck")],
-            "head",
-            &mut out,
-            Side::Center,
-        );
+        let mut kinds = vec![JointKind::Generic; c.len()];
+        kinds[0] = JointKind::Neck;
+        name_limb(&c, &kinds, "head", Side::Center, &mut out);
     }
     for i in 0..n {
         if out.names[i].is_empty() {
@@ -351,6 +269,59 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
     }
     unique(&mut out.names);
     out
+}
+
+/// Kinds along a limb chain by the length of each link (joint to next joint): short pieces at the
+/// root end (a socket, a collar) and between the long bones stay generic. The first long link is
+/// the upper bone (shoulder / hip), the next at least half as long the lower (elbow / knee), and
+/// the part after it the end (wrist; for a leg, its lowest part: the foot). A limb of one chunk
+/// from shoulder to wrist simply has no elbow.
+fn limb_kinds(
+    nodes: &[Node],
+    c: &[usize],
+    long: f32,
+    [upper, lower, end]: [JointKind; 3],
+    lowest_end: bool,
+) -> Vec<JointKind> {
+    let len =
+        |k: usize| if k + 1 < c.len() { nodes[c[k]].joint.distance(nodes[c[k + 1]].joint) } else { nodes[c[k]].length };
+    let mut kinds = vec![JointKind::Generic; c.len()];
+    let Some(u) = (0..c.len()).find(|&k| len(k) >= long).or(Some(0)) else { return kinds };
+    kinds[u] = upper;
+    let l = (u + 1..c.len()).find(|&k| len(k) >= 0.5 * len(u) && len(k) >= 0.5 * long);
+    let after = l.unwrap_or(u) + 1;
+    if let Some(l) = l {
+        kinds[l] = lower;
+    }
+    if after < c.len() {
+        let e = if lowest_end && l.is_some() {
+            (after..c.len()).min_by(|&a, &b| nodes[c[a]].centre.y.total_cmp(&nodes[c[b]].centre.y)).unwrap_or(after)
+        } else {
+            after
+        };
+        kinds[e] = end;
+    }
+    kinds
+}
+
+/// Names a chain by its kinds: `knee_l`; generic pieces as `leg_l_1`, `leg_l_2`...
+fn name_limb(c: &[usize], kinds: &[JointKind], limb: &str, side: Side, out: &mut Naming) {
+    let suffix = match side {
+        Side::Left => "_l",
+        Side::Right => "_r",
+        Side::Center => "",
+    };
+    let mut piece = 0;
+    for (k, &i) in c.iter().enumerate() {
+        out.sides[i] = side;
+        out.kinds[i] = kinds[k];
+        out.names[i] = if kinds[k] == JointKind::Generic {
+            piece += 1;
+            format!("{limb}{suffix}_{piece}")
+        } else {
+            format!("{}{suffix}", kinds[k].as_str())
+        };
+    }
 }
 
 fn unique(names: &mut [String]) {

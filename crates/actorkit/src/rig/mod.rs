@@ -158,11 +158,8 @@ fn find_scenery(geo: &[Geo]) -> Vec<bool> {
         .map(|i| {
             let s = geo[i].bounds.size();
             let wide = s.x.max(s.z);
-            let others = geo
-                .iter()
-                .enumerate()
-                .filter(|(j, _)| *j != i)
-                .fold(Aabb::EMPTY, |b, (_, g)| b.union(&g.bounds));
+            let others =
+                geo.iter().enumerate().filter(|(j, _)| *j != i).fold(Aabb::EMPTY, |b, (_, g)| b.union(&g.bounds));
             let o = others.size();
             geo.len() > 1 && s.y < 0.05 * wide && wide > 2.0 * o.max_element()
         })
@@ -170,10 +167,7 @@ fn find_scenery(geo: &[Geo]) -> Vec<bool> {
 }
 
 fn body_bounds(geo: &[Geo], scenery: &[bool]) -> Aabb {
-    geo.iter()
-        .zip(scenery)
-        .filter(|(_, s)| !**s)
-        .fold(Aabb::EMPTY, |b, (g, _)| b.union(&g.bounds))
+    geo.iter().zip(scenery).filter(|(_, s)| !**s).fold(Aabb::EMPTY, |b, (g, _)| b.union(&g.bounds))
 }
 
 /// One candidate link between two parts.
@@ -186,6 +180,9 @@ struct Link {
     cost: f32,
     found_by: FoundBy,
     contact: Option<Contact>,
+    /// How near the ends of both parts the link lies (1 = at an end of each, 0 = mid-side of one):
+    /// joints sit at the ends of chunks, a hand resting on a thigh touches its side.
+    ends: f32,
 }
 
 /// Rigs a model. Fails only on input it cannot use (no body, an unknown `--root` name, a bad
@@ -204,14 +201,10 @@ pub fn rig(model: &Model, opts: &RigOptions) -> Result<Rig> {
     let mut height = body_bounds(&geo, &scenery).size().y;
     if let Some(target) = opts.height {
         if !(target.is_finite() && target > 0.0) {
-            return Err(Error::Input(format!(
-                "height must be a positive number of metres, not {target}"
-            )));
+            return Err(Error::Input(format!("height must be a positive number of metres, not {target}")));
         }
         if height <= 0.0 {
-            return Err(Error::Input(
-                "the model is flat, so it cannot be scaled to a height".into(),
-            ));
+            return Err(Error::Input("the model is flat, so it cannot be scaled to a height".into()));
         }
         model.scale(target / height);
         geo = analyse(&model);
@@ -268,13 +261,7 @@ struct Tree {
     warnings: Vec<String>,
 }
 
-fn build_tree(
-    model: &Model,
-    geo: &[Geo],
-    scenery: &[bool],
-    height: f32,
-    opts: &RigOptions,
-) -> Result<Tree> {
+fn build_tree(model: &Model, geo: &[Geo], scenery: &[bool], height: f32, opts: &RigOptions) -> Result<Tree> {
     let n = model.parts.len();
     let body: Vec<usize> = (0..n).filter(|&i| !scenery[i]).collect();
     let mut warnings = Vec::new();
@@ -313,14 +300,7 @@ fn build_tree(
         loop_used.insert((a, la));
         loop_used.insert((b, lb));
         let at = (geo[a].loops[la].centre + geo[b].loops[lb].centre) * 0.5;
-        links.push(Link {
-            a,
-            b,
-            at,
-            cost: d,
-            found_by: FoundBy::Boundary,
-            contact: None,
-        });
+        links.push(Link { a, b, at, cost: d, found_by: FoundBy::Boundary, contact: None, ends: 1.0 });
         let (ra, rb) = (root_of(&mut comp, a), root_of(&mut comp, b));
         comp[ra] = rb;
     }
@@ -329,11 +309,10 @@ fn build_tree(
     let reach = 0.04 * height;
     let spacing = height / 150.0;
     let mut surfaces: Vec<Option<Surface>> = (0..n).map(|_| None).collect();
+    let mut axes: Vec<Option<(Vec3, f32, f32, bool)>> = vec![None; n];
     for (ai, &a) in body.iter().enumerate() {
         for &b in &body[ai + 1..] {
-            if root_of(&mut comp, a) == root_of(&mut comp, b)
-                || geo[a].bounds.distance(&geo[b].bounds) > reach
-            {
+            if root_of(&mut comp, a) == root_of(&mut comp, b) || geo[a].bounds.distance(&geo[b].bounds) > reach {
                 continue;
             }
             for i in [a, b] {
@@ -346,6 +325,13 @@ fn build_tree(
                 continue;
             };
             if let Some(c) = contact(sa, sb, reach, 0.01 * height) {
+                for i in [a, b] {
+                    if axes[i].is_none() {
+                        axes[i] = Some(long_axis(&model.parts[i].positions));
+                    }
+                }
+                let end = |i: usize| axes[i].map(|ax| endness(ax, c.centre)).unwrap_or(1.0);
+                let ends = end(a).min(end(b));
                 links.push(Link {
                     a,
                     b,
@@ -353,6 +339,7 @@ fn build_tree(
                     cost: c.gap,
                     found_by: FoundBy::Contact,
                     contact: Some(c),
+                    ends,
                 });
             }
         }
@@ -362,7 +349,7 @@ fn build_tree(
         for l in &links {
             let (a, b) = (&model.parts[l.a].name, &model.parts[l.b].name);
             match &l.contact {
-                Some(c) => eprintln!("contact {a} ~ {b}: gap {:.4} share {:.2}/{:.2} inside {:.2}/{:.2} extent {:.3}/{:.3} diag {:.3}/{:.3} area {:.4}/{:.4}", c.gap, c.share[0], c.share[1], c.inside[0], c.inside[1], c.extent[0], c.extent[1], geo[l.a].bounds.diagonal(), geo[l.b].bounds.diagonal(), geo[l.a].area, geo[l.b].area),
+                Some(c) => eprintln!("contact {a} ~ {b}: gap {:.4} share {:.2}/{:.2} inside {:.2}/{:.2} extent {:.3}/{:.3} diag {:.3}/{:.3} area {:.4}/{:.4} ends {:.2} strength {:.4}", c.gap, c.share[0], c.share[1], c.inside[0], c.inside[1], c.extent[0], c.extent[1], geo[l.a].bounds.diagonal(), geo[l.b].bounds.diagonal(), geo[l.a].area, geo[l.b].area, l.ends, strength(l, reach)),
                 None => eprintln!("loops {a} ~ {b}: {:.5}", l.cost),
             }
         }
@@ -382,11 +369,7 @@ fn build_tree(
         }
         host[i] = h;
     }
-    let members: Vec<usize> = body
-        .iter()
-        .copied()
-        .filter(|&i| host[i].is_none())
-        .collect();
+    let members: Vec<usize> = body.iter().copied().filter(|&i| host[i].is_none()).collect();
     links.retain(|l| host[l.a].is_none() && host[l.b].is_none());
 
     // The strongest links that join the parts without a cycle (a maximum spanning forest), so a
@@ -404,11 +387,7 @@ fn build_tree(
     };
     let weight = |l: &Link| strength(l, reach) * if in_hint(l) { 2.0 } else { 1.0 };
     let mut by_strength: Vec<&Link> = links.iter().collect();
-    by_strength.sort_by(|x, y| {
-        weight(y)
-            .total_cmp(&weight(x))
-            .then(x.cost.total_cmp(&y.cost))
-    });
+    by_strength.sort_by(|x, y| weight(y).total_cmp(&weight(x)).then(x.cost.total_cmp(&y.cost)));
     let mut forest: Vec<usize> = (0..n).collect();
     let mut tree_links: Vec<Link> = Vec::new();
     for l in by_strength {
@@ -423,12 +402,7 @@ fn build_tree(
     let mass: Vec3 = {
         let w: f64 = members.iter().map(|&i| geo[i].area).sum();
         if w > 0.0 {
-            (members
-                .iter()
-                .map(|&i| geo[i].centre.as_dvec3() * geo[i].area)
-                .sum::<glam::DVec3>()
-                / w)
-                .as_vec3()
+            (members.iter().map(|&i| geo[i].centre.as_dvec3() * geo[i].area).sum::<glam::DVec3>() / w).as_vec3()
         } else {
             crate::geom::mean(&members.iter().map(|&i| geo[i].centre).collect::<Vec<_>>())
         }
@@ -446,18 +420,11 @@ fn build_tree(
                     return Err(Error::Input(format!(
                         "--root \"{want}\": part \"{}\" is {}, not a body part",
                         model.parts[i].name,
-                        if scenery[i] {
-                            "scenery"
-                        } else {
-                            "an accessory"
-                        }
+                        if scenery[i] { "scenery" } else { "an accessory" }
                     )))
                 }
                 None => {
-                    let names: Vec<&str> = members
-                        .iter()
-                        .map(|&i| model.parts[i].name.as_str())
-                        .collect();
+                    let names: Vec<&str> = members.iter().map(|&i| model.parts[i].name.as_str()).collect();
                     return Err(Error::Input(format!(
                         "--root \"{want}\": no part of that name; the body parts are: {}",
                         names.join(", ")
@@ -467,22 +434,16 @@ fn build_tree(
         }
         None => {
             // Only parts near the centre of mass qualify, so a head crowded with small pieces does not.
-            let near: Vec<usize> = members
-                .iter()
-                .copied()
-                .filter(|&i| geo[i].centre.distance(mass) < 0.25 * height)
-                .collect();
+            let near: Vec<usize> =
+                members.iter().copied().filter(|&i| geo[i].centre.distance(mass) < 0.25 * height).collect();
             let pool = if near.is_empty() { &members } else { &near };
             let best = pool
                 .iter()
                 .copied()
                 .max_by(|&x, &y| {
-                    degree(x).cmp(&degree(y)).then(
-                        geo[y]
-                            .centre
-                            .distance(mass)
-                            .total_cmp(&geo[x].centre.distance(mass)),
-                    )
+                    degree(x)
+                        .cmp(&degree(y))
+                        .then(geo[y].centre.distance(mass).total_cmp(&geo[x].centre.distance(mass)))
                 })
                 .unwrap_or(0);
             // A plain chain (a robot arm) has no chest: the file's own root is the better guess.
@@ -490,9 +451,7 @@ fn build_tree(
             let hint_root = members.iter().copied().find(|&i| {
                 let p = &model.parts[i];
                 p.parent_hint.is_none()
-                    && members
-                        .iter()
-                        .any(|&j| model.parts[j].parent_hint.as_deref() == Some(p.object.as_str()))
+                    && members.iter().any(|&j| model.parts[j].parent_hint.as_deref() == Some(p.object.as_str()))
             });
             match hint_root {
                 Some(h) if chain => h,
@@ -544,9 +503,7 @@ fn build_tree(
         }
         let by_hint = rest.iter().find_map(|&i| {
             let h = model.parts[i].parent_hint.as_deref()?;
-            let p = (0..n).find(|&j| {
-                in_tree[j] && (model.parts[j].object == h || model.parts[j].name == h)
-            })?;
+            let p = (0..n).find(|&j| in_tree[j] && (model.parts[j].object == h || model.parts[j].name == h))?;
             let p = host[p].unwrap_or(p);
             Some((i, p, FoundBy::File))
         });
@@ -584,15 +541,8 @@ fn build_tree(
         .iter()
         .map(|&i| {
             let joint = link_at[i].map(|x| x.0).unwrap_or(geo[i].centre);
-            let far = model.parts[i]
-                .positions
-                .iter()
-                .map(|p| p.distance(joint))
-                .fold(0.0f32, f32::max);
-            let acc: Vec<Vec3> = (0..n)
-                .filter(|&a| host[a] == Some(i))
-                .map(|a| geo[a].centre)
-                .collect();
+            let far = model.parts[i].positions.iter().map(|p| p.distance(joint)).fold(0.0f32, f32::max);
+            let acc: Vec<Vec3> = (0..n).filter(|&a| host[a] == Some(i)).map(|a| geo[a].centre).collect();
             humanoid::Node {
                 parent: parent[i].and_then(index_of),
                 part_name: model.parts[i].name.clone(),
@@ -600,24 +550,12 @@ fn build_tree(
                 centre: geo[i].centre,
                 low: geo[i].bounds.min.y,
                 length: far,
-                accessories: if acc.is_empty() {
-                    None
-                } else {
-                    Some(crate::geom::mean(&acc))
-                },
+                accessories: if acc.is_empty() { None } else { Some(crate::geom::mean(&acc)) },
             }
         })
         .collect();
     let naming = humanoid::name(&nodes, 0, height);
-    Ok(Tree {
-        order,
-        parent,
-        link_at,
-        host,
-        root,
-        naming,
-        warnings,
-    })
+    Ok(Tree { order, parent, link_at, host, root, naming, warnings })
 }
 
 fn finish(
@@ -636,19 +574,9 @@ fn finish(
     let naming = &tree.naming;
 
     // Joint positions and leaf end points.
-    let positions: Vec<Vec3> = order
-        .iter()
-        .map(|&p| tree.link_at[p].map(|x| x.0).unwrap_or(geo[p].centre))
-        .collect();
-    let parents: Vec<Option<usize>> = order
-        .iter()
-        .map(|&p| tree.parent[p].and_then(joint_of_part))
-        .collect();
-    let kids = |j: usize| {
-        (0..order.len())
-            .filter(|&k| parents[k] == Some(j))
-            .collect::<Vec<_>>()
-    };
+    let positions: Vec<Vec3> = order.iter().map(|&p| tree.link_at[p].map(|x| x.0).unwrap_or(geo[p].centre)).collect();
+    let parents: Vec<Option<usize>> = order.iter().map(|&p| tree.parent[p].and_then(joint_of_part)).collect();
+    let kids = |j: usize| (0..order.len()).filter(|&k| parents[k] == Some(j)).collect::<Vec<_>>();
     let mut joints: Vec<Joint> = Vec::with_capacity(order.len());
     let mut world: Vec<Quat> = Vec::with_capacity(order.len());
     for (j, &p) in order.iter().enumerate() {
@@ -658,11 +586,7 @@ fn finish(
         // along that line (the top of the head, the tip of a hand).
         let end = if ch.is_empty() && j != 0 {
             let d = (geo[p].centre - pos).try_normalize().unwrap_or(Vec3::Y);
-            let reach = model.parts[p]
-                .positions
-                .iter()
-                .map(|v| (*v - pos).dot(d))
-                .fold(0.0f32, f32::max);
+            let reach = model.parts[p].positions.iter().map(|v| (*v - pos).dot(d)).fold(0.0f32, f32::max);
             Some(pos + d * reach)
         } else {
             None
@@ -680,21 +604,14 @@ fn finish(
             // a foot flat on the ground is neutral (90°).
             let pts = &model.parts[p].positions;
             let b = &geo[p].bounds;
-            let sole: Vec<Vec3> = pts
-                .iter()
-                .copied()
-                .filter(|v| v.y <= b.min.y + 0.25 * b.size().y)
-                .collect();
+            let sole: Vec<Vec3> = pts.iter().copied().filter(|v| v.y <= b.min.y + 0.25 * b.size().y).collect();
             let a = principal_axis(if sole.len() >= 2 { &sole } else { pts });
             dir = if a.dot(dir) < 0.0 { -a } else { a };
         }
         let up = parents[j].map(|q| world[q]).unwrap_or(Quat::IDENTITY);
         let local = up.inverse() * dir;
         let (frame, rest) = if j == 0 {
-            (
-                Frame::neutral(JointKind::Root, Side::Center, Vec3::Y),
-                Angles::default(),
-            )
+            (Frame::neutral(JointKind::Root, Side::Center, Vec3::Y), Angles::default())
         } else if matches!(kind, JointKind::Generic | JointKind::Root) {
             (Frame::neutral(kind, side, local), Angles::default())
         } else {
@@ -707,28 +624,17 @@ fn finish(
         let limits = profile.limits(kind);
         let name = naming.names[j].clone();
         for (axis, range, value) in [
-            (
-                "bend",
-                limits.bend,
-                rest.bend.to_degrees() + limits.bend_zero,
-            ),
+            ("bend", limits.bend, rest.bend.to_degrees() + limits.bend_zero),
             ("askew", limits.askew, rest.askew.to_degrees()),
         ] {
             let v = value;
             let outside = match range {
                 Some([lo, hi]) => v < lo - 0.5 || v > hi + 0.5,
-                None => {
-                    (v - if axis == "bend" {
-                        limits.bend_zero
-                    } else {
-                        0.0
-                    })
-                    .abs()
-                        > 0.5
-                }
+                None => (v - if axis == "bend" { limits.bend_zero } else { 0.0 }).abs() > 0.5,
             };
             if outside && j != 0 {
-                warnings.push(format!("joint \"{name}\": the model's rest pose has {axis} {v:.1}°, outside its limits"));
+                warnings
+                    .push(format!("joint \"{name}\": the model's rest pose has {axis} {v:.1}°, outside its limits"));
             }
         }
         joints.push(Joint {
@@ -738,11 +644,7 @@ fn finish(
             parent: parents[j],
             part: p,
             position: pos,
-            found_by: if j == 0 {
-                FoundBy::Centre
-            } else {
-                tree.link_at[p].map(|x| x.1).unwrap_or(FoundBy::Contact)
-            },
+            found_by: if j == 0 { FoundBy::Centre } else { tree.link_at[p].map(|x| x.1).unwrap_or(FoundBy::Contact) },
             end,
             frame,
             limits,
@@ -794,16 +696,12 @@ fn finish(
         let Some(h) = part.parent_hint.as_deref() else {
             continue;
         };
-        let Some(hp) = (0..n).find(|&i| model.parts[i].object == h || model.parts[i].name == h)
-        else {
+        let Some(hp) = (0..n).find(|&i| model.parts[i].object == h || model.parts[i].name == h) else {
             continue;
         };
         let hp_joint = parts[hp].joint;
         if j != 0 && hp_joint.is_some() && jt.parent != hp_joint && Some(j) != hp_joint {
-            let ours = jt
-                .parent
-                .map(|q| model.parts[joints[q].part].name.clone())
-                .unwrap_or_default();
+            let ours = jt.parent.map(|q| model.parts[joints[q].part].name.clone()).unwrap_or_default();
             warnings.push(format!(
                 "the file puts \"{}\" under \"{}\"; the geometry puts it under \"{}\"",
                 part.name, h, ours
@@ -828,10 +726,41 @@ fn finish(
 fn strength(l: &Link, reach: f32) -> f32 {
     match &l.contact {
         None => 10.0,
-        // The smaller share: a fingertip pressed into a shin is most of the fingertip but almost
-        // none of the shin, and must not outweigh a knee.
-        Some(c) => c.share[0].min(c.share[1]) * (1.0 - c.gap / reach.max(1e-12)).max(0.0) + 1e-6,
+        // The smaller share of surface in contact (a fingertip pressed into a shin is most of the
+        // fingertip but almost none of the shin), plus how deep one part sits in the other (a
+        // socket half sunk into the chest is one body with it), weakened by any gap and by lying
+        // mid-side rather than at the ends of the parts.
+        Some(c) => {
+            let hold = c.share[0].min(c.share[1]) + c.inside[0].max(c.inside[1]);
+            hold * (1.0 - c.gap / reach.max(1e-12)).max(0.0) * (0.1 + 0.9 * l.ends) + 1e-6
+        }
     }
+}
+
+/// A part's principal axis, the range of its vertices along it, and whether it is elongated (its
+/// length along the axis at least 1.5 times its width across).
+fn long_axis(points: &[Vec3]) -> (Vec3, f32, f32, bool) {
+    let a = principal_axis(points);
+    let c = crate::geom::mean(points);
+    let (mut lo, mut hi, mut across) = (f32::INFINITY, f32::NEG_INFINITY, 0.0f32);
+    for p in points {
+        let t = p.dot(a);
+        lo = lo.min(t);
+        hi = hi.max(t);
+        let d = *p - c;
+        across = across.max((d - a * d.dot(a)).length());
+    }
+    (a, lo, hi, hi - lo >= 1.5 * 2.0 * across)
+}
+
+/// 1 when `p` lies at either end of the part along its axis, 0 at its middle; 1 for a part that
+/// is not elongated (a ball has no ends to prefer).
+fn endness((a, lo, hi, elongated): (Vec3, f32, f32, bool), p: Vec3) -> f32 {
+    if !elongated || hi - lo <= 0.0 {
+        return 1.0;
+    }
+    let t = ((p.dot(a) - lo) / (hi - lo)).clamp(0.0, 1.0);
+    (2.0 * t - 1.0).abs()
 }
 
 fn link_between(a: usize, b: usize, links: &[Link]) -> Option<&Link> {
@@ -877,34 +806,26 @@ fn find_accessories(
     reach: f32,
 ) -> Vec<Option<usize>> {
     let n = model.parts.len();
-    let core = body
-        .iter()
-        .copied()
-        .max_by_key(|&i| neighbours(i, links).len());
+    // A hairline gap (2 % of the smaller part's size) still counts as touching.
+    let touch = |l: &Link| {
+        l.contact.as_ref().is_none_or(|c| c.gap <= 0.02 * geo[l.a].bounds.diagonal().min(geo[l.b].bounds.diagonal()))
+    };
+    let core = body.iter().copied().max_by_key(|&i| neighbours(i, links).len());
     let mut host: Vec<Option<usize>> = vec![None; n];
     let mut order: Vec<usize> = body
         .iter()
         .copied()
-        .filter(|&i| {
-            !geo[i]
-                .loops
-                .iter()
-                .enumerate()
-                .any(|(k, _)| loop_used.contains(&(i, k)))
-        })
+        .filter(|&i| !geo[i].loops.iter().enumerate().any(|(k, _)| loop_used.contains(&(i, k))))
         .collect();
     order.sort_by(|&a, &b| geo[a].area.total_cmp(&geo[b].area));
     for i in order {
-        let live: Vec<&Link> = links
-            .iter()
-            .filter(|l| host[l.a].is_none() && host[l.b].is_none())
-            .collect();
+        let live: Vec<&Link> = links.iter().filter(|l| host[l.a].is_none() && host[l.b].is_none()).collect();
         let live_owned: Vec<Link> = live.iter().map(|l| (*l).clone()).collect();
         let nbrs = neighbours(i, &live_owned);
-        // Touching neighbours: a boundary link or a contact with no gap.
+        // Touching neighbours: a boundary link or a contact with at most a hairline gap.
         let touching: Vec<usize> = live_owned
             .iter()
-            .filter(|l| (l.a == i || l.b == i) && l.contact.as_ref().is_none_or(|c| c.gap == 0.0))
+            .filter(|l| (l.a == i || l.b == i) && touch(l))
             .map(|l| if l.a == i { l.b } else { l.a })
             .collect();
         let mut best: Option<(f32, usize)> = None;
@@ -924,13 +845,10 @@ fn find_accessories(
             let diag = geo[i].bounds.diagonal();
             let contained = c.inside[k] >= 0.8;
             let covered = c.share[k] >= 0.5;
-            let sits = leaf
-                && c.gap == 0.0
-                && c.extent[k] >= 0.6 * diag
-                && geo[i].area < 0.7 * geo[h].area
-                && Some(h) != core;
+            let sits =
+                leaf && touch(l) && c.extent[k] >= 0.6 * diag && geo[i].area < 0.7 * geo[h].area && Some(h) != core;
             let detail = leaf
-                && c.gap == 0.0
+                && touch(l)
                 && c.inside[k] > 0.0
                 && geo[i].area < 0.35 * geo[h].area
                 && diag < 0.75 * geo[h].bounds.diagonal()
@@ -939,19 +857,13 @@ fn find_accessories(
             // host at least as firmly as to this part (an arm holds to its shoulder ball, not the chest).
             let anchors_other = nbrs.iter().any(|&o| {
                 o != h && {
-                    let via_me = link_between(i, o, &live_owned)
-                        .filter(|l| l.contact.as_ref().is_none_or(|c| c.gap == 0.0))
-                        .map(|l| strength(l, reach))
-                        .unwrap_or(0.0);
-                    let via_host = link_between(h, o, &live_owned)
-                        .map(|l| strength(l, reach))
-                        .unwrap_or(0.0);
+                    let via_me =
+                        link_between(i, o, &live_owned).filter(|l| touch(l)).map(|l| strength(l, reach)).unwrap_or(0.0);
+                    let via_host = link_between(h, o, &live_owned).map(|l| strength(l, reach)).unwrap_or(0.0);
                     via_me > via_host
                 }
             });
-            if !(contained || covered || sits || detail)
-                || anchors_other
-                || !still_connected(i, h, &nbrs, &live_owned)
+            if !(contained || covered || sits || detail) || anchors_other || !still_connected(i, h, &nbrs, &live_owned)
             {
                 continue;
             }

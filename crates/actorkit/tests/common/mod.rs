@@ -17,10 +17,7 @@ pub fn asset(rel: &str) -> Option<Vec<u8>> {
             if std::env::var("CI").map(|v| v == "true").unwrap_or(false) {
                 panic!("asset {} is missing under CI: {e}", path.display());
             }
-            eprintln!(
-                "SKIP: asset {} is missing ({e}); see shared/assets/README.md",
-                path.display()
-            );
+            eprintln!("SKIP: asset {} is missing ({e}); see shared/assets/README.md", path.display());
             None
         }
     }
@@ -36,18 +33,12 @@ pub fn rig_asset(rel: &str) -> Option<Rig> {
 
 /// The name of the part whose joint is the parent of the joint that moves `part`.
 pub fn parent_part(r: &Rig, part: &str) -> Option<String> {
-    let p = r
-        .parts
-        .iter()
-        .find(|p| p.name == part || p.object == part)?;
+    let p = r.parts.iter().find(|p| p.name == part || p.object == part)?;
     let j = p.joint?;
     let parent = r.skeleton.joints[j].parent?;
     Some(r.parts[r.skeleton.joints[parent].part].name.clone())
 }
 
 pub fn joint_of(r: &Rig, part: &str) -> Option<usize> {
-    r.parts
-        .iter()
-        .find(|p| p.name == part || p.object == part)
-        .and_then(|p| p.joint)
+    r.parts.iter().find(|p| p.name == part || p.object == part).and_then(|p| p.joint)
 }
