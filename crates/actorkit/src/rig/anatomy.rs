@@ -2,7 +2,8 @@
 //!
 //! Every joint turns about three axes fixed in its parent's *neutral* frame (standing, arms hanging,
 //! feet forward): bend (front/back), askew (left/right) and roll (about the bone). A joint's
-//! rotation from neutral is `R(bend) · R(askew) · R(roll)`. The bind pose of a model is some set of
+//! rotation from neutral is the bend and askew swings (in an order per kind, see
+//! [`Frame::bend_first`]) then roll about the bone. The bind pose of a model is some set of
 //! these angles — the rest angles (a T-pose shoulder is ≈ 90° askew) — so the limit table means the
 //! same thing on any model.
 
@@ -131,6 +132,10 @@ pub struct Frame {
     pub askew: Vec3,
     /// The bone's neutral direction; roll turns about it.
     pub roll: Vec3,
+    /// Order of the two swings: `true` = R(bend)·R(askew) (hinges, and joints whose askew is
+    /// small: a 90° elbow is no singularity), `false` = R(askew)·R(bend) (ball joints: a T-pose
+    /// arm at 90° askew is none either).
+    pub bend_first: bool,
 }
 
 /// Anatomical angles in radians, relative to neutral (no `bend_zero` offset).
@@ -163,7 +168,8 @@ impl Frame {
                 (b, d.cross(b), d)
             }
         };
-        Frame { bend, askew, roll }
+        let bend_first = matches!(kind, JointKind::Elbow | JointKind::Knee | JointKind::Wrist | JointKind::Ankle);
+        Frame { bend, askew, roll, bend_first }
     }
 
     /// The bone's neutral direction (roll axis without the mirror sign).
@@ -174,23 +180,27 @@ impl Frame {
         }
     }
 
-    /// Rotation from neutral for the given angles: R(bend)·R(askew)·R(roll).
+    /// Rotation from neutral for the given angles: the two swings in the frame's order, then
+    /// roll about the bone. A T-pose arm swept back 25° reads as 25° of extension at 90° askew.
     pub fn rotation(&self, a: Angles) -> Quat {
-        Quat::from_axis_angle(self.bend, a.bend)
-            * Quat::from_axis_angle(self.askew, a.askew)
-            * Quat::from_axis_angle(self.roll, a.roll)
+        let (b, s) = (Quat::from_axis_angle(self.bend, a.bend), Quat::from_axis_angle(self.askew, a.askew));
+        let swing = if self.bend_first { b * s } else { s * b };
+        swing * Quat::from_axis_angle(self.roll, a.roll)
     }
 
     /// The bend and askew (roll 0) that turn the neutral bone `n` onto direction `v` (both in the
-    /// parent's neutral frame): with σ = (askew × n)·bend, sin askew = σ (v·bend) and
-    /// bend = atan2(v·(bend × n), v·n).
+    /// parent's neutral frame). The outer swing's axis keeps the inner swing's component: for
+    /// R(bend)·R(askew), σ = (askew × n)·bend, sin askew = σ (v·bend), bend = atan2(v·(bend × n), v·n);
+    /// for R(askew)·R(bend) the same with the axes exchanged.
     pub fn angles_to(&self, n: Vec3, v: Vec3) -> Angles {
         let v = v.try_normalize().unwrap_or(n);
-        let sigma = self.askew.cross(n).dot(self.bend).signum();
-        let askew = (sigma * v.dot(self.bend)).clamp(-1.0, 1.0).asin();
-        // At askew ±90° the bone lies along the bend axis and any bend gives the same direction:
-        // call it 0 rather than let rounding pick an angle.
-        let bend = if askew.cos() < 1e-4 { 0.0 } else { v.dot(self.bend.cross(n)).atan2(v.dot(n)) };
+        let (outer, inner) = if self.bend_first { (self.bend, self.askew) } else { (self.askew, self.bend) };
+        let sigma = inner.cross(n).dot(outer).signum();
+        let a_inner = (sigma * v.dot(outer)).clamp(-1.0, 1.0).asin();
+        // At ±90° of the inner swing the bone lies along the outer axis and any outer angle gives
+        // the same direction: call it 0 rather than let rounding pick one.
+        let a_outer = if a_inner.cos() < 1e-4 { 0.0 } else { v.dot(outer.cross(n)).atan2(v.dot(n)) };
+        let (bend, askew) = if self.bend_first { (a_outer, a_inner) } else { (a_inner, a_outer) };
         Angles { bend, askew, roll: 0.0 }
     }
 }

@@ -577,8 +577,9 @@ fn finish(
     let positions: Vec<Vec3> = order.iter().map(|&p| tree.link_at[p].map(|x| x.0).unwrap_or(geo[p].centre)).collect();
     let parents: Vec<Option<usize>> = order.iter().map(|&p| tree.parent[p].and_then(joint_of_part)).collect();
     let kids = |j: usize| (0..order.len()).filter(|&k| parents[k] == Some(j)).collect::<Vec<_>>();
-    let mut joints: Vec<Joint> = Vec::with_capacity(order.len());
-    let mut world: Vec<Quat> = Vec::with_capacity(order.len());
+    // Each bone's end point (leaves) and bind direction.
+    let mut ends: Vec<Option<Vec3>> = Vec::with_capacity(order.len());
+    let mut dirs: Vec<Vec3> = Vec::with_capacity(order.len());
     for (j, &p) in order.iter().enumerate() {
         let ch = kids(j);
         let pos = positions[j];
@@ -596,10 +597,8 @@ fn finish(
         } else {
             end.unwrap_or(geo[p].centre)
         };
-        let kind = naming.kinds[j];
-        let side = naming.sides[j];
         let mut dir = (distal - pos).try_normalize().unwrap_or(Vec3::Y);
-        if kind == JointKind::Ankle {
+        if naming.kinds[j] == JointKind::Ankle {
             // A foot's bone is the line of its sole (its lowest quarter), not ankle to toe tip, so
             // a foot flat on the ground is neutral (90°).
             let pts = &model.parts[p].positions;
@@ -608,9 +607,19 @@ fn finish(
             let a = principal_axis(if sole.len() >= 2 { &sole } else { pts });
             dir = if a.dot(dir) < 0.0 { -a } else { a };
         }
+        ends.push(end);
+        dirs.push(dir);
+    }
+
+    let mut joints: Vec<Joint> = Vec::with_capacity(order.len());
+    let mut world: Vec<Quat> = Vec::with_capacity(order.len());
+    for (j, &p) in order.iter().enumerate() {
+        let kind = naming.kinds[j];
+        let side = naming.sides[j];
+        let limits = profile.limits(kind);
         let up = parents[j].map(|q| world[q]).unwrap_or(Quat::IDENTITY);
-        let local = up.inverse() * dir;
-        let (frame, rest) = if j == 0 {
+        let local = up.inverse() * dirs[j];
+        let (frame, mut rest) = if j == 0 {
             (Frame::neutral(JointKind::Root, Side::Center, Vec3::Y), Angles::default())
         } else if matches!(kind, JointKind::Generic | JointKind::Root) {
             (Frame::neutral(kind, side, local), Angles::default())
@@ -619,22 +628,42 @@ fn finish(
             let r = f.angles_to(f.bone(kind, side), local);
             (f, r)
         };
+        // A hinge (elbow, knee) bends in one plane only, so the bone above it must be rolled to
+        // put a bent hinge in that plane: the roll is the bind pose's, not the hinge's.
+        // Generic pieces between them (a sleeve, a collar) are looked through.
+        if matches!(kind, JointKind::Shoulder | JointKind::Hip) {
+            let mut k = j;
+            while let [c] = kids(k)[..] {
+                k = c;
+                if naming.kinds[k] != JointKind::Generic {
+                    break;
+                }
+            }
+            if matches!(naming.kinds[k], JointKind::Elbow | JointKind::Knee) {
+                let v = (up * frame.rotation(rest)).inverse() * dirs[k];
+                let hinge = Frame::neutral(naming.kinds[k], naming.sides[k], v);
+                let n = hinge.bone(naming.kinds[k], naming.sides[k]);
+                if let Some(r) = hinge_roll(frame.roll, hinge.bend.cross(n), v) {
+                    rest.roll = r;
+                }
+            }
+        }
         let w = up * frame.rotation(rest);
         world.push(w);
-        let limits = profile.limits(kind);
         let name = naming.names[j].clone();
-        for (axis, range, value) in [
-            ("bend", limits.bend, rest.bend.to_degrees() + limits.bend_zero),
-            ("askew", limits.askew, rest.askew.to_degrees()),
+        for (axis, range, value, zero) in [
+            ("bend", limits.bend, rest.bend.to_degrees() + limits.bend_zero, limits.bend_zero),
+            ("askew", limits.askew, rest.askew.to_degrees(), 0.0),
+            ("roll", limits.roll, rest.roll.to_degrees(), 0.0),
         ] {
-            let v = value;
             let outside = match range {
-                Some([lo, hi]) => v < lo - 0.5 || v > hi + 0.5,
-                None => (v - if axis == "bend" { limits.bend_zero } else { 0.0 }).abs() > 0.5,
+                Some([lo, hi]) => value < lo - 0.5 || value > hi + 0.5,
+                None => (value - zero).abs() > 0.5,
             };
             if outside && j != 0 {
-                warnings
-                    .push(format!("joint \"{name}\": the model's rest pose has {axis} {v:.1}°, outside its limits"));
+                warnings.push(format!(
+                    "joint \"{name}\": the model's rest pose has {axis} {value:.1}°, outside its limits"
+                ));
             }
         }
         joints.push(Joint {
@@ -643,9 +672,9 @@ fn finish(
             side,
             parent: parents[j],
             part: p,
-            position: pos,
+            position: positions[j],
             found_by: if j == 0 { FoundBy::Centre } else { tree.link_at[p].map(|x| x.1).unwrap_or(FoundBy::Contact) },
-            end,
+            end: ends[j],
             frame,
             limits,
             rest,
@@ -890,4 +919,53 @@ fn still_connected(gone: usize, host: usize, nbrs: &[usize], links: &[Link]) -> 
         k += 1;
     }
     nbrs.iter().all(|v| seen.contains(v))
+}
+
+/// The roll about `axis` that brings a bent child bone `v` into its hinge's plane of flexion
+/// (towards `flex`, the way positive bend moves it). None when the child is almost straight
+/// (under 15°), where the plane is not defined by the pose.
+fn hinge_roll(axis: Vec3, flex: Vec3, v: Vec3) -> Option<f32> {
+    let v = v.try_normalize()?;
+    let p = v - axis * v.dot(axis);
+    if p.length() < 15f32.to_radians().sin() {
+        return None;
+    }
+    let t = (flex - axis * flex.dot(axis)).try_normalize()?;
+    Some(t.cross(p).dot(axis).atan2(t.dot(p)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use anatomy::{Frame, JointKind, Side};
+
+    #[test]
+    fn a_t_pose_arm_with_a_hanging_forearm_is_rolled_into_the_elbows_plane() {
+        // Left upper arm along +X (askew 90°), forearm hanging down.
+        let shoulder = Frame::neutral(JointKind::Shoulder, Side::Left, Vec3::X);
+        let mut rest = shoulder.angles_to(shoulder.bone(JointKind::Shoulder, Side::Left), Vec3::X);
+        let v = shoulder.rotation(rest).inverse() * Vec3::NEG_Y;
+        let elbow = Frame::neutral(JointKind::Elbow, Side::Left, v);
+        let n = elbow.bone(JointKind::Elbow, Side::Left);
+        rest.roll = hinge_roll(shoulder.roll, elbow.bend.cross(n), v).expect("bent 90°");
+        // Forearm down from a T-pose is 90° of internal rotation (positive roll).
+        assert!((rest.roll.to_degrees() - 90.0).abs() < 1e-3, "{}", rest.roll.to_degrees());
+        let local = shoulder.rotation(rest).inverse() * Vec3::NEG_Y;
+        let a = elbow.angles_to(n, local);
+        assert!((a.bend.to_degrees() - 90.0).abs() < 1e-3 && a.askew.abs() < 1e-4, "{a:?}");
+        // A straight arm says nothing about roll.
+        assert!(hinge_roll(shoulder.roll, elbow.bend.cross(n), n).is_none());
+    }
+
+    #[test]
+    fn endness_is_one_at_the_ends_and_zero_mid_way() {
+        let pts = [Vec3::ZERO, Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.1, 0.0, 0.0), Vec3::new(0.1, 1.0, 0.0)];
+        let ax = long_axis(&pts);
+        assert!(ax.3, "a 1 × 0.1 part is elongated");
+        assert!((endness(ax, Vec3::new(0.05, 0.0, 0.0)) - 1.0).abs() < 1e-5);
+        assert!(endness(ax, Vec3::new(0.05, 0.5, 0.0)) < 1e-5);
+        let ball = long_axis(&[Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::Z]);
+        assert!(!ball.3);
+        assert_eq!(endness(ball, Vec3::splat(0.3)), 1.0);
+    }
 }
