@@ -719,21 +719,36 @@ fn finish(
             ));
         }
     }
-    // Compare with the file's own hierarchy.
-    for (j, jt) in joints.iter().enumerate() {
+    // Compare with the file's own hierarchy, object by object: a split object's pieces (and the
+    // objects one bone moves) hang from one another, so the comparison starts at the first joint
+    // above that the file moves by another node.
+    // Two parts agree when they are the same object or the file moves them by the same node.
+    let same_node = |a: usize, b: usize| {
+        let (pa, pb) = (&model.parts[a], &model.parts[b]);
+        pa.object == pb.object || matches!((&pa.anchor_hint, &pb.anchor_hint), (Some(x), Some(y)) if x.0 == y.0)
+    };
+    let mut compared = std::collections::HashSet::new();
+    for jt in joints.iter().skip(1) {
         let part = &model.parts[jt.part];
-        let Some(h) = part.parent_hint.as_deref() else {
+        let Some(h) = part.parent_hint.as_deref() else { continue };
+        let Some(hp) = (0..n).find(|&i| model.parts[i].object == h || model.parts[i].name == h) else { continue };
+        if !compared.insert(part.object.clone()) {
             continue;
-        };
-        let Some(hp) = (0..n).find(|&i| model.parts[i].object == h || model.parts[i].name == h) else {
-            continue;
-        };
-        let hp_joint = parts[hp].joint;
-        if j != 0 && hp_joint.is_some() && jt.parent != hp_joint && Some(j) != hp_joint {
-            let ours = jt.parent.map(|q| model.parts[joints[q].part].name.clone()).unwrap_or_default();
+        }
+        let mut up = jt.parent;
+        while let Some(q) = up {
+            if !same_node(joints[q].part, jt.part) {
+                break;
+            }
+            up = joints[q].parent;
+        }
+        let Some(q) = up else { continue };
+        let ours = joints[q].part;
+        let host = parts[hp].joint.map(|k| joints[k].part);
+        if !same_node(ours, hp) && host.is_none_or(|hj| !same_node(ours, hj)) {
             warnings.push(format!(
                 "the file puts \"{}\" under \"{}\"; the geometry puts it under \"{}\"",
-                part.name, h, ours
+                part.object, h, model.parts[ours].object
             ));
         }
     }
