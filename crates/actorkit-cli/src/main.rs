@@ -67,7 +67,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 None => None,
             };
             let m = load_model(&model)?;
-            let rig = actorkit::rig::rig(&m, &RigOptions { root, height, profile })
+            let rig = actorkit::rig::rig_owned(m, &RigOptions { root, height, profile })
                 .map_err(|e| format!("{}: {e}", model.display()))?;
             if let Some(out) = &out {
                 write_atomic(out, &actorkit::export::gltf::write_glb(&rig))?;

@@ -63,10 +63,11 @@ pub fn surface_centroid(positions: &[Vec3], triangles: &[[u32; 3]]) -> (Vec3, f6
     let mut sum = DVec3::ZERO;
     let mut area = 0.0f64;
     for t in triangles {
-        let [a, b, c] = t.map(|i| positions[i as usize].as_dvec3());
+        // Per-triangle work in f32, running sums in f64 (a million small terms).
+        let [a, b, c] = t.map(|i| positions[i as usize]);
         let w = (b - a).cross(c - a).length() * 0.5;
-        sum += (a + b + c) * (w / 3.0);
-        area += w;
+        sum += ((a + b + c) * (w / 3.0)).as_dvec3();
+        area += w as f64;
     }
     if area > 0.0 {
         ((sum / area).as_vec3(), area)

@@ -12,37 +12,76 @@ pub struct EdgeCounts {
     pub interior: usize,
     /// Edges used by three or more triangles (reported, not fatal).
     pub non_manifold: usize,
+    /// Face uses of those edges, summed.
+    pub non_manifold_uses: usize,
 }
 
-/// Counts how many triangles use each edge. Cost: O(triangles) time and memory, two passes over a
-/// per-vertex bucket array (no hashing), so it stays linear and cache-friendly at millions of faces.
+/// Counts how many triangles use each edge. Cost: O(triangles), two passes.
+///
+/// The first pass finds every vertex that has an edge used an odd number of times (each vertex
+/// XORs a hash of each neighbour per use: even uses cancel), so only the few triangles there — at
+/// the boundary, the rare non-manifold fin — go through exact per-vertex bucketing; every other
+/// edge is used an even number of times and counts as interior. Limit: an edge used by four or
+/// six faces away from any odd edge is counted as interior, not non-manifold.
 pub fn count_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> EdgeCounts {
-    // Bucket every edge under its smaller vertex; the entry keeps the larger vertex and whether the
-    // triangle ran small → large.
-    let mut start = vec![0u32; vertex_count + 1];
+    let mix = |v: u32| {
+        // splitmix64's finaliser: distinct vertices get unrelated 64-bit codes.
+        let mut z = (v as u64).wrapping_add(0x9E37_79B9_7F4A_7C15);
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    };
+    let mut odd = vec![0u64; vertex_count];
     for t in triangles {
-        for k in 0..3 {
-            let (a, b) = (t[k], t[(k + 1) % 3]);
-            start[a.min(b) as usize + 1] += 1;
+        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            odd[a as usize] ^= mix(b);
+            odd[b as usize] ^= mix(a);
+        }
+    }
+    let flagged = |v: u32| odd[v as usize] != 0;
+    let near: Vec<[u32; 3]> = triangles.iter().copied().filter(|t| t.iter().any(|&v| flagged(v))).collect();
+    let mut out = exact_counts(vertex_count, &near, |a, b| flagged(a) || flagged(b));
+    // Every edge use not counted exactly belongs to an edge with no odd endpoint: interior.
+    let counted = out.boundary.len() + 2 * out.interior + out.non_manifold_uses;
+    out.interior += (3 * triangles.len() - counted) / 2;
+    out
+}
+
+/// Exact edge-use counts over `triangles`, for the edges `keep` selects (every triangle using a
+/// kept edge must be in the list): bucket each edge under its smaller vertex (a counting sort),
+/// then count runs in each bucket.
+fn exact_counts(vertex_count: usize, triangles: &[[u32; 3]], keep: impl Fn(u32, u32) -> bool) -> EdgeCounts {
+    let mut end = vec![0u32; vertex_count + 1];
+    for t in triangles {
+        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            if keep(a, b) {
+                end[a.min(b) as usize + 1] += 1;
+            }
         }
     }
     for i in 0..vertex_count {
-        start[i + 1] += start[i];
+        end[i + 1] += end[i];
     }
-    let mut fill = start.clone();
-    let mut entries = vec![0u32; triangles.len() * 3];
+    // After filling, `end[v]` has moved up to where bucket v ends; bucket v starts at `end[v - 1]`.
+    let mut entries = vec![0u32; end[vertex_count] as usize];
     for t in triangles {
-        for k in 0..3 {
-            let (a, b) = (t[k], t[(k + 1) % 3]);
-            let lo = a.min(b) as usize;
-            entries[fill[lo] as usize] = (a.max(b) << 1) | (a < b) as u32;
-            fill[lo] += 1;
+        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            if keep(a, b) {
+                let slot = &mut end[a.min(b) as usize];
+                entries[*slot as usize] = (a.max(b) << 1) | (a < b) as u32;
+                *slot += 1;
+            }
         }
     }
     let mut out = EdgeCounts::default();
+    let mut begin = 0usize;
     for lo in 0..vertex_count {
-        let list = &mut entries[start[lo] as usize..start[lo + 1] as usize];
-        list.sort_unstable_by_key(|e| e >> 1);
+        if end[lo] as usize == begin {
+            continue;
+        }
+        let list = &mut entries[begin..end[lo] as usize];
+        begin = end[lo] as usize;
+        insertion_sort_by_vertex(list);
         let mut i = 0;
         while i < list.len() {
             let hi = list[i] >> 1;
@@ -57,12 +96,29 @@ pub fn count_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> EdgeCounts {
                     out.boundary.push(if forward { [lo, hi] } else { [hi, lo] });
                 }
                 2 => out.interior += 1,
-                _ => out.non_manifold += 1,
+                k => {
+                    out.non_manifold += 1;
+                    out.non_manifold_uses += k;
+                }
             }
             i = j;
         }
     }
     out
+}
+
+/// Buckets hold a handful of entries (about six on a closed mesh): insertion sort beats a general
+/// sort there.
+fn insertion_sort_by_vertex(list: &mut [u32]) {
+    for i in 1..list.len() {
+        let x = list[i];
+        let mut j = i;
+        while j > 0 && list[j - 1] >> 1 > x >> 1 {
+            list[j] = list[j - 1];
+            j -= 1;
+        }
+        list[j] = x;
+    }
 }
 
 /// One closed chain of boundary edges.
@@ -146,7 +202,7 @@ mod tests {
     use super::*;
 
     /// An open cylinder of `n` sides between y=0 and y=h, radius r.
-    pub fn tube(n: u32, r: f32, h: f32) -> (Vec<Vec3>, Vec<[u32; 3]>) {
+    pub(crate) fn tube(n: u32, r: f32, h: f32) -> (Vec<Vec3>, Vec<[u32; 3]>) {
         let mut p = Vec::new();
         for ring in 0..2 {
             for i in 0..n {
@@ -196,6 +252,31 @@ mod tests {
         assert_eq!(c.non_manifold, 1);
         assert_eq!(c.interior, 0);
         assert_eq!(c.boundary.len(), 6);
+    }
+
+    #[test]
+    fn the_fast_count_agrees_with_the_exact_one() {
+        // A subdivided tube with a fin glued on: boundary, interior and non-manifold edges.
+        let (mut p, mut t) = tube(16, 1.0, 3.0);
+        for _ in 0..3 {
+            let s = crate::geom::subdivide(&p, &t);
+            p = s.0;
+            t = s.1;
+        }
+        // A third face on an interior edge (a fin), and a lone face on a boundary edge.
+        let [_, m0, m2] = t[0];
+        t.push([m0, m2, p.len() as u32]);
+        p.push(Vec3::new(5.0, 0.0, 0.0));
+        let fast = count_edges(p.len(), &t);
+        let exact = exact_counts(p.len(), &t, |_, _| true);
+        let mut fb = fast.boundary.clone();
+        let mut eb = exact.boundary.clone();
+        fb.sort();
+        eb.sort();
+        assert_eq!(fb, eb);
+        assert_eq!(fast.interior, exact.interior);
+        assert_eq!(fast.non_manifold, 1);
+        assert_eq!(exact.non_manifold, 1);
     }
 
     #[test]

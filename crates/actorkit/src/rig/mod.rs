@@ -188,11 +188,15 @@ struct Link {
 /// Rigs a model. Fails only on input it cannot use (no body, an unknown `--root` name, a bad
 /// height); everything else it notices becomes a warning in the rig.
 pub fn rig(model: &Model, opts: &RigOptions) -> Result<Rig> {
+    rig_owned(model.clone(), opts)
+}
+
+/// [`rig`] for a model the caller hands over (no copy: the rig keeps it).
+pub fn rig_owned(mut model: Model, opts: &RigOptions) -> Result<Rig> {
     let profile = opts.profile.clone().unwrap_or_else(Profile::human);
     if model.parts.is_empty() {
         return Err(Error::Input("the model has no parts".into()));
     }
-    let mut model = model.clone();
     let mut geo = analyse(&model);
     let scenery = find_scenery(&geo);
     if scenery.iter().all(|s| *s) {
