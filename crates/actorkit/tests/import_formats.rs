@@ -62,7 +62,10 @@ fn obj_groups_faces_and_materials() {
     assert_eq!(m.parts[0].triangles.len(), 2, "a quad is fanned into two triangles");
     assert_eq!(m.parts[0].color, Some([1.0, 0.0, 0.0]));
     assert_eq!(m.parts[1].name, "second part");
-    assert_eq!(m.parts[1].positions, vec![Vec3::new(5.0, 0.0, 0.0), Vec3::new(6.0, 0.0, 0.0), Vec3::new(6.0, 1.0, 0.0)]);
+    assert_eq!(
+        m.parts[1].positions,
+        vec![Vec3::new(5.0, 0.0, 0.0), Vec3::new(6.0, 0.0, 0.0), Vec3::new(6.0, 1.0, 0.0)]
+    );
 }
 
 #[test]
@@ -70,7 +73,15 @@ fn tidy_welds_seams_and_splits_pieces() {
     // Two separate triangles in one object, the first with a duplicated (seam) vertex.
     let o = RawObject {
         name: "feet".into(),
-        positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::X, Vec3::new(5.0, 0.0, 0.0), Vec3::new(6.0, 0.0, 0.0), Vec3::new(5.0, 1.0, 0.0)],
+        positions: vec![
+            Vec3::ZERO,
+            Vec3::X,
+            Vec3::Y,
+            Vec3::X,
+            Vec3::new(5.0, 0.0, 0.0),
+            Vec3::new(6.0, 0.0, 0.0),
+            Vec3::new(5.0, 1.0, 0.0),
+        ],
         triangles: vec![[0, 1, 2], [1, 3, 2], [4, 5, 6]],
         ..Default::default()
     };
@@ -86,7 +97,8 @@ fn tidy_welds_seams_and_splits_pieces() {
 
 #[test]
 fn the_3ds_keyframer_gives_parent_hints() {
-    let Some(bytes) = std::fs::read(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/assets/3ds/knight.3ds")).ok() else {
+    let Some(bytes) = std::fs::read(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/assets/3ds/knight.3ds")).ok()
+    else {
         if std::env::var("CI").as_deref() == Ok("true") {
             panic!("knight.3ds missing under CI");
         }

@@ -105,6 +105,17 @@ impl<'a> Reader<'a> {
         }
         Ok(Chunk { id, start: at, data: at + 6, end })
     }
+    /// The u16 element count that starts chunk `c`, checked against the bytes the chunk holds
+    /// (`size` bytes per element) before anything is allocated for it.
+    fn count(&self, c: Chunk, size: usize, what: &str) -> Result<usize> {
+        let n = self.u16(c.data, c.end, &format!("the {what} count"))? as usize;
+        let need = 2 + n * size;
+        if c.data + need > c.end {
+            let msg = format!("{what} count {n} needs {need} bytes but chunk 0x{:04X} holds {}", c.id, c.end - c.data);
+            return Err(Error::format(FMT, msg).at(c.start as u64));
+        }
+        Ok(n)
+    }
     /// The sub-chunks laid between `from` and `end`.
     fn children(&self, from: usize, end: usize) -> Result<Vec<Chunk>> {
         let mut out = Vec::new();
@@ -233,15 +244,7 @@ fn read_trimesh(r: &Reader, mesh: Chunk, name: &str) -> Result<RawObject> {
     for c in r.children(mesh.data, mesh.end)? {
         match c.id {
             POINTS => {
-                let n = r.u16(c.data, c.end, "the vertex count")? as usize;
-                let need = 2 + n * 12;
-                if c.data + need > c.end {
-                    return Err(Error::format(
-                        FMT,
-                        format!("vertex count {n} needs {need} bytes but chunk 0x4110 holds {}", c.end - c.data),
-                    )
-                    .at(c.start as u64));
-                }
+                let n = r.count(c, 12, "vertex")?;
                 obj.positions.reserve(n);
                 for i in 0..n {
                     let at = c.data + 2 + i * 12;
@@ -253,15 +256,8 @@ fn read_trimesh(r: &Reader, mesh: Chunk, name: &str) -> Result<RawObject> {
                 }
             }
             FACES => {
-                let n = r.u16(c.data, c.end, "the face count")? as usize;
+                let n = r.count(c, 8, "face")?;
                 let need = 2 + n * 8;
-                if c.data + need > c.end {
-                    return Err(Error::format(
-                        FMT,
-                        format!("face count {n} needs {need} bytes but chunk 0x4120 holds {}", c.end - c.data),
-                    )
-                    .at(c.start as u64));
-                }
                 obj.triangles.reserve(n);
                 for i in 0..n {
                     let at = c.data + 2 + i * 8;
@@ -279,12 +275,7 @@ fn read_trimesh(r: &Reader, mesh: Chunk, name: &str) -> Result<RawObject> {
                 }
             }
             UVS => {
-                let n = r.u16(c.data, c.end, "the UV count")? as usize;
-                if c.data + 2 + n * 8 > c.end {
-                    return Err(
-                        Error::format(FMT, format!("UV count {n} is more than chunk 0x4140 holds")).at(c.start as u64)
-                    );
-                }
+                r.count(c, 8, "UV")?;
             }
             LOCAL_AXES => {
                 if c.end - c.data < 48 {
