@@ -841,7 +841,7 @@ fn neighbours(i: usize, links: &[Link]) -> Vec<usize> {
 /// touches when removing it leaves its other neighbours connected to that host, and either
 ///  - most of it lies inside the host (eyes in a head), or on it (glasses: half its surface within
 ///    the contact tolerance), or
-///  - it is a leaf whose contact spans most of its size (a crest of hair along the scalp), or
+///  - it is a thin leaf whose contact spans most of its size (a crest of hair along the scalp), or
 ///  - it is a small leaf pushed into its host (fangs in a head).
 /// The last two never apply to parts on the body's core (the chunk with most links): what is
 /// attached to the chest is a limb unless it lies on or in it (the legs of an insect stay legs).
@@ -858,7 +858,9 @@ fn find_accessories(
     let touch = |l: &Link| {
         l.contact.as_ref().is_none_or(|c| c.gap <= 0.02 * geo[l.a].bounds.diagonal().min(geo[l.b].bounds.diagonal()))
     };
-    let core = body.iter().copied().max_by_key(|&i| neighbours(i, links).len());
+    let core = body.iter().copied().max_by(|&a, &b| {
+        neighbours(a, links).len().cmp(&neighbours(b, links).len()).then(geo[a].area.total_cmp(&geo[b].area))
+    });
     let mut host: Vec<Option<usize>> = vec![None; n];
     let mut order: Vec<usize> = body
         .iter()
@@ -893,8 +895,14 @@ fn find_accessories(
             let diag = geo[i].bounds.diagonal();
             let contained = c.inside[k] >= 0.8;
             let covered = c.share[k] >= 0.5;
-            let sits =
-                leaf && touch(l) && c.extent[k] >= 0.6 * diag && geo[i].area < 0.7 * geo[h].area && Some(h) != core;
+            let size = geo[i].bounds.size();
+            let thin = size.min_element() < 0.25 * size.max_element();
+            let sits = leaf
+                && thin
+                && touch(l)
+                && c.extent[k] >= 0.6 * diag
+                && geo[i].area < 0.7 * geo[h].area
+                && Some(h) != core;
             let detail = leaf
                 && touch(l)
                 && c.inside[k] > 0.0
