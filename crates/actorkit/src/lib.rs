@@ -9,6 +9,7 @@ pub mod geom;
 pub mod import;
 pub mod mannequin;
 pub mod model;
+pub mod pose;
 pub mod rig;
 
 pub use error::{Error, Result};

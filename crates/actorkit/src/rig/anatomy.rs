@@ -81,6 +81,89 @@ fn is_zero(v: &f32) -> bool {
     *v == 0.0
 }
 
+/// Which of a joint's three axes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Axis {
+    Bend,
+    Askew,
+    Roll,
+}
+
+impl Axis {
+    pub const ALL: [Axis; 3] = [Axis::Bend, Axis::Askew, Axis::Roll];
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Axis::Bend => "bend",
+            Axis::Askew => "askew",
+            Axis::Roll => "roll",
+        }
+    }
+}
+
+impl Limits {
+    /// The range of an axis in radians relative to neutral; a locked axis is [0, 0].
+    pub fn range(&self, axis: Axis) -> [f32; 2] {
+        let (r, zero) = match axis {
+            Axis::Bend => (self.bend, self.bend_zero),
+            Axis::Askew => (self.askew, 0.0),
+            Axis::Roll => (self.roll, 0.0),
+        };
+        match r {
+            Some([lo, hi]) => [(lo - zero).to_radians(), (hi - zero).to_radians()],
+            None => [0.0, 0.0],
+        }
+    }
+
+    /// Clamps angles into the limits; returns the clamped angles and the axes that moved.
+    pub fn clamp(&self, a: Angles) -> (Angles, Vec<Axis>) {
+        let mut out = a;
+        let mut moved = Vec::new();
+        for axis in Axis::ALL {
+            let [lo, hi] = self.range(axis);
+            let v = out.get(axis);
+            let c = v.clamp(lo, hi);
+            if (c - v).abs() > 1e-6 {
+                moved.push(axis);
+            }
+            out.set(axis, c);
+        }
+        (out, moved)
+    }
+
+    /// How far (radians) the angles lie outside the limits, at the worst axis (0 inside).
+    pub fn excess(&self, a: Angles) -> f32 {
+        Axis::ALL
+            .iter()
+            .map(|&axis| {
+                let [lo, hi] = self.range(axis);
+                let v = a.get(axis);
+                (lo - v).max(v - hi).max(0.0)
+            })
+            .fold(0.0, f32::max)
+    }
+}
+
+impl Angles {
+    pub fn get(&self, axis: Axis) -> f32 {
+        match axis {
+            Axis::Bend => self.bend,
+            Axis::Askew => self.askew,
+            Axis::Roll => self.roll,
+        }
+    }
+    pub fn set(&mut self, axis: Axis, v: f32) {
+        match axis {
+            Axis::Bend => self.bend = v,
+            Axis::Askew => self.askew = v,
+            Axis::Roll => self.roll = v,
+        }
+    }
+    /// Per-axis linear interpolation (the paper's Eq. 2).
+    pub fn lerp(self, b: Angles, t: f32) -> Angles {
+        Angles { bend: self.bend + (b.bend - self.bend) * t, askew: self.askew + (b.askew - self.askew) * t, roll: self.roll + (b.roll - self.roll) * t }
+    }
+}
+
 /// A limit table keyed by joint kind, loaded from JSON.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -202,6 +285,22 @@ impl Frame {
         let a_outer = if a_inner.cos() < 1e-4 { 0.0 } else { v.dot(outer.cross(n)).atan2(v.dot(n)) };
         let (bend, askew) = if self.bend_first { (a_outer, a_inner) } else { (a_inner, a_outer) };
         Angles { bend, askew, roll: 0.0 }
+    }
+
+    /// The angles of a rotation from neutral (inverse of [`Frame::rotation`]): the swing that
+    /// carries the neutral bone `n` where `q` carries it, then the twist left about the bone.
+    pub fn angles_of(&self, n: Vec3, q: Quat) -> Angles {
+        let mut a = self.angles_to(n, q * n);
+        let swing = self.rotation(a);
+        let twist = swing.inverse() * q;
+        let axis = self.roll.normalize_or_zero();
+        a.roll = 2.0 * glam::Vec3::new(twist.x, twist.y, twist.z).dot(axis).atan2(twist.w);
+        if a.roll > std::f32::consts::PI {
+            a.roll -= std::f32::consts::TAU;
+        } else if a.roll < -std::f32::consts::PI {
+            a.roll += std::f32::consts::TAU;
+        }
+        a
     }
 }
 

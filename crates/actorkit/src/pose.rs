@@ -1,0 +1,169 @@
+//! Pose: anatomical angles → joint transforms (forward kinematics).
+//!
+//! A pose is the root's world position and one set of anatomical angles per joint (from neutral).
+//! Joint nodes are at rest in the bind pose with identity rotation, so the local rotation a node
+//! gets (what glTF and BVH store) is `L = W_p · Q(angles) · Q(rest)⁻¹ · W_p⁻¹`, with `W_p` the
+//! parent's neutral→bind rotation: at the rest angles it is the identity.
+
+use crate::rig::anatomy::{Angles, Frame, JointKind, Limits, Side};
+use crate::rig::Rig;
+use glam::{Quat, Vec3};
+
+/// Root position (world) and per-joint anatomical angles (radians from neutral).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pose {
+    pub root: Vec3,
+    pub angles: Vec<Angles>,
+}
+
+/// A joint's world transform relative to the bind pose: a bind-space point `p` of the part this
+/// joint moves lands at `pos + rot · (p − bind position)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Transform {
+    pub pos: Vec3,
+    pub rot: Quat,
+}
+
+/// What forward kinematics needs of each joint, precomputed from the rig.
+#[derive(Debug, Clone)]
+pub struct Body {
+    pub names: Vec<String>,
+    pub kinds: Vec<JointKind>,
+    pub sides: Vec<Side>,
+    pub parent: Vec<Option<usize>>,
+    /// Bind position (world) and offset from the parent's bind position.
+    pub bind: Vec<Vec3>,
+    pub offset: Vec<Vec3>,
+    pub frames: Vec<Frame>,
+    pub limits: Vec<Limits>,
+    pub rest: Vec<Angles>,
+    /// `L = pre · Q(angles) · post`.
+    pre: Vec<Quat>,
+    post: Vec<Quat>,
+    /// The neutral bone direction of each joint (what `rest` angles turn onto the bind bone).
+    pub bone: Vec<Vec3>,
+}
+
+impl Body {
+    pub fn new(rig: &Rig) -> Body {
+        let j = &rig.skeleton.joints;
+        let parent_rest = |i: usize| j[i].parent.map(|p| j[p].rest_world).unwrap_or(Quat::IDENTITY);
+        Body {
+            names: j.iter().map(|x| x.name.clone()).collect(),
+            kinds: j.iter().map(|x| x.kind).collect(),
+            sides: j.iter().map(|x| x.side).collect(),
+            parent: j.iter().map(|x| x.parent).collect(),
+            bind: j.iter().map(|x| x.position).collect(),
+            offset: j.iter().map(|x| x.parent.map(|p| x.position - j[p].position).unwrap_or(x.position)).collect(),
+            frames: j.iter().map(|x| x.frame).collect(),
+            limits: j.iter().map(|x| x.limits).collect(),
+            rest: j.iter().map(|x| x.rest).collect(),
+            pre: (0..j.len()).map(parent_rest).collect(),
+            post: (0..j.len()).map(|i| (parent_rest(i) * j[i].frame.rotation(j[i].rest)).inverse()).collect(),
+            bone: j.iter().map(|x| x.frame.bone(x.kind, x.side)).collect(),
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.names.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.names.is_empty()
+    }
+
+    pub fn find(&self, name: &str) -> Option<usize> {
+        self.names.iter().position(|n| n == name)
+    }
+
+    /// The bind pose.
+    pub fn rest_pose(&self) -> Pose {
+        Pose { root: self.bind[0], angles: self.rest.clone() }
+    }
+
+    /// A node's local rotation for the given angles (identity at the rest angles).
+    pub fn local(&self, j: usize, a: Angles) -> Quat {
+        (self.pre[j] * self.frames[j].rotation(a) * self.post[j]).normalize()
+    }
+
+    /// The angles that give a node the local rotation `l` (inverse of [`Body::local`]).
+    pub fn angles_of_local(&self, j: usize, l: Quat) -> Angles {
+        let q = self.pre[j].inverse() * l * self.post[j].inverse();
+        self.frames[j].angles_of(self.frames[j].roll, q.normalize())
+    }
+
+    /// World transforms of every joint (parents come first in the arrays).
+    pub fn fk(&self, pose: &Pose) -> Vec<Transform> {
+        let mut out: Vec<Transform> = Vec::with_capacity(self.len());
+        for j in 0..self.len() {
+            let l = self.local(j, pose.angles[j]);
+            let t = match self.parent[j] {
+                None => Transform { pos: pose.root, rot: l },
+                Some(p) => {
+                    let up = out[p];
+                    Transform { pos: up.pos + up.rot * self.offset[j], rot: up.rot * l }
+                }
+            };
+            out.push(t);
+        }
+        out
+    }
+
+    /// Where a bind-space point moved by joint `j` lands.
+    pub fn place(&self, t: &[Transform], j: usize, bind_point: Vec3) -> Vec3 {
+        t[j].pos + t[j].rot * (bind_point - self.bind[j])
+    }
+
+    /// Clamps every joint's angles into its limits; returns the clamped pose and what moved.
+    pub fn clamp(&self, pose: &Pose) -> (Pose, Vec<(usize, crate::rig::anatomy::Axis)>) {
+        let mut out = pose.clone();
+        let mut moved = Vec::new();
+        for j in 1..self.len() {
+            let (a, axes) = self.limits[j].clamp(pose.angles[j]);
+            out.angles[j] = a;
+            moved.extend(axes.into_iter().map(|x| (j, x)));
+        }
+        (out, moved)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::import::{import, Format};
+
+    fn mannequin() -> Rig {
+        let m = import(Format::Tds, &crate::mannequin::tds_bytes(), &|_| None).unwrap();
+        crate::rig::rig(&m, &Default::default()).unwrap()
+    }
+
+    #[test]
+    fn the_rest_pose_is_the_bind_pose() {
+        let rig = mannequin();
+        let b = Body::new(&rig);
+        let t = b.fk(&b.rest_pose());
+        for j in 0..b.len() {
+            assert!(t[j].pos.distance(b.bind[j]) < 1e-5, "{}", b.names[j]);
+            assert!(t[j].rot.angle_between(Quat::IDENTITY) < 1e-4, "{}", b.names[j]);
+        }
+    }
+
+    #[test]
+    fn arms_down_is_zero_askew_and_a_bent_knee_moves_the_foot_back() {
+        let rig = mannequin();
+        let b = Body::new(&rig);
+        let mut pose = b.rest_pose();
+        let (sh, el, kn, an) = (b.find("shoulder_l").unwrap(), b.find("elbow_l").unwrap(), b.find("knee_l").unwrap(), b.find("ankle_l").unwrap());
+        pose.angles[sh] = Angles::default();
+        let t = b.fk(&pose);
+        // Arm hanging: the elbow is straight below the shoulder, 0.313 m down.
+        assert!(t[el].pos.distance(b.bind[sh] - Vec3::Y * 0.313) < 1e-4, "{}", t[el].pos);
+        pose.angles[kn].bend = 90f32.to_radians();
+        let t = b.fk(&pose);
+        let knee = t[kn].pos;
+        assert!((t[an].pos - knee).normalize().distance(-Vec3::Z) < 1e-3, "the shank points back: {}", t[an].pos - knee);
+        // Angles survive a trip through local rotations.
+        let a = Angles { bend: 0.4, askew: 0.2, roll: -0.3 };
+        let back = b.angles_of_local(sh, b.local(sh, a));
+        assert!((back.bend - a.bend).abs() < 1e-4 && (back.askew - a.askew).abs() < 1e-4 && (back.roll - a.roll).abs() < 1e-4, "{back:?}");
+    }
+}
