@@ -3,6 +3,7 @@
 //! Pure data in, data out: no file system, no clock. Stages (see ARCHITECTURE.md):
 //! [`import`] bytes → [`Model`]; [`rig`] Model → [`Rig`]; [`export`] Rig → glTF bytes.
 
+pub mod clip;
 pub mod error;
 pub mod export;
 pub mod geom;
