@@ -170,7 +170,11 @@ impl Clip {
                 out
             })
             .collect();
-        let root = Vec3::new(eval(&|i| self.keys[i].pose.root.x), eval(&|i| self.keys[i].pose.root.y), eval(&|i| self.keys[i].pose.root.z));
+        let root = Vec3::new(
+            eval(&|i| self.keys[i].pose.root.x),
+            eval(&|i| self.keys[i].pose.root.y),
+            eval(&|i| self.keys[i].pose.root.z),
+        );
         Pose { root, angles }
     }
 }

@@ -10,6 +10,7 @@ pub mod geom;
 pub mod import;
 pub mod mannequin;
 pub mod model;
+pub mod motion;
 pub mod pose;
 pub mod rig;
 

@@ -42,6 +42,8 @@ pub struct Body {
     post: Vec<Quat>,
     /// The neutral bone direction of each joint (what `rest` angles turn onto the bind bone).
     pub bone: Vec<Vec3>,
+    /// Each joint's neutral → bind rotation.
+    pub rest_world: Vec<Quat>,
 }
 
 impl Body {
@@ -61,6 +63,7 @@ impl Body {
             pre: (0..j.len()).map(parent_rest).collect(),
             post: (0..j.len()).map(|i| (parent_rest(i) * j[i].frame.rotation(j[i].rest)).inverse()).collect(),
             bone: j.iter().map(|x| x.frame.bone(x.kind, x.side)).collect(),
+            rest_world: j.iter().map(|x| x.rest_world).collect(),
         }
     }
 
@@ -108,6 +111,11 @@ impl Body {
         out
     }
 
+    /// The rotation that maps joint `j`'s neutral axes to world in a posed skeleton.
+    pub fn neutral(&self, t: &[Transform], j: usize) -> Quat {
+        t[j].rot * self.rest_world[j]
+    }
+
     /// Where a bind-space point moved by joint `j` lands.
     pub fn place(&self, t: &[Transform], j: usize, bind_point: Vec3) -> Vec3 {
         t[j].pos + t[j].rot * (bind_point - self.bind[j])
@@ -152,7 +160,12 @@ mod tests {
         let rig = mannequin();
         let b = Body::new(&rig);
         let mut pose = b.rest_pose();
-        let (sh, el, kn, an) = (b.find("shoulder_l").unwrap(), b.find("elbow_l").unwrap(), b.find("knee_l").unwrap(), b.find("ankle_l").unwrap());
+        let (sh, el, kn, an) = (
+            b.find("shoulder_l").unwrap(),
+            b.find("elbow_l").unwrap(),
+            b.find("knee_l").unwrap(),
+            b.find("ankle_l").unwrap(),
+        );
         pose.angles[sh] = Angles::default();
         let t = b.fk(&pose);
         // Arm hanging: the elbow is straight below the shoulder, 0.313 m down.
@@ -160,10 +173,19 @@ mod tests {
         pose.angles[kn].bend = 90f32.to_radians();
         let t = b.fk(&pose);
         let knee = t[kn].pos;
-        assert!((t[an].pos - knee).normalize().distance(-Vec3::Z) < 1e-3, "the shank points back: {}", t[an].pos - knee);
+        assert!(
+            (t[an].pos - knee).normalize().distance(-Vec3::Z) < 1e-3,
+            "the shank points back: {}",
+            t[an].pos - knee
+        );
         // Angles survive a trip through local rotations.
         let a = Angles { bend: 0.4, askew: 0.2, roll: -0.3 };
         let back = b.angles_of_local(sh, b.local(sh, a));
-        assert!((back.bend - a.bend).abs() < 1e-4 && (back.askew - a.askew).abs() < 1e-4 && (back.roll - a.roll).abs() < 1e-4, "{back:?}");
+        assert!(
+            (back.bend - a.bend).abs() < 1e-4
+                && (back.askew - a.askew).abs() < 1e-4
+                && (back.roll - a.roll).abs() < 1e-4,
+            "{back:?}"
+        );
     }
 }

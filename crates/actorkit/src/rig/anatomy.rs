@@ -160,7 +160,11 @@ impl Angles {
     }
     /// Per-axis linear interpolation (the paper's Eq. 2).
     pub fn lerp(self, b: Angles, t: f32) -> Angles {
-        Angles { bend: self.bend + (b.bend - self.bend) * t, askew: self.askew + (b.askew - self.askew) * t, roll: self.roll + (b.roll - self.roll) * t }
+        Angles {
+            bend: self.bend + (b.bend - self.bend) * t,
+            askew: self.askew + (b.askew - self.askew) * t,
+            roll: self.roll + (b.roll - self.roll) * t,
+        }
     }
 }
 

@@ -1,0 +1,152 @@
+//! Bake: a clip (keys) → one pose per frame, with the root's travel taken from the planted feet.
+//!
+//! Between two frames, the foot that has been planted longest pivots on its lowest sole point
+//! (heel, then toe: rolling, not sliding) and the root moves so that point stays put — the
+//! paper's "root moves with the stance foot". With no foot down (a run's flight) the root keeps
+//! the keys' travel and follows a ballistic arc. A second planted foot is held where it is by the leg
+//! solver (foot locking), so edits that change the legs never make a foot slide.
+
+use super::body::{set_foot, solve_leg, Humanoid};
+use crate::clip::Clip;
+use crate::pose::{Body, Pose};
+use glam::Vec3;
+
+/// A clip as played: one pose per frame, and which feet are planted.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Baked {
+    pub name: String,
+    pub fps: f32,
+    pub poses: Vec<Pose>,
+    pub contact: Vec<[bool; 2]>,
+}
+
+impl Baked {
+    pub fn frames(&self) -> usize {
+        self.poses.len()
+    }
+}
+
+const G: f32 = 9.81;
+
+/// Sole points (heel, toe) of each foot, world, for a pose.
+pub fn soles(h: &Humanoid, pose: &Pose) -> [[Vec3; 2]; 2] {
+    let t = h.body.fk(pose);
+    [0, 1].map(|k| {
+        let leg = &h.legs[k];
+        [h.body.place(&t, leg.sole_joint, leg.heel), h.body.place(&t, leg.sole_joint, leg.toe)]
+    })
+}
+
+/// Bakes a clip. `h` is needed for planted clips (gaits); without it the keys' root is used.
+pub fn bake(body: &Body, h: Option<&Humanoid>, clip: &Clip) -> Baked {
+    let last = clip.last_frame() as usize;
+    let mut poses: Vec<Pose> = (0..=last).map(|f| clip.sample(body, f as f32)).collect();
+    let contact: Vec<[bool; 2]> = (0..=last).map(|f| clip.contact(f as f32)).collect();
+    let name = clip.name.clone();
+    let Some(h) = h.filter(|_| clip.planted) else {
+        return Baked { name, fps: clip.fps, poses, contact };
+    };
+    // Sole points with the root at the origin: where the feet are relative to the root.
+    let rel: Vec<[[Vec3; 2]; 2]> = poses
+        .iter()
+        .map(|p| {
+            let mut q = p.clone();
+            q.root = Vec3::ZERO;
+            soles(h, &q)
+        })
+        .collect();
+    let mut planted_for = [0usize; 2];
+    let mut root = vec![poses[0].root; last + 1];
+    for f in 1..=last {
+        for k in 0..2 {
+            planted_for[k] = if contact[f - 1][k] { planted_for[k] + 1 } else { 0 };
+        }
+        let both = |k: usize| contact[f - 1][k] && contact[f][k];
+        let pivot = match (both(0), both(1)) {
+            (true, true) => Some(if planted_for[0] >= planted_for[1] { 0 } else { 1 }),
+            (true, false) => Some(0),
+            (false, true) => Some(1),
+            _ => None,
+        };
+        root[f] = match pivot {
+            Some(k) => {
+                // The sole point lowest now is the one the foot rolls on.
+                let i = if rel[f][k][0].y <= rel[f][k][1].y { 0 } else { 1 };
+                let d = rel[f - 1][k][i] - rel[f][k][i];
+                root[f - 1] + Vec3::new(d.x, 0.0, d.z)
+            }
+            // No foot down: travel as the keys say (a gait's planned flight).
+            None => {
+                let d = poses[f].root - poses[f - 1].root;
+                root[f - 1] + Vec3::new(d.x, 0.0, d.z)
+            }
+        };
+    }
+    // Height: the lowest planted sole point on the ground; ballistic through flights.
+    let ground = h.ground;
+    let planted_y = |f: usize| -> Option<f32> {
+        (0..2)
+            .filter(|&k| contact[f][k])
+            .map(|k| rel[f][k][0].y.min(rel[f][k][1].y))
+            .reduce(f32::min)
+            .map(|low| ground - low)
+    };
+    let mut f = 0;
+    while f <= last {
+        match planted_y(f) {
+            Some(y) => {
+                root[f].y = y;
+                f += 1;
+            }
+            None => {
+                let a = f.checked_sub(1);
+                let mut b = f;
+                while b <= last && planted_y(b).is_none() {
+                    b += 1;
+                }
+                match (a, (b <= last).then_some(b)) {
+                    (Some(a), Some(b)) => {
+                        let (ya, yb) = (root[a].y, planted_y(b).unwrap());
+                        let span = (b - a) as f32 / clip.fps;
+                        for (i, r) in root.iter_mut().enumerate().take(b).skip(f) {
+                            let s = (i - a) as f32 / (b - a) as f32;
+                            r.y = ya + (yb - ya) * s + 0.5 * G * span * span * s * (1.0 - s);
+                        }
+                    }
+                    _ => {
+                        for (i, r) in root.iter_mut().enumerate().take(b).skip(f) {
+                            r.y = poses[i].root.y;
+                        }
+                    }
+                }
+                f = b;
+            }
+        }
+    }
+    for (p, r) in poses.iter_mut().zip(&root) {
+        p.root = *r;
+    }
+    // Foot locking: a planted foot that is not the pivot is held where it was.
+    for f in 1..=last {
+        for k in 0..2 {
+            if !(contact[f - 1][k] && contact[f][k]) {
+                continue;
+            }
+            let before = soles(h, &poses[f - 1])[k];
+            let now = soles(h, &poses[f])[k];
+            let i = if now[0].y <= now[1].y { 0 } else { 1 };
+            let shift = before[i] - now[i];
+            if shift.length() < 1e-5 {
+                continue;
+            }
+            let leg = h.legs[k].clone();
+            let t = h.body.fk(&poses[f]);
+            let end = leg.ankle.map(|a| t[a].pos).unwrap_or(now[0]);
+            let sole_dir = (now[1] - now[0]).normalize_or_zero();
+            solve_leg(h, &mut poses[f], &leg, end + shift);
+            set_foot(h, &mut poses[f], &leg, sole_dir);
+            poses[f] = h.body.clamp(&poses[f]).0;
+        }
+    }
+    Baked { name, fps: clip.fps, poses, contact }
+}

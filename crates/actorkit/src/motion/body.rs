@@ -1,0 +1,159 @@
+//! What the gaits need to know of a humanoid rig: its legs (hip, knee, ankle, the sole points that
+//! touch the ground), arms, spine; and a two-bone leg solver in anatomical angles.
+
+use crate::pose::{Body, Pose};
+use crate::rig::anatomy::{Angles, JointKind, Side};
+use crate::rig::{Rig, Role};
+use crate::{Error, Result};
+use glam::{Quat, Vec3};
+
+#[derive(Debug, Clone)]
+pub struct Leg {
+    pub hip: usize,
+    pub knee: usize,
+    pub ankle: Option<usize>,
+    /// The joint that moves the sole (the ankle, or the knee for a leg without a foot).
+    pub sole_joint: usize,
+    /// Bind positions of the back and front of the sole (heel and toe).
+    pub heel: Vec3,
+    pub toe: Vec3,
+    /// Bind lengths hip → knee and knee → the solver's end point (the ankle, or the heel).
+    pub thigh: f32,
+    pub shank: f32,
+}
+
+impl Leg {
+    /// The solver's end point in bind space: the ankle joint, or the heel of a footless leg.
+    pub fn end_bind(&self, body: &Body) -> Vec3 {
+        self.ankle.map(|a| body.bind[a]).unwrap_or(self.heel)
+    }
+}
+
+#[derive(Debug, Clone)]
+pub struct Arm {
+    pub shoulder: usize,
+    pub elbow: Option<usize>,
+    pub wrist: Option<usize>,
+}
+
+/// A humanoid rig as the gaits see it. Index 0 is left, 1 right.
+#[derive(Debug, Clone)]
+pub struct Humanoid {
+    pub body: Body,
+    pub legs: [Leg; 2],
+    pub arms: [Option<Arm>; 2],
+    pub spine: Vec<usize>,
+    pub neck: Option<usize>,
+    /// Height of the soles in the bind pose (the ground).
+    pub ground: f32,
+    /// Hip height above the ground in the bind pose: the scale of every gait.
+    pub leg_length: f32,
+}
+
+fn find(body: &Body, kind: JointKind, side: Side) -> Option<usize> {
+    (0..body.len()).find(|&j| body.kinds[j] == kind && body.sides[j] == side)
+}
+
+impl Humanoid {
+    /// Reads the legs, arms and spine of a humanoid rig; any other rig gets a clear error.
+    pub fn new(rig: &Rig) -> Result<Humanoid> {
+        let body = Body::new(rig);
+        let no_gait = |why: &str| Error::Input(format!("no gait for this rig: {why}"));
+        if !rig.humanoid {
+            return Err(no_gait("it is not a humanoid (two legs that reach the ground and two arms)"));
+        }
+        let mut legs = Vec::new();
+        for side in [Side::Left, Side::Right] {
+            let hip = find(&body, JointKind::Hip, side).ok_or_else(|| no_gait("a leg has no hip"))?;
+            let knee = find(&body, JointKind::Knee, side).ok_or_else(|| no_gait("a leg is one chunk (no knee)"))?;
+            let ankle = find(&body, JointKind::Ankle, side);
+            let sole_joint = ankle.unwrap_or(knee);
+            // The sole: the lowest points of the parts the sole joint moves (accessories included).
+            let pts: Vec<Vec3> = rig
+                .parts
+                .iter()
+                .enumerate()
+                .filter(|(_, p)| p.role != Role::Scenery && p.joint == Some(sole_joint))
+                .flat_map(|(i, _)| rig.model.parts[i].positions.iter().copied())
+                .collect();
+            if pts.is_empty() {
+                return Err(no_gait("a foot has no geometry"));
+            }
+            let low = pts.iter().map(|p| p.y).fold(f32::INFINITY, f32::min);
+            let sole: Vec<Vec3> = pts.iter().copied().filter(|p| p.y <= low + 0.01 * rig.height).collect();
+            let heel = sole.iter().copied().min_by(|a, b| a.z.total_cmp(&b.z)).unwrap();
+            let toe = sole.iter().copied().max_by(|a, b| a.z.total_cmp(&b.z)).unwrap();
+            // Heel and toe at sole height, under the middle of the foot.
+            let x = (heel.x + toe.x) * 0.5;
+            let (heel, toe) = (Vec3::new(x, low, heel.z), Vec3::new(x, low, toe.z));
+            let end = ankle.map(|a| body.bind[a]).unwrap_or(heel);
+            legs.push(Leg {
+                hip,
+                knee,
+                ankle,
+                sole_joint,
+                heel,
+                toe,
+                thigh: body.bind[knee].distance(body.bind[hip]),
+                shank: end.distance(body.bind[knee]),
+            });
+        }
+        let arms = [Side::Left, Side::Right].map(|side| {
+            find(&body, JointKind::Shoulder, side).map(|shoulder| Arm {
+                shoulder,
+                elbow: find(&body, JointKind::Elbow, side),
+                wrist: find(&body, JointKind::Wrist, side),
+            })
+        });
+        let spine = (0..body.len()).filter(|&j| body.kinds[j] == JointKind::Waist).collect();
+        let neck = find(&body, JointKind::Neck, Side::Center);
+        let ground = legs[0].heel.y.min(legs[1].heel.y);
+        let leg_length = (body.bind[legs[0].hip].y + body.bind[legs[1].hip].y) * 0.5 - ground;
+        let legs: [Leg; 2] = [legs[0].clone(), legs[1].clone()];
+        Ok(Humanoid { body, legs, arms, spine, neck, ground, leg_length })
+    }
+}
+
+/// Turns a leg so that its end point (ankle, or heel) reaches `target`, keeping the knee in the
+/// leg's plane and pointing forward. Sets hip bend/askew (roll 0) and knee bend; the pose's root
+/// and upper body must already be set. If the target is out of reach the leg straightens toward it.
+pub fn solve_leg(h: &Humanoid, pose: &mut Pose, leg: &Leg, target: Vec3) {
+    let b = &h.body;
+    // The hip's parent frame decides the leg's plane: its lateral axis is the knee's hinge.
+    pose.angles[leg.hip] = Angles::default();
+    pose.angles[leg.knee] = Angles::default();
+    let t = b.fk(pose);
+    let parent = b.parent[leg.hip].expect("a hip has a parent");
+    let up = b.neutral(&t, parent);
+    let (lateral, forward) = (up * Vec3::X, up * Vec3::Z);
+    let hip = t[leg.hip].pos;
+    let mut d = target - hip;
+    d -= lateral * d.dot(lateral); // the leg's plane
+    let (l1, l2) = (leg.thigh, leg.shank);
+    let dist = d.length().clamp((l1 - l2).abs() + 1e-4, (l1 + l2) * 0.9999);
+    let dir = d.try_normalize().unwrap_or(-Vec3::Y);
+    let cos_knee = ((l1 * l1 + l2 * l2 - dist * dist) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
+    let flex = std::f32::consts::PI - cos_knee.acos();
+    let cos_hip = ((l1 * l1 + dist * dist - l2 * l2) / (2.0 * l1 * dist)).clamp(-1.0, 1.0);
+    let alpha = cos_hip.acos();
+    // The thigh leans from the hip→target line toward the front, so the knee bends backward.
+    let a = Quat::from_axis_angle(lateral, alpha) * dir;
+    let bq = Quat::from_axis_angle(lateral, -alpha) * dir;
+    let thigh = if a.dot(forward) >= bq.dot(forward) { a } else { bq };
+    let local = up.inverse() * thigh;
+    let hip_angles = b.frames[leg.hip].angles_to(b.bone[leg.hip], local);
+    pose.angles[leg.hip] = Angles { roll: 0.0, ..hip_angles };
+    pose.angles[leg.knee] = Angles { bend: flex, askew: 0.0, roll: 0.0 };
+}
+
+/// Sets the ankle so that the sole points along `sole_dir` (world). No-op for a leg without ankle.
+pub fn set_foot(h: &Humanoid, pose: &mut Pose, leg: &Leg, sole_dir: Vec3) {
+    let Some(ankle) = leg.ankle else { return };
+    let b = &h.body;
+    let t = b.fk(pose);
+    let parent = b.parent[ankle].expect("an ankle has a parent");
+    let up = b.neutral(&t, parent);
+    let local = up.inverse() * sole_dir;
+    let a = b.frames[ankle].angles_to(b.bone[ankle], local);
+    pose.angles[ankle] = Angles { bend: a.bend, askew: 0.0, roll: 0.0 };
+}

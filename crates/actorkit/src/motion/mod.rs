@@ -1,0 +1,6 @@
+//! Motion: gaits synthesised for a rig, baked with planted feet, edited, measured.
+
+pub mod bake;
+pub mod body;
+pub mod gait;
+pub mod measure;
