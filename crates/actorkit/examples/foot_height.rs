@@ -5,7 +5,10 @@ use actorkit::motion::{
     gait,
 };
 fn main() {
-    let model = import(Format::Tds, &actorkit::mannequin::tds_bytes(), &|_| None).unwrap();
+    let model = match std::env::var("MODEL") {
+        Ok(p) => import(Format::from_file_name(&p).unwrap(), &std::fs::read(&p).unwrap(), &|_| None).unwrap(),
+        Err(_) => import(Format::Tds, &actorkit::mannequin::tds_bytes(), &|_| None).unwrap(),
+    };
     let rig = actorkit::rig::rig(&model, &Default::default()).unwrap();
     let h = Humanoid::new(&rig).unwrap();
     let g = gait::Gait::parse(&std::env::args().nth(1).unwrap_or("walk".into())).unwrap();

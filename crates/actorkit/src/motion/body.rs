@@ -118,6 +118,22 @@ impl Humanoid {
 /// leg's plane and pointing forward. Sets hip bend/askew (roll 0) and knee bend; the pose's root
 /// and upper body must already be set. If the target is out of reach the leg straightens toward it.
 pub fn solve_leg(h: &Humanoid, pose: &mut Pose, leg: &Leg, target: Vec3) {
+    // The analytic solve treats thigh and shank as straight bones; chunks between them (a shin
+    // guard) can put the end point off that line, so correct the aim a few times.
+    let mut aim = target;
+    for _ in 0..4 {
+        solve_leg_once(h, pose, leg, aim);
+        let t = h.body.fk(pose);
+        let got = leg.ankle.map(|a| t[a].pos).unwrap_or_else(|| h.body.place(&t, leg.sole_joint, leg.heel));
+        let miss = target - got;
+        if miss.length() < 1e-4 * h.leg_length {
+            break;
+        }
+        aim += miss;
+    }
+}
+
+fn solve_leg_once(h: &Humanoid, pose: &mut Pose, leg: &Leg, target: Vec3) {
     let b = &h.body;
     // The hip's parent frame decides the leg's plane: its lateral axis is the knee's hinge.
     pose.angles[leg.hip] = Angles::default();
@@ -127,7 +143,13 @@ pub fn solve_leg(h: &Humanoid, pose: &mut Pose, leg: &Leg, target: Vec3) {
     let up = b.neutral(&t, parent);
     let (lateral, forward) = (up * Vec3::X, up * Vec3::Z);
     let hip = t[leg.hip].pos;
-    let mut d = target - hip;
+    // Swing the leg's plane sideways about the forward axis until it holds the target (askew).
+    let down = lateral.cross(forward);
+    let raw = target - hip;
+    let side = raw.dot(lateral).atan2(raw.dot(down).max(1e-6));
+    let tilt = Quat::from_axis_angle(forward, side);
+    let lateral = tilt * lateral;
+    let mut d = raw;
     d -= lateral * d.dot(lateral); // the leg's plane
     let (l1, l2) = (leg.thigh, leg.shank);
     let dist = d.length().clamp((l1 - l2).abs() + 1e-4, (l1 + l2) * 0.9999);
@@ -154,6 +176,9 @@ pub fn set_foot(h: &Humanoid, pose: &mut Pose, leg: &Leg, sole_dir: Vec3) {
     let parent = b.parent[ankle].expect("an ankle has a parent");
     let up = b.neutral(&t, parent);
     let local = up.inverse() * sole_dir;
-    let a = b.frames[ankle].angles_to(b.bone[ankle], local);
+    // The sole's own line (heel → toe) in the ankle's neutral frame: a foot's modelled axis need
+    // not be its sole.
+    let sole = (b.rest_world[ankle].inverse() * (leg.toe - leg.heel)).normalize_or_zero();
+    let a = b.frames[ankle].angles_to(sole, local);
     pose.angles[ankle] = Angles { bend: a.bend, askew: 0.0, roll: 0.0 };
 }

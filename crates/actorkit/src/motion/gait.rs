@@ -152,6 +152,13 @@ fn pitch(p: f32) -> Quat {
     Quat::from_rotation_x(-p)
 }
 
+/// Heel-strike and toe-off pitch (radians), capped so that rolling over a long foot (a robot's)
+/// lifts the ankle no more than a tenth of the leg.
+fn rockers(spec: &Spec, foot_len: f32, leg: f32) -> (f32, f32) {
+    let cap = (0.1 * leg / foot_len.max(1e-6)).min(1.0).asin();
+    (spec.heel_strike.to_radians().min(cap), spec.toe_off.to_radians().min(cap))
+}
+
 /// The clip of a gait on a humanoid rig.
 pub fn synthesize(h: &Humanoid, gait: Gait, o: &Options) -> Result<Clip> {
     if !(o.fps.is_finite() && o.fps > 0.0 && o.seconds.is_finite() && o.seconds > 0.0 && o.key_every >= 1) {
@@ -230,15 +237,6 @@ fn place_foot(h: &Humanoid, pose: &mut Pose, leg: &Leg, pivot: Vec3, p: f32, hee
         let t = h.body.fk(pose);
         let sole = t[leg.sole_joint].rot * (leg.toe - leg.heel);
         let achieved = sole.y.atan2(Vec3::new(sole.x, 0.0, sole.z).length());
-        if std::env::var_os("GAIT_DEBUG").is_some() {
-            let toe = h.body.place(&t, leg.sole_joint, leg.toe);
-            let heel = h.body.place(&t, leg.sole_joint, leg.heel);
-            eprintln!(
-                "place p {:.1} achieved {:.1} heel_pivot {heel_pivot} pivot {pivot} toe {toe} heel {heel}",
-                p.to_degrees(),
-                achieved.to_degrees()
-            );
-        }
         if (achieved - p).abs() < 0.2f32.to_radians() {
             return;
         }
@@ -309,7 +307,7 @@ fn stepping(h: &Humanoid, gait: Gait, o: &Options) -> Result<Clip> {
             let finite = s.land.is_finite() && s.lift.is_finite();
             let u = if finite { (t - s.land) / (s.lift - s.land) } else { 0.5 };
             let foot_len = leg.toe.z - leg.heel.z;
-            let (hs, to) = (spec.heel_strike.to_radians(), spec.toe_off.to_radians());
+            let (hs, to) = rockers(&spec, foot_len, l);
             let first = !s.land.is_finite();
             let (p, heel_pivot) = if u < 0.12 && !first {
                 (hs * (1.0 - smooth(u / 0.12)), true)
@@ -326,7 +324,7 @@ fn stepping(h: &Humanoid, gait: Gait, o: &Options) -> Result<Clip> {
         let next = st[i + 1];
         let w = (t - s.lift) / (next.land - s.lift);
         let foot_len = leg.toe.z - leg.heel.z;
-        let (hs, to) = (spec.heel_strike.to_radians(), spec.toe_off.to_radians());
+        let (hs, to) = rockers(&spec, foot_len, l);
         let (a0, _) = foot_targets(h, leg, s.at + Vec3::Z * foot_len, -to, false);
         let (a1, _) = foot_targets(h, leg, next.at, hs, true);
         // The foot rises before it travels and travels before it comes down, so it neither scuffs
