@@ -38,6 +38,41 @@ enum Command {
         #[arg(long)]
         limits: Option<PathBuf>,
     },
+    /// Make a motion for a rigged model and write it as glb (skin + animation) or BVH.
+    Animate {
+        model: PathBuf,
+        /// walk | run | jump | mark-time | stand; a sequence walk,run,walk; a blend walk:60+run:40.
+        #[arg(long)]
+        motion: String,
+        #[arg(long)]
+        out: PathBuf,
+        /// Length of each motion in seconds.
+        #[arg(long, default_value_t = 6.0)]
+        seconds: f32,
+        #[arg(long, default_value_t = 30.0)]
+        fps: f32,
+        /// linear (the paper's Eq. 2) | slerp | cubic.
+        #[arg(long, default_value = "linear")]
+        interp: String,
+        /// NAME=t: multiply the rotations of a joint, a joint kind or `all` by t (repeatable).
+        #[arg(long)]
+        amplitude: Vec<String>,
+        /// Number of in-between frames between keys (fewer = faster).
+        #[arg(long)]
+        inbetweens: Option<u32>,
+        /// Print what was made as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Measure a motion file (BVH or glb): foot slip, knee flexion, cadence, speed, limit violations.
+    Check {
+        file: PathBuf,
+        /// The rigged model a BVH belongs to (for joint limits).
+        #[arg(long)]
+        rig: Option<PathBuf>,
+        #[arg(long)]
+        json: bool,
+    },
     /// Write the bundled default actor, a chunked humanoid in T-pose, as a 3DS file.
     Mannequin {
         #[arg(long, default_value = "mannequin.3ds")]
@@ -81,12 +116,131 @@ fn run(cli: Cli) -> Result<(), String> {
             let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
             Ok(())
         }
+        Command::Animate { model, motion, out, seconds, fps, interp, amplitude, inbetweens, json } => {
+            let interp = actorkit::clip::Interp::parse(&interp)
+                .ok_or_else(|| format!("--interp \"{interp}\": use linear, slerp or cubic"))?;
+            let mut amps = Vec::new();
+            for a in &amplitude {
+                let (name, t) =
+                    a.split_once('=').ok_or_else(|| format!("--amplitude \"{a}\": write NAME=t, e.g. knee=1.5"))?;
+                let t: f32 = t.parse().map_err(|_| format!("--amplitude \"{a}\": \"{t}\" is not a number"))?;
+                amps.push((name.to_string(), t));
+            }
+            let kind = match out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+                Some("glb") => "glb",
+                Some("bvh") => "bvh",
+                _ => return Err(format!("{}: --out must end in .glb or .bvh", out.display())),
+            };
+            let m = load_model(&model)?;
+            let at = |e: actorkit::Error| format!("{}: {e}", model.display());
+            let rig = actorkit::rig::rig_owned(m, &RigOptions::default()).map_err(at)?;
+            let h = actorkit::motion::body::Humanoid::new(&rig).map_err(at)?;
+            let req = actorkit::motion::spec::Request {
+                spec: motion,
+                options: actorkit::motion::gait::Options { fps, seconds, key_every: 2 },
+                interp,
+                amplitude: amps,
+                inbetweens,
+            };
+            let made = actorkit::motion::spec::make(&h, &req).map_err(at)?;
+            let baked = actorkit::motion::bake::bake(&h.body, Some(&h), &made.clip);
+            let report = actorkit::motion::measure::measure(&actorkit::motion::measure::track(&h, &baked));
+            let violations = actorkit::motion::measure::violations(&h.body, &baked.poses);
+            let bytes = match kind {
+                "glb" => actorkit::export::gltf::write_glb_animated(&rig, std::slice::from_ref(&baked)),
+                _ => actorkit::export::bvh::write(&rig, &baked).into_bytes(),
+            };
+            write_atomic(&out, &bytes)?;
+            let v = serde_json::json!({
+                "clip": baked.name,
+                "frames": baked.frames(),
+                "fps": baked.fps,
+                "seconds": (baked.frames().saturating_sub(1)) as f32 / baked.fps,
+                "keys": made.clip.keys.len(),
+                "interp": made.clip.interp.as_str(),
+                "transitions": made.transitions.iter().map(|t| serde_json::json!({"at": t.at, "target": t.target, "frames": t.frames})).collect::<Vec<_>>(),
+                "clamps": made.clamps.iter().map(|c| serde_json::json!({"frame": c.frame, "joint": c.joint, "axis": c.axis.as_str(), "by_deg": c.by_deg})).collect::<Vec<_>>(),
+                "measurements": measurements(&report, Some(violations)),
+                "out": out.display().to_string(),
+            });
+            let text = if json {
+                serde_json::to_string_pretty(&v).unwrap() + "\n"
+            } else {
+                format!(
+                    "{}: {} frames at {} fps ({} keys), {} transitions, {} clamps\n{}wrote {}\n",
+                    baked.name,
+                    baked.frames(),
+                    baked.fps,
+                    made.clip.keys.len(),
+                    made.transitions.len(),
+                    made.clamps.len(),
+                    measurement_text(&report, Some(violations)),
+                    out.display()
+                )
+            };
+            let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
+            Ok(())
+        }
+        Command::Check { file, rig, json } => {
+            let name = file.display().to_string();
+            let bytes = std::fs::read(&file).map_err(|e| format!("{name}: {e}"))?;
+            let ext = file.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+            let motion = match ext.as_deref() {
+                Some("bvh") => actorkit::motion::check::from_bvh(
+                    &actorkit::import::bvh::read(&bytes).map_err(|e| format!("{name}: {e}"))?,
+                ),
+                Some("glb") => actorkit::motion::check::from_glb(&bytes).map_err(|e| format!("{name}: {e}"))?,
+                _ => return Err(format!("{name}: check reads .bvh or .glb files")),
+            };
+            let body = match &rig {
+                Some(r) => {
+                    let m = load_model(r)?;
+                    let rg = actorkit::rig::rig_owned(m, &RigOptions::default())
+                        .map_err(|e| format!("{}: {e}", r.display()))?;
+                    Some(actorkit::pose::Body::new(&rg))
+                }
+                None => None,
+            };
+            let c = actorkit::motion::check::check(&motion, body.as_ref()).map_err(|e| format!("{name}: {e}"))?;
+            let text = if json {
+                serde_json::to_string_pretty(&serde_json::json!({"file": name, "frames": c.frames, "fps": c.fps, "measurements": measurements(&c.report, c.violations)})).unwrap() + "\n"
+            } else {
+                format!(
+                    "{name}: {} frames at {:.1} fps\n{}",
+                    c.frames,
+                    c.fps,
+                    measurement_text(&c.report, c.violations)
+                )
+            };
+            let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
+            Ok(())
+        }
         Command::Mannequin { out } => {
             write_atomic(&out, &actorkit::mannequin::tds_bytes())?;
             let _ = std::io::Write::write_all(&mut std::io::stdout(), format!("wrote {}\n", out.display()).as_bytes());
             Ok(())
         }
     }
+}
+
+fn measurements(r: &actorkit::motion::measure::Report, violations: Option<usize>) -> serde_json::Value {
+    let round = |v: f32| (v as f64 * 100.0).round() / 100.0;
+    serde_json::json!({
+        "slip_cm": {"left": r.slip_cm[0].iter().map(|v| round(*v)).collect::<Vec<_>>(), "right": r.slip_cm[1].iter().map(|v| round(*v)).collect::<Vec<_>>(), "max": round(r.max_slip_cm)},
+        "knee_peak_deg": {"left": round(r.knee_peak_deg[0]), "right": round(r.knee_peak_deg[1])},
+        "cadence_spm": round(r.cadence_spm),
+        "speed_mps": round(r.speed_mps),
+        "stances": r.stances,
+        "limit_violations": violations,
+    })
+}
+
+fn measurement_text(r: &actorkit::motion::measure::Report, violations: Option<usize>) -> String {
+    format!(
+        "foot slip: worst {:.2} cm over {} stances\npeak knee flexion: left {:.1}°, right {:.1}°\ncadence {:.1} steps/min, speed {:.2} m/s\nlimit violations: {}\n",
+        r.max_slip_cm, r.stances, r.knee_peak_deg[0], r.knee_peak_deg[1], r.cadence_spm, r.speed_mps,
+        violations.map(|v| v.to_string()).unwrap_or_else(|| "unknown (no anatomy: pass --rig MODEL)".into())
+    )
 }
 
 /// Reads a model file and the files it refers to (an OBJ's .mtl, a .gltf's buffers) beside it.

@@ -24,6 +24,20 @@ pub struct Transform {
     pub rot: Quat,
 }
 
+/// The per-joint data a [`Body`] is made from.
+#[derive(Debug, Clone, Default)]
+pub struct Parts {
+    pub names: Vec<String>,
+    pub kinds: Vec<JointKind>,
+    pub sides: Vec<Side>,
+    pub parent: Vec<Option<usize>>,
+    pub bind: Vec<Vec3>,
+    pub frames: Vec<Frame>,
+    pub limits: Vec<Limits>,
+    pub rest: Vec<Angles>,
+    pub rest_world: Vec<Quat>,
+}
+
 /// What forward kinematics needs of each joint, precomputed from the rig.
 #[derive(Debug, Clone)]
 pub struct Body {
@@ -49,21 +63,37 @@ pub struct Body {
 impl Body {
     pub fn new(rig: &Rig) -> Body {
         let j = &rig.skeleton.joints;
-        let parent_rest = |i: usize| j[i].parent.map(|p| j[p].rest_world).unwrap_or(Quat::IDENTITY);
-        Body {
+        Body::from_parts(Parts {
             names: j.iter().map(|x| x.name.clone()).collect(),
             kinds: j.iter().map(|x| x.kind).collect(),
             sides: j.iter().map(|x| x.side).collect(),
             parent: j.iter().map(|x| x.parent).collect(),
             bind: j.iter().map(|x| x.position).collect(),
-            offset: j.iter().map(|x| x.parent.map(|p| x.position - j[p].position).unwrap_or(x.position)).collect(),
             frames: j.iter().map(|x| x.frame).collect(),
             limits: j.iter().map(|x| x.limits).collect(),
             rest: j.iter().map(|x| x.rest).collect(),
-            pre: (0..j.len()).map(parent_rest).collect(),
-            post: (0..j.len()).map(|i| (parent_rest(i) * j[i].frame.rotation(j[i].rest)).inverse()).collect(),
-            bone: j.iter().map(|x| x.frame.bone(x.kind, x.side)).collect(),
             rest_world: j.iter().map(|x| x.rest_world).collect(),
+        })
+    }
+
+    /// A body from its per-joint data (parents before children), as a file may carry it.
+    pub fn from_parts(p: Parts) -> Body {
+        let n = p.names.len();
+        let parent_rest = |i: usize| p.parent[i].map(|q| p.rest_world[q]).unwrap_or(Quat::IDENTITY);
+        Body {
+            offset: (0..n).map(|i| p.parent[i].map(|q| p.bind[i] - p.bind[q]).unwrap_or(p.bind[i])).collect(),
+            pre: (0..n).map(parent_rest).collect(),
+            post: (0..n).map(|i| (parent_rest(i) * p.frames[i].rotation(p.rest[i])).inverse()).collect(),
+            bone: (0..n).map(|i| p.frames[i].bone(p.kinds[i], p.sides[i])).collect(),
+            names: p.names,
+            kinds: p.kinds,
+            sides: p.sides,
+            parent: p.parent,
+            bind: p.bind,
+            frames: p.frames,
+            limits: p.limits,
+            rest: p.rest,
+            rest_world: p.rest_world,
         }
     }
 

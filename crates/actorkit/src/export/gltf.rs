@@ -3,8 +3,14 @@
 //! bind matrices, and one mesh per body or accessory part whose vertices all weigh 1.0 on the joint
 //! that moves the part (rigid chunks, as in the paper). Faces are flat shaded: each triangle has
 //! its own three vertices and normal. Skinned mesh nodes sit at the scene root without a transform,
-//! as the specification asks.
+//! as the specification asks. Each leaf joint gets an `<name>_end` child node at the far end of its
+//! part, and every joint node carries its anatomy in `extras.actorkit` (kind, side, limits, rest,
+//! frame; the ankles their heel and toe), so `actorkit check` can measure a file alone.
+//! Animations: one per baked clip, linear, sampled per frame: rotation of every joint (unit
+//! quaternions, consecutive keys in one hemisphere) and the root's translation.
 
+use crate::motion::bake::Baked;
+use crate::pose::Body;
 use crate::rig::{Rig, Role};
 use glam::Vec3;
 use serde_json::{json, Value};
@@ -56,9 +62,20 @@ fn f32_bytes(v: impl IntoIterator<Item = f32>) -> Vec<u8> {
     v.into_iter().flat_map(|x| x.to_le_bytes()).collect()
 }
 
-/// Writes the rig as GLB bytes.
+/// Writes the rig as GLB bytes, bind pose only.
 pub fn write_glb(rig: &Rig) -> Vec<u8> {
+    write_glb_animated(rig, &[])
+}
+
+fn r5(v: f32) -> f64 {
+    (v as f64 * 1e5).round() / 1e5
+}
+
+/// Writes the rig and one animation per baked clip as GLB bytes.
+pub fn write_glb_animated(rig: &Rig, clips: &[Baked]) -> Vec<u8> {
     let joints = &rig.skeleton.joints;
+    let body = Body::new(rig);
+    let soles = crate::motion::body::Humanoid::new(rig).ok().map(|h| h.legs.clone());
     let mut bin = Bin::default();
     let mut nodes: Vec<Value> = Vec::new();
     for (i, j) in joints.iter().enumerate() {
@@ -67,11 +84,34 @@ pub fn write_glb(rig: &Rig) -> Vec<u8> {
             None => j.position,
         };
         let mut node = json!({"name": j.name, "translation": [t.x, t.y, t.z]});
-        let kids: Vec<usize> = (0..joints.len()).filter(|&k| joints[k].parent == Some(i)).collect();
-        if !kids.is_empty() {
-            node["children"] = json!(kids);
+        let v3 = |v: Vec3| json!([r5(v.x), r5(v.y), r5(v.z)]);
+        let mut anatomy = json!({
+            "kind": j.kind.as_str(),
+            "side": match j.side { crate::rig::anatomy::Side::Left => "left", crate::rig::anatomy::Side::Right => "right", _ => "center" },
+            "limits": j.limits,
+            "rest": [j.rest.bend, j.rest.askew, j.rest.roll],
+            "rest_world": j.rest_world.to_array(),
+            "frame": {"bend": v3(j.frame.bend), "askew": v3(j.frame.askew), "roll": v3(j.frame.roll), "bend_first": j.frame.bend_first},
+        });
+        if let Some(legs) = &soles {
+            if let Some(leg) = legs.iter().find(|l| l.sole_joint == i) {
+                anatomy["sole"] = json!([v3(leg.heel), v3(leg.toe)]);
+            }
         }
+        node["extras"] = json!({"actorkit": anatomy});
         nodes.push(node);
+    }
+    // Children lists, and an end node for every leaf (the far end of its part).
+    for i in 0..joints.len() {
+        let mut kids: Vec<usize> = (0..joints.len()).filter(|&k| joints[k].parent == Some(i)).collect();
+        if let (true, Some(e)) = (kids.is_empty(), joints[i].end) {
+            let d = e - joints[i].position;
+            nodes.push(json!({"name": format!("{}_end", joints[i].name), "translation": [d.x, d.y, d.z]}));
+            kids.push(nodes.len() - 1);
+        }
+        if !kids.is_empty() {
+            nodes[i]["children"] = json!(kids);
+        }
     }
     let ibm = f32_bytes(joints.iter().flat_map(|j| glam::Mat4::from_translation(-j.position).to_cols_array()));
     let ibm_view = bin.view(&ibm, None);
@@ -124,7 +164,41 @@ pub fn write_glb(rig: &Rig) -> Vec<u8> {
         nodes.push(json!({"name": part.name, "mesh": meshes.len() - 1, "skin": 0}));
         scene_nodes.push(nodes.len() - 1);
     }
-    let doc = json!({
+    let mut animations = Vec::new();
+    for clip in clips {
+        let n = clip.poses.len();
+        if n == 0 {
+            continue;
+        }
+        let times: Vec<f32> = (0..n).map(|f| f as f32 / clip.fps).collect();
+        let tv = bin.view(&f32_bytes(times.iter().copied()), None);
+        let ta = bin.accessor(tv, 5126, n, "SCALAR", json!({"min": [times[0]], "max": [times[n - 1]]}));
+        let mut samplers = Vec::new();
+        let mut channels = Vec::new();
+        let roots: Vec<f32> = clip.poses.iter().flat_map(|p| p.root.to_array()).collect();
+        let rv = bin.view(&f32_bytes(roots), None);
+        let ra = bin.accessor(rv, 5126, n, "VEC3", json!({}));
+        samplers.push(json!({"input": ta, "output": ra, "interpolation": "LINEAR"}));
+        channels.push(json!({"sampler": 0, "target": {"node": 0, "path": "translation"}}));
+        for j in 0..joints.len() {
+            let mut prev = glam::Quat::IDENTITY;
+            let mut q = Vec::with_capacity(n * 4);
+            for p in &clip.poses {
+                let mut l = body.local(j, p.angles[j]);
+                if l.dot(prev) < 0.0 {
+                    l = -l; // stay in one hemisphere so players interpolate the short way
+                }
+                prev = l;
+                q.extend(l.normalize().to_array());
+            }
+            let qv = bin.view(&f32_bytes(q), None);
+            let qa = bin.accessor(qv, 5126, n, "VEC4", json!({}));
+            samplers.push(json!({"input": ta, "output": qa, "interpolation": "LINEAR"}));
+            channels.push(json!({"sampler": samplers.len() - 1, "target": {"node": j, "path": "rotation"}}));
+        }
+        animations.push(json!({"name": clip.name, "samplers": samplers, "channels": channels}));
+    }
+    let mut doc = json!({
         "asset": {"version": "2.0", "generator": concat!("actorkit ", env!("CARGO_PKG_VERSION"))},
         "scene": 0,
         "scenes": [{"name": "actor", "nodes": scene_nodes}],
@@ -132,10 +206,13 @@ pub fn write_glb(rig: &Rig) -> Vec<u8> {
         "skins": [{"name": "skeleton", "joints": (0..joints.len()).collect::<Vec<_>>(), "inverseBindMatrices": ibm_acc, "skeleton": 0}],
         "meshes": meshes,
         "materials": materials,
-        "accessors": bin.accessors,
-        "bufferViews": bin.views,
-        "buffers": [{"byteLength": bin.data.len()}],
     });
+    if !animations.is_empty() {
+        doc["animations"] = json!(animations);
+    }
+    doc["accessors"] = json!(bin.accessors);
+    doc["bufferViews"] = json!(bin.views);
+    doc["buffers"] = json!([{"byteLength": bin.data.len()}]);
     glb(&doc, bin.data)
 }
 

@@ -1,3 +1,4 @@
-//! Export: Rig → standard files (bytes). glTF 2.0 binary now; BVH and CSV follow with motion.
+//! Export: Rig (+ baked clips) → standard files: glTF 2.0 binary, BVH.
 
+pub mod bvh;
 pub mod gltf;

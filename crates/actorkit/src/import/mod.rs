@@ -2,6 +2,7 @@
 //! coordinates, welds duplicate positions, drops degenerate faces and splits every object into its
 //! connected pieces (one 3DS object may hold both feet).
 
+pub mod bvh;
 pub mod gltf;
 pub mod obj;
 pub mod tds;

@@ -2,5 +2,8 @@
 
 pub mod bake;
 pub mod body;
+pub mod check;
+pub mod edit;
 pub mod gait;
 pub mod measure;
+pub mod spec;

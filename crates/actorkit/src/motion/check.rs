@@ -1,0 +1,269 @@
+//! `actorkit check`: the measurements of a motion file (BVH or glb) — foot slip per stance, peak
+//! knee flexion, cadence, speed — and joint-limit violations when the anatomy is known (carried
+//! in an actorkit glb, or given by a rig for a BVH). Legs are found by the rig report's names
+//! (hip_l, knee_l, ankle_l, …).
+
+use super::measure::{measure, Report, Track};
+use crate::error::{Error, Result};
+use crate::import::bvh::Bvh;
+use crate::pose::{Body, Parts};
+use crate::rig::anatomy::{Angles, Frame, JointKind, Limits, Side};
+use glam::{Mat4, Quat, Vec3};
+
+/// A skeleton in motion, read from a file.
+#[derive(Debug, Clone, Default)]
+pub struct Motion {
+    pub names: Vec<String>,
+    pub parent: Vec<Option<usize>>,
+    pub fps: f32,
+    /// Per frame, per joint: world position and local rotation relative to the bind pose.
+    pub world: Vec<Vec<Vec3>>,
+    pub rot: Vec<Vec<Quat>>,
+    pub local: Vec<Vec<Quat>>,
+    pub bind: Vec<Vec3>,
+    /// Per joint: an end point (bind, world) and sole points (bind, world) where the file says.
+    pub end: Vec<Option<Vec3>>,
+    pub sole: Vec<Option<[Vec3; 2]>>,
+    /// The anatomy, when the file carries it.
+    pub body: Option<Body>,
+}
+
+pub fn from_bvh(b: &Bvh) -> Motion {
+    let n = b.joints.len();
+    let mut m = Motion {
+        names: b.joints.iter().map(|j| j.name.clone()).collect(),
+        parent: b.joints.iter().map(|j| j.parent).collect(),
+        fps: 1.0 / b.frame_time,
+        ..Default::default()
+    };
+    for j in 0..n {
+        let p = b.joints[j].parent.map(|p| m.bind[p]).unwrap_or(Vec3::ZERO);
+        m.bind.push(p + b.joints[j].offset);
+        m.end.push(b.joints[j].end.map(|e| m.bind[j] + e));
+    }
+    m.sole = vec![None; n];
+    for (f, rots) in b.rotations.iter().enumerate() {
+        let mut pos: Vec<Vec3> = Vec::with_capacity(n);
+        let mut rot: Vec<Quat> = Vec::with_capacity(n);
+        for j in 0..n {
+            let (p, r) = match b.joints[j].parent {
+                None => (b.root[f], rots[j]),
+                Some(q) => (pos[q] + rot[q] * b.joints[j].offset, rot[q] * rots[j]),
+            };
+            pos.push(p);
+            rot.push(r);
+        }
+        m.world.push(pos);
+        m.rot.push(rot);
+        m.local.push(rots.clone());
+    }
+    m
+}
+
+pub fn from_glb(bytes: &[u8]) -> Result<Motion> {
+    let g = ::gltf::Gltf::from_slice(bytes).map_err(|e| Error::format("glTF", e.to_string()))?;
+    let doc = &g.document;
+    let blob = g.blob.as_deref().ok_or_else(|| Error::format("glTF", "a motion glb needs its binary chunk"))?;
+    let skin =
+        doc.skins().next().ok_or_else(|| Error::format("glTF", "the file has no skin (no skeleton to measure)"))?;
+    let joints: Vec<::gltf::Node> = skin.joints().collect();
+    let index_of = |node: usize| joints.iter().position(|j| j.index() == node);
+    let n = joints.len();
+    let mut parent = vec![None; n];
+    for (k, j) in joints.iter().enumerate() {
+        for c in j.children() {
+            if let Some(ci) = index_of(c.index()) {
+                parent[ci] = Some(k);
+            }
+        }
+    }
+    if (0..n).any(|k| parent[k].is_some_and(|p| p >= k)) {
+        return Err(Error::format("glTF", "skin joints are not listed parents first"));
+    }
+    let rest: Vec<(Vec3, Quat)> = joints
+        .iter()
+        .map(|j| {
+            let (t, r, _) = j.transform().decomposed();
+            (Vec3::from_array(t), Quat::from_array(r))
+        })
+        .collect();
+    let anim = doc.animations().next().ok_or_else(|| Error::format("glTF", "the file has no animation"))?;
+    let get = |b: ::gltf::Buffer| if matches!(b.source(), ::gltf::buffer::Source::Bin) { Some(blob) } else { None };
+    let mut times: Vec<f32> = Vec::new();
+    let mut tracks_t: Vec<Option<(Vec<f32>, Vec<Vec3>)>> = vec![None; n];
+    let mut tracks_r: Vec<Option<(Vec<f32>, Vec<Quat>)>> = vec![None; n];
+    for ch in anim.channels() {
+        let Some(k) = index_of(ch.target().node().index()) else { continue };
+        let r = ch.reader(get);
+        let input: Vec<f32> =
+            r.read_inputs().ok_or_else(|| Error::format("glTF", "an animation sampler has no input"))?.collect();
+        if input.len() > times.len() {
+            times = input.clone();
+        }
+        match r.read_outputs() {
+            Some(::gltf::animation::util::ReadOutputs::Translations(t)) => {
+                tracks_t[k] = Some((input, t.map(Vec3::from_array).collect()))
+            }
+            Some(::gltf::animation::util::ReadOutputs::Rotations(q)) => {
+                tracks_r[k] = Some((input, q.into_f32().map(Quat::from_array).collect()))
+            }
+            _ => {}
+        }
+    }
+    let fps =
+        if times.len() > 1 { (times.len() - 1) as f32 / (times[times.len() - 1] - times[0]).max(1e-6) } else { 30.0 };
+    let sample_at = |ts: &[f32], i: usize, t: f32| -> (usize, usize, f32) {
+        let b = ts.partition_point(|&x| x <= t).min(ts.len() - 1);
+        let a = b.saturating_sub(1);
+        let s = if ts[b] > ts[a] { ((t - ts[a]) / (ts[b] - ts[a])).clamp(0.0, 1.0) } else { 0.0 };
+        let _ = i;
+        (a, b, s)
+    };
+    let mut m = Motion {
+        names: joints.iter().map(|j| j.name().unwrap_or("").to_string()).collect(),
+        parent: parent.clone(),
+        fps,
+        ..Default::default()
+    };
+    // Bind: the nodes' own transforms.
+    let mut bind_w: Vec<Mat4> = Vec::with_capacity(n);
+    for k in 0..n {
+        let local = Mat4::from_rotation_translation(rest[k].1, rest[k].0);
+        bind_w.push(match parent[k] {
+            Some(p) => bind_w[p] * local,
+            None => local,
+        });
+    }
+    m.bind = bind_w.iter().map(|w| w.w_axis.truncate()).collect();
+    for (k, j) in joints.iter().enumerate() {
+        let end = j
+            .children()
+            .find(|c| c.name().is_some_and(|nm| nm.ends_with("_end")))
+            .map(|c| bind_w[k].transform_point3(Vec3::from_array(c.transform().decomposed().0)));
+        m.end.push(end);
+        let sole =
+            j.extras().as_ref().and_then(|e| serde_json::from_str::<serde_json::Value>(e.get()).ok()).and_then(|v| {
+                let s = v.get("actorkit")?.get("sole")?.as_array()?.clone();
+                let p = |i: usize| -> Option<Vec3> {
+                    let a = s.get(i)?.as_array()?;
+                    Some(Vec3::new(a.first()?.as_f64()? as f32, a.get(1)?.as_f64()? as f32, a.get(2)?.as_f64()? as f32))
+                };
+                Some([p(0)?, p(1)?])
+            });
+        m.sole.push(sole);
+    }
+    m.body = anatomy(&joints, &m.names, &parent, &m.bind);
+    for &t in &times {
+        let mut world: Vec<Mat4> = Vec::with_capacity(n);
+        let mut locals = Vec::with_capacity(n);
+        for k in 0..n {
+            let tr = tracks_t[k]
+                .as_ref()
+                .map(|(ts, v)| {
+                    let (a, b, s) = sample_at(ts, k, t);
+                    v[a].lerp(v[b], s)
+                })
+                .unwrap_or(rest[k].0);
+            let rot = tracks_r[k]
+                .as_ref()
+                .map(|(ts, v)| {
+                    let (a, b, s) = sample_at(ts, k, t);
+                    v[a].slerp(v[b], s)
+                })
+                .unwrap_or(rest[k].1);
+            locals.push(rest[k].1.inverse() * rot);
+            let local = Mat4::from_rotation_translation(rot, tr);
+            world.push(match parent[k] {
+                Some(p) => world[p] * local,
+                None => local,
+            });
+        }
+        m.world.push(world.iter().map(|w| w.w_axis.truncate()).collect());
+        m.rot.push((0..n).map(|k| Quat::from_mat4(&(world[k] * bind_w[k].inverse())).normalize()).collect());
+        m.local.push(locals);
+    }
+    Ok(m)
+}
+
+/// The anatomy an actorkit glb carries in its joints' extras.
+fn anatomy(joints: &[::gltf::Node], names: &[String], parent: &[Option<usize>], bind: &[Vec3]) -> Option<Body> {
+    let mut p = Parts { names: names.to_vec(), parent: parent.to_vec(), bind: bind.to_vec(), ..Default::default() };
+    for j in joints {
+        let v: serde_json::Value = serde_json::from_str(j.extras().as_ref()?.get()).ok()?;
+        let a = v.get("actorkit")?;
+        let kind: JointKind = serde_json::from_value(a.get("kind")?.clone()).ok()?;
+        let side = match a.get("side")?.as_str()? {
+            "left" => Side::Left,
+            "right" => Side::Right,
+            _ => Side::Center,
+        };
+        let limits: Limits = serde_json::from_value(a.get("limits")?.clone()).ok()?;
+        let r: Vec<f32> = serde_json::from_value(a.get("rest")?.clone()).ok()?;
+        let q: [f32; 4] = serde_json::from_value(a.get("rest_world")?.clone()).ok()?;
+        let fr = a.get("frame")?;
+        let v3 = |k: &str| -> Option<Vec3> {
+            let x: [f32; 3] = serde_json::from_value(fr.get(k)?.clone()).ok()?;
+            Some(Vec3::from_array(x))
+        };
+        p.kinds.push(kind);
+        p.sides.push(side);
+        p.limits.push(limits);
+        p.rest.push(Angles { bend: *r.first()?, askew: *r.get(1)?, roll: *r.get(2)? });
+        p.rest_world.push(Quat::from_array(q));
+        p.frames.push(Frame {
+            bend: v3("bend")?,
+            askew: v3("askew")?,
+            roll: v3("roll")?,
+            bend_first: fr.get("bend_first")?.as_bool()?,
+        });
+    }
+    Some(Body::from_parts(p))
+}
+
+/// What `check` reports.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Checked {
+    pub report: Report,
+    pub frames: usize,
+    pub fps: f32,
+    /// Frames × joints beyond a limit by more than 0.5°, when the anatomy is known.
+    pub violations: Option<usize>,
+}
+
+pub fn check(m: &Motion, body: Option<&Body>) -> Result<Checked> {
+    let find = |n: &str| m.names.iter().position(|x| x == n);
+    let mut track = Track { fps: m.fps, ..Default::default() };
+    track.root = m.world.iter().map(|w| w[0]).collect();
+    for (k, s) in ["l", "r"].iter().enumerate() {
+        let (hip, knee, ankle) = (find(&format!("hip_{s}")), find(&format!("knee_{s}")), find(&format!("ankle_{s}")));
+        let (Some(hip), Some(knee)) = (hip, knee) else {
+            return Err(Error::Input(format!("no legs to measure: joints hip_{s} and knee_{s} are missing")));
+        };
+        let foot = ankle.unwrap_or(knee);
+        for f in 0..m.world.len() {
+            let w = &m.world[f];
+            track.hip[k].push(w[hip]);
+            track.knee[k].push(w[knee]);
+            let at = |p: Vec3, j: usize| w[j] + m.rot[f][j] * (p - m.bind[j]);
+            track.ankle[k]
+                .push(ankle.map(|a| w[a]).unwrap_or_else(|| m.end[knee].map(|e| at(e, knee)).unwrap_or(w[knee])));
+            let sole = match (m.sole[foot], m.end[foot]) {
+                (Some([h, t]), _) => vec![at(h, foot), at(t, foot)],
+                (None, Some(e)) => vec![w[foot], at(e, foot)],
+                (None, None) => vec![w[foot]],
+            };
+            track.sole[k].push(sole);
+        }
+    }
+    let body = body.or(m.body.as_ref());
+    let violations = body.map(|b| {
+        let tol = 0.5f32.to_radians();
+        m.local
+            .iter()
+            .map(|l| {
+                (1..b.len().min(l.len())).filter(|&j| b.limits[j].excess(b.angles_of_local(j, l[j])) > tol).count()
+            })
+            .sum()
+    });
+    Ok(Checked { report: measure(&track), frames: m.world.len(), fps: m.fps, violations })
+}
