@@ -12,7 +12,7 @@ fn main() {
     let rig = actorkit::rig::rig(&model, &Default::default()).unwrap();
     let h = Humanoid::new(&rig).unwrap();
     let g = gait::Gait::parse(&std::env::args().nth(1).unwrap_or("walk".into())).unwrap();
-    let clip = gait::synthesize(&h, g, &gait::Options::default()).unwrap();
+    let clip = gait::synthesize(&h, g, &gait::Options { seconds: 6.0, ..Default::default() }).unwrap();
     for k in &clip.keys {
         if (40..=50).contains(&k.frame) {
             let s = soles(&h, &k.pose);

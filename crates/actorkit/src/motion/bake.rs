@@ -126,16 +126,35 @@ pub fn bake(body: &Body, h: Option<&Humanoid>, clip: &Clip) -> Baked {
     for (p, r) in poses.iter_mut().zip(&root) {
         p.root = *r;
     }
-    // Foot locking: a planted foot that is not the pivot is held where it was.
-    for f in 1..=last {
+    // Foot locking: a planted foot — or any foot that comes within 2 cm of the ground, whatever
+    // the keys say (a blend's, an edit's) — is held where it came down while it stays down; the
+    // leg solver keeps its lowest sole point on that spot. Rolling onto the other end of the sole
+    // re-anchors there, so the foot rolls instead of sliding. Anchors, not the previous frame, so
+    // small solver errors never add up.
+    let mut anchor: [Option<(usize, Vec3)>; 2] = [None, None];
+    for f in 0..=last {
         for k in 0..2 {
-            if !(contact[f - 1][k] && contact[f][k]) {
+            let now = soles(h, &poses[f])[k];
+            let low = now[0].y.min(now[1].y) <= ground + LOW;
+            if !(contact[f][k] || low) {
+                anchor[k] = None;
                 continue;
             }
-            let before = soles(h, &poses[f - 1])[k];
-            let now = soles(h, &poses[f])[k];
             let i = if now[0].y <= now[1].y { 0 } else { 1 };
-            let shift = before[i] - now[i];
+            let (ai, at) = match anchor[k] {
+                Some((ai, at)) if ai == i => (ai, at),
+                Some((ai, _)) if (now[0].y - now[1].y).abs() < 1e-3 => {
+                    // Flat: keep the old anchor point.
+                    let at = anchor[k].unwrap().1;
+                    (ai, at)
+                }
+                _ => {
+                    anchor[k] = Some((i, now[i]));
+                    continue;
+                }
+            };
+            let d = at - now[ai];
+            let shift = Vec3::new(d.x, 0.0, d.z);
             if shift.length() < 1e-5 {
                 continue;
             }
@@ -150,3 +169,6 @@ pub fn bake(body: &Body, h: Option<&Humanoid>, clip: &Clip) -> Baked {
     }
     Baked { name, fps: clip.fps, poses, contact }
 }
+
+/// How close to the ground a foot must come to be held (the measurements' stance threshold).
+const LOW: f32 = 0.02;

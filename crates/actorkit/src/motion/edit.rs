@@ -182,6 +182,20 @@ pub fn retime(clip: &Clip, factor: f32) -> Clip {
     c
 }
 
+/// Frames where foot `k`'s contact turns off (lift-offs), in order.
+fn lifts(clip: &Clip, k: usize) -> Vec<f32> {
+    let mut out = Vec::new();
+    let mut prev = clip.contact(0.0)[k];
+    for f in 1..=clip.last_frame() {
+        let c = clip.contact(f as f32)[k];
+        if prev && !c {
+            out.push(f as f32);
+        }
+        prev = c;
+    }
+    out
+}
+
 /// Foot strikes of a clip: frames where a foot's contact turns on, in order, with the foot.
 fn strikes(clip: &Clip) -> Vec<(f32, usize)> {
     let mut out = Vec::new();
@@ -233,6 +247,47 @@ pub fn blend(body: &Body, parts: &[(&Clip, f32)]) -> Result<Clip> {
     let out_anchor: Vec<f32> =
         (0..anchors[0].len()).map(|i| parts.iter().zip(&anchors).map(|(p, a)| p.1 * a[i]).sum::<f32>()).collect();
     let last = out_anchor.last().copied().unwrap_or(0.0).round() as u32;
+    // Where a clip's frame lands in the blend's timeline (piecewise linear between anchors).
+    let to_out = |i: usize, f: f32| -> f32 {
+        let a = &anchors[i];
+        let seg = a.windows(2).position(|w| f <= w[1]).unwrap_or(a.len().saturating_sub(2));
+        let s = if a[seg + 1] > a[seg] { (f - a[seg]) / (a[seg + 1] - a[seg]) } else { 0.0 };
+        out_anchor[seg] + s * (out_anchor[seg + 1] - out_anchor[seg])
+    };
+    // Each foot is down from its strike to the weighted mean of the clips' lift-offs, so a blend
+    // of a walk (long stance) and a run (flight) gets one consistent stance length.
+    let mut down: [Vec<(f32, f32)>; 2] = [Vec::new(), Vec::new()];
+    for k in 0..2 {
+        let per_clip: Vec<Vec<f32>> =
+            (0..parts.len()).map(|i| lifts(parts[i].0, k).into_iter().map(|f| to_out(i, f)).collect()).collect();
+        let m = per_clip.iter().map(Vec::len).min().unwrap_or(0);
+        let lift: Vec<f32> = (0..m).map(|j| parts.iter().zip(&per_clip).map(|(p, l)| p.1 * l[j]).sum()).collect();
+        let mut start = if parts[0].0.contact(0.0)[k] { Some(0.0) } else { None };
+        let strikes_k: Vec<f32> =
+            (1..anchors[0].len() - 1).filter(|&i| lists[0][i - 1].1 == k).map(|i| out_anchor[i]).collect();
+        let (mut si, mut li) = (0, 0);
+        loop {
+            match start {
+                Some(s0) => {
+                    let end = lift.iter().skip(li).copied().find(|&l| l > s0).unwrap_or(f32::INFINITY);
+                    li = lift.iter().position(|&l| l > s0).map(|p| p + 1).unwrap_or(lift.len());
+                    down[k].push((s0, end));
+                    start = None;
+                    if !end.is_finite() {
+                        break;
+                    }
+                }
+                None => match strikes_k.get(si) {
+                    Some(&s1) => {
+                        si += 1;
+                        start = Some(s1);
+                    }
+                    None => break,
+                },
+            }
+            let _ = li;
+        }
+    }
     let fps = parts[0].0.fps;
     let mut out =
         Clip::new(&parts.iter().map(|p| format!("{}:{:.0}", p.0.name, p.1 * 100.0)).collect::<Vec<_>>().join("+"), fps);
@@ -264,7 +319,14 @@ pub fn blend(body: &Body, parts: &[(&Clip, f32)]) -> Result<Clip> {
             }
         }
         let pose = body.clamp(&Pose { root, angles }).0;
-        out.keys.push(Key { frame: f as u32, pose, contact: [vote[0] >= 0.5, vote[1] >= 0.5] });
+        let planted = |k: usize| {
+            if down[k].is_empty() {
+                vote[k] >= 0.5
+            } else {
+                down[k].iter().any(|&(a, b)| f >= a - 0.5 && f < b - 0.5)
+            }
+        };
+        out.keys.push(Key { frame: f as u32, pose, contact: [planted(0), planted(1)] });
     }
     Ok(out)
 }

@@ -84,7 +84,7 @@ pub fn measure(t: &Track) -> Report {
         strikes.windows(2).filter(|w| w[0].1 != w[1].1).map(|w| (w[0].0, w[1].0)).collect();
     let core: &[(usize, usize)] = if steps.len() >= 5 { &steps[1..steps.len() - 1] } else { &steps };
     if let (Some(first), Some(last)) = (core.first(), core.last()) {
-        let span = (last.1 - first.0) as f32 / t.fps;
+        let span = ((last.1 - first.0) as f32 / t.fps).max(1e-6);
         r.cadence_spm = 60.0 * core.len() as f32 / span;
         let d = t.root[last.1] - t.root[first.0];
         r.speed_mps = Vec3::new(d.x, 0.0, d.z).length() / span;
