@@ -135,9 +135,23 @@ pub fn bake(body: &Body, h: Option<&Humanoid>, clip: &Clip) -> Baked {
     for f in 0..=last {
         for k in 0..2 {
             let now = soles(h, &poses[f])[k];
-            let low = now[0].y.min(now[1].y) <= ground + LOW;
+            let lowest = now[0].y.min(now[1].y);
+            let low = lowest <= ground + LOW;
             if !(contact[f][k] || low) {
                 anchor[k] = None;
+                continue;
+            }
+            if !contact[f][k] {
+                // A swinging foot that skims the ground (a gait made smaller) is lifted clear of it
+                // rather than dragged.
+                anchor[k] = None;
+                let leg = h.legs[k].clone();
+                let t = h.body.fk(&poses[f]);
+                let end = leg.ankle.map(|a| t[a].pos).unwrap_or(now[0]);
+                let sole_dir = (now[1] - now[0]).normalize_or_zero();
+                solve_leg(h, &mut poses[f], &leg, end + Vec3::Y * (ground + LOW + 0.005 - lowest));
+                set_foot(h, &mut poses[f], &leg, sole_dir);
+                poses[f] = h.body.clamp(&poses[f]).0;
                 continue;
             }
             let i = if now[0].y <= now[1].y { 0 } else { 1 };

@@ -258,11 +258,11 @@ pub fn check(m: &Motion, body: Option<&Body>) -> Result<Checked> {
     let body = body.or(m.body.as_ref());
     let violations = body.map(|b| {
         let tol = 0.5f32.to_radians();
+        // Joints matched by name: a file may list them in another order.
+        let pairs: Vec<(usize, usize)> = (1..b.len()).filter_map(|j| find(&b.names[j]).map(|k| (j, k))).collect();
         m.local
             .iter()
-            .map(|l| {
-                (1..b.len().min(l.len())).filter(|&j| b.limits[j].excess(b.angles_of_local(j, l[j])) > tol).count()
-            })
+            .map(|l| pairs.iter().filter(|&&(j, k)| b.limits[j].excess(b.angles_of_local(j, l[k])) > tol).count())
             .sum()
     });
     Ok(Checked { report: measure(&track), frames: m.world.len(), fps: m.fps, violations })

@@ -301,26 +301,40 @@ pub fn blend(body: &Body, parts: &[(&Clip, f32)]) -> Result<Clip> {
         let mut angles = vec![Angles::default(); body.len()];
         let mut root = glam::Vec3::ZERO;
         let mut vote = [0.0f32; 2];
-        for (p, a) in parts.iter().zip(&anchors) {
+        // Past the last matched strike the clips' stop steps differ: fade to the heaviest clip
+        // alone over half a second so the ending is one clip's, whole.
+        let heaviest = parts.iter().enumerate().max_by(|x, y| x.1 .1.total_cmp(&y.1 .1)).map(|x| x.0).unwrap_or(0);
+        let fade = if n == 0 { 0.0 } else { ((f - out_anchor[n]) / (0.5 * fps)).clamp(0.0, 1.0) };
+        for (i, (p, a)) in parts.iter().zip(&anchors).enumerate() {
+            let w = p.1 * (1.0 - fade) + if i == heaviest { fade } else { 0.0 };
             let t = a[seg] + s * (a[seg + 1] - a[seg]);
             let pose = p.0.sample(body, t);
             let c = p.0.contact(t);
             for j in 0..body.len() {
                 for axis in Axis::ALL {
-                    let v = angles[j].get(axis) + p.1 * pose.angles[j].get(axis);
+                    let v = angles[j].get(axis) + w * pose.angles[j].get(axis);
                     angles[j].set(axis, v);
                 }
             }
-            root += pose.root * p.1;
+            root += pose.root * w;
             for k in 0..2 {
                 if c[k] {
-                    vote[k] += p.1;
+                    vote[k] += w;
                 }
             }
         }
         let pose = body.clamp(&Pose { root, angles }).0;
+        // Past the last matched strike (the stop steps, which differ) the heaviest clip decides.
+        let tail = n == 0 || f > out_anchor[n];
+        let heavy = parts.iter().enumerate().max_by(|x, y| x.1 .1.total_cmp(&y.1 .1)).map(|x| x.0).unwrap_or(0);
+        let heavy_contact = {
+            let a = &anchors[heavy];
+            parts[heavy].0.contact(a[seg] + s * (a[seg + 1] - a[seg]))
+        };
         let planted = |k: usize| {
-            if down[k].is_empty() {
+            if tail {
+                heavy_contact[k]
+            } else if down[k].is_empty() {
                 vote[k] >= 0.5
             } else {
                 down[k].iter().any(|&(a, b)| f >= a - 0.5 && f < b - 0.5)

@@ -1,0 +1,265 @@
+//! Key-frame motion on the default mannequin: gait targets, edits, limits, slip, exports.
+
+use actorkit::clip::Interp;
+use actorkit::import::{import, Format};
+use actorkit::motion::bake::{bake, Baked};
+use actorkit::motion::body::Humanoid;
+use actorkit::motion::edit;
+use actorkit::motion::gait::{self, Gait, Options};
+use actorkit::motion::measure::{measure, track, violations, Report};
+use actorkit::motion::spec::{make, Request};
+use actorkit::rig::anatomy::Axis;
+use actorkit::Rig;
+
+fn rig() -> Rig {
+    let m = import(Format::Tds, &actorkit::mannequin::tds_bytes(), &|_| None).unwrap();
+    actorkit::rig::rig(&m, &Default::default()).unwrap()
+}
+
+fn opts() -> Options {
+    Options { seconds: 6.0, ..Default::default() }
+}
+
+fn run(h: &Humanoid, spec: &str, tweak: impl Fn(&mut Request)) -> (Baked, Report, usize) {
+    let mut r =
+        Request { spec: spec.into(), options: opts(), interp: Interp::Linear, amplitude: vec![], inbetweens: None };
+    tweak(&mut r);
+    let made = make(h, &r).unwrap();
+    let b = bake(&h.body, Some(h), &made.clip);
+    let rep = measure(&track(h, &b));
+    let v = violations(&h.body, &b.poses);
+    (b, rep, v)
+}
+
+#[test]
+fn walk_meets_its_targets() {
+    let rig = rig();
+    let h = Humanoid::new(&rig).unwrap();
+    let (_, r, v) = run(&h, "walk", |_| {});
+    println!("walk: {r:?}");
+    assert_eq!(v, 0);
+    assert!(r.max_slip_cm <= 1.0, "slip {}", r.max_slip_cm);
+    for k in r.knee_peak_deg {
+        assert!((55.0..=78.0).contains(&k), "knee peak {k}");
+    }
+    assert!((100.0..=120.0).contains(&r.cadence_spm), "cadence {}", r.cadence_spm);
+    assert!((1.1..=1.6).contains(&r.speed_mps), "speed {}", r.speed_mps);
+    assert!(r.stances >= 8);
+}
+
+#[test]
+fn run_meets_its_targets() {
+    let rig = rig();
+    let h = Humanoid::new(&rig).unwrap();
+    let (_, r, v) = run(&h, "run", |_| {});
+    println!("run: {r:?}");
+    assert_eq!(v, 0);
+    assert!(r.max_slip_cm <= 1.0, "slip {}", r.max_slip_cm);
+    for k in r.knee_peak_deg {
+        assert!((90.0..=120.0).contains(&k), "knee peak {k}");
+    }
+    assert!((150.0..=180.0).contains(&r.cadence_spm), "cadence {}", r.cadence_spm);
+    assert!((2.5..=4.5).contains(&r.speed_mps), "speed {}", r.speed_mps);
+}
+
+#[test]
+fn every_motion_and_edit_keeps_feet_still_and_joints_in_limits() {
+    let rig = rig();
+    let h = Humanoid::new(&rig).unwrap();
+    let cases: Vec<(&str, Box<dyn Fn(&mut Request)>)> = vec![
+        ("mark-time", Box::new(|_| {})),
+        ("jump", Box::new(|_| {})),
+        ("stand", Box::new(|_| {})),
+        ("walk,run,walk", Box::new(|_| {})),
+        ("walk:60+run:40", Box::new(|_| {})),
+        ("walk", Box::new(|r| r.amplitude = vec![("all".into(), 0.5)])),
+        ("walk", Box::new(|r| r.amplitude = vec![("all".into(), 2.0)])),
+        ("walk", Box::new(|r| r.amplitude = vec![("knee".into(), 1.5), ("shoulder_l".into(), 2.0)])),
+        ("walk", Box::new(|r| r.inbetweens = Some(0))),
+        ("walk", Box::new(|r| r.inbetweens = Some(3))),
+        ("run", Box::new(|r| r.interp = Interp::Cubic)),
+        ("walk", Box::new(|r| r.interp = Interp::Slerp)),
+    ];
+    for (spec, tweak) in cases {
+        let (_, r, v) = run(&h, spec, tweak);
+        println!("{spec}: slip {:.2} cm, {} violations", r.max_slip_cm, v);
+        assert_eq!(v, 0, "{spec}");
+        assert!(r.max_slip_cm <= 1.0, "{spec}: slip {} cm ({:?})", r.max_slip_cm, r.slip_cm);
+    }
+}
+
+#[test]
+fn amplitude_doubles_a_swing_and_clamps_at_the_limit() {
+    let rig = rig();
+    let h = Humanoid::new(&rig).unwrap();
+    let clip = gait::synthesize(&h, Gait::Walk, &opts()).unwrap();
+    let elbow = h.body.find("elbow_l").unwrap();
+    let (doubled, clamps) = edit::amplitude(&h.body, &clip, &[elbow], 2.0).unwrap();
+    for (a, b) in clip.keys.iter().zip(&doubled.keys) {
+        let (x, y) = (a.pose.angles[elbow].bend.to_degrees(), b.pose.angles[elbow].bend.to_degrees());
+        assert!((y - (2.0 * x).min(145.0)).abs() < 1e-3, "{x}° → {y}°");
+    }
+    assert!(clamps.is_empty());
+    let knee = h.body.find("knee_l").unwrap();
+    let (big, clamps) = edit::amplitude(&h.body, &clip, &[knee], 3.0).unwrap();
+    assert!(!clamps.is_empty() && clamps.iter().all(|c| c.joint == "knee_l" && c.axis == Axis::Bend));
+    assert!(big.keys.iter().all(|k| k.pose.angles[knee].bend.to_degrees() <= 135.0 + 1e-3));
+}
+
+#[test]
+fn random_edits_never_leave_the_limits() {
+    let rig = rig();
+    let h = Humanoid::new(&rig).unwrap();
+    let mut clip = gait::synthesize(&h, Gait::Walk, &Options { seconds: 3.0, ..Default::default() }).unwrap();
+    let mut seed = 0x2545F4914F6CDD1Du64;
+    let mut rnd = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f32 / (1u64 << 53) as f32
+    };
+    for i in 0..200 {
+        let j = 1 + (rnd() * (h.body.len() - 1) as f32) as usize % (h.body.len() - 1);
+        match i % 4 {
+            0 => {
+                let f = (rnd() * clip.last_frame() as f32) as u32;
+                let mut p = clip.sample(&h.body, f as f32);
+                p.angles[j].bend = (rnd() - 0.5) * 12.0;
+                p.angles[j].askew = (rnd() - 0.5) * 12.0;
+                p.angles[j].roll = (rnd() - 0.5) * 12.0;
+                clip = edit::set_key(&h.body, &clip, f, &p, [false, false]).0;
+            }
+            1 => clip = edit::amplitude(&h.body, &clip, &[j], rnd() * 4.0).unwrap().0,
+            2 => {
+                let m = edit::mirror_pose(&h.body, &clip.sample(&h.body, 3.0));
+                clip = edit::set_key(&h.body, &clip, 3, &m, [true, true]).0;
+            }
+            _ => clip.interp = [Interp::Linear, Interp::Slerp, Interp::Cubic][(rnd() * 3.0) as usize % 3],
+        }
+        let b = bake(&h.body, Some(&h), &clip);
+        assert_eq!(violations(&h.body, &b.poses), 0, "after edit {i}");
+    }
+}
+
+#[test]
+fn in_betweens_set_the_frequency() {
+    let rig = rig();
+    let h = Humanoid::new(&rig).unwrap();
+    let clip = gait::synthesize(&h, Gait::MarkTime, &opts()).unwrap();
+    let spacing = edit::key_spacing(&clip);
+    let slow = edit::set_inbetweens(&clip, (2.0 * spacing) as u32 - 1);
+    assert!(
+        (slow.last_frame() as f32 / clip.last_frame() as f32 - 2.0).abs() < 0.1,
+        "doubling the in-betweens doubles the length"
+    );
+    let fast = edit::set_inbetweens(&clip, 0);
+    assert!(fast.last_frame() < clip.last_frame());
+}
+
+#[test]
+fn a_transition_is_five_to_ten_frames_and_no_faster_than_its_clips() {
+    let rig = rig();
+    let h = Humanoid::new(&rig).unwrap();
+    let walk = gait::synthesize(&h, Gait::Walk, &opts()).unwrap();
+    let runc = gait::synthesize(&h, Gait::Run, &opts()).unwrap();
+    let last = runc.last_frame();
+    let (c, t) = edit::transition_within(&h.body, &walk, 100, &runc, last / 4..=last * 3 / 4).unwrap();
+    assert!((5..=10).contains(&t.frames), "{t:?}");
+    let from = walk.contact(100.0);
+    if from[0] != from[1] {
+        assert_eq!(from, runc.contact(t.target as f32), "same stance foot");
+    }
+    let rate = |clip: &actorkit::clip::Clip, frames: std::ops::Range<u32>| -> f32 {
+        let b = &h.body;
+        frames
+            .map(|f| {
+                let (p, q) = (clip.sample(b, f as f32), clip.sample(b, f as f32 + 1.0));
+                (1..b.len())
+                    .flat_map(|j| Axis::ALL.map(|a| (q.angles[j].get(a) - p.angles[j].get(a)).abs()))
+                    .fold(0.0, f32::max)
+            })
+            .fold(0.0, f32::max)
+    };
+    let inside = rate(&c, t.at..t.at + t.frames + 1);
+    let own = rate(&walk, 0..walk.last_frame()).max(rate(&runc, 0..runc.last_frame()));
+    assert!(inside <= own + 1e-4, "transition turns {inside} rad/frame, the clips at most {own}");
+}
+
+#[test]
+fn a_spider_gets_no_gait() {
+    let Ok(bytes) = std::fs::read(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/assets/obj/spider.obj")) else {
+        if std::env::var("CI").as_deref() == Ok("true") {
+            panic!("spider.obj missing under CI");
+        }
+        eprintln!("SKIP: spider.obj missing");
+        return;
+    };
+    let m = import(Format::Obj, &bytes, &|_| None).unwrap();
+    let r = actorkit::rig::rig(&m, &Default::default()).unwrap();
+    let e = Humanoid::new(&r).unwrap_err().to_string();
+    assert!(e.starts_with("no gait for this rig"), "{e}");
+}
+
+#[test]
+fn bvh_round_trip_keeps_the_angles() {
+    let rig = rig();
+    let h = Humanoid::new(&rig).unwrap();
+    let clip = gait::synthesize(&h, Gait::Walk, &Options { seconds: 2.0, ..Default::default() }).unwrap();
+    let b = bake(&h.body, Some(&h), &clip);
+    let text = actorkit::export::bvh::write(&rig, &b);
+    let parsed = actorkit::import::bvh::read(text.as_bytes()).unwrap();
+    assert_eq!(parsed.rotations.len(), b.frames());
+    let names: Vec<&str> = parsed.joints.iter().map(|j| j.name.as_str()).collect();
+    let mut worst = 0f32;
+    for (f, pose) in b.poses.iter().enumerate() {
+        for (k, name) in names.iter().enumerate() {
+            let j = h.body.find(name).unwrap();
+            let back = h.body.angles_of_local(j, parsed.rotations[f][k]);
+            for a in Axis::ALL {
+                // Locked axes may carry rounding noise of the rest pose; compare what moves.
+                worst = worst.max((back.get(a) - pose.angles[j].get(a)).abs().to_degrees());
+            }
+        }
+        assert!((parsed.root[f] - pose.root).length() < 1e-5);
+    }
+    assert!(worst < 1e-3, "worst angle error {worst}°");
+}
+
+#[test]
+fn check_reads_back_what_animate_measured() {
+    let rig = rig();
+    let h = Humanoid::new(&rig).unwrap();
+    let (b, r, _) = run(&h, "walk", |_| {});
+    let glb = actorkit::export::gltf::write_glb_animated(&rig, std::slice::from_ref(&b));
+    let m = actorkit::motion::check::from_glb(&glb).unwrap();
+    let c = actorkit::motion::check::check(&m, None).unwrap();
+    assert_eq!(c.violations, Some(0), "the glb carries its anatomy");
+    assert!((c.report.speed_mps - r.speed_mps).abs() < 0.02, "{} vs {}", c.report.speed_mps, r.speed_mps);
+    assert!((c.report.cadence_spm - r.cadence_spm).abs() < 1.0);
+    assert!((c.report.knee_peak_deg[0] - r.knee_peak_deg[0]).abs() < 0.5);
+    assert!(c.report.max_slip_cm <= 1.0);
+    let bvh = actorkit::import::bvh::read(actorkit::export::bvh::write(&rig, &b).as_bytes()).unwrap();
+    let cb = actorkit::motion::check::check(&actorkit::motion::check::from_bvh(&bvh), Some(&h.body)).unwrap();
+    assert_eq!(cb.violations, Some(0));
+    assert!((cb.report.knee_peak_deg[1] - r.knee_peak_deg[1]).abs() < 0.5);
+}
+
+#[test]
+fn dbg_glb_body() {
+    let rig = rig();
+    let h = Humanoid::new(&rig).unwrap();
+    let (b, _, _) = run(&h, "walk", |_| {});
+    let glb = actorkit::export::gltf::write_glb_animated(&rig, std::slice::from_ref(&b));
+    let m = actorkit::motion::check::from_glb(&glb).unwrap();
+    let gb = m.body.as_ref().unwrap();
+    let mut shown = 0;
+    for f in 0..m.local.len() {
+        for j in 1..gb.len() {
+            let y = gb.angles_of_local(j, m.local[f][j]);
+            if gb.limits[j].excess(y) > 0.5f32.to_radians() && shown < 8 {
+                shown += 1;
+                println!("f {f} {} glb {:?} pose {:?} limits {:?}", gb.names[j], y, b.poses[f].angles[j], gb.limits[j]);
+            }
+        }
+    }
+}
