@@ -1,0 +1,74 @@
+// Animated exports: the glb passes the Khronos validator with no errors or warnings and plays in
+// three.js AnimationMixer; the BVH reads in three.js BVHLoader with the rig's joint names.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { mkdtempSync, readFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join, resolve, dirname } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import validator from 'gltf-validator';
+import { AnimationMixer, LoopOnce, Vector3 } from 'three';
+import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { BVHLoader } from 'three/examples/jsm/loaders/BVHLoader.js';
+
+const root = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
+const bin = join(root, 'target/release/actorkit');
+const mannequin = join(root, 'examples/mannequin.3ds');
+const out = mkdtempSync(join(tmpdir(), 'actorkit-motion-'));
+
+function animate(motion, file) {
+  const path = join(out, file);
+  const report = JSON.parse(execFileSync(bin, ['animate', mannequin, '--motion', motion, '--out', path, '--json', '--seconds', '4'], { encoding: 'utf8' }));
+  return { bytes: readFileSync(path), report };
+}
+
+for (const motion of ['walk', 'run', 'walk,run,walk', 'walk:60+run:40', 'jump']) {
+  test(`animated glb of ${motion} is valid and plays in three.js`, async () => {
+    const { bytes, report } = animate(motion, `${motion.replace(/[^a-z]/g, '_')}.glb`);
+    const v = await validator.validateBytes(new Uint8Array(bytes));
+    const issues = v.issues.messages.filter((x) => x.severity <= 1).map((x) => `${x.code} ${x.pointer ?? ''}: ${x.message}`);
+    assert.equal(v.issues.numErrors, 0, issues.join('\n'));
+    assert.equal(v.issues.numWarnings, 0, issues.join('\n'));
+    const ab = bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength);
+    const gltf = await new Promise((ok, fail) => new GLTFLoader().parse(ab, '', ok, fail));
+    assert.equal(gltf.animations.length, 1);
+    const clip = gltf.animations[0];
+    assert.ok(Math.abs(clip.duration - report.seconds) < 1e-3, `${clip.duration} vs ${report.seconds}`);
+    const mixer = new AnimationMixer(gltf.scene);
+    const action = mixer.clipAction(clip);
+    action.setLoop(LoopOnce, 1);
+    action.clampWhenFinished = true;
+    action.play();
+    let skinned;
+    gltf.scene.traverse((o) => { if (o.isSkinnedMesh && !skinned) skinned = o; });
+    const bone = (n) => skinned.skeleton.bones.find((b) => b.name === n);
+    const chest = bone('chest');
+    const knee = bone('knee_l');
+    gltf.scene.updateMatrixWorld(true);
+    const p0 = chest.getWorldPosition(new Vector3());
+    const seen = new Set();
+    for (let t = 0; t <= clip.duration; t += 0.25) {
+      mixer.setTime(t);
+      gltf.scene.updateMatrixWorld(true);
+      const k = knee.quaternion;
+      assert.ok([k.x, k.y, k.z, k.w].every(Number.isFinite));
+      seen.add(k.x.toFixed(3));
+    }
+    assert.ok(seen.size > 3, 'the knee moves');
+    const p1 = chest.getWorldPosition(new Vector3());
+    if (motion !== 'jump') assert.ok(p1.z - p0.z > 1.0, `the actor travels forward (+Z): ${p0.z} → ${p1.z}`);
+  });
+}
+
+test('BVH reads in three.js BVHLoader with the rig joint names', () => {
+  const { bytes, report } = animate('walk', 'walk.bvh');
+  const result = new BVHLoader().parse(bytes.toString('utf8'));
+  const names = result.skeleton.bones.map((b) => b.name);
+  for (const n of ['chest', 'hip_l', 'knee_l', 'ankle_l', 'shoulder_r', 'elbow_r', 'neck']) assert.ok(names.includes(n), n);
+  assert.ok(Math.abs(result.clip.duration - report.seconds) < 0.05, `${result.clip.duration} vs ${report.seconds}`);
+  // And our own checker measures the same walk it made.
+  const check = JSON.parse(execFileSync(bin, ['check', join(out, 'walk.bvh'), '--rig', mannequin, '--json'], { encoding: 'utf8' }));
+  assert.equal(check.measurements.limit_violations, 0);
+  assert.ok(Math.abs(check.measurements.speed_mps - report.measurements.speed_mps) < 0.05);
+});
