@@ -11,6 +11,7 @@ pub mod import;
 pub mod mannequin;
 pub mod model;
 pub mod motion;
+pub mod playback;
 pub mod pose;
 pub mod rig;
 
