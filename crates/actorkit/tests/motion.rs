@@ -263,3 +263,47 @@ fn dbg_glb_body() {
         }
     }
 }
+
+/// Knee flexion of a DeepMimic mocap cycle (degrees, both legs): frames are
+/// [dt, root xyz, root wxyz, chest, neck, R hip, R knee, R ankle, R shoulder, R elbow, L hip, L knee, …].
+fn mocap_knees(text: &str) -> Vec<f32> {
+    let v: serde_json::Value = serde_json::from_str(text).expect("DeepMimic JSON");
+    v["Frames"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|f| [f[20].as_f64().unwrap(), f[34].as_f64().unwrap()])
+        .map(|k| (k as f32).to_degrees().abs())
+        .collect()
+}
+
+#[test]
+fn synthesised_gaits_compare_with_motion_capture() {
+    let Some(walk_ref) = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/assets/motion/deepmimic_walk.txt"
+    ))
+    .ok() else {
+        if std::env::var("CI").as_deref() == Ok("true") {
+            panic!("deepmimic_walk.txt missing under CI");
+        }
+        eprintln!("SKIP: shared/assets/motion missing");
+        return;
+    };
+    let run_ref = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/assets/motion/deepmimic_run.txt"
+    ))
+    .expect("run reference beside the walk");
+    let rig = rig();
+    let h = Humanoid::new(&rig).unwrap();
+    for (spec, text, (lo, hi)) in [("walk", walk_ref, (55.0, 78.0)), ("run", run_ref, (90.0, 120.0))] {
+        let knees = mocap_knees(&text);
+        let peak_ref = knees.iter().copied().fold(0.0, f32::max);
+        let (_, r, _) = run(&h, spec, |_| {});
+        let peak = r.knee_peak_deg[0].max(r.knee_peak_deg[1]);
+        println!("{spec}: knee peak {peak:.1}° (motion capture {peak_ref:.1}°)");
+        assert!((peak - peak_ref).abs() < 15.0, "{spec}: {peak} vs mocap {peak_ref}");
+        assert!((lo..=hi).contains(&peak));
+    }
+}
