@@ -199,3 +199,16 @@ pub fn subdivide(positions: &[Vec3], triangles: &[[u32; 3]]) -> (Vec<Vec3>, Vec<
     }
     (pos, out)
 }
+
+/// A closed axis-aligned box as 8 corners and 12 triangles wound outward (for props and tests).
+pub fn box_mesh(min: Vec3, max: Vec3) -> (Vec<Vec3>, Vec<[u32; 3]>) {
+    let corner = |i: u32| {
+        Vec3::new(
+            if i & 1 == 0 { min.x } else { max.x },
+            if i & 2 == 0 { min.y } else { max.y },
+            if i & 4 == 0 { min.z } else { max.z },
+        )
+    };
+    let faces = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+    ((0..8).map(corner).collect(), faces.iter().flat_map(|f| [[f[0], f[1], f[2]], [f[0], f[2], f[3]]]).collect())
+}

@@ -21,20 +21,7 @@ fn tube(n: u32, r: f32, y0: f32, y1: f32) -> (Vec<Vec3>, Vec<[u32; 3]>) {
     (p, t)
 }
 
-/// A closed box, 12 triangles wound outward.
-fn cube(min: Vec3, max: Vec3) -> (Vec<Vec3>, Vec<[u32; 3]>) {
-    let p = (0..8)
-        .map(|i| {
-            Vec3::new(
-                if i & 1 == 0 { min.x } else { max.x },
-                if i & 2 == 0 { min.y } else { max.y },
-                if i & 4 == 0 { min.z } else { max.z },
-            )
-        })
-        .collect();
-    let q = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
-    (p, q.iter().flat_map(|f| [[f[0], f[1], f[2]], [f[0], f[2], f[3]]]).collect())
-}
+use actorkit::geom::box_mesh as cube;
 
 #[test]
 fn two_tubes_sharing_a_ring_meet_at_its_centre() {

@@ -145,13 +145,7 @@ pub fn bake(body: &Body, h: Option<&Humanoid>, clip: &Clip) -> Baked {
                 // A swinging foot that skims the ground (a gait made smaller) is lifted clear of it
                 // rather than dragged.
                 anchor[k] = None;
-                let leg = h.legs[k].clone();
-                let t = h.body.fk(&poses[f]);
-                let end = leg.ankle.map(|a| t[a].pos).unwrap_or(now[0]);
-                let sole_dir = (now[1] - now[0]).normalize_or_zero();
-                solve_leg(h, &mut poses[f], &leg, end + Vec3::Y * (ground + LOW + 0.005 - lowest));
-                set_foot(h, &mut poses[f], &leg, sole_dir);
-                poses[f] = h.body.clamp(&poses[f]).0;
+                move_foot(h, &mut poses[f], k, now, Vec3::Y * (ground + LOW + 0.005 - lowest));
                 continue;
             }
             let i = if now[0].y <= now[1].y { 0 } else { 1 };
@@ -172,16 +166,21 @@ pub fn bake(body: &Body, h: Option<&Humanoid>, clip: &Clip) -> Baked {
             if shift.length() < 1e-5 {
                 continue;
             }
-            let leg = h.legs[k].clone();
-            let t = h.body.fk(&poses[f]);
-            let end = leg.ankle.map(|a| t[a].pos).unwrap_or(now[0]);
-            let sole_dir = (now[1] - now[0]).normalize_or_zero();
-            solve_leg(h, &mut poses[f], &leg, end + shift);
-            set_foot(h, &mut poses[f], &leg, sole_dir);
-            poses[f] = h.body.clamp(&poses[f]).0;
+            move_foot(h, &mut poses[f], k, now, shift);
         }
     }
     Baked { name, fps: clip.fps, poses, contact }
+}
+
+/// Moves foot `k` (whose sole points are `sole`) by `shift` with the leg solver, keeping the
+/// sole's direction, and clamps the pose back into the limits.
+fn move_foot(h: &Humanoid, pose: &mut Pose, k: usize, sole: [Vec3; 2], shift: Vec3) {
+    let leg = h.legs[k].clone();
+    let t = h.body.fk(pose);
+    let end = leg.ankle.map(|a| t[a].pos).unwrap_or(sole[0]);
+    solve_leg(h, pose, &leg, end + shift);
+    set_foot(h, pose, &leg, (sole[1] - sole[0]).normalize_or_zero());
+    *pose = h.body.clamp(pose).0;
 }
 
 /// How close to the ground a foot must come to be held (the measurements' stance threshold).

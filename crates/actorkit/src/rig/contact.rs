@@ -143,21 +143,7 @@ pub fn contact(a: &Surface, b: &Surface, reach: f32, tolerance: f32) -> Option<C
 mod tests {
     use super::*;
 
-    /// A closed axis-aligned box as 12 triangles, wound outward.
-    pub fn cube(min: Vec3, max: Vec3) -> (Vec<Vec3>, Vec<[u32; 3]>) {
-        let p: Vec<Vec3> = (0..8)
-            .map(|i| {
-                Vec3::new(
-                    if i & 1 == 0 { min.x } else { max.x },
-                    if i & 2 == 0 { min.y } else { max.y },
-                    if i & 4 == 0 { min.z } else { max.z },
-                )
-            })
-            .collect();
-        let q = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
-        let t = q.iter().flat_map(|f| [[f[0], f[1], f[2]], [f[0], f[2], f[3]]]).collect();
-        (p, t)
-    }
+    use crate::geom::box_mesh as cube;
 
     #[test]
     fn samples_cover_the_area_evenly() {
