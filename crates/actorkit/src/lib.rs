@@ -14,6 +14,7 @@ pub mod motion;
 pub mod playback;
 pub mod pose;
 pub mod rig;
+pub mod scene;
 
 pub use error::{Error, Result};
 pub use model::{Model, Part};

@@ -1,0 +1,6 @@
+//! Scenes: actors on path points (paper §4.2.2) on one timeline, props, cameras, labels; the
+//! schedule of each actor and the time–position report.
+
+pub mod format;
+pub mod path;
+pub mod schedule;

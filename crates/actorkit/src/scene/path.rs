@@ -1,0 +1,182 @@
+//! A path through ground points: straight lines, and at each corner a smooth curve that still
+//! passes through the point — two circular arcs, from `V − r·d₁` to V and from V to `V + r·d₂`,
+//! each turning half the corner, tangent to the lines and to each other at V (the bisector). For
+//! a turn of φ their radius is `r / (2 sin(φ/4))`. Positions are parameterised by arc length.
+
+use glam::Vec2;
+
+#[derive(Debug, Clone, PartialEq)]
+enum Piece {
+    Line(Vec2, Vec2),
+    /// From `start` heading `dir`, turning with signed `curvature` (1/m, left positive) over `length`.
+    Arc {
+        start: Vec2,
+        dir: Vec2,
+        curvature: f32,
+        length: f32,
+    },
+}
+
+impl Piece {
+    fn at(&self, t: f32) -> Vec2 {
+        match self {
+            Piece::Line(a, b) => a.lerp(*b, t),
+            Piece::Arc { start, dir, curvature, length } => {
+                let u = t * length;
+                let left = Vec2::new(-dir.y, dir.x);
+                let a = curvature * u;
+                if curvature.abs() < 1e-9 {
+                    *start + *dir * u
+                } else {
+                    *start + *dir * (a.sin() / curvature) + left * ((1.0 - a.cos()) / curvature)
+                }
+            }
+        }
+    }
+}
+
+/// Arc-length table of a piece: cumulative lengths at evenly spaced t.
+const STEPS: usize = 64;
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Path {
+    pieces: Vec<Piece>,
+    /// Per piece: cumulative arc length at t = k/STEPS, starting from the piece's start.
+    tables: Vec<Vec<f32>>,
+    /// Arc length where each piece starts.
+    starts: Vec<f32>,
+    /// Arc length of each vertex (the corner curves pass through them at their middle).
+    pub vertex_at: Vec<f32>,
+    pub length: f32,
+}
+
+impl Path {
+    /// `points` without consecutive duplicates; `radius[k]` rounds the corner at point k (ends
+    /// ignored), capped so two corners never overlap.
+    pub fn new(points: &[Vec2], radius: &[f32]) -> Path {
+        let n = points.len();
+        let mut r = vec![0f32; n];
+        for k in 1..n.saturating_sub(1) {
+            let (a, b) = (points[k] - points[k - 1], points[k + 1] - points[k]);
+            let turn = a.normalize_or_zero().dot(b.normalize_or_zero());
+            r[k] = if turn > 0.9999 { 0.0 } else { radius[k].min(0.45 * a.length()).min(0.45 * b.length()) };
+        }
+        let mut pieces = Vec::new();
+        let mut vertex_piece = vec![(0usize, 0.0f32); n];
+        let mut cursor = points[0];
+        for k in 1..n {
+            let d = (points[k] - points[k - 1]).normalize_or_zero();
+            let end_line = points[k] - d * r[k];
+            if end_line.distance(cursor) > 1e-7 {
+                pieces.push(Piece::Line(cursor, end_line));
+            }
+            if r[k] > 0.0 {
+                let d2 = (points[k + 1] - points[k]).normalize_or_zero();
+                let phi = d.perp_dot(d2).atan2(d.dot(d2)); // signed turn, left positive
+                let radius = r[k] / (2.0 * (phi.abs() / 4.0).sin());
+                let curvature = phi.signum() / radius;
+                let length = radius * phi.abs() / 2.0;
+                let mid = Vec2::from_angle(phi / 2.0).rotate(d);
+                pieces.push(Piece::Arc { start: points[k] - d * r[k], dir: d, curvature, length });
+                vertex_piece[k] = (pieces.len() - 1, 1.0);
+                pieces.push(Piece::Arc { start: points[k], dir: mid, curvature, length });
+                cursor = points[k] + d2 * r[k];
+            } else {
+                vertex_piece[k] = (pieces.len().saturating_sub(1), 1.0);
+                cursor = points[k];
+            }
+        }
+        let tables: Vec<Vec<f32>> = pieces
+            .iter()
+            .map(|p| {
+                let mut acc = vec![0.0f32];
+                let mut prev = p.at(0.0);
+                for i in 1..=STEPS {
+                    let q = p.at(i as f32 / STEPS as f32);
+                    acc.push(acc[i - 1] + q.distance(prev));
+                    prev = q;
+                }
+                acc
+            })
+            .collect();
+        let mut starts = Vec::with_capacity(pieces.len());
+        let mut total = 0.0;
+        for t in &tables {
+            starts.push(total);
+            total += t[STEPS];
+        }
+        let arc_of = |piece: usize, t: f32| -> f32 {
+            if pieces.is_empty() {
+                return 0.0;
+            }
+            let tab = &tables[piece];
+            let x = t * STEPS as f32;
+            let i = (x as usize).min(STEPS - 1);
+            starts[piece] + tab[i] + (tab[i + 1] - tab[i]) * (x - i as f32)
+        };
+        let vertex_at =
+            (0..n).map(|k| if k == 0 { 0.0 } else { arc_of(vertex_piece[k].0, vertex_piece[k].1) }).collect();
+        Path { pieces, tables, starts, vertex_at, length: total }
+    }
+
+    /// Position and unit direction at arc length `s` (clamped to the path).
+    pub fn at(&self, s: f32) -> (Vec2, Vec2) {
+        if self.pieces.is_empty() {
+            return (Vec2::ZERO, Vec2::Y);
+        }
+        let s = s.clamp(0.0, self.length);
+        let i = self.starts.partition_point(|&x| x <= s).saturating_sub(1).min(self.pieces.len() - 1);
+        let tab = &self.tables[i];
+        let local = s - self.starts[i];
+        let k = tab.partition_point(|&x| x <= local).clamp(1, STEPS);
+        let span = (tab[k] - tab[k - 1]).max(1e-12);
+        let t = ((k - 1) as f32 + (local - tab[k - 1]) / span) / STEPS as f32;
+        let p = self.pieces[i].at(t.clamp(0.0, 1.0));
+        let e = 1e-3;
+        let dir = (self.pieces[i].at((t + e).min(1.0)) - self.pieces[i].at((t - e).max(0.0))).normalize_or_zero();
+        (p, dir)
+    }
+
+    /// The largest curvature on the path (1/m): the corners' arcs.
+    pub fn max_curvature(&self) -> f32 {
+        self.pieces
+            .iter()
+            .map(|p| if let Piece::Arc { curvature, .. } = p { curvature.abs() } else { 0.0 })
+            .fold(0.0, f32::max)
+    }
+}
+
+/// The corner size `r` (distance from the point to where the curve leaves the line) for which
+/// a turn of `phi` radians has curvature at most `k` (1/m).
+pub fn corner_for(phi: f32, k: f32) -> f32 {
+    2.0 * (phi.abs() / 4.0).sin() / k.max(1e-9)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_rounded_corner_still_passes_through_its_point() {
+        let pts = [Vec2::ZERO, Vec2::new(0.0, 4.0), Vec2::new(3.0, 4.0)];
+        let p = Path::new(&pts, &[0.0, 1.0, 0.0]);
+        let (v, dir) = p.at(p.vertex_at[1]);
+        assert!(v.distance(pts[1]) < 2e-3, "{v}");
+        // Halfway round a right-angle corner the direction is the diagonal.
+        assert!(dir.distance(Vec2::new(1.0, 1.0).normalize()) < 0.02, "{dir}");
+        assert!(p.at(0.5).0.distance(Vec2::new(0.0, 0.5)) < 1e-4, "straight before the corner");
+        assert!((p.at(p.length).0 - pts[2]).length() < 1e-4);
+        // Passing through the corner point on arcs is a little longer than the lines.
+        assert!(p.length > 7.0 && p.length < 7.1, "{}", p.length);
+        // A right angle with r = 1: two 45° arcs of radius 1 / (2 sin 22.5°) = 1.307 m.
+        assert!((p.max_curvature() - 2.0 * (22.5f32).to_radians().sin()).abs() < 1e-5, "{}", p.max_curvature());
+    }
+
+    #[test]
+    fn a_straight_path_has_no_curve() {
+        let p = Path::new(&[Vec2::ZERO, Vec2::new(0.0, 2.0), Vec2::new(0.0, 5.0)], &[0.0, 1.0, 0.0]);
+        assert!((p.length - 5.0).abs() < 1e-5);
+        assert!((p.vertex_at[1] - 2.0).abs() < 1e-5);
+        assert_eq!(p.max_curvature(), 0.0);
+    }
+}

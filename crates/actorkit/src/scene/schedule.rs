@@ -1,0 +1,351 @@
+//! An actor's schedule along its path points (paper §4.2.2): every later point says how the
+//! actor gets there — an action and one of frames since the previous point (the paper's rule),
+//! arrival time, or speed. The actor passes through every point on its scheduled time, at a
+//! constant speed along the path between points; corners are rounded by a radius that keeps the
+//! turn within the gait's rate: walking turns at most 120°/s, running 90°/s.
+
+use super::format::{Action, Actor};
+use super::path::Path;
+use crate::{Error, Result};
+use glam::Vec2;
+
+/// Speeds the gaits cover for a leg of this length (m/s), scaled from a 0.9 m leg by the square
+/// root of the length (equal Froude number): walk 0.3–1.7, run 2.4–6.5, and between them a blend.
+pub fn speed_ranges(leg_length: f32) -> ([f32; 2], [f32; 2]) {
+    let s = (leg_length / 0.9).sqrt();
+    ([0.3 * s, 1.7 * s], [2.4 * s, 6.5 * s])
+}
+
+fn max_turn_rate(a: Action) -> f32 {
+    match a {
+        Action::Run => 90f32.to_radians(),
+        _ => 120f32.to_radians(),
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Segment {
+    /// Index of the path entry this segment arrives at.
+    pub entry: usize,
+    pub action: Action,
+    pub start: f32,
+    pub end: f32,
+    /// Arc length at the start and end.
+    pub s0: f32,
+    pub s1: f32,
+    pub speed: f32,
+    /// The gait that makes this speed: walk, run, or a blend.
+    pub gait: String,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Schedule {
+    pub actor: String,
+    pub path: Path,
+    pub segments: Vec<Segment>,
+    /// Heading at the start, degrees (0 = +Z, counter-clockwise seen from above).
+    pub start_heading: f32,
+    pub warnings: Vec<String>,
+}
+
+/// Where an actor is at a time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct State {
+    pub pos: Vec2,
+    pub heading_deg: f32,
+    pub speed: f32,
+    pub action: Action,
+}
+
+/// Heading of a ground direction (x, z): 0 = +Z, counter-clockwise seen from above.
+pub fn heading_of(d: Vec2) -> f32 {
+    d.x.atan2(d.y).to_degrees()
+}
+
+impl Schedule {
+    pub fn end(&self) -> f32 {
+        self.segments.last().map(|s| s.end).unwrap_or(0.0)
+    }
+
+    pub fn state(&self, t: f32) -> State {
+        let first = &self.segments[0];
+        let hold = |s: &Segment, heading: f32| State {
+            pos: self.path.at(s.s1).0,
+            heading_deg: heading,
+            speed: 0.0,
+            action: Action::Stand,
+        };
+        if t <= first.start {
+            return State {
+                pos: self.path.at(0.0).0,
+                heading_deg: self.start_heading,
+                speed: 0.0,
+                action: Action::Stand,
+            };
+        }
+        let i = self.segments.partition_point(|s| s.end < t).min(self.segments.len() - 1);
+        let seg = &self.segments[i];
+        let heading_before = |i: usize| -> f32 {
+            // The heading the actor had when it stopped moving before segment i.
+            (0..i)
+                .rev()
+                .find(|&k| !self.segments[k].action.in_place())
+                .map(|k| heading_of(self.path.at(self.segments[k].s1).1))
+                .unwrap_or(self.start_heading)
+        };
+        if t > seg.end {
+            return hold(seg, heading_before(self.segments.len()));
+        }
+        if seg.action.in_place() {
+            return State {
+                pos: self.path.at(seg.s0).0,
+                heading_deg: heading_before(i),
+                speed: 0.0,
+                action: seg.action,
+            };
+        }
+        let u = ((t - seg.start) / (seg.end - seg.start)).clamp(0.0, 1.0);
+        let (p, d) = self.path.at(seg.s0 + (seg.s1 - seg.s0) * u);
+        State { pos: p, heading_deg: heading_of(d), speed: seg.speed, action: seg.action }
+    }
+}
+
+/// How long a segment takes and why, before the path's corners are known.
+fn duration(pt: &super::format::PathPoint, length: f32, prev_time: f32, fps: f32) -> std::result::Result<f32, String> {
+    if let Some(n) = pt.frames {
+        return Ok(n as f32 / fps);
+    }
+    if let Some(a) = pt.arrive {
+        if a <= prev_time {
+            return Err(format!("arrive {a} s is not after the previous point ({prev_time:.3} s)"));
+        }
+        return Ok(a - prev_time);
+    }
+    let v = pt.speed.unwrap_or(1.0);
+    Ok(length / v)
+}
+
+/// Schedules an actor (scene entry `index`) whose legs are `leg_length` long.
+pub fn schedule(actor: &Actor, index: usize, fps: f32, leg_length: f32) -> Result<Schedule> {
+    let path = actor.path.as_ref().ok_or_else(|| {
+        Error::Input(format!(
+            "scene: actors[{index}]: recorded input is replayed by the live controller, not scheduled"
+        ))
+    })?;
+    let field = |k: usize, f: &str| format!("scene: actors[{index}].path[{k}]{f}");
+    let pts: Vec<Vec2> = path.iter().map(|p| Vec2::new(p.at[0], p.at[1])).collect();
+    // In-place entries repeat the point; moving ones must go somewhere.
+    for k in 1..path.len() {
+        let action = path[k].action.expect("validated");
+        let moved = pts[k].distance(pts[k - 1]);
+        if action.in_place() && moved > 0.01 {
+            return Err(Error::Input(format!(
+                "{}: {} stays in place, so \"at\" must repeat the previous point ({:.2} m away)",
+                field(k, ".at"),
+                action.as_str(),
+                moved
+            )));
+        }
+        if action.in_place() && path[k].speed.is_some() {
+            return Err(Error::Input(format!(
+                "{}: {} stays in place: give frames or arrive, not speed",
+                field(k, ".speed"),
+                action.as_str()
+            )));
+        }
+        if !action.in_place() && moved < 0.01 {
+            return Err(Error::Input(format!(
+                "{}: a {} needs somewhere to go; use mark-time or stand to stay",
+                field(k, ".at"),
+                action.as_str()
+            )));
+        }
+    }
+    // The geometric path: distinct points, a corner radius at each that suits the gaits around it.
+    let mut vertex_of_entry = vec![0usize; path.len()];
+    let mut verts: Vec<Vec2> = vec![pts[0]];
+    let mut actions_at: Vec<Vec<Action>> = vec![vec![]];
+    for k in 1..path.len() {
+        let a = path[k].action.expect("validated");
+        if !a.in_place() {
+            actions_at.last_mut().unwrap().push(a);
+            verts.push(pts[k]);
+            actions_at.push(vec![a]);
+        }
+        vertex_of_entry[k] = verts.len() - 1;
+    }
+    let (walk, run) = speed_ranges(leg_length);
+    let build = |radius: &[f32]| Path::new(&verts, radius);
+    let mut radius = vec![0f32; verts.len()];
+    let mut geo = build(&radius);
+    let mut segments = Vec::new();
+    let mut warnings = Vec::new();
+    for pass in 0..2 {
+        segments.clear();
+        let mut t = 0.0f32;
+        for k in 1..path.len() {
+            let action = path[k].action.expect("validated");
+            let (s0, s1) = (geo.vertex_at[vertex_of_entry[k - 1]], geo.vertex_at[vertex_of_entry[k]]);
+            let len = s1 - s0;
+            let dt = duration(&path[k], len, t, fps).map_err(|e| Error::Input(format!("{}: {e}", field(k, ""))))?;
+            let speed = if action.in_place() { 0.0 } else { len / dt };
+            segments.push(Segment {
+                entry: k,
+                action,
+                start: t,
+                end: t + dt,
+                s0,
+                s1,
+                speed,
+                gait: action.as_str().into(),
+            });
+            t += dt;
+        }
+        if pass == 1 {
+            break;
+        }
+        // Corners: the radius that keeps the turn rate within the gait's, at the speeds found.
+        for (v, acts) in actions_at.iter().enumerate() {
+            if v == 0 || v + 1 >= verts.len() {
+                continue;
+            }
+            let v_in = segments
+                .iter()
+                .filter(|s| !s.action.in_place() && vertex_of_entry[s.entry] == v)
+                .map(|s| s.speed)
+                .fold(0.0, f32::max);
+            let v_out = segments
+                .iter()
+                .filter(|s| !s.action.in_place() && vertex_of_entry[s.entry] == v + 1)
+                .map(|s| s.speed)
+                .fold(0.0, f32::max);
+            let rate = acts.iter().map(|&a| max_turn_rate(a)).fold(f32::INFINITY, f32::min);
+            let (d1, d2) =
+                ((verts[v] - verts[v - 1]).normalize_or_zero(), (verts[v + 1] - verts[v]).normalize_or_zero());
+            let phi = d1.perp_dot(d2).atan2(d1.dot(d2));
+            // Turning at `rate` while moving at v needs curvature v / rate at most.
+            radius[v] = super::path::corner_for(phi, 0.9 * rate / v_in.max(v_out).max(1e-3)).max(0.1 * leg_length);
+        }
+        geo = build(&radius);
+    }
+    // Speeds each gait can make.
+    for s in &mut segments {
+        let entry = s.entry;
+        let (lo_w, hi_w, lo_r, hi_r) = (walk[0], walk[1], run[0], run[1]);
+        let possible =
+            format!("walking goes {lo_w:.1}–{hi_w:.1} m/s and running {lo_r:.1}–{hi_r:.1} m/s for this actor");
+        match s.action {
+            Action::Walk | Action::Run if s.speed > hi_r => {
+                return Err(Error::Input(format!(
+                    "{}: {:.2} m/s is faster than this actor can run; {possible}",
+                    field(entry, ""),
+                    s.speed
+                )));
+            }
+            Action::Walk if s.speed > lo_r => {
+                return Err(Error::Input(format!(
+                    "{}: a walk at {:.2} m/s is not possible; {possible} (use run)",
+                    field(entry, ""),
+                    s.speed
+                )));
+            }
+            Action::Run if s.speed < hi_w => {
+                return Err(Error::Input(format!(
+                    "{}: a run at {:.2} m/s is too slow; {possible} (use walk)",
+                    field(entry, ""),
+                    s.speed
+                )));
+            }
+            Action::Walk if s.speed < lo_w => {
+                return Err(Error::Input(format!(
+                    "{}: a walk at {:.2} m/s is too slow; {possible} (mark time or stand to wait)",
+                    field(entry, ""),
+                    s.speed
+                )));
+            }
+            Action::Walk | Action::Run if s.speed > hi_w && s.speed < lo_r => {
+                let run_share = ((s.speed - hi_w) / (lo_r - hi_w) * 100.0).round();
+                s.gait = format!("walk:{}+run:{}", 100.0 - run_share, run_share);
+                warnings.push(format!(
+                    "{}: {:.2} m/s lies between walking and running: blends walk {}% + run {}%",
+                    field(entry, ""),
+                    s.speed,
+                    100.0 - run_share,
+                    run_share
+                ));
+            }
+            _ => {}
+        }
+    }
+    // Report corners the gait cannot turn smoothly (the radius was capped by short segments).
+    let kmax = geo.max_curvature();
+    let vmax = segments.iter().map(|s| s.speed).fold(0.0, f32::max);
+    if kmax * vmax > max_turn_rate(Action::Walk) * 1.001 {
+        warnings.push(format!(
+            "scene: actors[{index}]: a corner is tighter than the gait can turn smoothly ({:.0}°/s)",
+            (kmax * vmax).to_degrees()
+        ));
+    }
+    let first_dir = geo.at(0.0).1;
+    let start_heading = actor.heading.unwrap_or_else(|| heading_of(first_dir));
+    Ok(Schedule { actor: actor.name.clone(), path: geo, segments, start_heading, warnings })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::format::parse;
+    use super::*;
+
+    fn scene(path: &str) -> crate::Result<Schedule> {
+        let s = parse(&format!(r#"{{"version": 1, "actors": [{{"name": "A", "model": "m.3ds", "path": {path}}}]}}"#))?;
+        schedule(&s.actors[0], 0, s.fps, 0.9)
+    }
+
+    #[test]
+    fn frames_arrival_and_speed_give_the_times() {
+        let s = scene(r#"[{"at": [0, 0]}, {"at": [0, 4], "action": "walk", "frames": 120}, {"at": [0, 4], "action": "mark-time", "frames": 30}, {"at": [0, 10], "action": "run", "speed": 3}, {"at": [0, 12], "action": "walk", "arrive": 8}]"#).unwrap();
+        let t: Vec<(f32, f32)> = s.segments.iter().map(|x| (x.start, x.end)).collect();
+        assert_eq!(t[0], (0.0, 4.0));
+        assert_eq!(t[1], (4.0, 5.0));
+        assert!((t[2].1 - 7.0).abs() < 1e-5, "6 m at 3 m/s: {t:?}");
+        assert_eq!(t[3].1, 8.0);
+        assert!((s.segments[0].speed - 1.0).abs() < 1e-5);
+        // On schedule, at each point.
+        assert!(s.state(4.0).pos.distance(Vec2::new(0.0, 4.0)) < 1e-4);
+        assert!(s.state(4.5).pos.distance(Vec2::new(0.0, 4.0)) < 1e-4);
+        assert_eq!(s.state(4.5).action, Action::MarkTime);
+        assert!(s.state(7.0).pos.distance(Vec2::new(0.0, 10.0)) < 1e-4);
+        assert!((s.state(2.0).heading_deg).abs() < 1e-3, "walking +Z is heading 0");
+        assert_eq!(s.state(9.0).action, Action::Stand);
+    }
+
+    #[test]
+    fn corners_pass_their_points_on_time_and_turn_within_the_rate() {
+        let s = scene(r#"[{"at": [0, 0]}, {"at": [0, 5], "action": "walk", "frames": 150}, {"at": [5, 5], "action": "walk", "frames": 150}]"#).unwrap();
+        let p = s.state(5.0).pos;
+        assert!(p.distance(Vec2::new(0.0, 5.0)) < 0.02, "{p}");
+        // Heading +Z → +X is a turn to the right: heading 0 → 90.
+        assert!((s.state(9.9).heading_deg - 90.0).abs() < 1.0);
+        let mut worst = 0f32;
+        for i in 0..1000 {
+            let (a, b) = (s.state(i as f32 * 0.01), s.state(i as f32 * 0.01 + 0.01));
+            worst = worst.max((b.heading_deg - a.heading_deg).abs() / 0.01);
+        }
+        assert!(worst <= 121.0, "turns at {worst}°/s");
+        assert!(s.warnings.is_empty(), "{:?}", s.warnings);
+    }
+
+    #[test]
+    fn impossible_schedules_name_the_entry_and_the_speeds() {
+        let e = scene(r#"[{"at": [0, 0]}, {"at": [0, 10], "action": "walk", "frames": 30}]"#).unwrap_err().to_string();
+        assert!(
+            e.contains("actors[0].path[1]") && e.contains("10.00 m/s") && e.contains("walking goes 0.3–1.7 m/s"),
+            "{e}"
+        );
+        let e =
+            scene(r#"[{"at": [0, 0]}, {"at": [0, 2], "action": "mark-time", "frames": 30}]"#).unwrap_err().to_string();
+        assert!(e.contains("stays in place"), "{e}");
+        let s = scene(r#"[{"at": [0, 0]}, {"at": [0, 10], "action": "run", "speed": 2.0}]"#).unwrap();
+        assert!(s.segments[0].gait.starts_with("walk:") && s.warnings[0].contains("blends"), "{:?}", s.segments[0]);
+    }
+}
