@@ -73,10 +73,38 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Scenes: actors on path points on one timeline (JSON, version 1; see docs/scene.md).
+    Scene {
+        #[command(subcommand)]
+        command: SceneCommand,
+    },
     /// Write the bundled default actor, a chunked humanoid in T-pose, as a 3DS file.
     Mannequin {
         #[arg(long, default_value = "mannequin.3ds")]
         out: PathBuf,
+    },
+}
+
+#[derive(Subcommand)]
+enum SceneCommand {
+    /// Validate a scene and print each actor's schedule: point, frame, time, speed, gait.
+    Check {
+        scene: PathBuf,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Play a scene: write the time–position report (CSV).
+    Play {
+        scene: PathBuf,
+        /// Playback frame rate (the positions do not depend on it).
+        #[arg(long)]
+        fps: Option<f32>,
+        /// Write the time–position report here (CSV: t,actor,x,y,z,heading_deg,speed_mps,action).
+        #[arg(long)]
+        report: Option<PathBuf>,
+        /// Seconds between report rows.
+        #[arg(long, default_value_t = 0.05)]
+        report_step: f32,
     },
 }
 
@@ -215,12 +243,141 @@ fn run(cli: Cli) -> Result<(), String> {
             let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
             Ok(())
         }
+        Command::Scene { command } => match command {
+            SceneCommand::Check { scene, json } => {
+                let (sc, schedules) = load_scene(&scene)?;
+                let text = if json {
+                    serde_json::to_string_pretty(&schedule_json(&sc, &schedules)).unwrap() + "\n"
+                } else {
+                    schedule_text(&scene, &sc, &schedules)
+                };
+                let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
+                Ok(())
+            }
+            SceneCommand::Play { scene, fps, report, report_step } => {
+                if !(report_step.is_finite() && report_step > 0.0) {
+                    return Err(format!("--report-step must be a positive number of seconds, not {report_step}"));
+                }
+                if let Some(f) = fps {
+                    if !(f.is_finite() && f > 0.0) {
+                        return Err(format!("--fps must be positive, not {f}"));
+                    }
+                }
+                let (_, schedules) = load_scene(&scene)?;
+                let csv = actorkit::scene::report::csv(&schedules, report_step);
+                match &report {
+                    Some(path) => {
+                        write_atomic(path, csv.as_bytes())?;
+                        let end = schedules.iter().map(|s| s.end()).fold(0.0, f32::max);
+                        println!(
+                            "{}: {} actors, {:.2} s; wrote {}",
+                            scene.display(),
+                            schedules.len(),
+                            end,
+                            path.display()
+                        );
+                    }
+                    None => {
+                        let _ = std::io::Write::write_all(&mut std::io::stdout(), csv.as_bytes());
+                    }
+                }
+                Ok(())
+            }
+        },
         Command::Mannequin { out } => {
             write_atomic(&out, &actorkit::mannequin::tds_bytes())?;
             let _ = std::io::Write::write_all(&mut std::io::stdout(), format!("wrote {}\n", out.display()).as_bytes());
             Ok(())
         }
     }
+}
+
+/// Reads a scene file, rigs each actor's model (paths relative to the scene file) and schedules it.
+fn load_scene(
+    path: &Path,
+) -> Result<(actorkit::scene::format::Scene, Vec<actorkit::scene::schedule::Schedule>), String> {
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{name}: {e}"))?;
+    let sc = actorkit::scene::format::parse(&text).map_err(|e| format!("{name}: {e}"))?;
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let mut schedules = Vec::new();
+    for (i, a) in sc.actors.iter().enumerate() {
+        let model = dir.join(&a.model);
+        if !model.exists() {
+            return Err(format!("{name}: scene: actors[{i}].model: {} does not exist", model.display()));
+        }
+        let m = load_model(&model).map_err(|e| format!("{name}: scene: actors[{i}].model: {e}"))?;
+        let rig = actorkit::rig::rig_owned(m, &RigOptions { height: a.height, ..Default::default() })
+            .map_err(|e| format!("{name}: scene: actors[{i}].model: {e}"))?;
+        let h = actorkit::motion::body::Humanoid::new(&rig)
+            .map_err(|e| format!("{name}: scene: actors[{i}].model: {e}"))?;
+        let s = actorkit::scene::schedule::schedule(a, i, sc.fps, h.leg_length).map_err(|e| format!("{name}: {e}"))?;
+        schedules.push(s);
+    }
+    Ok((sc, schedules))
+}
+
+fn schedule_json(
+    sc: &actorkit::scene::format::Scene,
+    schedules: &[actorkit::scene::schedule::Schedule],
+) -> serde_json::Value {
+    let round = |v: f32| (v as f64 * 1000.0).round() / 1000.0;
+    serde_json::json!({
+        "fps": sc.fps,
+        "actors": schedules.iter().zip(&sc.actors).map(|(s, a)| {
+            let path = a.path.as_ref().unwrap();
+            serde_json::json!({
+                "name": s.actor,
+                "start": {"at": path[0].at, "heading_deg": round(s.start_heading)},
+                "points": s.segments.iter().map(|g| serde_json::json!({
+                    "entry": g.entry,
+                    "at": path[g.entry].at,
+                    "action": g.action.as_str(),
+                    "frame": round(g.end * sc.fps),
+                    "time": round(g.end),
+                    "speed_mps": round(g.speed),
+                    "gait": g.gait,
+                })).collect::<Vec<_>>(),
+                "warnings": s.warnings,
+            })
+        }).collect::<Vec<_>>(),
+    })
+}
+
+fn schedule_text(
+    path: &Path,
+    sc: &actorkit::scene::format::Scene,
+    schedules: &[actorkit::scene::schedule::Schedule],
+) -> String {
+    use std::fmt::Write;
+    let mut t = format!("{}: {} actors at {} fps\n", path.display(), schedules.len(), sc.fps);
+    for (s, a) in schedules.iter().zip(&sc.actors) {
+        let p = a.path.as_ref().unwrap();
+        let _ = writeln!(t, "{}: starts at ({}, {}) heading {:.0}°", s.actor, p[0].at[0], p[0].at[1], s.start_heading);
+        let _ = writeln!(
+            t,
+            "  {:>5} {:>16} {:>10} {:>8} {:>8} {:>8}  gait",
+            "point", "at", "action", "frame", "time s", "m/s"
+        );
+        for g in &s.segments {
+            let at = p[g.entry].at;
+            let _ = writeln!(
+                t,
+                "  {:>5} {:>16} {:>10} {:>8.1} {:>8.3} {:>8.2}  {}",
+                g.entry,
+                format!("({:.2}, {:.2})", at[0], at[1]),
+                g.action.as_str(),
+                g.end * sc.fps,
+                g.end,
+                g.speed,
+                g.gait
+            );
+        }
+        for w in &s.warnings {
+            let _ = writeln!(t, "  warning: {w}");
+        }
+    }
+    t
 }
 
 fn measurements(r: &actorkit::motion::measure::Report, violations: Option<usize>) -> serde_json::Value {

@@ -3,4 +3,5 @@
 
 pub mod format;
 pub mod path;
+pub mod report;
 pub mod schedule;

@@ -1,6 +1,7 @@
 //! An actor's schedule along its path points (paper §4.2.2): every later point says how the
 //! actor gets there — an action and one of frames since the previous point (the paper's rule),
-//! arrival time, or speed. The actor passes through every point on its scheduled time, at a
+//! arrival time, or speed, each rounded to a whole frame. The actor passes through every point on
+//! its scheduled frame, at a
 //! constant speed along the path between points; corners are rounded by a radius that keeps the
 //! turn within the gait's rate: walking turns at most 120°/s, running 90°/s.
 
@@ -188,6 +189,8 @@ pub fn schedule(actor: &Actor, index: usize, fps: f32, leg_length: f32) -> Resul
             let (s0, s1) = (geo.vertex_at[vertex_of_entry[k - 1]], geo.vertex_at[vertex_of_entry[k]]);
             let len = s1 - s0;
             let dt = duration(&path[k], len, t, fps).map_err(|e| Error::Input(format!("{}: {e}", field(k, ""))))?;
+            // Every point is reached on a whole frame: its scheduled frame.
+            let dt = ((t + dt) * fps).round().max((t * fps).round() + 1.0) / fps - t;
             let speed = if action.in_place() { 0.0 } else { len / dt };
             segments.push(Segment {
                 entry: k,

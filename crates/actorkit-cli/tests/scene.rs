@@ -1,0 +1,151 @@
+//! `actorkit scene check|play`: schedules, the time–position report, determinism, bad scenes.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_actorkit"))
+}
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn temp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("actorkit-scene-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn play(fps: &str, out: &PathBuf) -> String {
+    let o = bin()
+        .args(["scene", "play"])
+        .arg(root().join("examples/reconstruction.json"))
+        .args(["--fps", fps, "--report"])
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    std::fs::read_to_string(out).unwrap()
+}
+
+#[test]
+fn the_report_is_the_same_at_every_frame_rate_and_every_run() {
+    let d = temp("fps");
+    let a = play("24", &d.join("a.csv"));
+    let b = play("30", &d.join("b.csv"));
+    let c = play("60", &d.join("c.csv"));
+    let again = play("30", &d.join("d.csv"));
+    assert_eq!(a, b);
+    assert_eq!(b, c);
+    assert_eq!(b, again, "byte-identical on a second run");
+    assert!(b.starts_with("t,actor,x,y,z,heading_deg,speed_mps,action\n"));
+}
+
+#[test]
+fn every_path_point_is_passed_on_schedule() {
+    let o = bin().args(["scene", "check", "--json"]).arg(root().join("examples/reconstruction.json")).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let d = temp("points");
+    let out = d.join("r.csv");
+    // A report step of one frame: every scheduled frame is a row.
+    let p = bin()
+        .args(["scene", "play"])
+        .arg(root().join("examples/reconstruction.json"))
+        .args(["--report-step", "0.0333333333"])
+        .arg("--report")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(p.status.success());
+    let csv = std::fs::read_to_string(&out).unwrap();
+    let rows: Vec<Vec<String>> = csv.lines().skip(1).map(|l| l.split(',').map(str::to_string).collect()).collect();
+    let mut checked = 0;
+    for actor in v["actors"].as_array().unwrap() {
+        let name = actor["name"].as_str().unwrap();
+        for pt in actor["points"].as_array().unwrap() {
+            let frame = pt["frame"].as_f64().unwrap();
+            let at = pt["at"].as_array().unwrap();
+            let (x, z) = (at[0].as_f64().unwrap(), at[1].as_f64().unwrap());
+            // The nearest report frame to the scheduled one (±1 frame).
+            let best = rows
+                .iter()
+                .filter(|r| r[1] == name)
+                .filter(|r| (r[0].parse::<f64>().unwrap() * 30.0 - frame).abs() <= 1.0)
+                .map(|r| {
+                    ((r[2].parse::<f64>().unwrap() - x).powi(2) + (r[4].parse::<f64>().unwrap() - z).powi(2)).sqrt()
+                })
+                .fold(f64::INFINITY, f64::min);
+            assert!(best < 0.02, "{name} misses ({x}, {z}) at frame {frame} by {best} m");
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 8);
+}
+
+fn scene_with(actor: &str) -> String {
+    format!(r#"{{"version": 1, "actors": [{actor}]}}"#)
+}
+
+fn expect_bad(name: &str, text: &str, want: &[&str]) {
+    let d = temp(name);
+    let file = d.join("scene.json");
+    std::fs::write(&file, text).unwrap();
+    std::fs::copy(root().join("examples/mannequin.3ds"), d.join("mannequin.3ds")).unwrap();
+    let out = d.join("report.csv");
+    let o = bin().args(["scene", "play"]).arg(&file).arg("--report").arg(&out).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{name}: {err}");
+    for w in want {
+        assert!(err.contains(w), "{name}: expected \"{w}\" in: {err}");
+    }
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(!out.exists(), "{name}: no report written");
+}
+
+const GOOD: &str = r#"{"name": "A", "model": "mannequin.3ds", "path": [{"at": [0, 0]}, {"at": [0, 4], "action": "walk", "frames": 120}]}"#;
+
+#[test]
+fn bad_scenes_name_the_field() {
+    expect_bad(
+        "missing-model",
+        &scene_with(&GOOD.replace("mannequin.3ds", "nobody.3ds")),
+        &["actors[0].model", "nobody.3ds", "does not exist"],
+    );
+    expect_bad(
+        "unknown-action",
+        &scene_with(&GOOD.replace("\"walk\"", "\"crawl\"")),
+        &["actors[0].path[1].action", "unknown variant `crawl`"],
+    );
+    expect_bad(
+        "one-point",
+        &scene_with(r#"{"name": "A", "model": "mannequin.3ds", "path": [{"at": [0, 0]}]}"#),
+        &["actors[0].path", "at least two points"],
+    );
+    expect_bad("negative-frames", &scene_with(&GOOD.replace("120", "-5")), &["actors[0].path[1].frames", "positive"]);
+    expect_bad("nan", &scene_with(&GOOD.replace("[0, 4]", "[0, NaN]")), &["scene:", "line 1"]);
+    expect_bad(
+        "nan-string",
+        &scene_with(&GOOD.replace("[0, 4]", "[0, \"NaN\"]")),
+        &["actors[0].path[1].at[1]", "expected f32"],
+    );
+    expect_bad(
+        "unknown-field",
+        &scene_with(&GOOD.replace("\"name\"", "\"colour\": \"red\", \"name\"")),
+        &["actors[0]", "unknown field `colour`"],
+    );
+    expect_bad(
+        "newer",
+        &scene_with(GOOD).replace("\"version\": 1", "\"version\": 7"),
+        &["version 7 is newer", "version 1"],
+    );
+    let full = scene_with(GOOD);
+    expect_bad("truncated", &full[..full.len() / 2], &["scene:", "EOF"]);
+    expect_bad("too-fast", &scene_with(&GOOD.replace("120", "12")), &["actors[0].path[1]", "m/s", "walking goes"]);
+    expect_bad(
+        "two-timings",
+        &scene_with(&GOOD.replace("\"frames\": 120", "\"frames\": 120, \"speed\": 1")),
+        &["exactly one of frames, arrive or speed"],
+    );
+}
