@@ -105,6 +105,10 @@ enum SceneCommand {
         /// Seconds between report rows.
         #[arg(long, default_value_t = 0.05)]
         report_step: f32,
+        /// Line of sight ACTOR:TARGET (TARGET an actor or x,y,z), repeatable: written beside the
+        /// report as <report>.los.csv (t,from,to,visible,distance_m,blocked_by).
+        #[arg(long)]
+        los: Vec<String>,
     },
 }
 
@@ -245,7 +249,7 @@ fn run(cli: Cli) -> Result<(), String> {
         }
         Command::Scene { command } => match command {
             SceneCommand::Check { scene, json } => {
-                let (sc, schedules) = load_scene(&scene)?;
+                let (sc, schedules, _) = load_scene(&scene)?;
                 let text = if json {
                     serde_json::to_string_pretty(&schedule_json(&sc, &schedules)).unwrap() + "\n"
                 } else {
@@ -254,7 +258,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
                 Ok(())
             }
-            SceneCommand::Play { scene, fps, report, report_step } => {
+            SceneCommand::Play { scene, fps, report, report_step, los } => {
                 if !(report_step.is_finite() && report_step > 0.0) {
                     return Err(format!("--report-step must be a positive number of seconds, not {report_step}"));
                 }
@@ -263,10 +267,20 @@ fn run(cli: Cli) -> Result<(), String> {
                         return Err(format!("--fps must be positive, not {f}"));
                     }
                 }
-                let (_, schedules) = load_scene(&scene)?;
+                let (sc, schedules, heights) = load_scene(&scene)?;
                 let csv = actorkit::scene::report::csv(&schedules, report_step);
+                // Sight lines first, so a bad --los leaves no report behind.
+                let sight = if los.is_empty() {
+                    None
+                } else {
+                    let report = report.as_ref().ok_or("--los writes beside the report: give --report FILE.csv too")?;
+                    Some((report.with_extension("los.csv"), sight_csv(&sc, &schedules, &heights, &los, report_step)?))
+                };
                 match &report {
                     Some(path) => {
+                        if let Some((p, text)) = &sight {
+                            write_atomic(p, text.as_bytes())?;
+                        }
                         write_atomic(path, csv.as_bytes())?;
                         let end = schedules.iter().map(|s| s.end()).fold(0.0, f32::max);
                         println!(
@@ -293,14 +307,15 @@ fn run(cli: Cli) -> Result<(), String> {
 }
 
 /// Reads a scene file, rigs each actor's model (paths relative to the scene file) and schedules it.
-fn load_scene(
-    path: &Path,
-) -> Result<(actorkit::scene::format::Scene, Vec<actorkit::scene::schedule::Schedule>), String> {
+type Loaded = (actorkit::scene::format::Scene, Vec<actorkit::scene::schedule::Schedule>, Vec<f32>);
+
+fn load_scene(path: &Path) -> Result<Loaded, String> {
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| format!("{name}: {e}"))?;
     let sc = actorkit::scene::format::parse(&text).map_err(|e| format!("{name}: {e}"))?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let mut schedules = Vec::new();
+    let mut heights = Vec::new();
     for (i, a) in sc.actors.iter().enumerate() {
         let model = dir.join(&a.model);
         if !model.exists() {
@@ -313,8 +328,60 @@ fn load_scene(
             .map_err(|e| format!("{name}: scene: actors[{i}].model: {e}"))?;
         let s = actorkit::scene::schedule::schedule(a, i, sc.fps, h.leg_length).map_err(|e| format!("{name}: {e}"))?;
         schedules.push(s);
+        heights.push(rig.height);
     }
-    Ok((sc, schedules))
+    Ok((sc, schedules, heights))
+}
+
+/// The line-of-sight CSV for `--los ACTOR:TARGET` pairs. Eyes at 0.934 of the actor's height
+/// (GB 10000-88: eye height 1568 of 1678 mm).
+fn sight_csv(
+    sc: &actorkit::scene::format::Scene,
+    schedules: &[actorkit::scene::schedule::Schedule],
+    heights: &[f32],
+    pairs: &[String],
+    step: f32,
+) -> Result<String, String> {
+    use actorkit::scene::sight::{blocks, look, Figure};
+    let figures: Vec<Figure> =
+        schedules.iter().zip(heights).map(|(s, &h)| Figure { schedule: s, height: h, eye: 0.934 * h }).collect();
+    let blocks = blocks(sc);
+    let find = |n: &str| schedules.iter().position(|s| s.actor == n);
+    let mut wanted = Vec::new();
+    for p in pairs {
+        let (a, b) = p.split_once(':').ok_or_else(|| format!("--los \"{p}\": write ACTOR:TARGET"))?;
+        let from = find(a).ok_or_else(|| format!("--los \"{p}\": no actor \"{a}\""))?;
+        let (to, point) = match find(b) {
+            Some(i) => (Some(i), actorkit::glam::Vec3::ZERO),
+            None => {
+                let v: Vec<f32> = b
+                    .split(',')
+                    .map(|x| x.trim().parse::<f32>())
+                    .collect::<Result<_, _>>()
+                    .map_err(|_| format!("--los \"{p}\": \"{b}\" is neither an actor nor x,y,z"))?;
+                if v.len() != 3 || !v.iter().all(|x| x.is_finite()) {
+                    return Err(format!("--los \"{p}\": a point is x,y,z"));
+                }
+                (None, actorkit::glam::Vec3::new(v[0], v[1], v[2]))
+            }
+        };
+        wanted.push((a.to_string(), b.to_string(), from, to, point));
+    }
+    let end = schedules.iter().map(|s| s.end()).fold(0.0, f32::max);
+    let mut out = String::from("t,from,to,visible,distance_m,blocked_by\n");
+    for k in 0..=((end / step).ceil() as u64) {
+        let t = (k as f64 * step as f64) as f32;
+        for (a, b, from, to, point) in &wanted {
+            let s = look(&figures, &blocks, *from, *to, *point, t);
+            out.push_str(&format!(
+                "{t:.3},{a},{b},{},{:.3},{}\n",
+                s.visible,
+                s.distance,
+                s.blocked_by.unwrap_or_default()
+            ));
+        }
+    }
+    Ok(out)
 }
 
 fn schedule_json(

@@ -149,3 +149,43 @@ fn bad_scenes_name_the_field() {
         &["exactly one of frames, arrive or speed"],
     );
 }
+
+#[test]
+fn line_of_sight_is_blocked_while_the_wall_is_between() {
+    let d = temp("sight");
+    std::fs::copy(root().join("examples/mannequin.3ds"), d.join("mannequin.3ds")).unwrap();
+    // A stands at the origin; B walks along z = 5 from x = −4 to 4 at 1 m/s; a 2 m wide wall,
+    // 3 m tall, stands across z = 2.5. Eyes at the same height: the sight line crosses the wall's
+    // faces (z 2.4 and 2.6) at 0.48 x and 0.52 x, so the wall hides B while |x| < 1 / 0.48.
+    let scene = r#"{"version": 1, "actors": [
+        {"name": "A", "model": "mannequin.3ds", "path": [{"at": [0, 0]}, {"at": [0, 0], "action": "stand", "frames": 240}]},
+        {"name": "B", "model": "mannequin.3ds", "path": [{"at": [-4, 5]}, {"at": [4, 5], "action": "walk", "frames": 240}]}],
+      "props": [{"name": "wall", "box": [2, 3, 0.2], "position": [0, 1.5, 2.5]}]}"#;
+    std::fs::write(d.join("scene.json"), scene).unwrap();
+    let o = bin()
+        .args(["scene", "play"])
+        .arg(d.join("scene.json"))
+        .arg("--report")
+        .arg(d.join("r.csv"))
+        .args(["--los", "A:B"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let los = std::fs::read_to_string(d.join("r.los.csv")).unwrap();
+    assert!(los.starts_with("t,from,to,visible,distance_m,blocked_by\n"));
+    let rows: Vec<(f32, bool, String)> = los
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let c: Vec<&str> = l.split(',').collect();
+            (c[0].parse().unwrap(), c[3] == "true", c[5].to_string())
+        })
+        .collect();
+    let hidden: Vec<f32> = rows.iter().filter(|r| !r.1).map(|r| r.0).collect();
+    let (first, last) = (hidden[0], *hidden.last().unwrap());
+    let edge = 1.0 / 0.48;
+    assert!((first - (4.0 - edge)).abs() <= 0.05 + 1e-4, "hidden from {first}");
+    assert!((last - (4.0 + edge)).abs() <= 0.05 + 1e-4, "hidden until {last}");
+    assert!(rows.iter().filter(|r| !r.1).all(|r| r.2 == "wall"));
+    assert_eq!(hidden.len(), ((last - first) / 0.05).round() as usize + 1, "one hidden stretch");
+}

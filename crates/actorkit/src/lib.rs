@@ -17,5 +17,6 @@ pub mod rig;
 pub mod scene;
 
 pub use error::{Error, Result};
+pub use glam;
 pub use model::{Model, Part};
 pub use rig::{Rig, RigOptions};

@@ -5,3 +5,4 @@ pub mod format;
 pub mod path;
 pub mod report;
 pub mod schedule;
+pub mod sight;
