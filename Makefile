@@ -32,7 +32,7 @@ $(JS)/node_modules/.package-lock.json: $(JS)/package-lock.json
 	cd $(JS) && npm ci --no-audit --no-fund
 
 bench:
-	$(CARGO) bench -p actorkit
+	$(CARGO) bench -p actorkit --benches
 
 clean:
 	$(CARGO) clean

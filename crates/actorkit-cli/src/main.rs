@@ -392,7 +392,14 @@ fn schedule_json(
     serde_json::json!({
         "fps": sc.fps,
         "actors": schedules.iter().zip(&sc.actors).map(|(s, a)| {
-            let path = a.path.as_ref().unwrap();
+            let Some(path) = a.path.as_ref() else {
+                let end = s.state(s.end());
+                return serde_json::json!({
+                    "name": s.actor,
+                    "input": a.input.as_ref().map(Vec::len).unwrap_or(0),
+                    "ends": {"at": [round(end.pos.x), round(end.pos.y)], "heading_deg": round(end.heading_deg), "time": round(s.end())},
+                });
+            };
             serde_json::json!({
                 "name": s.actor,
                 "start": {"at": path[0].at, "heading_deg": round(s.start_heading)},
@@ -419,7 +426,20 @@ fn schedule_text(
     use std::fmt::Write;
     let mut t = format!("{}: {} actors at {} fps\n", path.display(), schedules.len(), sc.fps);
     for (s, a) in schedules.iter().zip(&sc.actors) {
-        let p = a.path.as_ref().unwrap();
+        let Some(p) = a.path.as_ref() else {
+            let end = s.state(s.end());
+            let n = a.input.as_ref().map(Vec::len).unwrap_or(0);
+            let _ = writeln!(
+                t,
+                "{}: replays {n} recorded commands; at {:.3} s it is at ({:.2}, {:.2}) heading {:.0}°",
+                s.actor,
+                s.end(),
+                end.pos.x,
+                end.pos.y,
+                end.heading_deg
+            );
+            continue;
+        };
         let _ = writeln!(t, "{}: starts at ({}, {}) heading {:.0}°", s.actor, p[0].at[0], p[0].at[1], s.start_heading);
         let _ = writeln!(
             t,

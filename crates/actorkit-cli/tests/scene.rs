@@ -189,3 +189,34 @@ fn line_of_sight_is_blocked_while_the_wall_is_between() {
     assert!(rows.iter().filter(|r| !r.1).all(|r| r.2 == "wall"));
     assert_eq!(hidden.len(), ((last - first) / 0.05).round() as usize + 1, "one hidden stretch");
 }
+
+#[test]
+fn recorded_input_replays_exactly() {
+    let d = temp("live");
+    std::fs::copy(root().join("examples/mannequin.3ds"), d.join("mannequin.3ds")).unwrap();
+    let scene = r#"{"version": 1, "actors": [{"name": "L", "model": "mannequin.3ds", "input": [
+        {"step": 0, "command": "walk"}, {"step": 240, "command": "turn-left"}, {"step": 360, "command": "straight"},
+        {"step": 480, "command": "run"}, {"step": 720, "command": "stop"}]}]}"#;
+    std::fs::write(d.join("scene.json"), scene).unwrap();
+    let run = |fps: &str, out: &str| {
+        let o = bin()
+            .args(["scene", "play"])
+            .arg(d.join("scene.json"))
+            .args(["--fps", fps, "--report"])
+            .arg(d.join(out))
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        std::fs::read_to_string(d.join(out)).unwrap()
+    };
+    let (a, b) = (run("24", "a.csv"), run("60", "b.csv"));
+    assert_eq!(a, b, "the same numbers at any display rate");
+    let last: Vec<f64> = a.lines().last().unwrap().split(',').skip(2).take(3).map(|v| v.parse().unwrap()).collect();
+    // 2 s walking up to 1.2 m/s along +Z, a 90° left turn (+Z → +X) over 1 s, then a run: the actor ends east of its start.
+    assert!(last[0] > 5.0 && last[2] > 2.0, "{last:?}");
+    let bad = r#"{"version": 1, "actors": [{"name": "L", "model": "mannequin.3ds", "input": [{"step": 0, "command": "fly"}]}]}"#;
+    std::fs::write(d.join("bad.json"), bad).unwrap();
+    let o = bin().args(["scene", "play"]).arg(d.join("bad.json")).output().unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("actors[0].input[0].command: unknown command \"fly\""));
+}

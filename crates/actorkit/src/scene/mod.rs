@@ -2,6 +2,7 @@
 //! schedule of each actor and the time–position report.
 
 pub mod format;
+pub mod live;
 pub mod path;
 pub mod report;
 pub mod schedule;

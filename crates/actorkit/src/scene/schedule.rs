@@ -47,6 +47,8 @@ pub struct Schedule {
     /// Heading at the start, degrees (0 = +Z, counter-clockwise seen from above).
     pub start_heading: f32,
     pub warnings: Vec<String>,
+    /// For an actor driven by recorded input: its state at every 120 Hz step.
+    pub live: Option<Vec<State>>,
 }
 
 /// Where an actor is at a time.
@@ -65,10 +67,16 @@ pub fn heading_of(d: Vec2) -> f32 {
 
 impl Schedule {
     pub fn end(&self) -> f32 {
+        if let Some(l) = &self.live {
+            return (l.len().saturating_sub(1)) as f32 / super::live::STEP_HZ;
+        }
         self.segments.last().map(|s| s.end).unwrap_or(0.0)
     }
 
     pub fn state(&self, t: f32) -> State {
+        if let Some(l) = &self.live {
+            return super::live::state_at(l, t);
+        }
         let first = &self.segments[0];
         let hold = |s: &Segment, heading: f32| State {
             pos: self.path.at(s.s1).0,
@@ -128,11 +136,21 @@ fn duration(pt: &super::format::PathPoint, length: f32, prev_time: f32, fps: f32
 
 /// Schedules an actor (scene entry `index`) whose legs are `leg_length` long.
 pub fn schedule(actor: &Actor, index: usize, fps: f32, leg_length: f32) -> Result<Schedule> {
-    let path = actor.path.as_ref().ok_or_else(|| {
-        Error::Input(format!(
-            "scene: actors[{index}]: recorded input is replayed by the live controller, not scheduled"
-        ))
-    })?;
+    let Some(path) = actor.path.as_ref() else {
+        // Recorded input: replay it through the live controller from the origin.
+        let input = actor.input.as_deref().unwrap_or(&[]);
+        let heading = actor.heading.unwrap_or(0.0);
+        let states = super::live::run(input, Vec2::ZERO, heading, leg_length, index, None)?;
+        let path = Path::new(&[Vec2::ZERO], &[0.0]);
+        return Ok(Schedule {
+            actor: actor.name.clone(),
+            path,
+            segments: vec![],
+            start_heading: heading,
+            warnings: vec![],
+            live: Some(states),
+        });
+    };
     let field = |k: usize, f: &str| format!("scene: actors[{index}].path[{k}]{f}");
     let pts: Vec<Vec2> = path.iter().map(|p| Vec2::new(p.at[0], p.at[1])).collect();
     // In-place entries repeat the point; moving ones must go somewhere.
@@ -291,7 +309,7 @@ pub fn schedule(actor: &Actor, index: usize, fps: f32, leg_length: f32) -> Resul
     }
     let first_dir = geo.at(0.0).1;
     let start_heading = actor.heading.unwrap_or_else(|| heading_of(first_dir));
-    Ok(Schedule { actor: actor.name.clone(), path: geo, segments, start_heading, warnings })
+    Ok(Schedule { actor: actor.name.clone(), path: geo, segments, start_heading, warnings, live: None })
 }
 
 #[cfg(test)]
