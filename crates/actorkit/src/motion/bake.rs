@@ -145,7 +145,18 @@ pub fn bake(body: &Body, h: Option<&Humanoid>, clip: &Clip) -> Baked {
                 // A swinging foot that skims the ground (a gait made smaller) is lifted clear of it
                 // rather than dragged.
                 anchor[k] = None;
-                move_foot(h, &mut poses[f], k, now, Vec3::Y * (ground + LOW + 0.005 - lowest));
+                // Lifting the ankle bends the knee, which can tip a long foot's toe back down
+                // where the ankle is at its limit: lift again until it clears.
+                let mut now = now;
+                let mut lowest = lowest;
+                for _ in 0..8 {
+                    move_foot(h, &mut poses[f], k, now, Vec3::Y * (ground + LOW + 0.005 - lowest));
+                    now = soles(h, &poses[f])[k];
+                    lowest = now[0].y.min(now[1].y);
+                    if lowest > ground + LOW {
+                        break;
+                    }
+                }
                 continue;
             }
             let i = if now[0].y <= now[1].y { 0 } else { 1 };
