@@ -1,5 +1,5 @@
-//! Prints how the rigger joined a model's parts: `cargo run --release --example explain -- FILE
-//! [--geometry-only]`. With ACTORKIT_DEBUG=1 the rigger also lists every link it weighed.
+//! Prints the joint tree the rigger builds for a model: `cargo run --release --example explain --
+//! FILE [--geometry-only]` (the latter ignores the file's own hierarchy, as the tests do).
 
 use actorkit::import::{import, Format};
 use actorkit::rig::{rig, RigOptions};

@@ -12,8 +12,7 @@ fn main() {
     let h = Humanoid::new(&rig).unwrap();
     println!("leg length {:.3} m", h.leg_length);
     for g in [gait::Gait::Walk, gait::Gait::Run, gait::Gait::MarkTime, gait::Gait::Jump, gait::Gait::Stand] {
-        let secs: f32 = std::env::var("SECS").ok().and_then(|s| s.parse().ok()).unwrap_or(4.0);
-        let clip = gait::synthesize(&h, g, &gait::Options { seconds: secs, ..Default::default() }).unwrap();
+        let clip = gait::synthesize(&h, g, &gait::Options { seconds: 6.0, ..Default::default() }).unwrap();
         let b = bake(&h.body, Some(&h), &clip);
         let r = measure::measure(&measure::track(&h, &b));
         let v = measure::violations(&h.body, &b.poses);

@@ -349,15 +349,6 @@ fn build_tree(model: &Model, geo: &[Geo], scenery: &[bool], height: f32, opts: &
         }
     }
 
-    if std::env::var_os("ACTORKIT_DEBUG").is_some() {
-        for l in &links {
-            let (a, b) = (&model.parts[l.a].name, &model.parts[l.b].name);
-            match &l.contact {
-                Some(c) => eprintln!("contact {a} ~ {b}: gap {:.4} share {:.2}/{:.2} inside {:.2}/{:.2} extent {:.3}/{:.3} diag {:.3}/{:.3} area {:.4}/{:.4} ends {:.2} strength {:.4}", c.gap, c.share[0], c.share[1], c.inside[0], c.inside[1], c.extent[0], c.extent[1], geo[l.a].bounds.diagonal(), geo[l.b].bounds.diagonal(), geo[l.a].area, geo[l.b].area, l.ends, strength(l, reach)),
-                None => eprintln!("loops {a} ~ {b}: {:.5}", l.cost),
-            }
-        }
-    }
     // Accessories: parts that sit on or inside a larger part rather than hang from it.
     let mut host = find_accessories(model, geo, &body, &links, &loop_used, reach);
     // An accessory on an accessory rides on the final host.
