@@ -126,6 +126,15 @@ pub fn bake(body: &Body, h: Option<&Humanoid>, clip: &Clip) -> Baked {
     for (p, r) in poses.iter_mut().zip(&root) {
         p.root = *r;
     }
+    lock_feet(h, &mut poses, &contact);
+    Baked { name, fps: clip.fps, poses, contact }
+}
+
+/// Holds feet still (see [`bake`]): a planted foot — by `contact` or within 2 cm of the ground —
+/// stays where it came down while it stays down; a swinging foot that skims the ground is lifted.
+pub fn lock_feet(h: &Humanoid, poses: &mut [Pose], contact: &[[bool; 2]]) {
+    let ground = h.ground;
+    let last = poses.len().saturating_sub(1);
     // Foot locking: a planted foot — or any foot that comes within 2 cm of the ground, whatever
     // the keys say (a blend's, an edit's) — is held where it came down while it stays down; the
     // leg solver keeps its lowest sole point on that spot. Rolling onto the other end of the sole
@@ -180,7 +189,6 @@ pub fn bake(body: &Body, h: Option<&Humanoid>, clip: &Clip) -> Baked {
             move_foot(h, &mut poses[f], k, now, shift);
         }
     }
-    Baked { name, fps: clip.fps, poses, contact }
 }
 
 /// Moves foot `k` (whose sole points are `sole`) by `shift` with the leg solver, keeping the
