@@ -136,24 +136,25 @@ pub fn lock_feet(h: &Humanoid, poses: &mut [Pose], contact: &[[bool; 2]]) {
     let ground = h.ground;
     let last = poses.len().saturating_sub(1);
     // Foot locking: a planted foot — or any foot that comes within 2 cm of the ground, whatever
-    // the keys say (a blend's, an edit's) — is held where it came down while it stays down; the
-    // leg solver keeps its lowest sole point on that spot. Rolling onto the other end of the sole
-    // re-anchors there, so the foot rolls instead of sliding. Anchors, not the previous frame, so
-    // small solver errors never add up.
-    let mut anchor: [Option<(usize, Vec3)>; 2] = [None, None];
+    // the keys say (a blend's, an edit's) — is held where it came down while it stays down. Each
+    // sole point (heel, toe) is anchored where it touched the ground and released when it rises,
+    // and the leg solver moves the foot by the mean of the anchored points' drift: a foot rolling
+    // heel → toe rolls, a foot whose pose changes under it stays put. Anchors, not the previous
+    // frame, so small solver errors never add up.
+    let mut anchor: [[Option<Vec3>; 2]; 2] = [[None; 2]; 2];
     for f in 0..=last {
         for k in 0..2 {
             let now = soles(h, &poses[f])[k];
             let lowest = now[0].y.min(now[1].y);
             let low = lowest <= ground + LOW;
             if !(contact[f][k] || low) {
-                anchor[k] = None;
+                anchor[k] = [None; 2];
                 continue;
             }
             if !contact[f][k] {
                 // A swinging foot that skims the ground (a gait made smaller) is lifted clear of it
                 // rather than dragged.
-                anchor[k] = None;
+                anchor[k] = [None; 2];
                 // Lifting the ankle bends the knee, which can tip a long foot's toe back down
                 // where the ankle is at its limit: lift again until it clears.
                 let mut now = now;
@@ -168,20 +169,28 @@ pub fn lock_feet(h: &Humanoid, poses: &mut [Pose], contact: &[[bool; 2]]) {
                 }
                 continue;
             }
-            let i = if now[0].y <= now[1].y { 0 } else { 1 };
-            let (ai, at) = match anchor[k] {
-                Some((ai, at)) if ai == i => (ai, at),
-                Some((ai, _)) if (now[0].y - now[1].y).abs() < 1e-3 => {
-                    // Flat: keep the old anchor point.
-                    let at = anchor[k].unwrap().1;
-                    (ai, at)
-                }
-                _ => {
-                    anchor[k] = Some((i, now[i]));
+            // Which points hold: those down now (or, for a planted foot off the ground, its lowest).
+            let lowest_i = if now[0].y <= now[1].y { 0 } else { 1 };
+            let mut drift = Vec3::ZERO;
+            let mut held = 0;
+            for i in 0..2 {
+                let down = now[i].y <= ground + LOW || i == lowest_i;
+                if !down {
+                    anchor[k][i] = None;
                     continue;
                 }
-            };
-            let d = at - now[ai];
+                match anchor[k][i] {
+                    Some(at) => {
+                        drift += at - now[i];
+                        held += 1;
+                    }
+                    None => anchor[k][i] = Some(now[i]),
+                }
+            }
+            if held == 0 {
+                continue;
+            }
+            let d = drift / held as f32;
             let shift = Vec3::new(d.x, 0.0, d.z);
             if shift.length() < 1e-5 {
                 continue;
