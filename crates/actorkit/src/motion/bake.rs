@@ -6,7 +6,7 @@
 //! the keys' travel and follows a ballistic arc. A second planted foot is held where it is by the leg
 //! solver (foot locking), so edits that change the legs never make a foot slide.
 
-use super::body::{set_foot, solve_leg, Humanoid};
+use super::body::{set_foot, solve_leg_turned, Humanoid};
 use crate::clip::Clip;
 use crate::pose::{Body, Pose};
 use glam::Vec3;
@@ -192,10 +192,28 @@ pub fn lock_feet(h: &Humanoid, poses: &mut [Pose], contact: &[[bool; 2]]) {
             }
             let d = drift / held as f32;
             let shift = Vec3::new(d.x, 0.0, d.z);
-            if shift.length() < 1e-5 {
+            // With heel and toe both held, the body turning above the foot (a corner) must not
+            // turn the foot: the hip rolls the leg back by the foot's turn.
+            let turn = match (anchor[k][0], anchor[k][1]) {
+                (Some(a0), Some(a1)) if held == 2 => {
+                    let (want, got) = (a1 - a0, now[1] - now[0]);
+                    let yaw = |v: Vec3| v.x.atan2(v.z);
+                    let mut e = yaw(want) - yaw(got);
+                    if e > std::f32::consts::PI {
+                        e -= std::f32::consts::TAU;
+                    } else if e < -std::f32::consts::PI {
+                        e += std::f32::consts::TAU;
+                    }
+                    e
+                }
+                _ => 0.0,
+            };
+            if shift.length() < 1e-5 && turn.abs() < 1e-4 {
                 continue;
             }
-            move_foot(h, &mut poses[f], k, now, shift);
+            let leg = &h.legs[k];
+            let roll = poses[f].angles[leg.hip].roll - turn * h.body.sides[leg.hip].sign();
+            move_foot_turned(h, &mut poses[f], k, now, shift, roll);
         }
     }
 }
@@ -203,10 +221,16 @@ pub fn lock_feet(h: &Humanoid, poses: &mut [Pose], contact: &[[bool; 2]]) {
 /// Moves foot `k` (whose sole points are `sole`) by `shift` with the leg solver, keeping the
 /// sole's direction, and clamps the pose back into the limits.
 fn move_foot(h: &Humanoid, pose: &mut Pose, k: usize, sole: [Vec3; 2], shift: Vec3) {
+    let roll = pose.angles[h.legs[k].hip].roll;
+    move_foot_turned(h, pose, k, sole, shift, roll);
+}
+
+/// [`move_foot`] with the hip rolled to `roll`.
+fn move_foot_turned(h: &Humanoid, pose: &mut Pose, k: usize, sole: [Vec3; 2], shift: Vec3, roll: f32) {
     let leg = h.legs[k].clone();
     let t = h.body.fk(pose);
     let end = leg.ankle.map(|a| t[a].pos).unwrap_or(sole[0]);
-    solve_leg(h, pose, &leg, end + shift);
+    solve_leg_turned(h, pose, &leg, end + shift, roll);
     set_foot(h, pose, &leg, (sole[1] - sole[0]).normalize_or_zero());
     *pose = h.body.clamp(pose).0;
 }

@@ -118,11 +118,18 @@ impl Humanoid {
 /// leg's plane and pointing forward. Sets hip bend/askew (roll 0) and knee bend; the pose's root
 /// and upper body must already be set. If the target is out of reach the leg straightens toward it.
 pub fn solve_leg(h: &Humanoid, pose: &mut Pose, leg: &Leg, target: Vec3) {
+    solve_leg_turned(h, pose, leg, target, 0.0);
+}
+
+/// [`solve_leg`] with the leg turned `roll` radians about the thigh (hip roll), which turns the
+/// foot's toes in or out.
+pub fn solve_leg_turned(h: &Humanoid, pose: &mut Pose, leg: &Leg, target: Vec3, roll: f32) {
     // The analytic solve treats thigh and shank as straight bones; chunks between them (a shin
-    // guard) can put the end point off that line, so correct the aim a few times.
+    // guard) or a turned hip can put the end point off that line, so correct the aim a few times.
     let mut aim = target;
-    for _ in 0..4 {
+    for _ in 0..8 {
         solve_leg_once(h, pose, leg, aim);
+        pose.angles[leg.hip].roll = roll;
         let t = h.body.fk(pose);
         let got = leg.ankle.map(|a| t[a].pos).unwrap_or_else(|| h.body.place(&t, leg.sole_joint, leg.heel));
         let miss = target - got;
