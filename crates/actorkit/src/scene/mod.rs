@@ -1,6 +1,7 @@
 //! Scenes: actors on path points (paper §4.2.2) on one timeline, props, cameras, labels; the
 //! schedule of each actor and the time–position report.
 
+pub mod animate;
 pub mod format;
 pub mod live;
 pub mod path;

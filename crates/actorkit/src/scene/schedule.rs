@@ -73,6 +73,22 @@ impl Schedule {
         self.segments.last().map(|s| s.end).unwrap_or(0.0)
     }
 
+    /// Distance travelled along the ground by time t (m): what paces the steps.
+    pub fn travelled(&self, t: f32) -> f32 {
+        if let Some(l) = &self.live {
+            let n = ((t * super::live::STEP_HZ).max(0.0) as usize).min(l.len().saturating_sub(1));
+            return l[..n].iter().map(|s| s.speed / super::live::STEP_HZ).sum();
+        }
+        let Some(first) = self.segments.first() else { return 0.0 };
+        if t <= first.start {
+            return 0.0;
+        }
+        let i = self.segments.partition_point(|s| s.end < t).min(self.segments.len() - 1);
+        let seg = &self.segments[i];
+        let u = ((t - seg.start) / (seg.end - seg.start).max(1e-9)).clamp(0.0, 1.0);
+        seg.s0 + (seg.s1 - seg.s0) * u
+    }
+
     pub fn state(&self, t: f32) -> State {
         if let Some(l) = &self.live {
             return super::live::state_at(l, t);

@@ -1,0 +1,155 @@
+//! Bodies on the schedule: each actor's body moves with its ground track exactly (where the
+//! schedule or recorded input puts it, heading included), stepping with the gait of its action:
+//! the steady stride of the synthesised gait, paced by the distance travelled so a step covers
+//! the ground it should; standing, the stand pose; marking time, the mark-time cycle by time. A
+//! change of gait cross-fades over a third of a second. Planted feet are then held where they came
+//! down by the leg solver (the bake's foot locking), so turning and changing speed do not slide.
+
+use super::format::Action;
+use super::schedule::Schedule;
+use crate::motion::bake::{bake, lock_feet, Baked};
+use crate::motion::body::Humanoid;
+use crate::motion::gait::{self, Gait, Options};
+use crate::pose::Pose;
+use crate::Result;
+use glam::{Quat, Vec3};
+
+/// One steady stride of a gait: poses with the root relative to the stride's even progress.
+#[derive(Debug, Clone)]
+pub struct Cycle {
+    poses: Vec<Pose>,
+    contact: Vec<[bool; 2]>,
+    /// Ground covered by one stride (m).
+    stride: f32,
+    fps: f32,
+    /// Phase of the left foot's mid-stance (the stride starts at its strike).
+    mid_stance: f32,
+}
+
+impl Cycle {
+    fn of(h: &Humanoid, g: Gait) -> Result<Cycle> {
+        let clip = gait::synthesize(h, g, &Options { seconds: 6.0, ..Default::default() })?;
+        let b = bake(&h.body, Some(h), &clip);
+        // Left heel strikes; the stride between the two in the middle.
+        let strikes: Vec<usize> = (1..b.frames()).filter(|&f| b.contact[f][0] && !b.contact[f - 1][0]).collect();
+        let mid = strikes.len() / 2;
+        let (a, z) = match (strikes.get(mid.saturating_sub(1)), strikes.get(mid)) {
+            (Some(&a), Some(&z)) if z > a + 2 => (a, z),
+            _ => (0, b.frames() - 1),
+        };
+        let (ra, rz) = (b.poses[a].root, b.poses[z].root);
+        let travel = Vec3::new(rz.x - ra.x, 0.0, rz.z - ra.z);
+        let poses = (a..z)
+            .map(|f| {
+                let mut p = b.poses[f].clone();
+                let even = ra + travel * ((f - a) as f32 / (z - a) as f32);
+                p.root = Vec3::new(p.root.x - even.x, p.root.y, p.root.z - even.z);
+                p
+            })
+            .collect();
+        let contact = b.contact[a..z].to_vec();
+        let down = contact.iter().take_while(|c| c[0]).count();
+        let mid_stance = down as f32 * 0.5 / contact.len().max(1) as f32;
+        Ok(Cycle { poses, contact, stride: travel.length(), fps: b.fps, mid_stance })
+    }
+
+    /// The pose at phase u (strides; linear between frames) and its contacts.
+    fn at(&self, u: f32) -> (Pose, [bool; 2]) {
+        let n = self.poses.len();
+        let x = u.rem_euclid(1.0) * n as f32;
+        let i = (x as usize).min(n - 1);
+        let j = (i + 1) % n;
+        let s = x - i as f32;
+        let (a, b) = (&self.poses[i], &self.poses[j]);
+        let pose = Pose {
+            root: a.root.lerp(b.root, s),
+            angles: a.angles.iter().zip(&b.angles).map(|(x, y)| x.lerp(*y, s)).collect(),
+        };
+        (pose, self.contact[i])
+    }
+}
+
+/// The gaits an actor's body uses on a schedule, made once per rig.
+#[derive(Debug, Clone)]
+pub struct Gaits {
+    walk: Cycle,
+    run: Cycle,
+    mark: Cycle,
+    stand: Pose,
+}
+
+impl Gaits {
+    pub fn new(h: &Humanoid) -> Result<Gaits> {
+        let mut stand =
+            gait::synthesize(h, Gait::Stand, &Options { seconds: 1.0, ..Default::default() })?.keys[0].pose.clone();
+        stand.root = Vec3::new(stand.root.x - h.body.bind[0].x, stand.root.y, stand.root.z - h.body.bind[0].z);
+        Ok(Gaits {
+            walk: Cycle::of(h, Gait::Walk)?,
+            run: Cycle::of(h, Gait::Run)?,
+            mark: Cycle::of(h, Gait::MarkTime)?,
+            stand,
+        })
+    }
+}
+
+/// Turns a pose (root relative to its ground point, facing +Z) to `heading` degrees and puts it
+/// at ground point (x, z).
+fn place(h: &Humanoid, mut pose: Pose, ground: glam::Vec2, heading: f32) -> Pose {
+    let yaw = Quat::from_rotation_y(heading.to_radians());
+    let f = &h.body.frames[0];
+    let q = yaw * f.rotation(pose.angles[0]);
+    pose.angles[0] = f.angles_of(f.roll, q);
+    let off = yaw * Vec3::new(pose.root.x, 0.0, pose.root.z);
+    pose.root = Vec3::new(ground.x + off.x, pose.root.y, ground.y + off.z);
+    pose
+}
+
+/// The body's animation along a schedule at `fps`.
+pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
+    let n = (sched.end() * fps).ceil() as usize + 1;
+    let mut poses = Vec::with_capacity(n);
+    let mut contact = Vec::with_capacity(n);
+    let fade = (fps / 3.0).max(1.0);
+    let mut prev: Option<(Action, Pose)> = None;
+    let mut since_change = f32::INFINITY;
+    // Where (m) and when (s) the current action began: each gait starts its cycle afresh there.
+    let (mut d0, mut t0) = (0.0, 0.0);
+    let run_above = 1.9 * (h.leg_length / 0.9).sqrt();
+    for f in 0..n {
+        let t = f as f32 / fps;
+        let st = sched.state(t);
+        if prev.as_ref().is_some_and(|(a, _)| *a != st.action) {
+            since_change = 0.0;
+            (d0, t0) = (sched.travelled(t), t);
+        }
+        let (d, tt) = (sched.travelled(t) - d0, t - t0);
+        // Setting off, the body is over its left foot: strides start at the left mid-stance.
+        let (local, c) = match st.action {
+            Action::Walk if st.speed <= run_above => g.walk.at(d / g.walk.stride.max(1e-6) + g.walk.mid_stance),
+            Action::Walk | Action::Run => g.run.at(d / g.run.stride.max(1e-6) + g.run.mid_stance),
+            Action::MarkTime => g.mark.at(tt * g.mark.fps / g.mark.poses.len() as f32),
+            Action::Stand => (g.stand.clone(), [true, true]),
+        };
+        // A new gait fades in from the last pose; meanwhile only feet that are actually down
+        // (within 2 cm of the ground) are held.
+        let (local, c) = match &prev {
+            Some((_, last)) if since_change < fade => {
+                let w = (since_change + 1.0) / (fade + 1.0);
+                (
+                    Pose {
+                        root: last.root.lerp(local.root, w),
+                        angles: last.angles.iter().zip(&local.angles).map(|(x, y)| x.lerp(*y, w)).collect(),
+                    },
+                    [false, false],
+                )
+            }
+            _ => (local, c),
+        };
+        since_change += 1.0;
+        prev = Some((st.action, local.clone()));
+        poses.push(h.body.clamp(&place(h, local, st.pos, st.heading_deg)).0);
+        contact.push(c);
+    }
+    lock_feet(h, &mut poses, &contact);
+    Baked { name: sched.actor.clone(), fps, poses, contact }
+}
