@@ -109,6 +109,9 @@ enum SceneCommand {
         /// report as <report>.los.csv (t,from,to,visible,distance_m,blocked_by).
         #[arg(long)]
         los: Vec<String>,
+        /// Write the animated scene here (GLB: every actor walking its schedule, the box props).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
 }
 
@@ -249,7 +252,7 @@ fn run(cli: Cli) -> Result<(), String> {
         }
         Command::Scene { command } => match command {
             SceneCommand::Check { scene, json } => {
-                let (sc, schedules, _) = load_scene(&scene)?;
+                let (sc, schedules, _, _) = load_scene(&scene)?;
                 let text = if json {
                     serde_json::to_string_pretty(&schedule_json(&sc, &schedules)).unwrap() + "\n"
                 } else {
@@ -258,7 +261,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
                 Ok(())
             }
-            SceneCommand::Play { scene, fps, report, report_step, los } => {
+            SceneCommand::Play { scene, fps, report, report_step, los, out } => {
                 if !(report_step.is_finite() && report_step > 0.0) {
                     return Err(format!("--report-step must be a positive number of seconds, not {report_step}"));
                 }
@@ -267,7 +270,18 @@ fn run(cli: Cli) -> Result<(), String> {
                         return Err(format!("--fps must be positive, not {f}"));
                     }
                 }
-                let (sc, schedules, heights) = load_scene(&scene)?;
+                let (sc, schedules, heights, rigs) = load_scene(&scene)?;
+                if let Some(out) = &out {
+                    if out.extension().and_then(|e| e.to_str()) != Some("glb") {
+                        return Err(format!("{}: --out must end in .glb", out.display()));
+                    }
+                    let glb = scene_glb(&sc, &schedules, &rigs, fps.unwrap_or(sc.fps))?;
+                    write_atomic(out, &glb)?;
+                    println!("{}: {} actors; wrote {}", scene.display(), schedules.len(), out.display());
+                    if report.is_none() {
+                        return Ok(());
+                    }
+                }
                 let csv = actorkit::scene::report::csv(&schedules, report_step);
                 // Sight lines first, so a bad --los leaves no report behind.
                 let sight = if los.is_empty() {
@@ -307,7 +321,7 @@ fn run(cli: Cli) -> Result<(), String> {
 }
 
 /// Reads a scene file, rigs each actor's model (paths relative to the scene file) and schedules it.
-type Loaded = (actorkit::scene::format::Scene, Vec<actorkit::scene::schedule::Schedule>, Vec<f32>);
+type Loaded = (actorkit::scene::format::Scene, Vec<actorkit::scene::schedule::Schedule>, Vec<f32>, Vec<Rig>);
 
 fn load_scene(path: &Path) -> Result<Loaded, String> {
     let name = path.display().to_string();
@@ -316,6 +330,7 @@ fn load_scene(path: &Path) -> Result<Loaded, String> {
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let mut schedules = Vec::new();
     let mut heights = Vec::new();
+    let mut rigs = Vec::new();
     for (i, a) in sc.actors.iter().enumerate() {
         let model = dir.join(&a.model);
         if !model.exists() {
@@ -329,8 +344,45 @@ fn load_scene(path: &Path) -> Result<Loaded, String> {
         let s = actorkit::scene::schedule::schedule(a, i, sc.fps, h.leg_length).map_err(|e| format!("{name}: {e}"))?;
         schedules.push(s);
         heights.push(rig.height);
+        rigs.push(rig);
     }
-    Ok((sc, schedules, heights))
+    Ok((sc, schedules, heights, rigs))
+}
+
+/// The scene as GLB: each actor's body animated along its schedule, and the box props.
+fn scene_glb(
+    sc: &actorkit::scene::format::Scene,
+    schedules: &[actorkit::scene::schedule::Schedule],
+    rigs: &[Rig],
+    fps: f32,
+) -> Result<Vec<u8>, String> {
+    use actorkit::export::gltf::{SceneActor, SceneBox};
+    let mut motions = Vec::new();
+    for (i, (s, rig)) in schedules.iter().zip(rigs).enumerate() {
+        let h = actorkit::motion::body::Humanoid::new(rig).map_err(|e| format!("scene: actors[{i}].model: {e}"))?;
+        let gaits = actorkit::scene::animate::Gaits::new(&h).map_err(|e| format!("scene: actors[{i}].model: {e}"))?;
+        motions.push(actorkit::scene::animate::animate(&h, &gaits, s, fps));
+    }
+    let actors: Vec<SceneActor> = sc
+        .actors
+        .iter()
+        .zip(rigs)
+        .zip(&motions)
+        .map(|((a, rig), motion)| SceneActor { name: &a.name, rig, motion })
+        .collect();
+    let mut boxes = Vec::new();
+    for p in &sc.props {
+        match p.r#box {
+            Some(b) => boxes.push(SceneBox {
+                name: &p.name,
+                size: actorkit::glam::Vec3::from(b) * p.scale,
+                position: actorkit::glam::Vec3::from(p.position),
+                rotation_deg: p.rotation,
+            }),
+            None => eprintln!("note: prop {}: model props are not written to the GLB yet", p.name),
+        }
+    }
+    Ok(actorkit::export::gltf::write_scene_glb(&actors, &boxes))
 }
 
 /// The line-of-sight CSV for `--los ACTOR:TARGET` pairs. Eyes at 0.934 of the actor's height

@@ -220,3 +220,35 @@ fn recorded_input_replays_exactly() {
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("actors[0].input[0].command: unknown command \"fly\""));
 }
+
+#[test]
+fn the_animated_scene_glb_is_the_same_every_run() {
+    let d = temp("glb");
+    let run = |name: &str| {
+        let out = d.join(name);
+        let o = bin()
+            .args(["scene", "play"])
+            .arg(root().join("examples/reconstruction.json"))
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        std::fs::read(out).unwrap()
+    };
+    let (a, b) = (run("a.glb"), run("b.glb"));
+    assert_eq!(&a[..4], b"glTF");
+    assert_eq!(u32::from_le_bytes(a[8..12].try_into().unwrap()) as usize, a.len());
+    assert!(a == b, "byte-identical on a second run");
+    // Not a glb: one message, exit 1, no file.
+    let o = bin()
+        .args(["scene", "play"])
+        .arg(root().join("examples/reconstruction.json"))
+        .arg("--out")
+        .arg(d.join("s.fbx"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("s.fbx: --out must end in .glb"));
+    assert!(!d.join("s.fbx").exists());
+}

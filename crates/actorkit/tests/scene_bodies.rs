@@ -27,18 +27,44 @@ fn the_example_scene_walks_runs_and_marks_time_without_sliding() {
             violations(&h.body, &b.poses)
         );
         assert_eq!(violations(&h.body, &b.poses), 0, "{}", a.name);
-        // On the straight, starting and stopping a foot slips under 1 cm. At an interior path
-        // point (a corner, a change of gait) one stance may slip more, up to 5 cm: the leg's roll
-        // does not yet hold the foot's turn fully (the open part of issue #4).
-        let over = r.slip_cm.iter().flatten().filter(|&&x| x > 1.0).count();
-        let interior = a.path.as_ref().map_or(0, |p| p.len().saturating_sub(2));
-        assert!(over <= interior, "{}: {over} stances over 1 cm: {:?}", a.name, r.slip_cm);
-        assert!(r.max_slip_cm <= 5.0, "{}: slip {} cm", a.name, r.max_slip_cm);
+        // On the straight, through corners, starts, stops and changes of gait no foot slips 1 cm
+        // (today: A 0.17 cm, B 0.73 cm).
+        assert!(r.max_slip_cm < 1.0, "{}: slip {} cm: {:?}", a.name, r.max_slip_cm, r.slip_cm);
         // The body follows the ground track: the root over the scheduled point at every frame.
         for f in (0..b.frames()).step_by(7) {
             let st = s.state(f as f32 / 30.0);
             let p = b.poses[f].root;
             assert!(((p.x - st.pos.x).powi(2) + (p.z - st.pos.y).powi(2)).sqrt() < 0.12, "{} frame {f}", a.name);
         }
+    }
+}
+
+#[test]
+fn a_body_under_recorded_live_input_walks_turns_and_runs_in_limits() {
+    let m = import(Format::Tds, &actorkit::mannequin::tds_bytes(), &|_| None).unwrap();
+    let rig = actorkit::rig::rig(&m, &Default::default()).unwrap();
+    let h = Humanoid::new(&rig).unwrap();
+    let g = Gaits::new(&h).unwrap();
+    let sc = parse(
+        r#"{"version": 1, "actors": [{"name": "L", "model": "m.3ds", "input": [
+        {"step": 0, "command": "walk"}, {"step": 240, "command": "turn-left"}, {"step": 360, "command": "straight"},
+        {"step": 480, "command": "run"}, {"step": 720, "command": "stop"}]}]}"#,
+    )
+    .unwrap();
+    let s = schedule(&sc.actors[0], 0, sc.fps, h.leg_length).unwrap();
+    let b = animate(&h, &g, &s, 30.0);
+    let r = measure(&track(&h, &b));
+    println!("live: slip {:.2} cm {:?}, {} stances", r.max_slip_cm, r.slip_cm, r.stances);
+    assert_eq!(violations(&h.body, &b.poses), 0);
+    assert!(r.stances >= 10, "{} stances", r.stances);
+    // A 90° turn in one second at 1.2 m/s is tight (radius 0.76 m): at its end the outer foot's
+    // planted toe falls out of the leg's reach before the stride lifts it and drags ~7 cm (one
+    // stance; a step taken early would avoid it, issue #4). Every other stance holds under 1 cm.
+    let over: Vec<f32> = r.slip_cm.iter().flatten().copied().filter(|&x| x > 1.0).collect();
+    assert!(over.len() <= 1 && r.max_slip_cm < 8.0, "{:?}", r.slip_cm);
+    for f in (0..b.frames()).step_by(5) {
+        let st = s.state(f as f32 / 30.0);
+        let p = b.poses[f].root;
+        assert!(((p.x - st.pos.x).powi(2) + (p.z - st.pos.y).powi(2)).sqrt() < 0.12, "frame {f}");
     }
 }

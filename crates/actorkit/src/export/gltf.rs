@@ -35,7 +35,7 @@ struct Bin {
 impl Bin {
     /// Appends bytes as a new buffer view (4-byte aligned) and returns its index.
     fn view(&mut self, bytes: &[u8], target: Option<u32>) -> usize {
-        while self.data.len() % 4 != 0 {
+        while !self.data.len().is_multiple_of(4) {
             self.data.push(0);
         }
         let mut v = json!({"buffer": 0, "byteOffset": self.data.len(), "byteLength": bytes.len()});
@@ -73,63 +73,168 @@ fn r5(v: f32) -> f64 {
 
 /// Writes the rig and one animation per baked clip as GLB bytes.
 pub fn write_glb_animated(rig: &Rig, clips: &[Baked]) -> Vec<u8> {
-    let joints = &rig.skeleton.joints;
+    let mut doc = Doc::default();
+    let actor = doc.actor(rig, "");
     let body = Body::new(rig);
-    let soles = crate::motion::body::Humanoid::new(rig).ok().map(|h| h.legs.clone());
-    let mut bin = Bin::default();
-    let mut nodes: Vec<Value> = Vec::new();
-    for (i, j) in joints.iter().enumerate() {
-        let t = match j.parent {
-            Some(p) => j.position - joints[p].position,
-            None => j.position,
-        };
-        let mut node = json!({"name": j.name, "translation": [t.x, t.y, t.z]});
-        let v3 = |v: Vec3| json!([r5(v.x), r5(v.y), r5(v.z)]);
-        let mut anatomy = json!({
-            "kind": j.kind.as_str(),
-            "side": match j.side { crate::rig::anatomy::Side::Left => "left", crate::rig::anatomy::Side::Right => "right", _ => "center" },
-            "limits": j.limits,
-            "rest": [j.rest.bend, j.rest.askew, j.rest.roll],
-            "rest_world": j.rest_world.to_array(),
-            "frame": {"bend": v3(j.frame.bend), "askew": v3(j.frame.askew), "roll": v3(j.frame.roll), "bend_first": j.frame.bend_first},
-        });
-        if let Some(legs) = &soles {
-            if let Some(leg) = legs.iter().find(|l| l.sole_joint == i) {
-                anatomy["sole"] = json!([v3(leg.heel), v3(leg.toe)]);
+    let mut scene_nodes = vec![actor.root];
+    scene_nodes.extend(&actor.meshes);
+    for clip in clips.iter().filter(|c| !c.poses.is_empty()) {
+        let mut anim = Animation::default();
+        doc.channels(&mut anim, &body, actor.root, clip);
+        doc.animations.push(json!({"name": clip.name, "samplers": anim.samplers, "channels": anim.channels}));
+    }
+    doc.finish("actor", scene_nodes)
+}
+
+/// One actor of a scene: its rig and its motion on the scene's timeline.
+pub struct SceneActor<'a> {
+    pub name: &'a str,
+    pub rig: &'a Rig,
+    pub motion: &'a Baked,
+}
+
+/// A box prop of a scene: size (m), the centre's position, rotation about Y (degrees).
+pub struct SceneBox<'a> {
+    pub name: &'a str,
+    pub size: Vec3,
+    pub position: Vec3,
+    pub rotation_deg: f32,
+}
+
+/// Writes a whole scene as GLB bytes: every actor with its own skeleton (joint names prefixed by
+/// the actor's, `A_chest`, so players bind each channel to one actor), the box props as plain
+/// meshes, and one animation, `scene`, that moves all actors on the common timeline.
+pub fn write_scene_glb(actors: &[SceneActor], boxes: &[SceneBox]) -> Vec<u8> {
+    let mut doc = Doc::default();
+    let mut scene_nodes = Vec::new();
+    let mut anim = Animation::default();
+    for a in actors {
+        let placed = doc.actor(a.rig, &format!("{}_", a.name));
+        scene_nodes.push(placed.root);
+        scene_nodes.extend(&placed.meshes);
+        if !a.motion.poses.is_empty() {
+            doc.channels(&mut anim, &Body::new(a.rig), placed.root, a.motion);
+        }
+    }
+    for (i, b) in boxes.iter().enumerate() {
+        let (pos, tris) = crate::geom::box_mesh(-b.size * 0.5, b.size * 0.5);
+        let c = PALETTE[(i + 1) % PALETTE.len()];
+        let mesh = doc.mesh(b.name, &pos, &tris, c, None);
+        let q = glam::Quat::from_rotation_y(b.rotation_deg.to_radians());
+        doc.nodes.push(
+            json!({"name": b.name, "mesh": mesh, "translation": b.position.to_array(), "rotation": q.to_array()}),
+        );
+        scene_nodes.push(doc.nodes.len() - 1);
+    }
+    if !anim.channels.is_empty() {
+        doc.animations.push(json!({"name": "scene", "samplers": anim.samplers, "channels": anim.channels}));
+    }
+    doc.finish("scene", scene_nodes)
+}
+
+/// A glTF document being built: JSON arrays and the binary buffer.
+#[derive(Default)]
+struct Doc {
+    bin: Bin,
+    nodes: Vec<Value>,
+    meshes: Vec<Value>,
+    materials: Vec<Value>,
+    skins: Vec<Value>,
+    animations: Vec<Value>,
+}
+
+#[derive(Default)]
+struct Animation {
+    samplers: Vec<Value>,
+    channels: Vec<Value>,
+}
+
+/// Where an actor landed in the node list.
+struct Placed {
+    /// The root joint's node; the joints follow in rig order.
+    root: usize,
+    /// The skinned mesh nodes (at the scene root, as the specification asks).
+    meshes: Vec<usize>,
+}
+
+impl Doc {
+    /// Adds an actor's joints, end nodes, skin and skinned meshes; joint names get `prefix`.
+    fn actor(&mut self, rig: &Rig, prefix: &str) -> Placed {
+        let joints = &rig.skeleton.joints;
+        let base = self.nodes.len();
+        let soles = crate::motion::body::Humanoid::new(rig).ok().map(|h| h.legs.clone());
+        for (i, j) in joints.iter().enumerate() {
+            let t = match j.parent {
+                Some(p) => j.position - joints[p].position,
+                None => j.position,
+            };
+            let mut node = json!({"name": format!("{prefix}{}", j.name), "translation": [t.x, t.y, t.z]});
+            let v3 = |v: Vec3| json!([r5(v.x), r5(v.y), r5(v.z)]);
+            let mut anatomy = json!({
+                "kind": j.kind.as_str(),
+                "side": match j.side { crate::rig::anatomy::Side::Left => "left", crate::rig::anatomy::Side::Right => "right", _ => "center" },
+                "limits": j.limits,
+                "rest": [j.rest.bend, j.rest.askew, j.rest.roll],
+                "rest_world": j.rest_world.to_array(),
+                "frame": {"bend": v3(j.frame.bend), "askew": v3(j.frame.askew), "roll": v3(j.frame.roll), "bend_first": j.frame.bend_first},
+            });
+            if let Some(legs) = &soles {
+                if let Some(leg) = legs.iter().find(|l| l.sole_joint == i) {
+                    anatomy["sole"] = json!([v3(leg.heel), v3(leg.toe)]);
+                }
+            }
+            node["extras"] = json!({"actorkit": anatomy});
+            self.nodes.push(node);
+        }
+        // Children lists, and an end node for every leaf (the far end of its part).
+        for i in 0..joints.len() {
+            let mut kids: Vec<usize> =
+                (0..joints.len()).filter(|&k| joints[k].parent == Some(i)).map(|k| base + k).collect();
+            if let (true, Some(e)) = (kids.is_empty(), joints[i].end) {
+                let d = e - joints[i].position;
+                self.nodes
+                    .push(json!({"name": format!("{prefix}{}_end", joints[i].name), "translation": [d.x, d.y, d.z]}));
+                kids.push(self.nodes.len() - 1);
+            }
+            if !kids.is_empty() {
+                self.nodes[base + i]["children"] = json!(kids);
             }
         }
-        node["extras"] = json!({"actorkit": anatomy});
-        nodes.push(node);
-    }
-    // Children lists, and an end node for every leaf (the far end of its part).
-    for i in 0..joints.len() {
-        let mut kids: Vec<usize> = (0..joints.len()).filter(|&k| joints[k].parent == Some(i)).collect();
-        if let (true, Some(e)) = (kids.is_empty(), joints[i].end) {
-            let d = e - joints[i].position;
-            nodes.push(json!({"name": format!("{}_end", joints[i].name), "translation": [d.x, d.y, d.z]}));
-            kids.push(nodes.len() - 1);
-        }
-        if !kids.is_empty() {
-            nodes[i]["children"] = json!(kids);
-        }
-    }
-    let ibm = f32_bytes(joints.iter().flat_map(|j| glam::Mat4::from_translation(-j.position).to_cols_array()));
-    let ibm_view = bin.view(&ibm, None);
-    let ibm_acc = bin.accessor(ibm_view, 5126, joints.len(), "MAT4", json!({}));
+        let ibm = f32_bytes(joints.iter().flat_map(|j| glam::Mat4::from_translation(-j.position).to_cols_array()));
+        let ibm_view = self.bin.view(&ibm, None);
+        let ibm_acc = self.bin.accessor(ibm_view, 5126, joints.len(), "MAT4", json!({}));
+        let skin = self.skins.len();
+        self.skins.push(json!({"name": format!("{prefix}skeleton"), "joints": (base..base + joints.len()).collect::<Vec<_>>(), "inverseBindMatrices": ibm_acc, "skeleton": base}));
 
-    let wide_joints = joints.len() > 256;
-    let mut meshes = Vec::new();
-    let mut materials = Vec::new();
-    let mut scene_nodes = vec![0usize];
-    for (pi, (part, info)) in rig.model.parts.iter().zip(&rig.parts).enumerate() {
-        if info.role == Role::Scenery {
-            continue;
+        let mut meshes = Vec::new();
+        for (pi, (part, info)) in rig.model.parts.iter().zip(&rig.parts).enumerate() {
+            if info.role == Role::Scenery {
+                continue;
+            }
+            let Some(joint) = info.joint else { continue };
+            let c = part.color.unwrap_or(PALETTE[pi % PALETTE.len()]);
+            let mesh = self.mesh(&part.name, &part.positions, &part.triangles, c, Some((joint, joints.len() > 256)));
+            self.nodes.push(json!({"name": format!("{prefix}{}", part.name), "mesh": mesh, "skin": skin}));
+            meshes.push(self.nodes.len() - 1);
         }
-        let Some(joint) = info.joint else { continue };
-        let mut pos = Vec::with_capacity(part.triangles.len() * 3);
-        let mut nrm = Vec::with_capacity(part.triangles.len() * 3);
-        for t in &part.triangles {
-            let [a, b, c] = t.map(|i| part.positions[i as usize]);
+        Placed { root: base, meshes }
+    }
+
+    /// Adds a flat-shaded mesh (each triangle its own vertices and normal) and its material;
+    /// `skin` = (joint, wide indices) weighs every vertex 1.0 on that joint.
+    fn mesh(
+        &mut self,
+        name: &str,
+        positions: &[Vec3],
+        triangles: &[[u32; 3]],
+        c: [f32; 3],
+        skin: Option<(usize, bool)>,
+    ) -> usize {
+        let bin = &mut self.bin;
+        let mut pos = Vec::with_capacity(triangles.len() * 3);
+        let mut nrm = Vec::with_capacity(triangles.len() * 3);
+        for t in triangles {
+            let [a, b, c] = t.map(|i| positions[i as usize]);
             let n = (b - a).cross(c - a).try_normalize().unwrap_or(Vec3::Y);
             pos.extend([a, b, c]);
             nrm.extend([n, n, n]);
@@ -142,15 +247,18 @@ pub fn write_glb_animated(rig: &Rig, clips: &[Baked]) -> Vec<u8> {
         let pa = bin.accessor(pv, 5126, count, "VEC3", json!({"min": lo.to_array(), "max": hi.to_array()}));
         let nv = bin.view(&f32_bytes(nrm.iter().flat_map(|p| p.to_array())), Some(34962));
         let na = bin.accessor(nv, 5126, count, "VEC3", json!({}));
-        let (jbytes, jtype): (Vec<u8>, u32) = if wide_joints {
-            ((0..count).flat_map(|_| [joint as u16, 0, 0, 0].map(u16::to_le_bytes).concat()).collect(), 5123)
-        } else {
-            ((0..count).flat_map(|_| [joint as u8, 0, 0, 0]).collect(), 5121)
-        };
-        let jv = bin.view(&jbytes, Some(34962));
-        let ja = bin.accessor(jv, jtype, count, "VEC4", json!({}));
-        let wv = bin.view(&f32_bytes((0..count).flat_map(|_| [1.0, 0.0, 0.0, 0.0])), Some(34962));
-        let wa = bin.accessor(wv, 5126, count, "VEC4", json!({}));
+        let mut attributes = json!({"POSITION": pa, "NORMAL": na});
+        if let Some((joint, wide)) = skin {
+            let (jbytes, jtype): (Vec<u8>, u32) = if wide {
+                ((0..count).flat_map(|_| [joint as u16, 0, 0, 0].map(u16::to_le_bytes).concat()).collect(), 5123)
+            } else {
+                ((0..count).flat_map(|_| [joint as u8, 0, 0, 0]).collect(), 5121)
+            };
+            let jv = bin.view(&jbytes, Some(34962));
+            attributes["JOINTS_0"] = json!(bin.accessor(jv, jtype, count, "VEC4", json!({})));
+            let wv = bin.view(&f32_bytes((0..count).flat_map(|_| [1.0, 0.0, 0.0, 0.0])), Some(34962));
+            attributes["WEIGHTS_0"] = json!(bin.accessor(wv, 5126, count, "VEC4", json!({})));
+        }
         let (ibytes, itype): (Vec<u8>, u32) = if count <= 65536 {
             ((0..count as u32).flat_map(|i| (i as u16).to_le_bytes()).collect(), 5123)
         } else {
@@ -158,29 +266,26 @@ pub fn write_glb_animated(rig: &Rig, clips: &[Baked]) -> Vec<u8> {
         };
         let iv = bin.view(&ibytes, Some(34963));
         let ia = bin.accessor(iv, itype, count, "SCALAR", json!({}));
-        let c = part.color.unwrap_or(PALETTE[pi % PALETTE.len()]);
-        materials.push(json!({"name": format!("{}-material", part.name), "pbrMetallicRoughness": {"baseColorFactor": [c[0], c[1], c[2], 1.0], "metallicFactor": 0.0, "roughnessFactor": 0.8}}));
-        meshes.push(json!({"name": part.name, "primitives": [{"attributes": {"POSITION": pa, "NORMAL": na, "JOINTS_0": ja, "WEIGHTS_0": wa}, "indices": ia, "material": materials.len() - 1}]}));
-        nodes.push(json!({"name": part.name, "mesh": meshes.len() - 1, "skin": 0}));
-        scene_nodes.push(nodes.len() - 1);
+        self.materials.push(json!({"name": format!("{name}-material"), "pbrMetallicRoughness": {"baseColorFactor": [c[0], c[1], c[2], 1.0], "metallicFactor": 0.0, "roughnessFactor": 0.8}}));
+        self.meshes.push(json!({"name": name, "primitives": [{"attributes": attributes, "indices": ia, "material": self.materials.len() - 1}]}));
+        self.meshes.len() - 1
     }
-    let mut animations = Vec::new();
-    for clip in clips {
+
+    /// Adds a clip's channels (the root's translation, every joint's rotation, sampled per frame)
+    /// for the actor whose root joint is node `root`.
+    fn channels(&mut self, anim: &mut Animation, body: &Body, root: usize, clip: &Baked) {
+        let bin = &mut self.bin;
         let n = clip.poses.len();
-        if n == 0 {
-            continue;
-        }
         let times: Vec<f32> = (0..n).map(|f| f as f32 / clip.fps).collect();
         let tv = bin.view(&f32_bytes(times.iter().copied()), None);
         let ta = bin.accessor(tv, 5126, n, "SCALAR", json!({"min": [times[0]], "max": [times[n - 1]]}));
-        let mut samplers = Vec::new();
-        let mut channels = Vec::new();
         let roots: Vec<f32> = clip.poses.iter().flat_map(|p| p.root.to_array()).collect();
         let rv = bin.view(&f32_bytes(roots), None);
         let ra = bin.accessor(rv, 5126, n, "VEC3", json!({}));
-        samplers.push(json!({"input": ta, "output": ra, "interpolation": "LINEAR"}));
-        channels.push(json!({"sampler": 0, "target": {"node": 0, "path": "translation"}}));
-        for j in 0..joints.len() {
+        anim.samplers.push(json!({"input": ta, "output": ra, "interpolation": "LINEAR"}));
+        anim.channels
+            .push(json!({"sampler": anim.samplers.len() - 1, "target": {"node": root, "path": "translation"}}));
+        for j in 0..body.len() {
             let mut prev = glam::Quat::IDENTITY;
             let mut q = Vec::with_capacity(n * 4);
             for p in &clip.poses {
@@ -193,36 +298,41 @@ pub fn write_glb_animated(rig: &Rig, clips: &[Baked]) -> Vec<u8> {
             }
             let qv = bin.view(&f32_bytes(q), None);
             let qa = bin.accessor(qv, 5126, n, "VEC4", json!({}));
-            samplers.push(json!({"input": ta, "output": qa, "interpolation": "LINEAR"}));
-            channels.push(json!({"sampler": samplers.len() - 1, "target": {"node": j, "path": "rotation"}}));
+            anim.samplers.push(json!({"input": ta, "output": qa, "interpolation": "LINEAR"}));
+            anim.channels
+                .push(json!({"sampler": anim.samplers.len() - 1, "target": {"node": root + j, "path": "rotation"}}));
         }
-        animations.push(json!({"name": clip.name, "samplers": samplers, "channels": channels}));
     }
-    let mut doc = json!({
-        "asset": {"version": "2.0", "generator": concat!("actorkit ", env!("CARGO_PKG_VERSION"))},
-        "scene": 0,
-        "scenes": [{"name": "actor", "nodes": scene_nodes}],
-        "nodes": nodes,
-        "skins": [{"name": "skeleton", "joints": (0..joints.len()).collect::<Vec<_>>(), "inverseBindMatrices": ibm_acc, "skeleton": 0}],
-        "meshes": meshes,
-        "materials": materials,
-    });
-    if !animations.is_empty() {
-        doc["animations"] = json!(animations);
+
+    fn finish(self, scene: &str, scene_nodes: Vec<usize>) -> Vec<u8> {
+        let mut doc = json!({
+            "asset": {"version": "2.0", "generator": concat!("actorkit ", env!("CARGO_PKG_VERSION"))},
+            "scene": 0,
+            "scenes": [{"name": scene, "nodes": scene_nodes}],
+            "nodes": self.nodes,
+            "meshes": self.meshes,
+            "materials": self.materials,
+        });
+        if !self.skins.is_empty() {
+            doc["skins"] = json!(self.skins);
+        }
+        if !self.animations.is_empty() {
+            doc["animations"] = json!(self.animations);
+        }
+        doc["accessors"] = json!(self.bin.accessors);
+        doc["bufferViews"] = json!(self.bin.views);
+        doc["buffers"] = json!([{"byteLength": self.bin.data.len()}]);
+        glb(&doc, self.bin.data)
     }
-    doc["accessors"] = json!(bin.accessors);
-    doc["bufferViews"] = json!(bin.views);
-    doc["buffers"] = json!([{"byteLength": bin.data.len()}]);
-    glb(&doc, bin.data)
 }
 
 /// Packs a glTF JSON document and its binary buffer as GLB (JSON padded with spaces, BIN with zeros).
 pub fn glb(doc: &Value, mut data: Vec<u8>) -> Vec<u8> {
     let mut json = serde_json::to_vec(doc).expect("a JSON value serialises");
-    while json.len() % 4 != 0 {
+    while !json.len().is_multiple_of(4) {
         json.push(b' ');
     }
-    while data.len() % 4 != 0 {
+    while !data.len().is_multiple_of(4) {
         data.push(0);
     }
     let total = 12 + 8 + json.len() + 8 + data.len();

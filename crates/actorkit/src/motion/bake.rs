@@ -171,51 +171,68 @@ pub fn lock_feet(h: &Humanoid, poses: &mut [Pose], contact: &[[bool; 2]]) {
             }
             // Which points hold: those down now (or, for a planted foot off the ground, its lowest).
             let lowest_i = if now[0].y <= now[1].y { 0 } else { 1 };
-            let mut drift = Vec3::ZERO;
-            let mut held = 0;
+            let mut was_held = [false; 2];
             for i in 0..2 {
                 let down = now[i].y <= ground + LOW || i == lowest_i;
                 if !down {
                     anchor[k][i] = None;
-                    continue;
-                }
-                match anchor[k][i] {
-                    Some(at) => {
-                        drift += at - now[i];
-                        held += 1;
-                    }
-                    None => anchor[k][i] = Some(now[i]),
+                } else if anchor[k][i].is_some() {
+                    was_held[i] = true;
+                } else {
+                    anchor[k][i] = Some(now[i]);
                 }
             }
-            if held == 0 {
+            if was_held == [false, false] {
                 continue;
             }
-            let d = drift / held as f32;
-            let shift = Vec3::new(d.x, 0.0, d.z);
-            // With heel and toe both held, the body turning above the foot (a corner) must not
-            // turn the foot: the hip rolls the leg back by the foot's turn.
-            let turn = match (anchor[k][0], anchor[k][1]) {
-                (Some(a0), Some(a1)) if held == 2 => {
-                    let (want, got) = (a1 - a0, now[1] - now[0]);
-                    let yaw = |v: Vec3| v.x.atan2(v.z);
-                    let mut e = yaw(want) - yaw(got);
-                    if e > std::f32::consts::PI {
-                        e -= std::f32::consts::TAU;
-                    } else if e < -std::f32::consts::PI {
-                        e += std::f32::consts::TAU;
-                    }
-                    e
+            // Turning the foot about its ankle moves heel and toe as well, so correct again from
+            // where they end up; two or three passes leave well under a millimetre.
+            // A pass that makes it worse (the anchor out of the leg's reach) is undone.
+            let mut now = now;
+            let (mut shift, mut turn) = foot_error(anchor[k], was_held, now);
+            for pass in 0..4 {
+                if shift.length() < 2e-4 && turn.abs() < 1e-3 {
+                    break;
                 }
-                _ => 0.0,
-            };
-            if shift.length() < 1e-5 && turn.abs() < 1e-4 {
-                continue;
+                let before = poses[f].clone();
+                let leg = &h.legs[k];
+                let roll = poses[f].angles[leg.hip].roll - turn * h.body.sides[leg.hip].sign();
+                move_foot_turned(h, &mut poses[f], k, now, shift, roll);
+                let after = soles(h, &poses[f])[k];
+                let (s2, t2) = foot_error(anchor[k], was_held, after);
+                if pass > 0 && s2.length() + 0.1 * t2.abs() > shift.length() + 0.1 * turn.abs() {
+                    poses[f] = before;
+                    break;
+                }
+                (now, shift, turn) = (after, s2, t2);
             }
-            let leg = &h.legs[k];
-            let roll = poses[f].angles[leg.hip].roll - turn * h.body.sides[leg.hip].sign();
-            move_foot_turned(h, &mut poses[f], k, now, shift, roll);
         }
     }
+}
+
+/// How far a held foot is from its anchors: the mean horizontal drift of the held sole points,
+/// and — with heel and toe both held, the body turning above the foot (a corner) — the yaw (rad)
+/// by which the hip must roll the leg back so the foot does not turn.
+fn foot_error(anchor: [Option<Vec3>; 2], held: [bool; 2], now: [Vec3; 2]) -> (Vec3, f32) {
+    let mut drift = Vec3::ZERO;
+    let mut n = 0;
+    for i in 0..2 {
+        if let (true, Some(at)) = (held[i], anchor[i]) {
+            drift += at - now[i];
+            n += 1;
+        }
+    }
+    let d = drift / n.max(1) as f32;
+    let turn = match (anchor, held) {
+        ([Some(a0), Some(a1)], [true, true]) => {
+            let (want, got) = (a1 - a0, now[1] - now[0]);
+            let yaw = |v: Vec3| v.x.atan2(v.z);
+            let e = yaw(want) - yaw(got);
+            (e + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU) - std::f32::consts::PI
+        }
+        _ => 0.0,
+    };
+    (Vec3::new(d.x, 0.0, d.z), turn)
 }
 
 /// Moves foot `k` (whose sole points are `sole`) by `shift` with the leg solver, keeping the
