@@ -9,10 +9,12 @@ JS := tests/js
 build:
 	$(CARGO) build --release
 
-# The main job on the bundled default actor: rig it and write the rigged glb.
+# The main job on the bundled default actor: rig it and write the rigged glb, then play the
+# example reconstruction (two mannequins on path points) to an animated glb and its report.
 run: build
 	mkdir -p out
 	$(BIN) rig examples/mannequin.3ds --out out/mannequin.glb
+	$(BIN) scene play examples/reconstruction.json --out out/reconstruction.glb --report out/reconstruction.csv
 
 test: build fmt-check wasm-check js-deps
 	$(CARGO) test --release --workspace

@@ -1,6 +1,8 @@
 //! `make bench`: scene playback — every actor's state at every 120 Hz step for 60 s of scene time
 //! — on examples/reconstruction.json and on a generated scene of 1 000 actors on paths.
-//! Prints simulation steps per second and actors × steps per second (median of runs, 1 core).
+//! Prints simulation steps per second and actors × steps per second (median of runs, 1 core);
+//! then the bodies: animating the example's actors along their schedules (gait cycles, fades,
+//! foot locking) in frames per second of output, and the one-off cost of making the gaits.
 
 use actorkit::scene::format::parse;
 use actorkit::scene::schedule::{schedule, Schedule};
@@ -66,4 +68,43 @@ fn main() {
         let steps = (SECONDS / STEP) as f64;
         println!("{:>26} {:>8} {:>16.0} {:>20.0}", name, s.len(), steps / t, steps * s.len() as f64 / t);
     }
+    bodies();
+}
+
+fn bodies() {
+    use actorkit::motion::body::Humanoid;
+    use actorkit::scene::animate::{animate, Gaits};
+    let m = actorkit::import::import(actorkit::import::Format::Tds, &actorkit::mannequin::tds_bytes(), &|_| None)
+        .expect("mannequin imports");
+    let rig = actorkit::rig::rig(&m, &Default::default()).expect("mannequin rigs");
+    let h = Humanoid::new(&rig).expect("mannequin is a humanoid");
+    let sc = parse(include_str!("../../../examples/reconstruction.json")).expect("scene parses");
+    let s: Vec<Schedule> =
+        sc.actors.iter().enumerate().map(|(i, a)| schedule(a, i, sc.fps, h.leg_length).expect("schedules")).collect();
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let gaits_ms = median(
+        (0..5)
+            .map(|_| {
+                let t0 = Instant::now();
+                black_box(Gaits::new(&h).expect("gaits"));
+                t0.elapsed().as_secs_f64() * 1e3
+            })
+            .collect(),
+    );
+    let g = Gaits::new(&h).expect("gaits");
+    let mut frames = 0;
+    let secs = median(
+        (0..9)
+            .map(|_| {
+                let t0 = Instant::now();
+                frames = s.iter().map(|a| black_box(animate(&h, &g, a, 30.0)).frames()).sum();
+                t0.elapsed().as_secs_f64()
+            })
+            .collect(),
+    );
+    println!("scene bodies (examples/reconstruction, 30 fps): gaits made once per rig {gaits_ms:.1} ms;");
+    println!("  {frames} actor-frames animated in {:.1} ms = {:.0} actor-frames/s", secs * 1e3, frames as f64 / secs);
 }
