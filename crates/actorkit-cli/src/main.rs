@@ -252,7 +252,7 @@ fn run(cli: Cli) -> Result<(), String> {
         }
         Command::Scene { command } => match command {
             SceneCommand::Check { scene, json } => {
-                let (sc, schedules, _, _) = load_scene(&scene)?;
+                let Loaded { scene: sc, schedules, .. } = load_scene(&scene)?;
                 let text = if json {
                     serde_json::to_string_pretty(&schedule_json(&sc, &schedules)).unwrap() + "\n"
                 } else {
@@ -270,12 +270,12 @@ fn run(cli: Cli) -> Result<(), String> {
                         return Err(format!("--fps must be positive, not {f}"));
                     }
                 }
-                let (sc, schedules, heights, rigs) = load_scene(&scene)?;
+                let Loaded { scene: sc, schedules, heights, rigs, props } = load_scene(&scene)?;
                 if let Some(out) = &out {
                     if out.extension().and_then(|e| e.to_str()) != Some("glb") {
                         return Err(format!("{}: --out must end in .glb", out.display()));
                     }
-                    let glb = scene_glb(&sc, &schedules, &rigs, fps.unwrap_or(sc.fps))?;
+                    let glb = scene_glb(&sc, &schedules, &rigs, &props, fps.unwrap_or(sc.fps))?;
                     write_atomic(out, &glb)?;
                     println!("{}: {} actors; wrote {}", scene.display(), schedules.len(), out.display());
                     if report.is_none() {
@@ -288,7 +288,10 @@ fn run(cli: Cli) -> Result<(), String> {
                     None
                 } else {
                     let report = report.as_ref().ok_or("--los writes beside the report: give --report FILE.csv too")?;
-                    Some((report.with_extension("los.csv"), sight_csv(&sc, &schedules, &heights, &los, report_step)?))
+                    Some((
+                        report.with_extension("los.csv"),
+                        sight_csv(&sc, &schedules, &heights, &props, &los, report_step)?,
+                    ))
                 };
                 match &report {
                     Some(path) => {
@@ -321,7 +324,14 @@ fn run(cli: Cli) -> Result<(), String> {
 }
 
 /// Reads a scene file, rigs each actor's model (paths relative to the scene file) and schedules it.
-type Loaded = (actorkit::scene::format::Scene, Vec<actorkit::scene::schedule::Schedule>, Vec<f32>, Vec<Rig>);
+/// A scene with what its files give: each actor's schedule, height and rig; each prop's model.
+struct Loaded {
+    scene: actorkit::scene::format::Scene,
+    schedules: Vec<actorkit::scene::schedule::Schedule>,
+    heights: Vec<f32>,
+    rigs: Vec<Rig>,
+    props: Vec<Option<actorkit::Model>>,
+}
 
 fn load_scene(path: &Path) -> Result<Loaded, String> {
     let name = path.display().to_string();
@@ -346,7 +356,20 @@ fn load_scene(path: &Path) -> Result<Loaded, String> {
         heights.push(rig.height);
         rigs.push(rig);
     }
-    Ok((sc, schedules, heights, rigs))
+    let mut props = Vec::new();
+    for (i, p) in sc.props.iter().enumerate() {
+        props.push(match &p.file {
+            None => None,
+            Some(f) => {
+                let file = dir.join(f);
+                if !file.exists() {
+                    return Err(format!("{name}: scene: props[{i}].file: {} does not exist", file.display()));
+                }
+                Some(load_model(&file).map_err(|e| format!("{name}: scene: props[{i}].file: {e}"))?)
+            }
+        });
+    }
+    Ok(Loaded { scene: sc, schedules, heights, rigs, props })
 }
 
 /// The scene as GLB: each actor's body animated along its schedule, and the box props.
@@ -354,9 +377,10 @@ fn scene_glb(
     sc: &actorkit::scene::format::Scene,
     schedules: &[actorkit::scene::schedule::Schedule],
     rigs: &[Rig],
+    props: &[Option<actorkit::Model>],
     fps: f32,
 ) -> Result<Vec<u8>, String> {
-    use actorkit::export::gltf::{SceneActor, SceneBox};
+    use actorkit::export::gltf::SceneActor;
     let mut motions = Vec::new();
     for (i, (s, rig)) in schedules.iter().zip(rigs).enumerate() {
         let h = actorkit::motion::body::Humanoid::new(rig).map_err(|e| format!("scene: actors[{i}].model: {e}"))?;
@@ -370,19 +394,9 @@ fn scene_glb(
         .zip(&motions)
         .map(|((a, rig), motion)| SceneActor { name: &a.name, rig, motion })
         .collect();
-    let mut boxes = Vec::new();
-    for p in &sc.props {
-        match p.r#box {
-            Some(b) => boxes.push(SceneBox {
-                name: &p.name,
-                size: actorkit::glam::Vec3::from(b) * p.scale,
-                position: actorkit::glam::Vec3::from(p.position),
-                rotation_deg: p.rotation,
-            }),
-            None => eprintln!("note: prop {}: model props are not written to the GLB yet", p.name),
-        }
-    }
-    Ok(actorkit::export::gltf::write_scene_glb(&actors, &boxes))
+    let meshes: Vec<_> =
+        sc.props.iter().zip(props).flat_map(|(p, m)| actorkit::scene::props::meshes(p, m.as_ref())).collect();
+    Ok(actorkit::export::gltf::write_scene_glb(&actors, &meshes))
 }
 
 /// The line-of-sight CSV for `--los ACTOR:TARGET` pairs. Eyes at 0.934 of the actor's height
@@ -391,13 +405,14 @@ fn sight_csv(
     sc: &actorkit::scene::format::Scene,
     schedules: &[actorkit::scene::schedule::Schedule],
     heights: &[f32],
+    props: &[Option<actorkit::Model>],
     pairs: &[String],
     step: f32,
 ) -> Result<String, String> {
     use actorkit::scene::sight::{blocks, look, Figure};
     let figures: Vec<Figure> =
         schedules.iter().zip(heights).map(|(s, &h)| Figure { schedule: s, height: h, eye: 0.934 * h }).collect();
-    let blocks = blocks(sc);
+    let blocks = blocks(sc, props);
     let find = |n: &str| schedules.iter().position(|s| s.actor == n);
     let mut wanted = Vec::new();
     for p in pairs {

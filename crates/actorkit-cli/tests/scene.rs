@@ -252,3 +252,65 @@ fn the_animated_scene_glb_is_the_same_every_run() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("s.fbx: --out must end in .glb"));
     assert!(!d.join("s.fbx").exists());
 }
+
+#[test]
+fn a_model_prop_blocks_sight_and_is_written_to_the_scene_glb() {
+    let d = temp("fileprop");
+    std::fs::copy(root().join("examples/mannequin.3ds"), d.join("mannequin.3ds")).unwrap();
+    // The wall of the test above as an OBJ file (origin at its foot) placed at z = 2.5.
+    let mut obj = String::from("o wall\n");
+    for i in 0..8 {
+        let (x, y, z) = (
+            if i & 1 == 0 { -1.0 } else { 1.0 },
+            if i & 2 == 0 { 0.0 } else { 3.0 },
+            if i & 4 == 0 { -0.1 } else { 0.1 },
+        );
+        obj.push_str(&format!("v {x} {y} {z}\n"));
+    }
+    for f in [[1, 3, 4, 2], [5, 6, 8, 7], [1, 2, 6, 5], [3, 7, 8, 4], [1, 5, 7, 3], [2, 4, 8, 6]] {
+        obj.push_str(&format!("f {} {} {}\nf {} {} {}\n", f[0], f[1], f[2], f[0], f[2], f[3]));
+    }
+    std::fs::write(d.join("wall.obj"), obj).unwrap();
+    let scene = r#"{"version": 1, "actors": [
+        {"name": "A", "model": "mannequin.3ds", "path": [{"at": [0, 0]}, {"at": [0, 0], "action": "stand", "frames": 240}]},
+        {"name": "B", "model": "mannequin.3ds", "path": [{"at": [-4, 5]}, {"at": [4, 5], "action": "walk", "frames": 240}]}],
+      "props": [{"name": "wall", "file": "wall.obj", "position": [0, 0, 2.5]}]}"#;
+    std::fs::write(d.join("scene.json"), scene).unwrap();
+    let o = bin()
+        .args(["scene", "play"])
+        .arg(d.join("scene.json"))
+        .arg("--report")
+        .arg(d.join("r.csv"))
+        .args(["--los", "A:B", "--out"])
+        .arg(d.join("s.glb"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let los = std::fs::read_to_string(d.join("r.los.csv")).unwrap();
+    let hidden: Vec<f32> = los
+        .lines()
+        .skip(1)
+        .filter(|l| l.split(',').nth(3) == Some("false"))
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    let edge = 1.0 / 0.48;
+    assert!((hidden[0] - (4.0 - edge)).abs() <= 0.05 + 1e-4, "hidden from {}", hidden[0]);
+    assert!((hidden.last().unwrap() - (4.0 + edge)).abs() <= 0.05 + 1e-4, "hidden until {:?}", hidden.last());
+    let glb = std::fs::read(d.join("s.glb")).unwrap();
+    let json_len = u32::from_le_bytes(glb[12..16].try_into().unwrap()) as usize;
+    let doc: serde_json::Value = serde_json::from_slice(&glb[20..20 + json_len]).unwrap();
+    let wall = doc["nodes"].as_array().unwrap().iter().find(|n| n["name"] == "wall").expect("a wall node");
+    let mesh = &doc["meshes"][wall["mesh"].as_u64().unwrap() as usize];
+    let pos = &doc["accessors"][mesh["primitives"][0]["attributes"]["POSITION"].as_u64().unwrap() as usize];
+    assert_eq!(pos["count"], 36, "12 flat-shaded triangles");
+    let near = |v: &serde_json::Value, want: [f64; 3]| (0..3).all(|i| (v[i].as_f64().unwrap() - want[i]).abs() < 1e-6);
+    assert!(near(&pos["min"], [-1.0, 0.0, 2.4]) && near(&pos["max"], [1.0, 3.0, 2.6]), "{} {}", pos["min"], pos["max"]);
+
+    // A prop file that is not there: one message naming the field, exit 1, no output.
+    std::fs::write(d.join("missing.json"), scene.replace("wall.obj", "gone.obj")).unwrap();
+    let o =
+        bin().args(["scene", "play"]).arg(d.join("missing.json")).arg("--out").arg(d.join("m.glb")).output().unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("props[0].file:"), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!d.join("m.glb").exists());
+}

@@ -93,18 +93,11 @@ pub struct SceneActor<'a> {
     pub motion: &'a Baked,
 }
 
-/// A box prop of a scene: size (m), the centre's position, rotation about Y (degrees).
-pub struct SceneBox<'a> {
-    pub name: &'a str,
-    pub size: Vec3,
-    pub position: Vec3,
-    pub rotation_deg: f32,
-}
-
 /// Writes a whole scene as GLB bytes: every actor with its own skeleton (joint names prefixed by
-/// the actor's, `A_chest`, so players bind each channel to one actor), the box props as plain
-/// meshes, and one animation, `scene`, that moves all actors on the common timeline.
-pub fn write_scene_glb(actors: &[SceneActor], boxes: &[SceneBox]) -> Vec<u8> {
+/// the actor's, `A_chest`, so players bind each channel to one actor), the props' meshes (in
+/// scene coordinates) as plain meshes, and one animation, `scene`, that moves all actors on the
+/// common timeline.
+pub fn write_scene_glb(actors: &[SceneActor], props: &[crate::scene::props::PropMesh]) -> Vec<u8> {
     let mut doc = Doc::default();
     let mut scene_nodes = Vec::new();
     let mut anim = Animation::default();
@@ -116,14 +109,10 @@ pub fn write_scene_glb(actors: &[SceneActor], boxes: &[SceneBox]) -> Vec<u8> {
             doc.channels(&mut anim, &Body::new(a.rig), placed.root, a.motion);
         }
     }
-    for (i, b) in boxes.iter().enumerate() {
-        let (pos, tris) = crate::geom::box_mesh(-b.size * 0.5, b.size * 0.5);
-        let c = PALETTE[(i + 1) % PALETTE.len()];
-        let mesh = doc.mesh(b.name, &pos, &tris, c, None);
-        let q = glam::Quat::from_rotation_y(b.rotation_deg.to_radians());
-        doc.nodes.push(
-            json!({"name": b.name, "mesh": mesh, "translation": b.position.to_array(), "rotation": q.to_array()}),
-        );
+    for (i, p) in props.iter().enumerate() {
+        let c = p.color.unwrap_or(PALETTE[(i + 1) % PALETTE.len()]);
+        let mesh = doc.mesh(&p.name, &p.positions, &p.triangles, c, None);
+        doc.nodes.push(json!({"name": p.name, "mesh": mesh}));
         scene_nodes.push(doc.nodes.len() - 1);
     }
     if !anim.channels.is_empty() {

@@ -5,6 +5,7 @@ pub mod animate;
 pub mod format;
 pub mod live;
 pub mod path;
+pub mod props;
 pub mod report;
 pub mod schedule;
 pub mod sight;

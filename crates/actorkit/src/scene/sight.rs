@@ -15,18 +15,21 @@ pub struct Block {
     pub yaw: f32,
 }
 
-/// The box props of a scene (file props are not yet occluders).
-pub fn blocks(scene: &Scene) -> Vec<Block> {
+/// The props of a scene as sight blocks: a box as itself, a model prop as its bounding box in
+/// its own frame. `models[i]` is prop i's imported file (None for a box, or not loaded).
+pub fn blocks(scene: &Scene, models: &[Option<crate::Model>]) -> Vec<Block> {
     scene
         .props
         .iter()
-        .filter_map(|p| {
-            let b = p.r#box?;
+        .enumerate()
+        .filter_map(|(i, p)| {
+            let (offset, half) = super::props::extent(p, models.get(i).and_then(Option::as_ref))?;
+            let yaw = p.rotation.to_radians();
             Some(Block {
                 name: p.name.clone(),
-                centre: Vec3::from_array(p.position),
-                half: Vec3::from_array(b) * 0.5 * p.scale,
-                yaw: p.rotation.to_radians(),
+                centre: Vec3::from_array(p.position) + glam::Quat::from_rotation_y(yaw) * offset,
+                half,
+                yaw,
             })
         })
         .collect()
