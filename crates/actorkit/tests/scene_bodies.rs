@@ -28,7 +28,7 @@ fn the_example_scene_walks_runs_and_marks_time_without_sliding() {
         );
         assert_eq!(violations(&h.body, &b.poses), 0, "{}", a.name);
         // On the straight, through corners, starts, stops and changes of gait no foot slips 1 cm
-        // (today: A 0.17 cm, B 0.73 cm).
+        // (today: A 0.46 cm, B 0.53 cm).
         assert!(r.max_slip_cm < 1.0, "{}: slip {} cm: {:?}", a.name, r.max_slip_cm, r.slip_cm);
         // The body follows the ground track: the root over the scheduled point at every frame.
         for f in (0..b.frames()).step_by(7) {
@@ -57,11 +57,10 @@ fn a_body_under_recorded_live_input_walks_turns_and_runs_in_limits() {
     println!("live: slip {:.2} cm {:?}, {} stances", r.max_slip_cm, r.slip_cm, r.stances);
     assert_eq!(violations(&h.body, &b.poses), 0);
     assert!(r.stances >= 10, "{} stances", r.stances);
-    // A 90° turn in one second at 1.2 m/s is tight (radius 0.76 m): at its end the outer foot's
-    // planted toe falls out of the leg's reach before the stride lifts it and drags ~7 cm (one
-    // stance; a step taken early would avoid it, issue #4). Every other stance holds under 1 cm.
-    let over: Vec<f32> = r.slip_cm.iter().flatten().copied().filter(|&x| x > 1.0).collect();
-    assert!(over.len() <= 1 && r.max_slip_cm < 8.0, "{:?}", r.slip_cm);
+    // A 90° turn in one second at 1.2 m/s is tight (radius 0.76 m): late in one stance the outer
+    // foot's toe falls out of the leg's reach and lets go early instead of dragging (today's worst
+    // stance 0.39 cm).
+    assert!(r.max_slip_cm < 1.0, "slip {} cm: {:?}", r.max_slip_cm, r.slip_cm);
     for f in (0..b.frames()).step_by(5) {
         let st = s.state(f as f32 / 30.0);
         let p = b.poses[f].root;

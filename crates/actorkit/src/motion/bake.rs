@@ -142,33 +142,45 @@ pub fn lock_feet(h: &Humanoid, poses: &mut [Pose], contact: &[[bool; 2]]) {
     // heel → toe rolls, a foot whose pose changes under it stays put. Anchors, not the previous
     // frame, so small solver errors never add up.
     let mut anchor: [[Option<Vec3>; 2]; 2] = [[None; 2]; 2];
+    // The heel → toe direction a held foot keeps (set where it came down): the body turning above
+    // it (a corner) rolls the leg back instead of turning the foot.
+    let mut facing: [Option<Vec3>; 2] = [None; 2];
+    // A planted foot whose anchor falls out of the leg's reach (the outer foot late in a tight
+    // turn) lets go and lifts for the rest of that stance: an early toe-off, not a drag.
+    let mut released = [false; 2];
+    // What holding last did to a foot (sole shift, hip roll); when the foot lets go this fades
+    // out over the first frames of the swing, so the foot leaves its place smoothly.
+    let mut fix: [Option<(Vec3, f32)>; 2] = [None; 2];
+    let mut carry: [Option<(Vec3, f32, usize)>; 2] = [None; 2];
     for f in 0..=last {
         for k in 0..2 {
+            if !contact[f][k] {
+                released[k] = false;
+            }
+            let planted = contact[f][k] && !released[k];
             let now = soles(h, &poses[f])[k];
             let lowest = now[0].y.min(now[1].y);
             let low = lowest <= ground + LOW;
-            if !(contact[f][k] || low) {
+            if !planted {
+                // Swinging: let go of the ground, fade out the last hold, and lift a foot that skims
+                // the ground (a gait made smaller) clear of it rather than drag it.
                 anchor[k] = [None; 2];
-                continue;
-            }
-            if !contact[f][k] {
-                // A swinging foot that skims the ground (a gait made smaller) is lifted clear of it
-                // rather than dragged.
-                anchor[k] = [None; 2];
-                // Lifting the ankle bends the knee, which can tip a long foot's toe back down
-                // where the ankle is at its limit: lift again until it clears.
-                let mut now = now;
-                let mut lowest = lowest;
-                for _ in 0..8 {
-                    move_foot(h, &mut poses[f], k, now, Vec3::Y * (ground + LOW + 0.005 - lowest));
-                    now = soles(h, &poses[f])[k];
-                    lowest = now[0].y.min(now[1].y);
-                    if lowest > ground + LOW {
-                        break;
-                    }
+                facing[k] = None;
+                if let Some(done) = fix[k].take() {
+                    carry[k] = Some((done.0, done.1, CARRY));
+                }
+                if let Some((shift, roll, left)) = carry[k] {
+                    let w = left as f32 / (CARRY + 1) as f32;
+                    let r = poses[f].angles[h.legs[k].hip].roll + roll * w;
+                    move_foot_turned(h, &mut poses[f], k, now, shift * w, r);
+                    carry[k] = (left > 1).then_some((shift, roll, left - 1));
+                }
+                if low || carry[k].is_some() {
+                    lift_clear(h, &mut poses[f], k, ground);
                 }
                 continue;
             }
+            carry[k] = None;
             // Which points hold: those down now (or, for a planted foot off the ground, its lowest).
             let lowest_i = if now[0].y <= now[1].y { 0 } else { 1 };
             let mut was_held = [false; 2];
@@ -182,14 +194,20 @@ pub fn lock_feet(h: &Humanoid, poses: &mut [Pose], contact: &[[bool; 2]]) {
                     anchor[k][i] = Some(now[i]);
                 }
             }
+            // The foot's direction is set once it is flat (heel and toe down).
+            if facing[k].is_none() && anchor[k][0].is_some() && anchor[k][1].is_some() {
+                facing[k] = anchor[k][1].zip(anchor[k][0]).map(|(t, h)| t - h);
+            }
+            let dir = facing[k];
             if was_held == [false, false] {
                 continue;
             }
             // Turning the foot about its ankle moves heel and toe as well, so correct again from
             // where they end up; two or three passes leave well under a millimetre.
             // A pass that makes it worse (the anchor out of the leg's reach) is undone.
+            let (start, start_roll) = (now, poses[f].angles[h.legs[k].hip].roll);
             let mut now = now;
-            let (mut shift, mut turn) = foot_error(anchor[k], was_held, now);
+            let (mut shift, mut turn) = foot_error(anchor[k], was_held, dir, now);
             for pass in 0..4 {
                 if shift.length() < 2e-4 && turn.abs() < 1e-3 {
                     break;
@@ -199,21 +217,45 @@ pub fn lock_feet(h: &Humanoid, poses: &mut [Pose], contact: &[[bool; 2]]) {
                 let roll = poses[f].angles[leg.hip].roll - turn * h.body.sides[leg.hip].sign();
                 move_foot_turned(h, &mut poses[f], k, now, shift, roll);
                 let after = soles(h, &poses[f])[k];
-                let (s2, t2) = foot_error(anchor[k], was_held, after);
+                let (s2, t2) = foot_error(anchor[k], was_held, dir, after);
                 if pass > 0 && s2.length() + 0.1 * t2.abs() > shift.length() + 0.1 * turn.abs() {
                     poses[f] = before;
                     break;
                 }
                 (now, shift, turn) = (after, s2, t2);
             }
+            let moved = (now[0] + now[1] - start[0] - start[1]) * 0.5;
+            fix[k] = Some((Vec3::new(moved.x, 0.0, moved.z), poses[f].angles[h.legs[k].hip].roll - start_roll));
+            if shift.length() > UNREACHABLE {
+                released[k] = true;
+            }
         }
     }
 }
 
+/// Frames over which a released foot's last hold fades out.
+const CARRY: usize = 5;
+
+/// How far (m) a held foot may stay from its anchor before it counts as out of reach.
+const UNREACHABLE: f32 = 0.003;
+
+/// Lifts foot `k` until its lowest sole point clears the stance threshold. Lifting the ankle
+/// bends the knee, which can tip a long foot's toe back down where the ankle is at its limit:
+/// lift again until it clears.
+fn lift_clear(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32) {
+    for _ in 0..8 {
+        let now = soles(h, pose)[k];
+        let lowest = now[0].y.min(now[1].y);
+        if lowest > ground + LOW {
+            break;
+        }
+        move_foot(h, pose, k, now, Vec3::Y * (ground + LOW + 0.005 - lowest));
+    }
+}
+
 /// How far a held foot is from its anchors: the mean horizontal drift of the held sole points,
-/// and — with heel and toe both held, the body turning above the foot (a corner) — the yaw (rad)
-/// by which the hip must roll the leg back so the foot does not turn.
-fn foot_error(anchor: [Option<Vec3>; 2], held: [bool; 2], now: [Vec3; 2]) -> (Vec3, f32) {
+/// and the yaw (rad) by which the hip must roll the leg back so the foot keeps `facing`.
+fn foot_error(anchor: [Option<Vec3>; 2], held: [bool; 2], facing: Option<Vec3>, now: [Vec3; 2]) -> (Vec3, f32) {
     let mut drift = Vec3::ZERO;
     let mut n = 0;
     for i in 0..2 {
@@ -223,15 +265,11 @@ fn foot_error(anchor: [Option<Vec3>; 2], held: [bool; 2], now: [Vec3; 2]) -> (Ve
         }
     }
     let d = drift / n.max(1) as f32;
-    let turn = match (anchor, held) {
-        ([Some(a0), Some(a1)], [true, true]) => {
-            let (want, got) = (a1 - a0, now[1] - now[0]);
-            let yaw = |v: Vec3| v.x.atan2(v.z);
-            let e = yaw(want) - yaw(got);
-            (e + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU) - std::f32::consts::PI
-        }
-        _ => 0.0,
-    };
+    let yaw = |v: Vec3| v.x.atan2(v.z);
+    let turn = facing.map_or(0.0, |want| {
+        let e = yaw(want) - yaw(now[1] - now[0]);
+        (e + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU) - std::f32::consts::PI
+    });
     (Vec3::new(d.x, 0.0, d.z), turn)
 }
 
