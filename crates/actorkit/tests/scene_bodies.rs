@@ -67,3 +67,32 @@ fn a_body_under_recorded_live_input_walks_turns_and_runs_in_limits() {
         assert!(((p.x - st.pos.x).powi(2) + (p.z - st.pos.y).powi(2)).sqrt() < 0.12, "frame {f}");
     }
 }
+
+#[test]
+fn jumping_on_a_path_point_leaves_the_ground_and_lands_in_place() {
+    let m = import(Format::Tds, &actorkit::mannequin::tds_bytes(), &|_| None).unwrap();
+    let rig = actorkit::rig::rig(&m, &Default::default()).unwrap();
+    let h = Humanoid::new(&rig).unwrap();
+    let g = Gaits::new(&h).unwrap();
+    let sc = parse(
+        r#"{"version": 1, "actors": [{"name": "J", "model": "m.3ds", "path": [{"at": [0, 0]},
+        {"at": [0, 0], "action": "stand", "frames": 30}, {"at": [0, 0], "action": "jump", "frames": 90},
+        {"at": [0, 2], "action": "walk", "speed": 1.0}]}]}"#,
+    )
+    .unwrap();
+    let s = schedule(&sc.actors[0], 0, sc.fps, h.leg_length).unwrap();
+    assert_eq!(s.state(2.0).action, actorkit::scene::format::Action::Jump);
+    let b = animate(&h, &g, &s, 30.0);
+    assert_eq!(violations(&h.body, &b.poses), 0);
+    let stand = b.poses[15].root.y;
+    let top = b.poses[30..120].iter().map(|p| p.root.y).fold(f32::MIN, f32::max);
+    // Both feet off the ground at the top of a jump.
+    let airborne = (30..120).any(|f| {
+        let so = actorkit::motion::bake::soles(&h, &b.poses[f]);
+        so.iter().flatten().all(|p| p.y > h.ground + 0.03)
+    });
+    println!("jump: chest {stand:.3} → {top:.3} m, airborne {airborne}");
+    assert!(top - stand > 0.05 && airborne, "chest {stand} → {top}");
+    let r = measure(&track(&h, &b));
+    assert!(r.max_slip_cm < 1.0, "slip {} cm: {:?}", r.max_slip_cm, r.slip_cm);
+}

@@ -1,7 +1,7 @@
 //! Bodies on the schedule: each actor's body moves with its ground track exactly (where the
 //! schedule or recorded input puts it, heading included), stepping with the gait of its action:
 //! the steady stride of the synthesised gait, paced by the distance travelled so a step covers
-//! the ground it should; standing, the stand pose; marking time, the mark-time cycle by time. A
+//! the ground it should; standing, the stand pose; marking time and jumping, their cycles by time. A
 //! change of gait cross-fades over a third of a second. Planted feet are then held where they came
 //! down by the leg solver (the bake's foot locking), so turning and changing speed do not slide.
 
@@ -75,6 +75,7 @@ pub struct Gaits {
     walk: Cycle,
     run: Cycle,
     mark: Cycle,
+    jump: Cycle,
     stand: Pose,
 }
 
@@ -87,6 +88,7 @@ impl Gaits {
             walk: Cycle::of(h, Gait::Walk)?,
             run: Cycle::of(h, Gait::Run)?,
             mark: Cycle::of(h, Gait::MarkTime)?,
+            jump: Cycle::of(h, Gait::Jump)?,
             stand,
         })
     }
@@ -128,6 +130,7 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
             Action::Walk if st.speed <= run_above => g.walk.at(d / g.walk.stride.max(1e-6) + g.walk.mid_stance),
             Action::Walk | Action::Run => g.run.at(d / g.run.stride.max(1e-6) + g.run.mid_stance),
             Action::MarkTime => g.mark.at(tt * g.mark.fps / g.mark.poses.len() as f32),
+            Action::Jump => g.jump.at(tt * g.jump.fps / g.jump.poses.len() as f32),
             Action::Stand => (g.stand.clone(), [true, true]),
         };
         // A new gait fades in from the last pose; meanwhile only feet that are actually down

@@ -78,6 +78,8 @@ pub enum Action {
     Run,
     MarkTime,
     Stand,
+    /// Jumping on the spot (a live `jump` command, or an in-place path entry).
+    Jump,
 }
 
 impl Action {
@@ -87,10 +89,11 @@ impl Action {
             Action::Run => "run",
             Action::MarkTime => "mark-time",
             Action::Stand => "stand",
+            Action::Jump => "jump",
         }
     }
     pub fn in_place(self) -> bool {
-        matches!(self, Action::MarkTime | Action::Stand)
+        matches!(self, Action::MarkTime | Action::Stand | Action::Jump)
     }
 }
 

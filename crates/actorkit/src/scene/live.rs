@@ -104,7 +104,9 @@ pub fn run(
             _ => 90.0,
         };
         heading += turn * rate * dt;
-        let action = if jump_left > 0 {
+        let action = if jump_left > 0 && speed < 0.01 {
+            Action::Jump
+        } else if jump_left > 0 {
             Action::Stand
         } else if speed > 0.01 && mode.in_place() {
             Action::Walk
@@ -162,6 +164,11 @@ mod tests {
             run(&[cmd(0, "walk"), cmd(240, "turn-left"), cmd(360, "straight")], Vec2::ZERO, 0.0, 0.9, 0, Some(5.0))
                 .unwrap();
         assert!(curve.last().unwrap().pos.x > 1.0);
+        // A jump from standing: 1.2 s of `jump` on the spot, then standing again.
+        let hop = run(&[cmd(0, "jump")], Vec2::ZERO, 0.0, 0.9, 0, Some(2.0)).unwrap();
+        assert_eq!(hop.iter().filter(|s| s.action == Action::Jump).count(), 144);
+        assert!(hop.iter().all(|s| s.pos == Vec2::ZERO));
+        assert_eq!(hop[150].action, Action::Stand);
         assert!(run(&[cmd(0, "fly")], Vec2::ZERO, 0.0, 0.9, 2, None)
             .unwrap_err()
             .to_string()
