@@ -96,3 +96,24 @@ fn jumping_on_a_path_point_leaves_the_ground_and_lands_in_place() {
     let r = measure(&track(&h, &b));
     assert!(r.max_slip_cm < 1.0, "slip {} cm: {:?}", r.max_slip_cm, r.slip_cm);
 }
+
+#[test]
+fn walking_into_a_run_and_back_hands_over_without_sliding() {
+    let m = import(Format::Tds, &actorkit::mannequin::tds_bytes(), &|_| None).unwrap();
+    let rig = actorkit::rig::rig(&m, &Default::default()).unwrap();
+    let h = Humanoid::new(&rig).unwrap();
+    let g = Gaits::new(&h).unwrap();
+    let sc = parse(
+        r#"{"version": 1, "actors": [{"name": "S", "model": "m.3ds", "path": [{"at": [0, 0]},
+        {"at": [0, 6], "action": "walk", "speed": 1.2}, {"at": [0, 20], "action": "run", "speed": 3.2},
+        {"at": [0, 26], "action": "walk", "speed": 1.2}]}]}"#,
+    )
+    .unwrap();
+    let s = schedule(&sc.actors[0], 0, sc.fps, h.leg_length).unwrap();
+    let b = animate(&h, &g, &s, 30.0);
+    let r = measure(&track(&h, &b));
+    println!("walk-run-walk: slip {:.2} cm, {} stances", r.max_slip_cm, r.stances);
+    assert_eq!(violations(&h.body, &b.poses), 0);
+    assert!(r.stances >= 20, "{} stances", r.stances);
+    assert!(r.max_slip_cm < 1.0, "slip {} cm: {:?}", r.max_slip_cm, r.slip_cm);
+}

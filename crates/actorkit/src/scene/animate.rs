@@ -1,7 +1,8 @@
 //! Bodies on the schedule: each actor's body moves with its ground track exactly (where the
 //! schedule or recorded input puts it, heading included), stepping with the gait of its action:
 //! the steady stride of the synthesised gait, paced by the distance travelled so a step covers
-//! the ground it should; standing, the stand pose; marking time and jumping, their cycles by time. A
+//! the ground it should, and handed over between gaits at the same phase (same foot, same part
+//! of the stride); standing, the stand pose; marking time and jumping, their cycles by time. A
 //! change of gait cross-fades over a third of a second. Planted feet are then held where they came
 //! down by the leg solver (the bake's foot locking), so turning and changing speed do not slide.
 
@@ -106,32 +107,77 @@ fn place(h: &Humanoid, mut pose: Pose, ground: glam::Vec2, heading: f32) -> Pose
     pose
 }
 
+/// Which of the gaits a frame uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Use {
+    Walk,
+    Run,
+    Mark,
+    Jump,
+    Stand,
+}
+
+impl Use {
+    /// Walking and running share a phase (0 = left heel strike), so one hands over to the other
+    /// with the same foot in the same part of its stride. (Marking time keeps the feet side by
+    /// side, so setting off from it starts afresh, as from standing.)
+    fn travels(self) -> bool {
+        matches!(self, Use::Walk | Use::Run)
+    }
+}
+
 /// The body's animation along a schedule at `fps`.
 pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
     let n = (sched.end() * fps).ceil() as usize + 1;
     let mut poses = Vec::with_capacity(n);
     let mut contact = Vec::with_capacity(n);
     let fade = (fps / 3.0).max(1.0);
-    let mut prev: Option<(Action, Pose)> = None;
+    let mut prev: Option<(Use, Pose)> = None;
     let mut since_change = f32::INFINITY;
-    // Where (m) and when (s) the current action began: each gait starts its cycle afresh there.
-    let (mut d0, mut t0) = (0.0, 0.0);
+    // Where (m), when (s) and at which phase the current gait began.
+    let (mut d0, mut t0, mut u0, mut phase) = (0.0, 0.0, 0.0, 0.0);
     let run_above = 1.9 * (h.leg_length / 0.9).sqrt();
     for f in 0..n {
         let t = f as f32 / fps;
         let st = sched.state(t);
-        if prev.as_ref().is_some_and(|(a, _)| *a != st.action) {
-            since_change = 0.0;
+        let now = match st.action {
+            Action::Walk if st.speed <= run_above => Use::Walk,
+            Action::Walk | Action::Run => Use::Run,
+            Action::MarkTime => Use::Mark,
+            Action::Jump => Use::Jump,
+            Action::Stand => Use::Stand,
+        };
+        let cycle = match now {
+            Use::Walk => Some(&g.walk),
+            Use::Run => Some(&g.run),
+            Use::Mark => Some(&g.mark),
+            Use::Jump => Some(&g.jump),
+            Use::Stand => None,
+        };
+        let was = prev.as_ref().map(|p| p.0);
+        if was != Some(now) {
+            if was.is_some() {
+                since_change = 0.0;
+            }
             (d0, t0) = (sched.travelled(t), t);
+            // Setting off (or landing) the body is over its left foot: the left mid-stance.
+            u0 = match (was, cycle) {
+                (Some(w), _) if w.travels() && now.travels() => phase,
+                (_, Some(c)) if now != Use::Mark => c.mid_stance,
+                _ => 0.0,
+            };
         }
-        let (d, tt) = (sched.travelled(t) - d0, t - t0);
-        // Setting off, the body is over its left foot: strides start at the left mid-stance.
-        let (local, c) = match st.action {
-            Action::Walk if st.speed <= run_above => g.walk.at(d / g.walk.stride.max(1e-6) + g.walk.mid_stance),
-            Action::Walk | Action::Run => g.run.at(d / g.run.stride.max(1e-6) + g.run.mid_stance),
-            Action::MarkTime => g.mark.at(tt * g.mark.fps / g.mark.poses.len() as f32),
-            Action::Jump => g.jump.at(tt * g.jump.fps / g.jump.poses.len() as f32),
-            Action::Stand => (g.stand.clone(), [true, true]),
+        // Walking and running are paced by the ground covered, marking time and jumping by time.
+        let (local, c) = match (now, cycle) {
+            (Use::Walk | Use::Run, Some(cy)) => {
+                phase = u0 + (sched.travelled(t) - d0) / cy.stride.max(1e-6);
+                cy.at(phase)
+            }
+            (_, Some(cy)) => {
+                phase = u0 + (t - t0) * cy.fps / cy.poses.len() as f32;
+                cy.at(phase)
+            }
+            _ => (g.stand.clone(), [true, true]),
         };
         // A new gait fades in from the last pose; meanwhile only feet that are actually down
         // (within 2 cm of the ground) are held.
@@ -149,7 +195,7 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
             _ => (local, c),
         };
         since_change += 1.0;
-        prev = Some((st.action, local.clone()));
+        prev = Some((now, local.clone()));
         poses.push(h.body.clamp(&place(h, local, st.pos, st.heading_deg)).0);
         contact.push(c);
     }
