@@ -28,7 +28,7 @@ fn the_example_scene_walks_runs_and_marks_time_without_sliding() {
         );
         assert_eq!(violations(&h.body, &b.poses), 0, "{}", a.name);
         // On the straight, through corners, starts, stops and changes of gait no foot slips 1 cm
-        // (today: A 0.46 cm, B 0.53 cm).
+        // (today: A 0.27 cm, B 0.39 cm).
         assert!(r.max_slip_cm < 1.0, "{}: slip {} cm: {:?}", a.name, r.max_slip_cm, r.slip_cm);
         // The body follows the ground track: the root over the scheduled point at every frame.
         for f in (0..b.frames()).step_by(7) {
@@ -116,4 +116,33 @@ fn walking_into_a_run_and_back_hands_over_without_sliding() {
     assert_eq!(violations(&h.body, &b.poses), 0);
     assert!(r.stances >= 20, "{} stances", r.stances);
     assert!(r.max_slip_cm < 1.0, "slip {} cm: {:?}", r.max_slip_cm, r.slip_cm);
+}
+
+#[test]
+fn turning_on_the_spot_steps_round() {
+    let m = import(Format::Tds, &actorkit::mannequin::tds_bytes(), &|_| None).unwrap();
+    let rig = actorkit::rig::rig(&m, &Default::default()).unwrap();
+    let h = Humanoid::new(&rig).unwrap();
+    let g = Gaits::new(&h).unwrap();
+    // Standing, a left turn for 2 s (180° at 90°/s), then standing still.
+    let sc = parse(
+        r#"{"version": 1, "actors": [{"name": "T", "model": "m.3ds", "input": [
+        {"step": 60, "command": "turn-left"}, {"step": 300, "command": "straight"}, {"step": 480, "command": "stop"}]}]}"#,
+    )
+    .unwrap();
+    let s = schedule(&sc.actors[0], 0, sc.fps, h.leg_length).unwrap();
+    let b = animate(&h, &g, &s, 30.0);
+    assert_eq!(violations(&h.body, &b.poses), 0);
+    let r = measure(&track(&h, &b));
+    println!("turn on the spot: slip {:.2} cm, {} stances", r.max_slip_cm, r.stances);
+    // Steps while turning (several stances per foot), no sliding, and both feet down at the end.
+    assert!(r.stances >= 6, "{} stances", r.stances);
+    assert!(r.max_slip_cm < 1.0, "slip {} cm: {:?}", r.max_slip_cm, r.slip_cm);
+    let last = actorkit::motion::bake::soles(&h, b.poses.last().unwrap());
+    assert!(last.iter().flatten().all(|p| (p.y - h.ground).abs() < 0.005), "{last:?}");
+    // The feet end turned with the body: heel → toe along the final heading (180°, facing −Z).
+    for foot in last {
+        let d = foot[1] - foot[0];
+        assert!(d.z < 0.0 && d.x.abs() < 0.3 * d.z.abs(), "{d}");
+    }
 }

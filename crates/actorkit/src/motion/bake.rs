@@ -226,18 +226,22 @@ pub fn lock_feet(h: &Humanoid, poses: &mut [Pose], contact: &[[bool; 2]]) {
             }
             let moved = (now[0] + now[1] - start[0] - start[1]) * 0.5;
             fix[k] = Some((Vec3::new(moved.x, 0.0, moved.z), poses[f].angles[h.legs[k].hip].roll - start_roll));
-            if shift.length() > UNREACHABLE {
+            if shift.length() > UNREACHABLE || turn.abs() > UNTURNABLE {
                 released[k] = true;
             }
         }
     }
 }
 
+/// How far (rad) a held foot may stay turned from its direction (the hip's roll at its limit)
+/// before it lets go.
+const UNTURNABLE: f32 = 0.015;
+
 /// Frames over which a released foot's last hold fades out.
 const CARRY: usize = 5;
 
 /// How far (m) a held foot may stay from its anchor before it counts as out of reach.
-const UNREACHABLE: f32 = 0.003;
+const UNREACHABLE: f32 = 0.0015;
 
 /// Lifts foot `k` until its lowest sole point clears the stance threshold. Lifting the ankle
 /// bends the knee, which can tip a long foot's toe back down where the ankle is at its limit:

@@ -126,6 +126,13 @@ impl Use {
     }
 }
 
+/// Whether the heading changes at t by more than 5°/s (looked at over 0.1 s either side).
+fn turning(sched: &Schedule, t: f32) -> bool {
+    let (a, b) = (sched.state((t - 0.1).max(0.0)).heading_deg, sched.state(t + 0.1).heading_deg);
+    let d = (b - a + 180.0).rem_euclid(360.0) - 180.0;
+    d.abs() > 5.0 * 0.2
+}
+
 /// The body's animation along a schedule at `fps`.
 pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
     let n = (sched.end() * fps).ceil() as usize + 1;
@@ -145,6 +152,8 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
             Action::Walk | Action::Run => Use::Run,
             Action::MarkTime => Use::Mark,
             Action::Jump => Use::Jump,
+            // Turning on the spot steps round: marking time, the planted feet held and turned.
+            Action::Stand if turning(sched, t) => Use::Mark,
             Action::Stand => Use::Stand,
         };
         let cycle = match now {
