@@ -70,6 +70,9 @@ enum Command {
         /// The rigged model a BVH belongs to (for joint limits).
         #[arg(long)]
         rig: Option<PathBuf>,
+        /// In a scene glb (`scene play --out`), the actor to measure (default: the first).
+        #[arg(long)]
+        actor: Option<String>,
         #[arg(long)]
         json: bool,
     },
@@ -216,7 +219,7 @@ fn run(cli: Cli) -> Result<(), String> {
             let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
             Ok(())
         }
-        Command::Check { file, rig, json } => {
+        Command::Check { file, rig, actor, json } => {
             let name = file.display().to_string();
             let bytes = std::fs::read(&file).map_err(|e| format!("{name}: {e}"))?;
             let ext = file.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
@@ -224,7 +227,8 @@ fn run(cli: Cli) -> Result<(), String> {
                 Some("bvh") => actorkit::motion::check::from_bvh(
                     &actorkit::import::bvh::read(&bytes).map_err(|e| format!("{name}: {e}"))?,
                 ),
-                Some("glb") => actorkit::motion::check::from_glb(&bytes).map_err(|e| format!("{name}: {e}"))?,
+                Some("glb") => actorkit::motion::check::from_glb_actor(&bytes, actor.as_deref())
+                    .map_err(|e| format!("{name}: {e}"))?,
                 _ => return Err(format!("{name}: check reads .bvh or .glb files")),
             };
             let body = match &rig {

@@ -314,3 +314,61 @@ fn a_model_prop_blocks_sight_and_is_written_to_the_scene_glb() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("props[0].file:"), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(!d.join("m.glb").exists());
 }
+
+fn check_actor(glb: &std::path::Path, actor: &str) -> serde_json::Value {
+    let o = bin().arg("check").arg(glb).args(["--actor", actor, "--json"]).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+#[test]
+fn each_actor_of_the_scene_glb_measures_clean() {
+    let d = temp("check");
+    let glb = d.join("s.glb");
+    let o = bin()
+        .args(["scene", "play"])
+        .arg(root().join("examples/reconstruction.json"))
+        .arg("--out")
+        .arg(&glb)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for actor in ["A", "B"] {
+        let v = check_actor(&glb, actor);
+        let m = &v["measurements"];
+        assert_eq!(m["limit_violations"], 0, "{actor}: {v}");
+        assert!(m["slip_cm"]["max"].as_f64().unwrap() < 1.0, "{actor}: {v}");
+    }
+    let o = bin().arg("check").arg(&glb).args(["--actor", "Z"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no actor \"Z\""));
+}
+
+#[test]
+fn robot_expressive_walks_and_runs_a_scene_path() {
+    let model = root().join("../shared/assets/gltf/RobotExpressive.glb");
+    if !model.exists() {
+        if std::env::var("CI").as_deref() == Ok("true") {
+            panic!("RobotExpressive.glb missing under CI");
+        }
+        eprintln!("SKIP: RobotExpressive.glb missing");
+        return;
+    }
+    let d = temp("robot");
+    let scene = format!(
+        r#"{{"version": 1, "actors": [{{"name": "R", "model": {:?}, "path": [{{"at": [0, 0]}},
+        {{"at": [0, 4], "action": "walk", "speed": 1.0}}, {{"at": [3, 7], "action": "run", "speed": 3.0}}]}}]}}"#,
+        model.canonicalize().unwrap().display().to_string()
+    );
+    std::fs::write(d.join("scene.json"), scene).unwrap();
+    let glb = d.join("r.glb");
+    let o = bin().args(["scene", "play"]).arg(d.join("scene.json")).arg("--out").arg(&glb).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = check_actor(&glb, "R");
+    let m = &v["measurements"];
+    println!("RobotExpressive scene: {m}");
+    assert_eq!(m["limit_violations"], 0, "{v}");
+    // Its 0.95 m feet: the stance holds within 2 cm (today 1.63 cm; the mannequin's under 1).
+    assert!(m["slip_cm"]["max"].as_f64().unwrap() < 2.0, "{v}");
+    assert!(m["stances"].as_u64().unwrap() >= 6, "{v}");
+}

@@ -61,11 +61,25 @@ pub fn from_bvh(b: &Bvh) -> Motion {
 }
 
 pub fn from_glb(bytes: &[u8]) -> Result<Motion> {
+    from_glb_actor(bytes, None)
+}
+
+/// [`from_glb`] for one actor of a scene glb (`actorkit scene play --out`): its skin is named
+/// `<actor>_skeleton` and its joints `<actor>_<joint>`. None takes the first skin.
+pub fn from_glb_actor(bytes: &[u8], actor: Option<&str>) -> Result<Motion> {
     let g = ::gltf::Gltf::from_slice(bytes).map_err(|e| Error::format("glTF", e.to_string()))?;
     let doc = &g.document;
     let blob = g.blob.as_deref().ok_or_else(|| Error::format("glTF", "a motion glb needs its binary chunk"))?;
-    let skin =
-        doc.skins().next().ok_or_else(|| Error::format("glTF", "the file has no skin (no skeleton to measure)"))?;
+    let skin = match actor {
+        None => doc.skins().next(),
+        Some(a) => doc.skins().find(|s| s.name().and_then(|n| n.strip_suffix("_skeleton")) == Some(a)),
+    };
+    let skin = skin.ok_or_else(|| match actor {
+        None => Error::format("glTF", "the file has no skin (no skeleton to measure)"),
+        Some(a) => Error::format("glTF", format!("no actor \"{a}\" (no skin named {a}_skeleton)")),
+    })?;
+    // A scene glb prefixes every joint with its actor's name; measure by the plain names.
+    let prefix = skin.name().and_then(|n| n.strip_suffix("skeleton")).unwrap_or("").to_string();
     let joints: Vec<::gltf::Node> = skin.joints().collect();
     let index_of = |node: usize| joints.iter().position(|j| j.index() == node);
     let n = joints.len();
@@ -120,7 +134,13 @@ pub fn from_glb(bytes: &[u8]) -> Result<Motion> {
         (a, b, s)
     };
     let mut m = Motion {
-        names: joints.iter().map(|j| j.name().unwrap_or("").to_string()).collect(),
+        names: joints
+            .iter()
+            .map(|j| {
+                let n = j.name().unwrap_or("");
+                n.strip_prefix(prefix.as_str()).unwrap_or(n).to_string()
+            })
+            .collect(),
         parent: parent.clone(),
         fps,
         ..Default::default()
