@@ -386,10 +386,21 @@ fn scene_glb(
 ) -> Result<Vec<u8>, String> {
     use actorkit::export::gltf::SceneActor;
     let mut motions = Vec::new();
+    // Actors of the same model and height share their gaits (a third of a second each to make).
+    let mut made: Vec<(&str, Option<f32>, actorkit::scene::animate::Gaits)> = Vec::new();
     for (i, (s, rig)) in schedules.iter().zip(rigs).enumerate() {
         let h = actorkit::motion::body::Humanoid::new(rig).map_err(|e| format!("scene: actors[{i}].model: {e}"))?;
-        let gaits = actorkit::scene::animate::Gaits::new(&h).map_err(|e| format!("scene: actors[{i}].model: {e}"))?;
-        motions.push(actorkit::scene::animate::animate(&h, &gaits, s, fps));
+        let (model, height) = (sc.actors[i].model.as_str(), sc.actors[i].height);
+        let k = match made.iter().position(|m| m.0 == model && m.1 == height) {
+            Some(k) => k,
+            None => {
+                let g =
+                    actorkit::scene::animate::Gaits::new(&h).map_err(|e| format!("scene: actors[{i}].model: {e}"))?;
+                made.push((model, height, g));
+                made.len() - 1
+            }
+        };
+        motions.push(actorkit::scene::animate::animate(&h, &made[k].2, s, fps));
     }
     let actors: Vec<SceneActor> = sc
         .actors
