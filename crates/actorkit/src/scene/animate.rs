@@ -188,8 +188,9 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
             }
             _ => (g.stand.clone(), [true, true]),
         };
-        // A new gait fades in from the last pose; meanwhile only feet that are actually down
-        // (within 2 cm of the ground) are held.
+        // A new gait fades in from the last pose; meanwhile no foot is held: both swing, and the
+        // foot locking lifts any that skims the ground clear of it. (Holding the feet down in
+        // both gaits here was tried: it merges stances and slides; a real start step is the fix.)
         let (local, c) = match &prev {
             Some((_, last)) if since_change < fade => {
                 let w = (since_change + 1.0) / (fade + 1.0);
