@@ -138,6 +138,14 @@ fn turning_on_the_spot_steps_round() {
     // Steps while turning (several stances per foot), no sliding, and both feet down at the end.
     assert!(r.stances >= 6, "{} stances", r.stances);
     assert!(r.max_slip_cm < 1.0, "slip {} cm: {:?}", r.max_slip_cm, r.slip_cm);
+    // Setting off from standing (the fade into stepping, frames ~13–23) keeps a foot on the
+    // ground. (Later, a foot that lets go because the hip cannot turn it further lifts a few
+    // frames before the other lands — a short hop, left for the start-step work of issue #4.)
+    for (f, p) in b.poses.iter().enumerate().take(26) {
+        let so = actorkit::motion::bake::soles(&h, p);
+        let down = so.iter().any(|foot| foot.iter().map(|q| q.y).fold(f32::MAX, f32::min) < h.ground + 0.005);
+        assert!(down, "frame {f}: both feet in the air");
+    }
     let last = actorkit::motion::bake::soles(&h, b.poses.last().unwrap());
     assert!(last.iter().flatten().all(|p| (p.y - h.ground).abs() < 0.005), "{last:?}");
     // The feet end turned with the body: heel → toe along the final heading (180°, facing −Z).

@@ -141,6 +141,8 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
     let fade = (fps / 3.0).max(1.0);
     let mut prev: Option<(Use, Pose)> = None;
     let mut since_change = f32::INFINITY;
+    // Contacts of the last frame before a change, and whether the change sets off from standing.
+    let (mut last_c, mut from_stand) = ([true, true], false);
     // Where (m), when (s) and at which phase the current gait began.
     let (mut d0, mut t0, mut u0, mut phase) = (0.0, 0.0, 0.0, 0.0);
     let run_above = 1.9 * (h.leg_length / 0.9).sqrt();
@@ -167,6 +169,7 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
         if was != Some(now) {
             if was.is_some() {
                 since_change = 0.0;
+                from_stand = was == Some(Use::Stand) && now != Use::Run;
             }
             (d0, t0) = (sched.travelled(t), t);
             // Setting off (or landing) the body is over its left foot: the left mid-stance.
@@ -188,9 +191,10 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
             }
             _ => (g.stand.clone(), [true, true]),
         };
-        // A new gait fades in from the last pose; meanwhile no foot is held: both swing, and the
-        // foot locking lifts any that skims the ground clear of it. (Holding the feet down in
-        // both gaits here was tried: it merges stances and slides; a real start step is the fix.)
+        // A new gait fades in from the last pose. Setting off from standing into a walk or
+        // marking time, a foot down in both (the left, at its mid-stance) stays held; otherwise
+        // no foot is held and the foot locking lifts any that skims the ground. (Holding feet
+        // down in both gaits at every change was tried: it merges stances and slides.)
         let (local, c) = match &prev {
             Some((_, last)) if since_change < fade => {
                 let w = (since_change + 1.0) / (fade + 1.0);
@@ -199,13 +203,16 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
                         root: last.root.lerp(local.root, w),
                         angles: last.angles.iter().zip(&local.angles).map(|(x, y)| x.lerp(*y, w)).collect(),
                     },
-                    [false, false],
+                    if from_stand { [c[0] && last_c[0], c[1] && last_c[1]] } else { [false, false] },
                 )
             }
             _ => (local, c),
         };
         since_change += 1.0;
         prev = Some((now, local.clone()));
+        if since_change > fade {
+            last_c = c;
+        }
         poses.push(h.body.clamp(&place(h, local, st.pos, st.heading_deg)).0);
         contact.push(c);
     }
