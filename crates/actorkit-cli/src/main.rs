@@ -274,12 +274,12 @@ fn run(cli: Cli) -> Result<(), String> {
                         return Err(format!("--fps must be positive, not {f}"));
                     }
                 }
-                let Loaded { scene: sc, schedules, heights, rigs, props } = load_scene(&scene)?;
+                let Loaded { scene: sc, schedules, heights, rigs, humanoids, props } = load_scene(&scene)?;
                 if let Some(out) = &out {
                     if out.extension().and_then(|e| e.to_str()) != Some("glb") {
                         return Err(format!("{}: --out must end in .glb", out.display()));
                     }
-                    let glb = scene_glb(&sc, &schedules, &rigs, &props, fps.unwrap_or(sc.fps))?;
+                    let glb = scene_glb(&sc, &schedules, &rigs, &humanoids, &props, fps.unwrap_or(sc.fps))?;
                     write_atomic(out, &glb)?;
                     println!("{}: {} actors; wrote {}", scene.display(), schedules.len(), out.display());
                     if report.is_none() {
@@ -334,6 +334,7 @@ struct Loaded {
     schedules: Vec<actorkit::scene::schedule::Schedule>,
     heights: Vec<f32>,
     rigs: Vec<Rig>,
+    humanoids: Vec<actorkit::motion::body::Humanoid>,
     props: Vec<Option<actorkit::Model>>,
 }
 
@@ -345,6 +346,7 @@ fn load_scene(path: &Path) -> Result<Loaded, String> {
     let mut schedules = Vec::new();
     let mut heights = Vec::new();
     let mut rigs = Vec::new();
+    let mut humanoids = Vec::new();
     for (i, a) in sc.actors.iter().enumerate() {
         let model = dir.join(&a.model);
         if !model.exists() {
@@ -359,6 +361,7 @@ fn load_scene(path: &Path) -> Result<Loaded, String> {
         schedules.push(s);
         heights.push(rig.height);
         rigs.push(rig);
+        humanoids.push(h);
     }
     let mut props = Vec::new();
     for (i, p) in sc.props.iter().enumerate() {
@@ -373,7 +376,7 @@ fn load_scene(path: &Path) -> Result<Loaded, String> {
             }
         });
     }
-    Ok(Loaded { scene: sc, schedules, heights, rigs, props })
+    Ok(Loaded { scene: sc, schedules, heights, rigs, humanoids, props })
 }
 
 /// The scene as GLB: each actor's body animated along its schedule, and the box props.
@@ -381,6 +384,7 @@ fn scene_glb(
     sc: &actorkit::scene::format::Scene,
     schedules: &[actorkit::scene::schedule::Schedule],
     rigs: &[Rig],
+    humanoids: &[actorkit::motion::body::Humanoid],
     props: &[Option<actorkit::Model>],
     fps: f32,
 ) -> Result<Vec<u8>, String> {
@@ -388,8 +392,7 @@ fn scene_glb(
     let mut motions = Vec::new();
     // Actors of the same model and height share their gaits (a third of a second each to make).
     let mut made: Vec<(&str, Option<f32>, actorkit::scene::animate::Gaits)> = Vec::new();
-    for (i, (s, rig)) in schedules.iter().zip(rigs).enumerate() {
-        let h = actorkit::motion::body::Humanoid::new(rig).map_err(|e| format!("scene: actors[{i}].model: {e}"))?;
+    for (i, (s, h)) in schedules.iter().zip(humanoids).enumerate() {
         let (model, height) = (sc.actors[i].model.as_str(), sc.actors[i].height);
         let k = match made.iter().position(|m| m.0 == model && m.1 == height) {
             Some(k) => k,
@@ -400,7 +403,7 @@ fn scene_glb(
                 made.len() - 1
             }
         };
-        motions.push(actorkit::scene::animate::animate(&h, &made[k].2, s, fps));
+        motions.push(actorkit::scene::animate::animate(h, &made[k].2, s, fps));
     }
     let actors: Vec<SceneActor> = sc
         .actors

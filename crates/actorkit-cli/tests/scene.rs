@@ -221,19 +221,24 @@ fn recorded_input_replays_exactly() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("actors[0].input[0].command: unknown command \"fly\""));
 }
 
+/// Plays examples/reconstruction.json to a GLB at `out`.
+fn play_example_glb(out: &std::path::Path) {
+    let o = bin()
+        .args(["scene", "play"])
+        .arg(root().join("examples/reconstruction.json"))
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
 #[test]
 fn the_animated_scene_glb_is_the_same_every_run() {
     let d = temp("glb");
     let run = |name: &str| {
         let out = d.join(name);
-        let o = bin()
-            .args(["scene", "play"])
-            .arg(root().join("examples/reconstruction.json"))
-            .arg("--out")
-            .arg(&out)
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        play_example_glb(&out);
         std::fs::read(out).unwrap()
     };
     let (a, b) = (run("a.glb"), run("b.glb"));
@@ -325,14 +330,7 @@ fn check_actor(glb: &std::path::Path, actor: &str) -> serde_json::Value {
 fn each_actor_of_the_scene_glb_measures_clean() {
     let d = temp("check");
     let glb = d.join("s.glb");
-    let o = bin()
-        .args(["scene", "play"])
-        .arg(root().join("examples/reconstruction.json"))
-        .arg("--out")
-        .arg(&glb)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    play_example_glb(&glb);
     for actor in ["A", "B"] {
         let v = check_actor(&glb, actor);
         let m = &v["measurements"];

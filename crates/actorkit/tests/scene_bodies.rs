@@ -5,14 +5,28 @@ use actorkit::motion::body::Humanoid;
 use actorkit::motion::measure::{measure, track, violations};
 use actorkit::scene::animate::{animate, Gaits};
 use actorkit::scene::format::parse;
-use actorkit::scene::schedule::schedule;
+use actorkit::scene::schedule::{schedule, Schedule};
 
-#[test]
-fn the_example_scene_walks_runs_and_marks_time_without_sliding() {
+/// The bundled mannequin and its gaits.
+fn mannequin() -> (Humanoid, Gaits) {
     let m = import(Format::Tds, &actorkit::mannequin::tds_bytes(), &|_| None).unwrap();
     let rig = actorkit::rig::rig(&m, &Default::default()).unwrap();
     let h = Humanoid::new(&rig).unwrap();
     let g = Gaits::new(&h).unwrap();
+    (h, g)
+}
+
+/// The schedule and body motion at 30 fps of a scene's only actor.
+fn one_actor(h: &Humanoid, g: &Gaits, scene: &str) -> (Schedule, actorkit::motion::bake::Baked) {
+    let sc = parse(scene).unwrap();
+    let s = schedule(&sc.actors[0], 0, sc.fps, h.leg_length).unwrap();
+    let b = animate(h, g, &s, 30.0);
+    (s, b)
+}
+
+#[test]
+fn the_example_scene_walks_runs_and_marks_time_without_sliding() {
+    let (h, g) = mannequin();
     let sc = parse(include_str!("../../../examples/reconstruction.json")).unwrap();
     for (i, a) in sc.actors.iter().enumerate() {
         let s = schedule(a, i, sc.fps, h.leg_length).unwrap();
@@ -41,18 +55,14 @@ fn the_example_scene_walks_runs_and_marks_time_without_sliding() {
 
 #[test]
 fn a_body_under_recorded_live_input_walks_turns_and_runs_in_limits() {
-    let m = import(Format::Tds, &actorkit::mannequin::tds_bytes(), &|_| None).unwrap();
-    let rig = actorkit::rig::rig(&m, &Default::default()).unwrap();
-    let h = Humanoid::new(&rig).unwrap();
-    let g = Gaits::new(&h).unwrap();
-    let sc = parse(
+    let (h, g) = mannequin();
+    let (s, b) = one_actor(
+        &h,
+        &g,
         r#"{"version": 1, "actors": [{"name": "L", "model": "m.3ds", "input": [
         {"step": 0, "command": "walk"}, {"step": 240, "command": "turn-left"}, {"step": 360, "command": "straight"},
         {"step": 480, "command": "run"}, {"step": 720, "command": "stop"}]}]}"#,
-    )
-    .unwrap();
-    let s = schedule(&sc.actors[0], 0, sc.fps, h.leg_length).unwrap();
-    let b = animate(&h, &g, &s, 30.0);
+    );
     let r = measure(&track(&h, &b));
     println!("live: slip {:.2} cm {:?}, {} stances", r.max_slip_cm, r.slip_cm, r.stances);
     assert_eq!(violations(&h.body, &b.poses), 0);
@@ -70,19 +80,15 @@ fn a_body_under_recorded_live_input_walks_turns_and_runs_in_limits() {
 
 #[test]
 fn jumping_on_a_path_point_leaves_the_ground_and_lands_in_place() {
-    let m = import(Format::Tds, &actorkit::mannequin::tds_bytes(), &|_| None).unwrap();
-    let rig = actorkit::rig::rig(&m, &Default::default()).unwrap();
-    let h = Humanoid::new(&rig).unwrap();
-    let g = Gaits::new(&h).unwrap();
-    let sc = parse(
+    let (h, g) = mannequin();
+    let (s, b) = one_actor(
+        &h,
+        &g,
         r#"{"version": 1, "actors": [{"name": "J", "model": "m.3ds", "path": [{"at": [0, 0]},
         {"at": [0, 0], "action": "stand", "frames": 30}, {"at": [0, 0], "action": "jump", "frames": 90},
         {"at": [0, 2], "action": "walk", "speed": 1.0}]}]}"#,
-    )
-    .unwrap();
-    let s = schedule(&sc.actors[0], 0, sc.fps, h.leg_length).unwrap();
+    );
     assert_eq!(s.state(2.0).action, actorkit::scene::format::Action::Jump);
-    let b = animate(&h, &g, &s, 30.0);
     assert_eq!(violations(&h.body, &b.poses), 0);
     let stand = b.poses[15].root.y;
     let top = b.poses[30..120].iter().map(|p| p.root.y).fold(f32::MIN, f32::max);
@@ -99,18 +105,14 @@ fn jumping_on_a_path_point_leaves_the_ground_and_lands_in_place() {
 
 #[test]
 fn walking_into_a_run_and_back_hands_over_without_sliding() {
-    let m = import(Format::Tds, &actorkit::mannequin::tds_bytes(), &|_| None).unwrap();
-    let rig = actorkit::rig::rig(&m, &Default::default()).unwrap();
-    let h = Humanoid::new(&rig).unwrap();
-    let g = Gaits::new(&h).unwrap();
-    let sc = parse(
+    let (h, g) = mannequin();
+    let (_, b) = one_actor(
+        &h,
+        &g,
         r#"{"version": 1, "actors": [{"name": "S", "model": "m.3ds", "path": [{"at": [0, 0]},
         {"at": [0, 6], "action": "walk", "speed": 1.2}, {"at": [0, 20], "action": "run", "speed": 3.2},
         {"at": [0, 26], "action": "walk", "speed": 1.2}]}]}"#,
-    )
-    .unwrap();
-    let s = schedule(&sc.actors[0], 0, sc.fps, h.leg_length).unwrap();
-    let b = animate(&h, &g, &s, 30.0);
+    );
     let r = measure(&track(&h, &b));
     println!("walk-run-walk: slip {:.2} cm, {} stances", r.max_slip_cm, r.stances);
     assert_eq!(violations(&h.body, &b.poses), 0);
@@ -120,18 +122,14 @@ fn walking_into_a_run_and_back_hands_over_without_sliding() {
 
 #[test]
 fn turning_on_the_spot_steps_round() {
-    let m = import(Format::Tds, &actorkit::mannequin::tds_bytes(), &|_| None).unwrap();
-    let rig = actorkit::rig::rig(&m, &Default::default()).unwrap();
-    let h = Humanoid::new(&rig).unwrap();
-    let g = Gaits::new(&h).unwrap();
+    let (h, g) = mannequin();
     // Standing, a left turn for 2 s (180° at 90°/s), then standing still.
-    let sc = parse(
+    let (_, b) = one_actor(
+        &h,
+        &g,
         r#"{"version": 1, "actors": [{"name": "T", "model": "m.3ds", "input": [
         {"step": 60, "command": "turn-left"}, {"step": 300, "command": "straight"}, {"step": 480, "command": "stop"}]}]}"#,
-    )
-    .unwrap();
-    let s = schedule(&sc.actors[0], 0, sc.fps, h.leg_length).unwrap();
-    let b = animate(&h, &g, &s, 30.0);
+    );
     assert_eq!(violations(&h.body, &b.poses), 0);
     let r = measure(&track(&h, &b));
     println!("turn on the spot: slip {:.2} cm, {} stances", r.max_slip_cm, r.stances);

@@ -126,11 +126,10 @@ pub fn from_glb_actor(bytes: &[u8], actor: Option<&str>) -> Result<Motion> {
     }
     let fps =
         if times.len() > 1 { (times.len() - 1) as f32 / (times[times.len() - 1] - times[0]).max(1e-6) } else { 30.0 };
-    let sample_at = |ts: &[f32], i: usize, t: f32| -> (usize, usize, f32) {
+    let sample_at = |ts: &[f32], t: f32| -> (usize, usize, f32) {
         let b = ts.partition_point(|&x| x <= t).min(ts.len() - 1);
         let a = b.saturating_sub(1);
         let s = if ts[b] > ts[a] { ((t - ts[a]) / (ts[b] - ts[a])).clamp(0.0, 1.0) } else { 0.0 };
-        let _ = i;
         (a, b, s)
     };
     let mut m = Motion {
@@ -180,14 +179,14 @@ pub fn from_glb_actor(bytes: &[u8], actor: Option<&str>) -> Result<Motion> {
             let tr = tracks_t[k]
                 .as_ref()
                 .map(|(ts, v)| {
-                    let (a, b, s) = sample_at(ts, k, t);
+                    let (a, b, s) = sample_at(ts, t);
                     v[a].lerp(v[b], s)
                 })
                 .unwrap_or(rest[k].0);
             let rot = tracks_r[k]
                 .as_ref()
                 .map(|(ts, v)| {
-                    let (a, b, s) = sample_at(ts, k, t);
+                    let (a, b, s) = sample_at(ts, t);
                     v[a].slerp(v[b], s)
                 })
                 .unwrap_or(rest[k].1);

@@ -171,7 +171,7 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
                 since_change = 0.0;
                 from_stand = was == Some(Use::Stand) && now != Use::Run;
             }
-            (d0, t0) = (sched.travelled(t), t);
+            (d0, t0) = (st.travelled, t);
             // Setting off (or landing) the body is over its left foot: the left mid-stance.
             u0 = match (was, cycle) {
                 (Some(w), _) if w.travels() && now.travels() => phase,
@@ -182,7 +182,7 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
         // Walking and running are paced by the ground covered, marking time and jumping by time.
         let (local, c) = match (now, cycle) {
             (Use::Walk | Use::Run, Some(cy)) => {
-                phase = u0 + (sched.travelled(t) - d0) / cy.stride.max(1e-6);
+                phase = u0 + (st.travelled - d0) / cy.stride.max(1e-6);
                 cy.at(phase)
             }
             (_, Some(cy)) => {

@@ -69,7 +69,7 @@ pub fn run(
     let last = cmds.last().map(|c| c.0).unwrap_or(0);
     let steps = seconds.map(|s| (s * STEP_HZ).round() as u64).unwrap_or(last + STEP_HZ as u64);
     let dt = 1.0 / STEP_HZ;
-    let (mut pos, mut heading, mut speed) = (start, heading, 0.0f32);
+    let (mut pos, mut heading, mut speed, mut travelled) = (start, heading, 0.0f32, 0.0f32);
     let (mut mode, mut turn, mut pace) = (Action::Stand, 0.0f32, 1.0f32);
     let mut jump_left = 0u64;
     let mut next = 0;
@@ -113,8 +113,9 @@ pub fn run(
         } else {
             mode
         };
-        out.push(State { pos, heading_deg: heading, speed, action });
+        out.push(State { pos, heading_deg: heading, speed, action, travelled });
         let d = speed * dt;
+        travelled += d;
         let h = heading.to_radians();
         pos += Vec2::new(d * h.sin(), d * h.cos());
         jump_left = jump_left.saturating_sub(1);
@@ -134,6 +135,7 @@ pub fn state_at(states: &[State], t: f32) -> State {
         heading_deg: a.heading_deg + (b.heading_deg - a.heading_deg) * u,
         speed: a.speed + (b.speed - a.speed) * u,
         action: if u < 0.5 { a.action } else { b.action },
+        travelled: a.travelled + (b.travelled - a.travelled) * u,
     }
 }
 

@@ -58,6 +58,8 @@ pub struct State {
     pub heading_deg: f32,
     pub speed: f32,
     pub action: Action,
+    /// Distance travelled along the ground since the start (m): what paces the steps.
+    pub travelled: f32,
 }
 
 /// Heading of a ground direction (x, z): 0 = +Z, counter-clockwise seen from above.
@@ -73,22 +75,6 @@ impl Schedule {
         self.segments.last().map(|s| s.end).unwrap_or(0.0)
     }
 
-    /// Distance travelled along the ground by time t (m): what paces the steps.
-    pub fn travelled(&self, t: f32) -> f32 {
-        if let Some(l) = &self.live {
-            let n = ((t * super::live::STEP_HZ).max(0.0) as usize).min(l.len().saturating_sub(1));
-            return l[..n].iter().map(|s| s.speed / super::live::STEP_HZ).sum();
-        }
-        let Some(first) = self.segments.first() else { return 0.0 };
-        if t <= first.start {
-            return 0.0;
-        }
-        let i = self.segments.partition_point(|s| s.end < t).min(self.segments.len() - 1);
-        let seg = &self.segments[i];
-        let u = ((t - seg.start) / (seg.end - seg.start).max(1e-9)).clamp(0.0, 1.0);
-        seg.s0 + (seg.s1 - seg.s0) * u
-    }
-
     pub fn state(&self, t: f32) -> State {
         if let Some(l) = &self.live {
             return super::live::state_at(l, t);
@@ -99,6 +85,7 @@ impl Schedule {
             heading_deg: heading,
             speed: 0.0,
             action: Action::Stand,
+            travelled: s.s1,
         };
         if t <= first.start {
             return State {
@@ -106,6 +93,7 @@ impl Schedule {
                 heading_deg: self.start_heading,
                 speed: 0.0,
                 action: Action::Stand,
+                travelled: 0.0,
             };
         }
         let i = self.segments.partition_point(|s| s.end < t).min(self.segments.len() - 1);
@@ -127,11 +115,13 @@ impl Schedule {
                 heading_deg: heading_before(i),
                 speed: 0.0,
                 action: seg.action,
+                travelled: seg.s0,
             };
         }
         let u = ((t - seg.start) / (seg.end - seg.start)).clamp(0.0, 1.0);
-        let (p, d) = self.path.at(seg.s0 + (seg.s1 - seg.s0) * u);
-        State { pos: p, heading_deg: heading_of(d), speed: seg.speed, action: seg.action }
+        let along = seg.s0 + (seg.s1 - seg.s0) * u;
+        let (p, d) = self.path.at(along);
+        State { pos: p, heading_deg: heading_of(d), speed: seg.speed, action: seg.action, travelled: along }
     }
 }
 
