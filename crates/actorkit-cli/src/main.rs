@@ -198,7 +198,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 "interp": made.clip.interp.as_str(),
                 "transitions": made.transitions.iter().map(|t| serde_json::json!({"at": t.at, "target": t.target, "frames": t.frames})).collect::<Vec<_>>(),
                 "clamps": made.clamps.iter().map(|c| serde_json::json!({"frame": c.frame, "joint": c.joint, "axis": c.axis.as_str(), "by_deg": c.by_deg})).collect::<Vec<_>>(),
-                "measurements": measurements(&report, Some(violations)),
+                "measurements": report.to_json(Some(violations)),
                 "out": out.display().to_string(),
             });
             let text = if json {
@@ -242,7 +242,7 @@ fn run(cli: Cli) -> Result<(), String> {
             };
             let c = actorkit::motion::check::check(&motion, body.as_ref()).map_err(|e| format!("{name}: {e}"))?;
             let text = if json {
-                serde_json::to_string_pretty(&serde_json::json!({"file": name, "frames": c.frames, "fps": c.fps, "measurements": measurements(&c.report, c.violations)})).unwrap() + "\n"
+                serde_json::to_string_pretty(&serde_json::json!({"file": name, "frames": c.frames, "fps": c.fps, "measurements": c.report.to_json(c.violations)})).unwrap() + "\n"
             } else {
                 format!(
                     "{name}: {} frames at {:.1} fps\n{}",
@@ -550,18 +550,6 @@ fn schedule_text(
         }
     }
     t
-}
-
-fn measurements(r: &actorkit::motion::measure::Report, violations: Option<usize>) -> serde_json::Value {
-    let round = |v: f32| (v as f64 * 100.0).round() / 100.0;
-    serde_json::json!({
-        "slip_cm": {"left": r.slip_cm[0].iter().map(|v| round(*v)).collect::<Vec<_>>(), "right": r.slip_cm[1].iter().map(|v| round(*v)).collect::<Vec<_>>(), "max": round(r.max_slip_cm)},
-        "knee_peak_deg": {"left": round(r.knee_peak_deg[0]), "right": round(r.knee_peak_deg[1])},
-        "cadence_spm": round(r.cadence_spm),
-        "speed_mps": round(r.speed_mps),
-        "stances": r.stances,
-        "limit_violations": violations,
-    })
 }
 
 fn measurement_text(r: &actorkit::motion::measure::Report, violations: Option<usize>) -> String {

@@ -13,6 +13,7 @@ pub mod model;
 pub mod motion;
 pub mod playback;
 pub mod pose;
+pub mod project;
 pub mod rig;
 pub mod scene;
 

@@ -32,6 +32,22 @@ pub struct Report {
     pub stances: usize,
 }
 
+impl Report {
+    /// The measurements as `actorkit animate --json` and the studio show them (cm, degrees, m/s).
+    pub fn to_json(&self, violations: Option<usize>) -> serde_json::Value {
+        let round = |v: f32| (v as f64 * 100.0).round() / 100.0;
+        let slips = |k: usize| self.slip_cm[k].iter().map(|v| round(*v)).collect::<Vec<_>>();
+        serde_json::json!({
+            "slip_cm": {"left": slips(0), "right": slips(1), "max": round(self.max_slip_cm)},
+            "knee_peak_deg": {"left": round(self.knee_peak_deg[0]), "right": round(self.knee_peak_deg[1])},
+            "cadence_spm": round(self.cadence_spm),
+            "speed_mps": round(self.speed_mps),
+            "stances": self.stances,
+            "limit_violations": violations,
+        })
+    }
+}
+
 const CONTACT: f32 = 0.02;
 
 pub fn measure(t: &Track) -> Report {
