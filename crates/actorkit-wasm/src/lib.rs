@@ -1,0 +1,535 @@
+//! The core for the browser: one [`Session`] holds a model, its rig and the clips made for it; the
+//! studio calls it for every stage (import, rig, clips, edits, gaits, bake, measurements, export)
+//! and only draws. Structured data crosses as JSON strings (the rig report, poses and clips in the
+//! project file's form, see docs/project.md); bulk data as typed arrays.
+
+use actorkit::clip::{Clip, Interp, Key};
+use actorkit::export::{bvh, gltf};
+use actorkit::import::{self, Format};
+use actorkit::motion::bake::{bake, Baked};
+use actorkit::motion::body::Humanoid;
+use actorkit::motion::edit::{self, Clamp};
+use actorkit::motion::{gait, measure, spec};
+use actorkit::pose::{Body, Pose};
+use actorkit::project::{self, Project};
+use actorkit::rig::{anatomy::Profile, boundary, rig, Rig, RigOptions};
+use actorkit::{glam, Model};
+use serde_json::{json, Value};
+use wasm_bindgen::prelude::*;
+
+type Out<T> = Result<T, JsError>;
+
+fn err(e: impl std::fmt::Display) -> JsError {
+    JsError::new(&e.to_string())
+}
+
+fn parse(text: &str, what: &str) -> Out<Value> {
+    serde_json::from_str(text).map_err(|e| err(format!("{what}: {e}")))
+}
+
+fn clamps_json(c: &[Clamp]) -> Value {
+    json!(c
+        .iter()
+        .map(|c| json!({"frame": c.frame, "joint": c.joint, "axis": c.axis.as_str(), "by_deg": c.by_deg}))
+        .collect::<Vec<_>>())
+}
+
+/// The bundled default actor's file name (what a project file names when it uses it).
+pub const MANNEQUIN: &str = "mannequin.3ds";
+
+#[wasm_bindgen]
+pub struct Session {
+    file: String,
+    model: Model,
+    opts: RigOptions,
+    rig: Rig,
+    body: Body,
+    human: Option<Humanoid>,
+    clips: Vec<Clip>,
+    /// Each clip as played (planted clips bake their root travel from the feet), made on demand.
+    baked: Vec<Option<Baked>>,
+}
+
+impl Session {
+    fn from_model(file: &str, model: Model, opts: RigOptions) -> Out<Session> {
+        let rig = rig(&model, &opts).map_err(|e| err(format!("{file}: {e}")))?;
+        let body = Body::new(&rig);
+        let human = Humanoid::new(&rig).ok();
+        Ok(Session { file: file.into(), model, opts, rig, body, human, clips: Vec::new(), baked: Vec::new() })
+    }
+
+    fn clip(&self, i: usize) -> Out<&Clip> {
+        self.clips.get(i).ok_or_else(|| err(format!("no clip {i}")))
+    }
+
+    /// Replaces clip `i` (the bake is redone when next needed).
+    fn put(&mut self, i: usize, c: Clip) {
+        self.clips[i] = c;
+        self.baked[i] = None;
+    }
+
+    fn baked(&mut self, i: usize) -> Out<&Baked> {
+        self.clip(i)?;
+        if self.baked[i].is_none() || self.clips[i].keys.is_empty() {
+            let c = &self.clips[i];
+            self.baked[i] = Some(if c.keys.is_empty() {
+                Baked { name: c.name.clone(), fps: c.fps, poses: vec![self.body.rest_pose()], contact: vec![[false; 2]] }
+            } else {
+                bake(&self.body, self.human.as_ref(), c)
+            });
+        }
+        Ok(self.baked[i].as_ref().expect("baked above"))
+    }
+
+    fn pose(&self, pose_json: &str) -> Out<Pose> {
+        project::pose_from_json(&self.body, &parse(pose_json, "pose")?, "pose").map_err(err)
+    }
+
+    /// Per part, the column-major matrix that takes its bind-pose vertices to the pose.
+    fn matrices(&self, pose: &Pose) -> Vec<f32> {
+        let t = self.body.fk(pose);
+        let mut out = Vec::with_capacity(self.rig.parts.len() * 16);
+        for p in &self.rig.parts {
+            let m = match p.joint {
+                Some(j) => {
+                    glam::Mat4::from_rotation_translation(t[j].rot, t[j].pos)
+                        * glam::Mat4::from_translation(-self.body.bind[j])
+                }
+                None => glam::Mat4::IDENTITY,
+            };
+            out.extend_from_slice(&m.to_cols_array());
+        }
+        out
+    }
+
+    fn rerig_with(&mut self, opts: RigOptions) -> Out<Vec<String>> {
+        let mut next = Session::from_model(&self.file, self.model.clone(), opts)?;
+        // Clips carry over by joint name; one that names joints the new rig lacks is dropped.
+        let mut dropped = Vec::new();
+        for c in &self.clips {
+            match project::clip_from_json(&next.body, &project::clip_to_json(&self.body, c), "clip") {
+                Ok(c) => next.clips.push(c),
+                Err(e) => dropped.push(format!("clip \"{}\" dropped: {e}", c.name)),
+            }
+        }
+        next.baked = vec![None; next.clips.len()];
+        *self = next;
+        Ok(dropped)
+    }
+}
+
+#[wasm_bindgen]
+impl Session {
+    /// The bundled default actor.
+    #[wasm_bindgen(constructor)]
+    pub fn new() -> Out<Session> {
+        let m = import::import(Format::Tds, &actorkit::mannequin::tds_bytes(), &|_| None).map_err(err)?;
+        Session::from_model(MANNEQUIN, m, RigOptions::default())
+    }
+
+    /// Imports a model file (3DS, PRJ, OBJ, glTF, GLB) with the files it refers to (an OBJ's .mtl,
+    /// a .gltf's buffers), given as names, lengths and their bytes one after another.
+    pub fn open(
+        name: &str,
+        bytes: &[u8],
+        companion_names: Vec<String>,
+        companion_lengths: Vec<u32>,
+        companion_bytes: &[u8],
+    ) -> Out<Session> {
+        let format = Format::from_file_name(name)
+            .ok_or_else(|| err(format!("{name}: unknown model format (expected .3ds, .prj, .obj, .gltf or .glb)")))?;
+        let mut files = Vec::new();
+        let mut at = 0usize;
+        for (n, len) in companion_names.iter().zip(&companion_lengths) {
+            let end = at.checked_add(*len as usize).filter(|e| *e <= companion_bytes.len());
+            let end = end.ok_or_else(|| err(format!("{n}: companion length past the data given")))?;
+            files.push((n.clone(), &companion_bytes[at..end]));
+            at = end;
+        }
+        let companion = |rel: &str| -> Option<Vec<u8>> {
+            let base = rel.rsplit(['/', '\\']).next().unwrap_or(rel);
+            files.iter().find(|(n, _)| n == rel || n.eq_ignore_ascii_case(base)).map(|(_, b)| b.to_vec())
+        };
+        let model = import::import(format, bytes, &companion).map_err(|e| err(format!("{name}: {e}")))?;
+        Session::from_model(name, model, RigOptions::default())
+    }
+
+    #[wasm_bindgen(getter)]
+    pub fn file(&self) -> String {
+        self.file.clone()
+    }
+
+    /// The rig report (the JSON `actorkit rig --json` prints).
+    pub fn report(&self) -> String {
+        actorkit::rig::report::report(&self.rig).to_string()
+    }
+
+    #[wasm_bindgen(getter)]
+    pub fn joint_count(&self) -> usize {
+        self.body.len()
+    }
+
+    #[wasm_bindgen(getter)]
+    pub fn humanoid(&self) -> bool {
+        self.human.is_some()
+    }
+
+    /// Re-rigs: `{"root": part name?, "height": metres?, "limits": profile JSON?}`. Returns the
+    /// clips dropped because their joints are gone, as a JSON list of messages.
+    pub fn rerig(&mut self, options_json: &str) -> Out<String> {
+        let v = parse(options_json, "rig options")?;
+        let mut o = RigOptions {
+            root: v.get("root").and_then(Value::as_str).filter(|s| !s.is_empty()).map(String::from),
+            height: v.get("height").and_then(Value::as_f64).map(|h| h as f32),
+            profile: None,
+        };
+        if let Some(l) = v.get("limits").filter(|l| !l.is_null()) {
+            o.profile = Some(Profile::from_json(&l.to_string()).map_err(err)?);
+        }
+        Ok(json!(self.rerig_with(o)?).to_string())
+    }
+
+    /// The session as a project file (model name, rig options, clips).
+    pub fn project(&self) -> String {
+        let p = Project { model: self.file.clone(), rig: self.opts.clone(), clips: self.clips.clone() };
+        project::to_json(&self.body, &p).to_string()
+    }
+
+    /// Restores a project file's rig options and clips onto this session's model.
+    pub fn load_project(&mut self, text: &str) -> Out<()> {
+        let v = parse(text, "project")?;
+        let (_, opts) = project::header(&v).map_err(err)?;
+        let mut next = Session::from_model(&self.file, self.model.clone(), opts)?;
+        next.clips = project::clips(&next.body, &v).map_err(err)?;
+        next.baked = vec![None; next.clips.len()];
+        *self = next;
+        Ok(())
+    }
+
+    /// Which model a project file names (to find its bytes before loading it).
+    pub fn project_model(text: &str) -> Out<String> {
+        let v = parse(text, "project")?;
+        Ok(project::header(&v).map_err(err)?.0)
+    }
+
+    // --- geometry for drawing ---------------------------------------------------------------
+
+    #[wasm_bindgen(getter)]
+    pub fn part_count(&self) -> usize {
+        self.rig.model.parts.len()
+    }
+
+    /// A part's vertices in the bind pose (x, y, z per vertex).
+    pub fn part_positions(&self, i: usize) -> Vec<f32> {
+        self.rig.model.parts.get(i).map(|p| p.positions.iter().flat_map(|v| v.to_array()).collect()).unwrap_or_default()
+    }
+
+    pub fn part_triangles(&self, i: usize) -> Vec<u32> {
+        self.rig.model.parts.get(i).map(|p| p.triangles.iter().flatten().copied().collect()).unwrap_or_default()
+    }
+
+    /// A part's base colour (linear RGB), empty when the file gives none.
+    pub fn part_color(&self, i: usize) -> Vec<f32> {
+        self.rig.model.parts.get(i).and_then(|p| p.color).map(|c| c.to_vec()).unwrap_or_default()
+    }
+
+    /// The index of the joint that moves a part, or -1 (scenery).
+    pub fn part_joint(&self, i: usize) -> i32 {
+        self.rig.parts.get(i).and_then(|p| p.joint).map(|j| j as i32).unwrap_or(-1)
+    }
+
+    /// Every part's open boundary loops as line segments (x, y, z, x, y, z per edge), bind pose,
+    /// with the part index of each segment in `loop_parts`.
+    pub fn loop_segments(&self) -> Vec<f32> {
+        self.loops().0
+    }
+
+    pub fn loop_parts(&self) -> Vec<u32> {
+        self.loops().1
+    }
+
+    // --- poses ------------------------------------------------------------------------------
+
+    /// The rest (bind) pose as JSON, inside the limits (a modelled T-pose can sit a hair outside).
+    pub fn rest_pose(&self) -> String {
+        project::pose_to_json(&self.body, &self.rest()).to_string()
+    }
+
+    /// The pose clamped into the joint limits: `{"pose": …, "clamps": [{joint, axis, by_deg}]}`.
+    pub fn clamp_pose(&self, pose_json: &str) -> Out<String> {
+        let p = self.pose(pose_json)?;
+        let (c, moved) = self.body.clamp(&p);
+        let clamps: Vec<Value> = moved
+            .iter()
+            .map(|(j, axis)| {
+                let by = (p.angles[*j].get(*axis) - c.angles[*j].get(*axis)).to_degrees();
+                json!({"joint": self.body.names[*j], "axis": axis.as_str(), "by_deg": by})
+            })
+            .collect();
+        Ok(json!({"pose": project::pose_to_json(&self.body, &c), "clamps": clamps}).to_string())
+    }
+
+    pub fn mirror_pose(&self, pose_json: &str) -> Out<String> {
+        let p = self.pose(pose_json)?;
+        Ok(project::pose_to_json(&self.body, &edit::mirror_pose(&self.body, &p)).to_string())
+    }
+
+    /// Part matrices (16 floats each, column-major) for a pose given as JSON.
+    pub fn pose_matrices(&self, pose_json: &str) -> Out<Vec<f32>> {
+        Ok(self.matrices(&self.pose(pose_json)?))
+    }
+
+    // --- clips ------------------------------------------------------------------------------
+
+    /// Every clip in brief: `[{name, fps, interp, planted, last_frame, keys: [frames]}]`.
+    pub fn clips(&self) -> String {
+        json!(self
+            .clips
+            .iter()
+            .map(|c| json!({
+                "name": c.name, "fps": c.fps, "interp": c.interp.as_str(), "planted": c.planted,
+                "last_frame": c.last_frame(), "keys": c.keys.iter().map(|k| k.frame).collect::<Vec<_>>(),
+            }))
+            .collect::<Vec<_>>())
+        .to_string()
+    }
+
+    /// A new clip with one key: the rest pose at frame 0. Returns its index.
+    pub fn add_clip(&mut self, name: &str, fps: f32) -> Out<usize> {
+        if !(fps.is_finite() && (1.0..=1000.0).contains(&fps)) {
+            return Err(err(format!("{fps} is not a frame rate (1 to 1000)")));
+        }
+        let mut c = Clip::new(name, fps);
+        c.keys.push(Key { frame: 0, pose: self.rest(), contact: [false; 2] });
+        self.clips.push(c);
+        self.baked.push(None);
+        Ok(self.clips.len() - 1)
+    }
+
+    pub fn remove_clip(&mut self, i: usize) -> Out<()> {
+        self.clip(i)?;
+        self.clips.remove(i);
+        self.baked.remove(i);
+        Ok(())
+    }
+
+    pub fn rename_clip(&mut self, i: usize, name: &str) -> Out<()> {
+        let mut c = self.clip(i)?.clone();
+        c.name = name.into();
+        self.put(i, c);
+        Ok(())
+    }
+
+    pub fn set_interp(&mut self, i: usize, interp: &str) -> Out<()> {
+        let mut c = self.clip(i)?.clone();
+        c.interp = Interp::parse(interp).ok_or_else(|| err(format!("\"{interp}\": use linear, slerp or cubic")))?;
+        self.put(i, c);
+        Ok(())
+    }
+
+    pub fn set_fps(&mut self, i: usize, fps: f32) -> Out<()> {
+        if !(fps.is_finite() && (1.0..=1000.0).contains(&fps)) {
+            return Err(err(format!("{fps} is not a frame rate (1 to 1000)")));
+        }
+        let mut c = self.clip(i)?.clone();
+        c.fps = fps;
+        self.put(i, c);
+        Ok(())
+    }
+
+    /// The clip's pose at a (fractional) frame, as its keys give it (what the sliders show).
+    pub fn pose_at(&self, i: usize, frame: f32) -> Out<String> {
+        let c = self.clip(i)?;
+        let p = if c.keys.is_empty() { self.body.rest_pose() } else { c.sample(&self.body, frame) };
+        Ok(project::pose_to_json(&self.body, &p).to_string())
+    }
+
+    /// Part matrices of the clip as played at a frame: a planted clip shows its baked frame (root
+    /// travel from the feet, feet locked), any other clip its sample.
+    pub fn play_matrices(&mut self, i: usize, frame: f32) -> Out<Vec<f32>> {
+        let planted = self.clip(i)?.planted;
+        let pose = if planted {
+            let b = self.baked(i)?;
+            b.poses[(frame.max(0.0).round() as usize).min(b.poses.len() - 1)].clone()
+        } else {
+            let c = self.clip(i)?;
+            if c.keys.is_empty() {
+                self.body.rest_pose()
+            } else {
+                c.sample(&self.body, frame)
+            }
+        };
+        Ok(self.matrices(&pose))
+    }
+
+    /// Sets (or replaces) the key at `frame`; returns the clamps it made (JSON).
+    pub fn set_key(&mut self, i: usize, frame: u32, pose_json: &str) -> Out<String> {
+        let p = self.pose(pose_json)?;
+        let c = self.clip(i)?;
+        let contact = c.key_at(frame).map(|k| c.keys[k].contact).unwrap_or_else(|| c.contact(frame as f32));
+        let (c, clamps) = edit::set_key(&self.body, c, frame, &p, contact);
+        self.put(i, c);
+        Ok(clamps_json(&clamps).to_string())
+    }
+
+    pub fn delete_key(&mut self, i: usize, frame: u32) -> Out<()> {
+        let c = edit::delete_key(self.clip(i)?, frame).map_err(err)?;
+        self.put(i, c);
+        Ok(())
+    }
+
+    pub fn move_key(&mut self, i: usize, from: u32, to: u32) -> Out<()> {
+        let c = edit::move_key(self.clip(i)?, from, to).map_err(err)?;
+        self.put(i, c);
+        Ok(())
+    }
+
+    /// Multiplies the rotations of a joint, a joint kind or `all` by t; returns the clamps (JSON).
+    pub fn amplitude(&mut self, i: usize, what: &str, t: f32) -> Out<String> {
+        let joints = edit::select(&self.body, what).map_err(err)?;
+        let (c, clamps) = edit::amplitude(&self.body, self.clip(i)?, &joints, t).map_err(err)?;
+        self.put(i, c);
+        Ok(clamps_json(&clamps).to_string())
+    }
+
+    /// Frequency: `n` in-between frames between consecutive keys.
+    pub fn set_inbetweens(&mut self, i: usize, n: u32) -> Out<()> {
+        let c = edit::set_inbetweens(self.clip(i)?, n);
+        self.put(i, c);
+        Ok(())
+    }
+
+    /// In-between frames between consecutive keys now (the clip's frequency).
+    pub fn inbetweens(&self, i: usize) -> Out<f32> {
+        Ok(edit::key_spacing(self.clip(i)?) - 1.0)
+    }
+
+    /// Makes a motion as `actorkit animate --motion` does: `{"spec": "walk" | "walk,run" |
+    /// "walk:60+run:40", "seconds", "fps", "interp", "amplitude": [[name, t]], "inbetweens"}`.
+    /// Appends it as a new clip; returns `{index, transitions, clamps}`.
+    pub fn generate(&mut self, request_json: &str) -> Out<String> {
+        let v = parse(request_json, "motion request")?;
+        let h = self.human.as_ref().ok_or_else(|| {
+            err(Humanoid::new(&self.rig).err().map(|e| e.to_string()).unwrap_or_else(|| "no gait for this rig".into()))
+        })?;
+        let num = |k: &str, d: f64| v.get(k).and_then(Value::as_f64).unwrap_or(d) as f32;
+        let interp = v.get("interp").and_then(Value::as_str).unwrap_or("linear");
+        let req = spec::Request {
+            spec: v.get("spec").and_then(Value::as_str).unwrap_or("walk").into(),
+            options: gait::Options { fps: num("fps", 30.0), seconds: num("seconds", 6.0), key_every: 2 },
+            interp: Interp::parse(interp).ok_or_else(|| err(format!("\"{interp}\": use linear, slerp or cubic")))?,
+            amplitude: v
+                .get("amplitude")
+                .and_then(Value::as_array)
+                .map(|a| {
+                    a.iter()
+                        .filter_map(|p| Some((p.get(0)?.as_str()?.to_string(), p.get(1)?.as_f64()? as f32)))
+                        .collect()
+                })
+                .unwrap_or_default(),
+            inbetweens: v.get("inbetweens").and_then(Value::as_u64).map(|n| n.min(1000) as u32),
+        };
+        if !(req.options.seconds > 0.0 && req.options.seconds <= 600.0) {
+            return Err(err(format!("{} s: a motion lasts more than 0 and at most 600 s", req.options.seconds)));
+        }
+        let made = spec::make(h, &req).map_err(err)?;
+        self.clips.push(made.clip);
+        self.baked.push(None);
+        Ok(json!({
+            "index": self.clips.len() - 1,
+            "transitions": made.transitions.iter().map(|t| json!({"at": t.at, "target": t.target, "frames": t.frames})).collect::<Vec<_>>(),
+            "clamps": clamps_json(&made.clamps),
+        })
+        .to_string())
+    }
+
+    /// Measurements of the clip as played (foot slip, knee peak, cadence, speed, limit violations);
+    /// `null` fields where the rig has no legs to measure.
+    pub fn measure(&mut self, i: usize) -> Out<String> {
+        let body = self.body.clone();
+        let human = self.human.clone();
+        let b = self.baked(i)?;
+        let violations = measure::violations(&body, &b.poses);
+        Ok(match &human {
+            Some(h) => measure::measure(&measure::track(h, b)).to_json(Some(violations)),
+            None => json!({"limit_violations": violations}),
+        }
+        .to_string())
+    }
+
+    /// The rigged actor with every clip as an animation (glb).
+    pub fn export_glb(&mut self) -> Out<Vec<u8>> {
+        for i in 0..self.clips.len() {
+            self.baked(i)?;
+        }
+        let clips: Vec<Baked> =
+            self.baked.iter().zip(&self.clips).filter(|(_, c)| !c.keys.is_empty()).filter_map(|(b, _)| b.clone()).collect();
+        Ok(if clips.is_empty() { gltf::write_glb(&self.rig) } else { gltf::write_glb_animated(&self.rig, &clips) })
+    }
+
+    /// One clip as BVH.
+    pub fn export_bvh(&mut self, i: usize) -> Out<String> {
+        let rig = self.rig.clone();
+        Ok(bvh::write(&rig, self.baked(i)?))
+    }
+}
+
+impl Session {
+    fn rest(&self) -> Pose {
+        self.body.clamp(&self.body.rest_pose()).0
+    }
+
+    fn loops(&self) -> (Vec<f32>, Vec<u32>) {
+        let (mut seg, mut part) = (Vec::new(), Vec::new());
+        for (i, p) in self.rig.model.parts.iter().enumerate() {
+            let counts = boundary::count_edges(p.positions.len(), &p.triangles);
+            for l in boundary::loops(&p.positions, &counts.boundary) {
+                let n = l.vertices.len();
+                for k in 0..n {
+                    let (a, b) = (l.vertices[k] as usize, l.vertices[(k + 1) % n] as usize);
+                    seg.extend(p.positions[a].to_array());
+                    seg.extend(p.positions[b].to_array());
+                    part.push(i as u32);
+                }
+            }
+        }
+        (seg, part)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mannequin_session_keys_and_midpoint() {
+        let mut s = Session::new().unwrap();
+        let v: Value = serde_json::from_str(&s.report()).unwrap();
+        assert_eq!(v["joints"].as_array().unwrap().len(), s.joint_count());
+        let c = s.add_clip("mine", 30.0).unwrap();
+        let knee = s.body.names.iter().position(|n| n.starts_with("knee")).unwrap();
+        let name = s.body.names[knee].clone();
+        let mut p: Value = serde_json::from_str(&s.rest_pose()).unwrap();
+        p["joints"][&name] = json!([40.0, 0.0, 0.0]);
+        assert_eq!(s.set_key(c, 10, &p.to_string()).unwrap(), "[]");
+        p["joints"][&name] = json!([200.0, 0.0, 0.0]);
+        let clamps: Value = serde_json::from_str(&s.set_key(c, 20, &p.to_string()).unwrap()).unwrap();
+        assert_eq!(clamps[0]["axis"], "bend");
+        let mid: Value = serde_json::from_str(&s.pose_at(c, 15.0).unwrap()).unwrap();
+        // Eq. 2 halfway between 40° and the limit 135°.
+        assert!((mid["joints"][&name][0].as_f64().unwrap() - 87.5).abs() < 1e-3, "{}", mid["joints"][&name]);
+        let proj = s.project();
+        let mut t = Session::new().unwrap();
+        t.load_project(&proj).unwrap();
+        assert_eq!(t.clips(), s.clips());
+        assert_eq!(s.play_matrices(c, 15.0).unwrap().len(), s.part_count() * 16);
+    }
+
+    #[test]
+    fn loops_come_in_pairs_of_points() {
+        let s = Session::new().unwrap();
+        let seg = s.loop_segments();
+        assert_eq!(seg.len(), s.loop_parts().len() * 6);
+        assert!(!seg.is_empty());
+    }
+}
