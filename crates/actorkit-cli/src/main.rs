@@ -3,6 +3,8 @@
 use actorkit::import::{self, Format};
 use actorkit::rig::{anatomy::Profile, report::report, Rig, RigOptions, Role};
 use clap::{Parser, Subcommand};
+
+mod serve;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -80,6 +82,18 @@ enum Command {
     Scene {
         #[command(subcommand)]
         command: SceneCommand,
+    },
+    /// Serve the studio (the built web app, static files) on this machine.
+    Studio {
+        /// The built studio (`make studio` writes it).
+        #[arg(long, default_value = "studio/dist")]
+        dir: PathBuf,
+        /// Port to listen on (0 = any free port).
+        #[arg(long, default_value_t = 8080)]
+        port: u16,
+        /// Address to bind; the default keeps the studio on this machine.
+        #[arg(long, default_value = "127.0.0.1")]
+        host: String,
     },
     /// Write the bundled default actor, a chunked humanoid in T-pose, as a 3DS file.
     Mannequin {
@@ -319,6 +333,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 Ok(())
             }
         },
+        Command::Studio { dir, port, host } => serve::run(&dir, &host, port),
         Command::Mannequin { out } => {
             write_atomic(&out, &actorkit::mannequin::tds_bytes())?;
             let _ = std::io::Write::write_all(&mut std::io::stdout(), format!("wrote {}\n", out.display()).as_bytes());

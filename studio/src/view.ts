@@ -1,0 +1,279 @@
+// The viewport: draws the actor the core rigged and posed. Each part is a rigid chunk, so a pose
+// is one matrix per part (from the core); joints, bones, loops and frames ride on their parts.
+import * as THREE from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import type { Report, Session } from './core';
+
+export interface Toggles {
+  loops: boolean;
+  joints: boolean;
+  bones: boolean;
+  frames: boolean;
+  accessories: boolean;
+  onion: boolean;
+}
+
+const BACKGROUND = 0x2b3038;
+const PALETTE = [0xc8a27a, 0x7aa6c8, 0x9cc87a, 0xc87aa0, 0xc8c07a, 0x8a7ac8, 0x7ac8b8, 0xc8877a];
+
+interface Actor {
+  groups: THREE.Group[];
+  ghosts: [THREE.Group[], THREE.Group[]];
+  meshes: THREE.Mesh[];
+  joints: THREE.Mesh[];
+  jointPart: number[];
+  overlays: { loops: THREE.Object3D[]; bones: THREE.Object3D[]; frames: THREE.Object3D[]; joints: THREE.Object3D[] };
+  accessory: boolean[];
+  size: number;
+}
+
+export class View {
+  readonly renderer: THREE.WebGLRenderer;
+  readonly scene = new THREE.Scene();
+  readonly camera = new THREE.PerspectiveCamera(40, 1, 0.01, 1000);
+  readonly controls: OrbitControls;
+  private actor: Actor | null = null;
+  private root = new THREE.Group();
+  private selected = -1;
+  private dirty = true;
+  toggles: Toggles = { loops: false, joints: true, bones: true, frames: false, accessories: true, onion: false };
+  /** Called when the user clicks a part or joint: the joint index (or -1 for empty space). */
+  onPick: (joint: number) => void = () => {};
+
+  constructor(private readonly host: HTMLElement) {
+    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
+    this.renderer.setClearColor(BACKGROUND);
+    host.appendChild(this.renderer.domElement);
+    this.scene.add(new THREE.HemisphereLight(0xffffff, 0x404850, 1.6));
+    const sun = new THREE.DirectionalLight(0xffffff, 1.8);
+    sun.position.set(2, 4, 3);
+    this.scene.add(sun);
+    const grid = new THREE.GridHelper(20, 20, 0x59606b, 0x3b4049);
+    this.scene.add(grid, this.root);
+    this.camera.position.set(2.2, 1.6, 3.2);
+    this.controls = new OrbitControls(this.camera, this.renderer.domElement);
+    this.controls.target.set(0, 0.9, 0);
+    this.controls.addEventListener('change', () => (this.dirty = true));
+    new ResizeObserver(() => this.resize()).observe(host);
+    this.resize();
+    this.listenForPicks();
+    const loop = () => {
+      if (this.dirty) {
+        this.dirty = false;
+        this.renderer.render(this.scene, this.camera);
+      }
+      requestAnimationFrame(loop);
+    };
+    requestAnimationFrame(loop);
+  }
+
+  private resize(): void {
+    const w = Math.max(1, this.host.clientWidth);
+    const h = Math.max(1, this.host.clientHeight);
+    this.renderer.setSize(w, h, false);
+    this.camera.aspect = w / h;
+    this.camera.updateProjectionMatrix();
+    this.dirty = true;
+  }
+
+  private listenForPicks(): void {
+    const el = this.renderer.domElement;
+    let down: [number, number] | null = null;
+    el.addEventListener('pointerdown', (e) => (down = [e.clientX, e.clientY]));
+    el.addEventListener('pointerup', (e) => {
+      if (!down || Math.hypot(e.clientX - down[0], e.clientY - down[1]) > 4 || !this.actor) return;
+      down = null;
+      const r = el.getBoundingClientRect();
+      const ndc = new THREE.Vector2(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1);
+      const ray = new THREE.Raycaster();
+      ray.setFromCamera(ndc, this.camera);
+      const a = this.actor;
+      const hits = ray.intersectObjects([...a.joints.filter((j) => j.visible), ...a.meshes.filter((m) => m.visible)], false);
+      const hit = hits[0]?.object;
+      if (!hit) return this.onPick(-1);
+      const j = a.joints.indexOf(hit as THREE.Mesh);
+      this.onPick(j >= 0 ? j : (hit.userData.joint as number));
+    });
+  }
+
+  /** Builds the actor's meshes and overlays from the session's geometry and rig report. */
+  setActor(s: Session, report: Report): void {
+    this.root.clear();
+    const n = s.part_count;
+    const jointIndex = new Map(report.joints.map((j, i) => [j.name, i]));
+    const groups: THREE.Group[] = [];
+    const meshes: THREE.Mesh[] = [];
+    const geometries: THREE.BufferGeometry[] = [];
+    const accessory: boolean[] = [];
+    const box = new THREE.Box3();
+    for (let i = 0; i < n; i++) {
+      const g = new THREE.BufferGeometry();
+      g.setAttribute('position', new THREE.BufferAttribute(s.part_positions(i), 3));
+      g.setIndex(new THREE.BufferAttribute(s.part_triangles(i), 1));
+      g.computeVertexNormals();
+      g.computeBoundingBox();
+      geometries.push(g);
+      const c = s.part_color(i);
+      const joint = s.part_joint(i);
+      const color = c.length === 3 ? new THREE.Color().setRGB(c[0], c[1], c[2], THREE.LinearSRGBColorSpace) : new THREE.Color(PALETTE[(joint + 8) % 8]);
+      const role = report.parts[i]?.role ?? 'body';
+      const mesh = new THREE.Mesh(g, new THREE.MeshStandardMaterial({ color, roughness: 0.75, flatShading: true, side: THREE.DoubleSide }));
+      mesh.userData.joint = joint;
+      const group = new THREE.Group();
+      group.matrixAutoUpdate = false;
+      group.add(mesh);
+      this.root.add(group);
+      groups.push(group);
+      meshes.push(mesh);
+      accessory.push(role === 'accessory');
+      if (role !== 'scenery') box.union(g.boundingBox!);
+    }
+    const size = Math.max(0.1, box.getSize(new THREE.Vector3()).length());
+    const overlays = { loops: [] as THREE.Object3D[], bones: [] as THREE.Object3D[], frames: [] as THREE.Object3D[], joints: [] as THREE.Object3D[] };
+    // Boundary loops, on the part they bound.
+    const seg = s.loop_segments();
+    const segPart = s.loop_parts();
+    for (let i = 0; i < n; i++) {
+      const pts: number[] = [];
+      segPart.forEach((p, k) => {
+        if (p === i) for (let c = 0; c < 6; c++) pts.push(seg[k * 6 + c]);
+      });
+      if (!pts.length) continue;
+      const g = new THREE.BufferGeometry();
+      g.setAttribute('position', new THREE.Float32BufferAttribute(pts, 3));
+      const lines = new THREE.LineSegments(g, new THREE.LineBasicMaterial({ color: 0x40e0ff, depthTest: false }));
+      lines.renderOrder = 2;
+      groups[i].add(lines);
+      overlays.loops.push(lines);
+    }
+    // Joints (on their own part), bones parent → joint (on the parent's part) and leaf ends.
+    const partIndex = new Map(report.parts.map((p, i) => [p.name, i]));
+    const jointPart = report.joints.map((j) => partIndex.get(j.part) ?? 0);
+    const r = size * 0.008;
+    const joints: THREE.Mesh[] = [];
+    report.joints.forEach((j, i) => {
+      const m = new THREE.Mesh(new THREE.SphereGeometry(r, 12, 8), new THREE.MeshBasicMaterial({ color: 0xffd060, depthTest: false }));
+      m.position.set(...j.position);
+      m.renderOrder = 3;
+      groups[jointPart[i]].add(m);
+      joints.push(m);
+      overlays.joints.push(m);
+      const from = j.parent !== null ? report.joints[jointIndex.get(j.parent)!] : null;
+      const boneMat = new THREE.LineBasicMaterial({ color: 0xffa040, depthTest: false });
+      if (from) {
+        const g = new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(...from.position), new THREE.Vector3(...j.position)]);
+        const line = new THREE.Line(g, boneMat);
+        line.renderOrder = 2;
+        groups[jointPart[jointIndex.get(from.name)!]].add(line);
+        overlays.bones.push(line);
+      }
+      if (j.end) {
+        const g = new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(...j.position), new THREE.Vector3(...j.end)]);
+        const line = new THREE.Line(g, boneMat);
+        line.renderOrder = 2;
+        groups[jointPart[i]].add(line);
+        overlays.bones.push(line);
+      }
+      // The joint's anatomical axes: bend red, askew green, roll blue (in its parent's frame).
+      const host = from ? groups[jointPart[jointIndex.get(from.name)!]] : groups[jointPart[i]];
+      (['bend', 'askew', 'roll'] as const).forEach((axis, k) => {
+        const d = new THREE.Vector3(...j.frame[axis]).multiplyScalar(size * 0.05);
+        const p = new THREE.Vector3(...j.position);
+        const g = new THREE.BufferGeometry().setFromPoints([p, p.clone().add(d)]);
+        const line = new THREE.Line(g, new THREE.LineBasicMaterial({ color: [0xff5050, 0x50ff50, 0x5080ff][k], depthTest: false }));
+        line.renderOrder = 2;
+        host.add(line);
+        overlays.frames.push(line);
+      });
+    });
+    // Onion skins: the same geometry, faint, at neighbouring frames.
+    const ghost = (color: number) =>
+      geometries.map((g) => {
+        const group = new THREE.Group();
+        group.matrixAutoUpdate = false;
+        group.add(new THREE.Mesh(g, new THREE.MeshBasicMaterial({ color, transparent: true, opacity: 0.18, depthWrite: false })));
+        group.visible = false;
+        this.root.add(group);
+        return group;
+      });
+    this.actor = { groups, ghosts: [ghost(0x60a0ff), ghost(0xff8060)], meshes, joints, jointPart, overlays, accessory, size };
+    this.selected = -1;
+    this.applyToggles();
+    this.frameAll();
+  }
+
+  /** Poses the actor: 16 floats (column-major) per part. */
+  setMatrices(m: Float32Array): void {
+    this.place(this.actor?.groups ?? [], m);
+  }
+
+  /** Ghosts before / after (null hides them). */
+  setOnion(before: Float32Array | null, after: Float32Array | null): void {
+    if (!this.actor) return;
+    [before, after].forEach((m, k) => {
+      const gs = this.actor!.ghosts[k];
+      gs.forEach((g) => (g.visible = !!m && this.toggles.onion));
+      if (m) this.place(gs, m);
+    });
+    this.dirty = true;
+  }
+
+  private place(groups: THREE.Group[], m: Float32Array): void {
+    groups.forEach((g, i) => {
+      g.matrix.fromArray(m, i * 16);
+      g.matrixWorldNeedsUpdate = true;
+    });
+    this.dirty = true;
+  }
+
+  select(joint: number): void {
+    if (!this.actor) return;
+    const a = this.actor;
+    a.joints.forEach((m, i) => ((m.material as THREE.MeshBasicMaterial).color.set(i === joint ? 0xff3030 : 0xffd060)));
+    a.meshes.forEach((m) => {
+      const mat = m.material as THREE.MeshStandardMaterial;
+      mat.emissive.set(joint >= 0 && m.userData.joint === joint ? 0x553300 : 0x000000);
+    });
+    this.selected = joint;
+    this.dirty = true;
+  }
+
+  applyToggles(): void {
+    if (!this.actor) return;
+    const t = this.toggles;
+    const a = this.actor;
+    a.overlays.loops.forEach((o) => (o.visible = t.loops));
+    a.overlays.joints.forEach((o) => (o.visible = t.joints));
+    a.overlays.bones.forEach((o) => (o.visible = t.bones));
+    a.overlays.frames.forEach((o) => (o.visible = t.frames));
+    a.meshes.forEach((m, i) => (m.visible = t.accessories || !a.accessory[i]));
+    if (!t.onion) a.ghosts.flat().forEach((g) => (g.visible = false));
+    this.dirty = true;
+  }
+
+  frameAll(): void {
+    const box = new THREE.Box3();
+    this.actor?.groups.forEach((g, i) => {
+      if (this.actor!.accessory[i] && !this.toggles.accessories) return;
+      g.updateMatrixWorld(true);
+      box.expandByObject(g.children[0]);
+    });
+    if (box.isEmpty()) return;
+    const c = box.getCenter(new THREE.Vector3());
+    const r = Math.max(0.1, box.getSize(new THREE.Vector3()).length() / 2);
+    const dist = r / Math.sin(THREE.MathUtils.degToRad(this.camera.fov / 2));
+    const dir = new THREE.Vector3(0.55, 0.35, 0.9).normalize();
+    this.camera.position.copy(c).addScaledVector(dir, dist);
+    this.camera.near = dist / 100;
+    this.camera.far = dist * 100;
+    this.camera.updateProjectionMatrix();
+    this.controls.target.copy(c);
+    this.controls.update();
+    this.dirty = true;
+  }
+
+  get selectedJoint(): number {
+    return this.selected;
+  }
+}

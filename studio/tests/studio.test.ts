@@ -1,0 +1,186 @@
+// The studio in real Debian Chromium (headless), served by `actorkit studio`, driven through its
+// data-testid controls. Every test also fails on any console error.
+import { existsSync, readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { afterAll, afterEach, beforeAll, describe, expect, it } from 'vitest';
+import validator from 'gltf-validator';
+import type { Page } from 'playwright-core';
+import { ASSETS, ROOT, cli, openStudio, ready, shot, type Studio } from './browser';
+
+let s: Studio;
+let page: Page;
+
+beforeAll(async () => {
+  s = await openStudio();
+  page = s.page;
+});
+afterAll(async () => s?.stop());
+afterEach(() => {
+  expect(s.errors, 'console errors').toEqual([]);
+});
+
+/** An asset from ../shared/assets: required under CI, a printed skip elsewhere. */
+function asset(rel: string): string | null {
+  const p = join(ASSETS, rel);
+  if (existsSync(p)) return p;
+  if (process.env.CI === 'true') throw new Error(`asset ${p} is missing under CI`);
+  console.log(`skipping: asset ${p} is missing (see shared/assets/README.md)`);
+  return null;
+}
+
+async function cliJoints(file: string): Promise<number> {
+  return JSON.parse(await cli('rig', file, '--json')).joints.length;
+}
+
+const text = (id: string) => page.textContent(`[data-testid="${id}"]`).then((t) => (t ?? '').trim());
+
+async function selectJoint(name: string): Promise<void> {
+  await page.click(`[data-testid="joint-${name}"]`);
+}
+
+async function setFrame(f: number): Promise<void> {
+  await page.fill('[data-testid="current-frame-input"]', String(f));
+  await page.press('[data-testid="current-frame-input"]', 'Enter');
+  await expect.poll(() => text('current-frame')).toBe(String(f));
+}
+
+async function setValue(axis: string, v: number): Promise<void> {
+  await page.fill(`[data-testid="value-${axis}"]`, String(v));
+  await page.press(`[data-testid="value-${axis}"]`, 'Enter');
+}
+
+const keyFrames = () => page.$$eval('.dsrow:first-child .key', (ks) => ks.map((k) => Number((k as HTMLElement).dataset.frame)));
+
+async function validate(bytes: Buffer): Promise<void> {
+  const v = await validator.validateBytes(new Uint8Array(bytes));
+  const issues = v.issues.messages.filter((x: { severity: number }) => x.severity <= 1).map((x: { code: string; message: string }) => `${x.code}: ${x.message}`);
+  expect(v.issues.numErrors, issues.join('\n')).toBe(0);
+  expect(v.issues.numWarnings, issues.join('\n')).toBe(0);
+}
+
+describe('studio', () => {
+  it('loads with the mannequin drawn and the CLI’s joint count', async () => {
+    expect(Number(await text('joint-count'))).toBe(await cliJoints(join(ROOT, 'examples/mannequin.3ds')));
+    await shot(page, '01-mannequin');
+    // Count pixels that differ from the background in the middle of the viewport.
+    const drawn = await page.evaluate(() => {
+      const c = document.querySelector('#viewport canvas') as HTMLCanvasElement;
+      const t = Object.assign(document.createElement('canvas'), { width: c.width, height: c.height });
+      const g = t.getContext('2d')!;
+      g.drawImage(c, 0, 0);
+      const { data } = g.getImageData(c.width * 0.3, c.height * 0.1, c.width * 0.4, c.height * 0.8);
+      let n = 0;
+      for (let i = 0; i < data.length; i += 4) {
+        if (Math.abs(data[i] - 0x2b) + Math.abs(data[i + 1] - 0x30) + Math.abs(data[i + 2] - 0x38) > 40) n++;
+      }
+      return n / (data.length / 4);
+    });
+    expect(drawn).toBeGreaterThan(0.03);
+  });
+
+  it('stops a knee at its limit', async () => {
+    await selectJoint('knee_l');
+    await setValue('bend', 200);
+    expect(Number(await page.inputValue('[data-testid="value-bend"]'))).toBe(135);
+    expect(await page.textContent('#pose-note')).toContain('stops at 135');
+    // The slider itself cannot go past the limit either way.
+    await setValue('bend', -30);
+    expect(Number(await page.inputValue('[data-testid="value-bend"]'))).toBe(0);
+    expect(await page.getAttribute('[data-testid="slider-bend"]', 'max')).toBe('135');
+    expect(await page.isDisabled('[data-testid="slider-askew"]')).toBe(true);
+    await shot(page, '02-knee-limit');
+  });
+
+  it('interpolates between two keys by Eq. 2, and undo / redo the second key', async () => {
+    await page.click('#new-clip');
+    await selectJoint('knee_l');
+    await setFrame(10);
+    await setValue('bend', 40);
+    await page.click('[data-testid="insert-key"]');
+    await setFrame(20);
+    await setValue('bend', 100);
+    await page.keyboard.press('i'); // the shortcut does what the button does
+    expect(await keyFrames()).toEqual([0, 10, 20]);
+    await setFrame(0);
+    await page.click('[data-testid="play"]');
+    await page.waitForTimeout(400);
+    await page.click('[data-testid="play"]');
+    // Paused mid-clip: the pose shown is the clip's at the current frame.
+    const f = Number(await text('current-frame'));
+    const want = f <= 10 ? (40 * f) / 10 : 40 + ((100 - 40) * (Math.min(f, 20) - 10)) / 10;
+    expect(Number(await page.inputValue('[data-testid="value-bend"]'))).toBeCloseTo(want, 1);
+    await setFrame(15);
+    expect(Number(await page.inputValue('[data-testid="value-bend"]'))).toBeCloseTo(70, 3);
+    // And the drawn pose is the core's sample at 15 (not the keys'): the shin has turned.
+    await shot(page, '03-keys-midpoint');
+    await page.click('[data-testid="undo"]');
+    expect(await keyFrames()).toEqual([0, 10]);
+    await page.click('[data-testid="redo"]');
+    expect(await keyFrames()).toEqual([0, 10, 20]);
+    await page.keyboard.press('Control+z');
+    expect(await keyFrames()).toEqual([0, 10]);
+    await page.keyboard.press('Control+Shift+Z');
+    expect(await keyFrames()).toEqual([0, 10, 20]);
+  });
+
+  it('generates a walk and exports a glb the Khronos validator passes, and a BVH', async () => {
+    await page.selectOption('[data-testid="gait"]', 'walk');
+    await page.click('[data-testid="generate"]');
+    await ready(page);
+    await expect.poll(() => page.textContent('#clip option:checked')).toContain('walk');
+    const m = JSON.parse((await page.getAttribute('#measurements', 'data-measured', { timeout: 10_000 })) ?? 'null');
+    expect(m.limit_violations).toBe(0);
+    expect(m.slip_cm.max).toBeLessThan(1);
+    expect(m.speed_mps).toBeGreaterThan(0.9);
+    await setFrame(40);
+    await shot(page, '04-walk');
+    const [glb] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid="export-glb"]')]);
+    expect(glb.suggestedFilename()).toBe('mannequin.glb');
+    await validate(readFileSync((await glb.path())!));
+    const [bvh] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid="export-bvh"]')]);
+    const b = readFileSync((await bvh.path())!, 'utf8');
+    expect(b.startsWith('HIERARCHY')).toBe(true);
+    expect(b).toContain('Frames: 181');
+  });
+
+  it('comes back after a reload', async () => {
+    const clips = await page.$$eval('#clip option', (os) => os.map((o) => o.textContent));
+    await page.waitForSelector('body[data-saved]');
+    await page.waitForTimeout(300);
+    await page.reload();
+    await ready(page);
+    expect(await page.$$eval('#clip option', (os) => os.map((o) => o.textContent))).toEqual(clips);
+    await page.selectOption('#clip', '1');
+    expect(await keyFrames()).toEqual([0, 10, 20]);
+    await setFrame(15);
+    await selectJoint('knee_l');
+    expect(Number(await page.inputValue('[data-testid="value-bend"]'))).toBeCloseTo(70, 3);
+    await shot(page, '05-reloaded');
+  });
+
+  it('saves a project file and opening it restores the session', async () => {
+    const [p] = await Promise.all([page.waitForEvent('download'), page.click('#export-project')]);
+    const file = (await p.path())!;
+    const project = JSON.parse(readFileSync(file, 'utf8'));
+    expect(project.version).toBe(1);
+    expect(project.model).toBe('mannequin.3ds');
+    await page.click('#new');
+    await ready(page);
+    expect(await page.$$eval('#clip option', (os) => os.length)).toBe(1);
+    await page.setInputFiles('[data-testid="model-input"]', { name: 'walk.actorkit.json', mimeType: 'application/json', buffer: readFileSync(file) });
+    await ready(page);
+    expect(await page.$$eval('#clip option', (os) => os.length)).toBe(project.clips.length);
+  });
+
+  it('imports the knight (3DS project) and RobotExpressive (glb) with the CLI’s joint counts', async () => {
+    for (const rel of ['3ds/knight.prj', 'gltf/RobotExpressive.glb']) {
+      const file = asset(rel);
+      if (!file) continue;
+      await page.setInputFiles('[data-testid="model-input"]', file);
+      await ready(page);
+      await expect.poll(() => page.textContent('#file-name')).toBe(rel.split('/').pop());
+      expect(Number(await text('joint-count'))).toBe(await cliJoints(file));
+      await shot(page, `06-${rel.split('/').pop()}`);
+    }
+  });
+});
