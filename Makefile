@@ -4,29 +4,65 @@ CARGO ?= cargo
 BIN := target/release/actorkit
 JS := tests/js
 
-.PHONY: run test build bench wasm-check js-deps fmt-check clean
+.PHONY: run test build bench wasm-check wasm-tools js-deps studio studio-deps chromium fmt-check clean
+
+WASM_BINDGEN_VERSION := 0.2.130
+WASM := target/wasm32-unknown-unknown/release/actorkit_wasm.wasm
+PKG := studio/pkg/actorkit_wasm.js
+RUST_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.lock
+STUDIO_SOURCES := $(shell find studio/src -type f) studio/index.html studio/vite.config.ts studio/tsconfig.json
+PORT ?= 8080
+HOST ?= 127.0.0.1
 
 build:
 	$(CARGO) build --release
 
 # The main job on the bundled default actor: rig it and write the rigged glb, then play the
 # example reconstruction (two mannequins on path points) to an animated glb and its report.
-run: build
+# Then serve the studio (the movement edit system in the browser) with the mannequin loaded.
+run: build studio
 	mkdir -p out
 	$(BIN) rig examples/mannequin.3ds --out out/mannequin.glb
 	$(BIN) scene play examples/reconstruction.json --out out/reconstruction.glb --report out/reconstruction.csv
+	$(BIN) studio --dir studio/dist --port $(PORT) --host $(HOST)
 
-test: build fmt-check wasm-check js-deps
+test: build fmt-check wasm-check js-deps studio chromium
 	$(CARGO) test --release --workspace
 	cd $(JS) && node --test
+	cd studio && npx vitest run
 
 fmt-check:
 	$(CARGO) fmt --all -- --check
 
-# The core must keep building for the browser.
-wasm-check:
+# The core must keep building for the browser (the studio's build does it through actorkit-wasm).
+wasm-check: $(PKG)
+
+# The browser build: the core through wasm-bindgen into studio/pkg, then the studio (Vite).
+wasm-tools:
 	@rustup target list --installed | grep -q '^wasm32-unknown-unknown$$' || rustup target add wasm32-unknown-unknown
-	$(CARGO) build --release -p actorkit --target wasm32-unknown-unknown
+	@wasm-bindgen --version 2>/dev/null | grep -q ' $(WASM_BINDGEN_VERSION)$$' || \
+	  $(CARGO) install --locked wasm-bindgen-cli --version $(WASM_BINDGEN_VERSION) || \
+	  { echo "--locked failed (a locked dependency missing from the registry): resolving afresh"; \
+	    $(CARGO) install wasm-bindgen-cli --version $(WASM_BINDGEN_VERSION); }
+
+$(PKG): $(RUST_SOURCES) | wasm-tools
+	$(CARGO) build --release -p actorkit-wasm --target wasm32-unknown-unknown
+	wasm-bindgen --target web --out-dir studio/pkg $(WASM)
+
+studio-deps: studio/node_modules/.package-lock.json
+
+studio/node_modules/.package-lock.json: studio/package-lock.json
+	cd studio && npm ci --no-audit --no-fund
+
+studio/dist/index.html: $(PKG) $(STUDIO_SOURCES) studio/node_modules/.package-lock.json
+	cd studio && npm run build
+
+studio: studio/dist/index.html
+
+# Browser tests run in Debian's Chromium.
+chromium:
+	@test -x /usr/bin/chromium || { $$( [ "$$(id -u)" = 0 ] || echo sudo ) apt-get update -q && \
+	  $$( [ "$$(id -u)" = 0 ] || echo sudo ) apt-get install -y -q chromium; }
 
 js-deps: $(JS)/node_modules/.package-lock.json
 
@@ -38,4 +74,4 @@ bench:
 
 clean:
 	$(CARGO) clean
-	rm -rf out $(JS)/node_modules
+	rm -rf out $(JS)/node_modules studio/node_modules studio/pkg studio/dist test-output

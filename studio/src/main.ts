@@ -74,8 +74,6 @@ class App {
     this.frame = 0;
     this.selected = 0;
     this.history.clear();
-    this.ensureClip();
-    this.editPose = JSON.parse(this.session.pose_at(this.clip, 0));
     this.afterRigChange();
   }
 
@@ -87,7 +85,9 @@ class App {
   clips(): ClipInfo[] {
     return JSON.parse(this.session.clips());
   }
+  /** The clip being edited (a session always has one: a re-rig may drop every clip). */
   current(): ClipInfo {
+    this.ensureClip();
     return this.clips()[this.clip];
   }
 
@@ -160,10 +160,14 @@ class App {
 
   /** The rig may have changed (open, re-rig, undo): rebuild what depends on it. */
   afterRigChange(): void {
+    this.ensureClip();
     const text = this.session.report();
     if (text !== this.reportText) {
       this.reportText = text;
       this.report = JSON.parse(text);
+      // Joint names may differ now: read the pose afresh from the clip.
+      this.editPose = JSON.parse(this.session.pose_at(this.clip, this.frame));
+      this.poseDirty = false;
       this.view.setActor(this.session, this.report);
       this.selected = Math.min(this.selected, this.report.joints.length - 1);
       this.renderRig();
@@ -320,12 +324,18 @@ class App {
   }
 
   async newSession(): Promise<void> {
-    await store.clearAll();
-    this.model = null;
-    this.use(new Session());
-    this.end = 60;
-    this.setFrame(0);
-    this.changed();
+    document.body.dataset.busy = '1';
+    window.clearTimeout(this.saveTimer); // a pending save of the old session must not outlive it
+    try {
+      await store.clearAll();
+      this.model = null;
+      this.use(new Session());
+      this.end = 60;
+      this.setFrame(0);
+      this.changed();
+    } finally {
+      delete document.body.dataset.busy;
+    }
   }
 
   base(): string {
@@ -381,6 +391,7 @@ class App {
     warn.replaceChildren(...r.warnings.map((w) => Object.assign(document.createElement('li'), { textContent: w })));
     const root = $<HTMLSelectElement>('rig-root');
     root.replaceChildren(new Option('automatic (chest-like part)', ''), ...r.parts.filter((p) => p.role === 'body').map((p) => new Option(p.name, p.name)));
+    root.value = (JSON.parse(this.session.project()) as ProjectFile).rig.root ?? '';
     this.select(this.selected);
   }
 
@@ -713,7 +724,7 @@ function wire(): void {
       app.ensureClip();
       app.setFrame(app.frame);
       app.changed();
-      app.toast(dropped.length ? dropped.join('; ') : 're-rigged', !dropped.length);
+      app.toast(dropped.length ? `${dropped.join('; ')} (Undo brings them back)` : 're-rigged', !dropped.length);
     }
   });
   const toggle = (id: string, key: keyof View['toggles']) =>

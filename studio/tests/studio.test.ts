@@ -16,7 +16,8 @@ beforeAll(async () => {
 });
 afterAll(async () => s?.stop());
 afterEach(() => {
-  expect(s.errors, 'console errors').toEqual([]);
+  const errors = s.errors.splice(0);
+  expect(errors, 'console errors').toEqual([]);
 });
 
 /** An asset from ../shared/assets: required under CI, a printed skip elsewhere. */
@@ -170,6 +171,52 @@ describe('studio', () => {
     await page.setInputFiles('[data-testid="model-input"]', { name: 'walk.actorkit.json', mimeType: 'application/json', buffer: readFileSync(file) });
     await ready(page);
     expect(await page.$$eval('#clip option', (os) => os.length)).toBe(project.clips.length);
+  });
+
+  it('re-rigs with another root as one undoable edit, and drags a key to move it', async () => {
+    await page.click('#rerig-open');
+    await page.selectOption('#rig-root', 'pelvis');
+    await page.click('#rerig');
+    await ready(page);
+    await expect.poll(() => page.textContent('#joint-tree li span')).toContain('pelvis');
+    await shot(page, '06-rerig-pelvis');
+    await page.click('[data-testid="undo"]');
+    await expect.poll(() => page.textContent('#joint-tree li span')).toContain('chest');
+    // A key dragged along the summary row lands on the frame under the pointer.
+    await page.click('#new-clip');
+    await selectJoint('elbow_l');
+    await setFrame(30);
+    await setValue('bend', 90);
+    await page.click('[data-testid="insert-key"]');
+    const key = (await page.$('.dsrow:first-child .key[data-frame="30"]'))!;
+    const track = (await page.$('.dsrow:first-child .track'))!.boundingBox();
+    const k = (await key.boundingBox())!;
+    const t = (await track)!;
+    await page.mouse.move(k.x + k.width / 2, k.y + k.height / 2);
+    await page.mouse.down();
+    await page.mouse.move(t.x + (t.width * 45) / 60, k.y + k.height / 2, { steps: 5 });
+    await page.mouse.up();
+    expect(await keyFrames()).toEqual([0, 45]);
+    expect(Number(await text('current-frame'))).toBe(45);
+    expect(Number(await page.inputValue('[data-testid="value-bend"]'))).toBeCloseTo(90, 3);
+  });
+
+  it('says what is wrong with a bad file, in one message, and keeps the session', async () => {
+    await page.setInputFiles('[data-testid="model-input"]', { name: 'broken.3ds', mimeType: 'application/octet-stream', buffer: Buffer.from([0x4d, 0x4d, 0xff, 0xff, 0, 0, 1]) });
+    await ready(page);
+    await expect.poll(() => page.textContent('#toast')).toContain('broken.3ds');
+    expect(await page.textContent('#file-name')).toBe('mannequin.3ds');
+  });
+
+  it('opens an OBJ with its .mtl and texture beside it', async () => {
+    const obj = asset('obj/spider.obj');
+    if (!obj) return;
+    const files = ['spider.obj', 'spider.mtl', 'SpiderTex.jpg'].map((n) => join(ASSETS, 'obj', n));
+    await page.setInputFiles('[data-testid="model-input"]', files);
+    await ready(page);
+    await expect.poll(() => page.textContent('#file-name')).toBe('spider.obj');
+    expect(Number(await text('joint-count'))).toBe(await cliJoints(obj));
+    expect(await page.isDisabled('[data-testid="generate"]')).toBe(true); // no gait for a spider
   });
 
   it('imports the knight (3DS project) and RobotExpressive (glb) with the CLI’s joint counts', async () => {

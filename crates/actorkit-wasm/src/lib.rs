@@ -73,7 +73,12 @@ impl Session {
         if self.baked[i].is_none() || self.clips[i].keys.is_empty() {
             let c = &self.clips[i];
             self.baked[i] = Some(if c.keys.is_empty() {
-                Baked { name: c.name.clone(), fps: c.fps, poses: vec![self.body.rest_pose()], contact: vec![[false; 2]] }
+                Baked {
+                    name: c.name.clone(),
+                    fps: c.fps,
+                    poses: vec![self.body.rest_pose()],
+                    contact: vec![[false; 2]],
+                }
             } else {
                 bake(&self.body, self.human.as_ref(), c)
             });
@@ -462,8 +467,13 @@ impl Session {
         for i in 0..self.clips.len() {
             self.baked(i)?;
         }
-        let clips: Vec<Baked> =
-            self.baked.iter().zip(&self.clips).filter(|(_, c)| !c.keys.is_empty()).filter_map(|(b, _)| b.clone()).collect();
+        let clips: Vec<Baked> = self
+            .baked
+            .iter()
+            .zip(&self.clips)
+            .filter(|(_, c)| !c.keys.is_empty())
+            .filter_map(|(b, _)| b.clone())
+            .collect();
         Ok(if clips.is_empty() { gltf::write_glb(&self.rig) } else { gltf::write_glb_animated(&self.rig, &clips) })
     }
 
