@@ -71,6 +71,8 @@ $(JS)/node_modules/.package-lock.json: $(JS)/package-lock.json
 
 bench:
 	$(CARGO) bench -p actorkit --benches
+	$(MAKE) studio
+	cd studio && node bench/slider.mjs
 
 clean:
 	$(CARGO) clean
