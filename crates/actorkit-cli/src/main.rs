@@ -2,6 +2,7 @@
 
 use actorkit::import::{self, Format};
 use actorkit::rig::{anatomy::Profile, report::report, Rig, RigOptions, Role};
+use actorkit::scene::stage::{stage, Cast, Stage};
 use clap::{Parser, Subcommand};
 
 mod serve;
@@ -270,11 +271,11 @@ fn run(cli: Cli) -> Result<(), String> {
         }
         Command::Scene { command } => match command {
             SceneCommand::Check { scene, json } => {
-                let Loaded { scene: sc, schedules, .. } = load_scene(&scene)?;
+                let (st, _) = load_scene(&scene)?;
                 let text = if json {
-                    serde_json::to_string_pretty(&schedule_json(&sc, &schedules)).unwrap() + "\n"
+                    serde_json::to_string_pretty(&st.schedule_json()).unwrap() + "\n"
                 } else {
-                    schedule_text(&scene, &sc, &schedules)
+                    schedule_text(&scene, &st.scene, &st.schedules)
                 };
                 let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
                 Ok(())
@@ -288,28 +289,26 @@ fn run(cli: Cli) -> Result<(), String> {
                         return Err(format!("--fps must be positive, not {f}"));
                     }
                 }
-                let Loaded { scene: sc, schedules, heights, rigs, humanoids, props } = load_scene(&scene)?;
+                let (st, mut cast) = load_scene(&scene)?;
+                let at = |e: actorkit::Error| format!("{}: {e}", scene.display());
                 if let Some(out) = &out {
                     if out.extension().and_then(|e| e.to_str()) != Some("glb") {
                         return Err(format!("{}: --out must end in .glb", out.display()));
                     }
-                    let glb = scene_glb(&sc, &schedules, &rigs, &humanoids, &props, fps.unwrap_or(sc.fps))?;
+                    let glb = st.glb(&mut cast, fps.unwrap_or(st.scene.fps)).map_err(at)?;
                     write_atomic(out, &glb)?;
-                    println!("{}: {} actors; wrote {}", scene.display(), schedules.len(), out.display());
+                    println!("{}: {} actors; wrote {}", scene.display(), st.schedules.len(), out.display());
                     if report.is_none() {
                         return Ok(());
                     }
                 }
-                let csv = actorkit::scene::report::csv(&schedules, report_step);
+                let csv = st.report(report_step);
                 // Sight lines first, so a bad --los leaves no report behind.
                 let sight = if los.is_empty() {
                     None
                 } else {
                     let report = report.as_ref().ok_or("--los writes beside the report: give --report FILE.csv too")?;
-                    Some((
-                        report.with_extension("los.csv"),
-                        sight_csv(&sc, &schedules, &heights, &props, &los, report_step)?,
-                    ))
+                    Some((report.with_extension("los.csv"), st.sight_csv(&cast, &los, report_step).map_err(at)?))
                 };
                 match &report {
                     Some(path) => {
@@ -317,12 +316,11 @@ fn run(cli: Cli) -> Result<(), String> {
                             write_atomic(p, text.as_bytes())?;
                         }
                         write_atomic(path, csv.as_bytes())?;
-                        let end = schedules.iter().map(|s| s.end()).fold(0.0, f32::max);
                         println!(
                             "{}: {} actors, {:.2} s; wrote {}",
                             scene.display(),
-                            schedules.len(),
-                            end,
+                            st.schedules.len(),
+                            st.end(),
                             path.display()
                         );
                     }
@@ -342,180 +340,23 @@ fn run(cli: Cli) -> Result<(), String> {
     }
 }
 
-/// Reads a scene file, rigs each actor's model (paths relative to the scene file) and schedules it.
-/// A scene with what its files give: each actor's schedule, height and rig; each prop's model.
-struct Loaded {
-    scene: actorkit::scene::format::Scene,
-    schedules: Vec<actorkit::scene::schedule::Schedule>,
-    heights: Vec<f32>,
-    rigs: Vec<Rig>,
-    humanoids: Vec<actorkit::motion::body::Humanoid>,
-    props: Vec<Option<actorkit::Model>>,
-}
-
-fn load_scene(path: &Path) -> Result<Loaded, String> {
+/// Reads a scene file and stages it: each actor's model rigged (paths relative to the scene file)
+/// and scheduled, each prop's model loaded.
+fn load_scene(path: &Path) -> Result<(Stage, Cast), String> {
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| format!("{name}: {e}"))?;
     let sc = actorkit::scene::format::parse(&text).map_err(|e| format!("{name}: {e}"))?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    let mut schedules = Vec::new();
-    let mut heights = Vec::new();
-    let mut rigs = Vec::new();
-    let mut humanoids = Vec::new();
-    for (i, a) in sc.actors.iter().enumerate() {
-        let model = dir.join(&a.model);
-        if !model.exists() {
-            return Err(format!("{name}: scene: actors[{i}].model: {} does not exist", model.display()));
+    let mut load = |f: &str| -> Result<actorkit::Model, String> {
+        let file = dir.join(f);
+        if !file.exists() {
+            return Err(format!("{} does not exist", file.display()));
         }
-        let m = load_model(&model).map_err(|e| format!("{name}: scene: actors[{i}].model: {e}"))?;
-        let rig = actorkit::rig::rig_owned(m, &RigOptions { height: a.height, ..Default::default() })
-            .map_err(|e| format!("{name}: scene: actors[{i}].model: {e}"))?;
-        let h = actorkit::motion::body::Humanoid::new(&rig)
-            .map_err(|e| format!("{name}: scene: actors[{i}].model: {e}"))?;
-        let s = actorkit::scene::schedule::schedule(a, i, sc.fps, h.leg_length).map_err(|e| format!("{name}: {e}"))?;
-        schedules.push(s);
-        heights.push(rig.height);
-        rigs.push(rig);
-        humanoids.push(h);
-    }
-    let mut props = Vec::new();
-    for (i, p) in sc.props.iter().enumerate() {
-        props.push(match &p.file {
-            None => None,
-            Some(f) => {
-                let file = dir.join(f);
-                if !file.exists() {
-                    return Err(format!("{name}: scene: props[{i}].file: {} does not exist", file.display()));
-                }
-                Some(load_model(&file).map_err(|e| format!("{name}: scene: props[{i}].file: {e}"))?)
-            }
-        });
-    }
-    Ok(Loaded { scene: sc, schedules, heights, rigs, humanoids, props })
-}
-
-/// The scene as GLB: each actor's body animated along its schedule, and the box props.
-fn scene_glb(
-    sc: &actorkit::scene::format::Scene,
-    schedules: &[actorkit::scene::schedule::Schedule],
-    rigs: &[Rig],
-    humanoids: &[actorkit::motion::body::Humanoid],
-    props: &[Option<actorkit::Model>],
-    fps: f32,
-) -> Result<Vec<u8>, String> {
-    use actorkit::export::gltf::SceneActor;
-    let mut motions = Vec::new();
-    // Actors of the same model and height share their gaits (a third of a second each to make).
-    let mut made: Vec<(&str, Option<f32>, actorkit::scene::animate::Gaits)> = Vec::new();
-    for (i, (s, h)) in schedules.iter().zip(humanoids).enumerate() {
-        let (model, height) = (sc.actors[i].model.as_str(), sc.actors[i].height);
-        let k = match made.iter().position(|m| m.0 == model && m.1 == height) {
-            Some(k) => k,
-            None => {
-                let g =
-                    actorkit::scene::animate::Gaits::new(&h).map_err(|e| format!("scene: actors[{i}].model: {e}"))?;
-                made.push((model, height, g));
-                made.len() - 1
-            }
-        };
-        motions.push(actorkit::scene::animate::animate(h, &made[k].2, s, fps));
-    }
-    let actors: Vec<SceneActor> = sc
-        .actors
-        .iter()
-        .zip(rigs)
-        .zip(&motions)
-        .map(|((a, rig), motion)| SceneActor { name: &a.name, rig, motion })
-        .collect();
-    let meshes: Vec<_> =
-        sc.props.iter().zip(props).flat_map(|(p, m)| actorkit::scene::props::meshes(p, m.as_ref())).collect();
-    Ok(actorkit::export::gltf::write_scene_glb(&actors, &meshes))
-}
-
-/// The line-of-sight CSV for `--los ACTOR:TARGET` pairs. Eyes at 0.934 of the actor's height
-/// (GB 10000-88: eye height 1568 of 1678 mm).
-fn sight_csv(
-    sc: &actorkit::scene::format::Scene,
-    schedules: &[actorkit::scene::schedule::Schedule],
-    heights: &[f32],
-    props: &[Option<actorkit::Model>],
-    pairs: &[String],
-    step: f32,
-) -> Result<String, String> {
-    use actorkit::scene::sight::{blocks, look, Figure};
-    let figures: Vec<Figure> =
-        schedules.iter().zip(heights).map(|(s, &h)| Figure { schedule: s, height: h, eye: 0.934 * h }).collect();
-    let blocks = blocks(sc, props);
-    let find = |n: &str| schedules.iter().position(|s| s.actor == n);
-    let mut wanted = Vec::new();
-    for p in pairs {
-        let (a, b) = p.split_once(':').ok_or_else(|| format!("--los \"{p}\": write ACTOR:TARGET"))?;
-        let from = find(a).ok_or_else(|| format!("--los \"{p}\": no actor \"{a}\""))?;
-        let (to, point) = match find(b) {
-            Some(i) => (Some(i), actorkit::glam::Vec3::ZERO),
-            None => {
-                let v: Vec<f32> = b
-                    .split(',')
-                    .map(|x| x.trim().parse::<f32>())
-                    .collect::<Result<_, _>>()
-                    .map_err(|_| format!("--los \"{p}\": \"{b}\" is neither an actor nor x,y,z"))?;
-                if v.len() != 3 || !v.iter().all(|x| x.is_finite()) {
-                    return Err(format!("--los \"{p}\": a point is x,y,z"));
-                }
-                (None, actorkit::glam::Vec3::new(v[0], v[1], v[2]))
-            }
-        };
-        wanted.push((a.to_string(), b.to_string(), from, to, point));
-    }
-    let end = schedules.iter().map(|s| s.end()).fold(0.0, f32::max);
-    let mut out = String::from("t,from,to,visible,distance_m,blocked_by\n");
-    for k in 0..=((end / step).ceil() as u64) {
-        let t = (k as f64 * step as f64) as f32;
-        for (a, b, from, to, point) in &wanted {
-            let s = look(&figures, &blocks, *from, *to, *point, t);
-            out.push_str(&format!(
-                "{t:.3},{a},{b},{},{:.3},{}\n",
-                s.visible,
-                s.distance,
-                s.blocked_by.unwrap_or_default()
-            ));
-        }
-    }
-    Ok(out)
-}
-
-fn schedule_json(
-    sc: &actorkit::scene::format::Scene,
-    schedules: &[actorkit::scene::schedule::Schedule],
-) -> serde_json::Value {
-    let round = |v: f32| (v as f64 * 1000.0).round() / 1000.0;
-    serde_json::json!({
-        "fps": sc.fps,
-        "actors": schedules.iter().zip(&sc.actors).map(|(s, a)| {
-            let Some(path) = a.path.as_ref() else {
-                let end = s.state(s.end());
-                return serde_json::json!({
-                    "name": s.actor,
-                    "input": a.input.as_ref().map(Vec::len).unwrap_or(0),
-                    "ends": {"at": [round(end.pos.x), round(end.pos.y)], "heading_deg": round(end.heading_deg), "time": round(s.end())},
-                });
-            };
-            serde_json::json!({
-                "name": s.actor,
-                "start": {"at": path[0].at, "heading_deg": round(s.start_heading)},
-                "points": s.segments.iter().map(|g| serde_json::json!({
-                    "entry": g.entry,
-                    "at": path[g.entry].at,
-                    "action": g.action.as_str(),
-                    "frame": round(g.end * sc.fps),
-                    "time": round(g.end),
-                    "speed_mps": round(g.speed),
-                    "gait": g.gait,
-                })).collect::<Vec<_>>(),
-                "warnings": s.warnings,
-            })
-        }).collect::<Vec<_>>(),
-    })
+        load_model(&file)
+    };
+    let mut cast = Cast::default();
+    let st = stage(sc, &mut cast, &mut load).map_err(|e| format!("{name}: {e}"))?;
+    Ok((st, cast))
 }
 
 fn schedule_text(

@@ -9,3 +9,4 @@ pub mod props;
 pub mod report;
 pub mod schedule;
 pub mod sight;
+pub mod stage;

@@ -1,0 +1,236 @@
+//! A scene with everything its files give, ready to play: each actor's rig, legs and schedule, each
+//! prop's model; then the bodies, the report, the sight lines and the glb. The CLI and the studio
+//! both stage scenes here; the caller only turns a file name into a model.
+//!
+//! Rigs and gaits are the slow part (a third of a second per rig), so a [`Cast`] keeps them by
+//! (model, height) across re-stagings: editing a path re-schedules without re-rigging.
+
+use super::animate::{animate, Gaits};
+use super::format::Scene;
+use super::schedule::{schedule, Schedule};
+use super::sight::{blocks, look, Figure, Sight};
+use crate::motion::bake::Baked;
+use crate::motion::body::Humanoid;
+use crate::rig::{rig_owned, Rig, RigOptions};
+use crate::{Error, Model, Result};
+use glam::Vec3;
+use serde_json::{json, Value};
+
+/// Eyes at 0.934 of the actor's height (GB 10000-88: eye height 1568 of 1678 mm).
+pub const EYE: f32 = 0.934;
+
+/// One rigged model at one height, with its gaits once they are needed.
+pub struct Member {
+    pub model: String,
+    pub height: Option<f32>,
+    pub rig: Rig,
+    pub human: Humanoid,
+    gaits: Option<Gaits>,
+}
+
+/// Rigged models by (file, height), kept across stagings.
+#[derive(Default)]
+pub struct Cast {
+    pub members: Vec<Member>,
+}
+
+impl Cast {
+    fn find(&self, model: &str, height: Option<f32>) -> Option<usize> {
+        self.members.iter().position(|m| m.model == model && m.height == height)
+    }
+
+    /// The member for a model file at a height, rigged now if it is new.
+    fn member(
+        &mut self,
+        model: &str,
+        height: Option<f32>,
+        load: &mut dyn FnMut(&str) -> std::result::Result<Model, String>,
+    ) -> std::result::Result<usize, String> {
+        if let Some(i) = self.find(model, height) {
+            return Ok(i);
+        }
+        let m = load(model)?;
+        let rig = rig_owned(m, &RigOptions { height, ..Default::default() }).map_err(|e| e.to_string())?;
+        let human = Humanoid::new(&rig).map_err(|e| e.to_string())?;
+        self.members.push(Member { model: model.into(), height, rig, human, gaits: None });
+        Ok(self.members.len() - 1)
+    }
+
+    fn gaits(&mut self, i: usize) -> Result<&Gaits> {
+        let m = &mut self.members[i];
+        if m.gaits.is_none() {
+            m.gaits = Some(Gaits::new(&m.human)?);
+        }
+        Ok(m.gaits.as_ref().expect("made above"))
+    }
+}
+
+pub struct Stage {
+    pub scene: Scene,
+    pub schedules: Vec<Schedule>,
+    /// Each actor's member of the cast.
+    pub members: Vec<usize>,
+    pub props: Vec<Option<Model>>,
+}
+
+/// Stages a scene: rigs each actor's model (through the cast) and schedules it; loads each prop's
+/// model. `load` turns a file name from the scene into a model, or says why it cannot.
+pub fn stage(
+    scene: Scene,
+    cast: &mut Cast,
+    load: &mut dyn FnMut(&str) -> std::result::Result<Model, String>,
+) -> Result<Stage> {
+    let mut schedules = Vec::new();
+    let mut members = Vec::new();
+    for (i, a) in scene.actors.iter().enumerate() {
+        let at = |e: String| Error::Input(format!("scene: actors[{i}].model: {e}"));
+        let m = cast.member(&a.model, a.height, load).map_err(at)?;
+        schedules.push(schedule(a, i, scene.fps, cast.members[m].human.leg_length)?);
+        members.push(m);
+    }
+    let mut props = Vec::new();
+    for (i, p) in scene.props.iter().enumerate() {
+        props.push(match &p.file {
+            None => None,
+            Some(f) => Some(load(f).map_err(|e| Error::Input(format!("scene: props[{i}].file: {e}")))?),
+        });
+    }
+    Ok(Stage { scene, schedules, members, props })
+}
+
+impl Stage {
+    /// When the last actor finishes (s).
+    pub fn end(&self) -> f32 {
+        self.schedules.iter().map(|s| s.end()).fold(0.0, f32::max)
+    }
+
+    pub fn height(&self, cast: &Cast, actor: usize) -> f32 {
+        cast.members[self.members[actor]].rig.height
+    }
+
+    /// Every actor's body along its schedule at `fps`.
+    pub fn bodies(&self, cast: &mut Cast, fps: f32) -> Result<Vec<Baked>> {
+        let mut out = Vec::with_capacity(self.schedules.len());
+        for (i, s) in self.schedules.iter().enumerate() {
+            let m = self.members[i];
+            cast.gaits(m).map_err(|e| Error::Input(format!("scene: actors[{i}].model: {e}")))?;
+            let member = &cast.members[m];
+            out.push(animate(&member.human, member.gaits.as_ref().expect("made above"), s, fps));
+        }
+        Ok(out)
+    }
+
+    /// The whole scene as glb: each actor's body animated, every prop.
+    pub fn glb(&self, cast: &mut Cast, fps: f32) -> Result<Vec<u8>> {
+        use crate::export::gltf::{write_scene_glb, SceneActor};
+        let motions = self.bodies(cast, fps)?;
+        let actors: Vec<SceneActor> = self
+            .scene
+            .actors
+            .iter()
+            .zip(&self.members)
+            .zip(&motions)
+            .map(|((a, &m), motion)| SceneActor { name: &a.name, rig: &cast.members[m].rig, motion })
+            .collect();
+        let meshes: Vec<_> =
+            self.scene.props.iter().zip(&self.props).flat_map(|(p, m)| super::props::meshes(p, m.as_ref())).collect();
+        Ok(write_scene_glb(&actors, &meshes))
+    }
+
+    /// The time–position report (CSV, `docs/scene.md`).
+    pub fn report(&self, step: f32) -> String {
+        super::report::csv(&self.schedules, step)
+    }
+
+    fn figures<'a>(&'a self, cast: &Cast) -> Vec<Figure<'a>> {
+        (0..self.schedules.len())
+            .map(|i| {
+                let h = self.height(cast, i);
+                Figure { schedule: &self.schedules[i], height: h, eye: EYE * h }
+            })
+            .collect()
+    }
+
+    /// A sight target: an actor's name, else a point `x,y,z`.
+    pub fn target(&self, s: &str) -> Result<(Option<usize>, Vec3)> {
+        if let Some(i) = self.schedules.iter().position(|x| x.actor == s) {
+            return Ok((Some(i), Vec3::ZERO));
+        }
+        let v: Vec<f32> = s
+            .split(',')
+            .map(|x| x.trim().parse::<f32>())
+            .collect::<std::result::Result<_, _>>()
+            .map_err(|_| Error::Input(format!("\"{s}\" is neither an actor nor x,y,z")))?;
+        if v.len() != 3 || !v.iter().all(|x| x.is_finite()) {
+            return Err(Error::Input(format!("\"{s}\": a point is x,y,z")));
+        }
+        Ok((None, Vec3::new(v[0], v[1], v[2])))
+    }
+
+    /// Line of sight from an actor's eyes to a target at time t.
+    pub fn sight(&self, cast: &Cast, from: usize, to: Option<usize>, point: Vec3, t: f32) -> Sight {
+        look(&self.figures(cast), &blocks(&self.scene, &self.props), from, to, point, t)
+    }
+
+    /// Sight lines `ACTOR:TARGET` every `step` seconds as CSV (t,from,to,visible,distance_m,blocked_by).
+    pub fn sight_csv(&self, cast: &Cast, pairs: &[String], step: f32) -> Result<String> {
+        let figures = self.figures(cast);
+        let blocks = blocks(&self.scene, &self.props);
+        let mut wanted = Vec::new();
+        for p in pairs {
+            let bad = |e: String| Error::Input(format!("line of sight \"{p}\": {e}"));
+            let (a, b) = p.split_once(':').ok_or_else(|| bad("write ACTOR:TARGET".into()))?;
+            let from =
+                self.schedules.iter().position(|s| s.actor == a).ok_or_else(|| bad(format!("no actor \"{a}\"")))?;
+            let (to, point) = self.target(b).map_err(|e| bad(e.to_string()))?;
+            wanted.push((a, b, from, to, point));
+        }
+        let mut out = String::from("t,from,to,visible,distance_m,blocked_by\n");
+        for k in 0..=((self.end() / step).ceil() as u64) {
+            let t = (k as f64 * step as f64) as f32;
+            for (a, b, from, to, point) in &wanted {
+                let s = look(&figures, &blocks, *from, *to, *point, t);
+                out.push_str(&format!(
+                    "{t:.3},{a},{b},{},{:.3},{}\n",
+                    s.visible,
+                    s.distance,
+                    s.blocked_by.unwrap_or_default()
+                ));
+            }
+        }
+        Ok(out)
+    }
+
+    /// Each actor's schedule as `actorkit scene check --json` prints it.
+    pub fn schedule_json(&self) -> Value {
+        let round = |v: f32| (v as f64 * 1000.0).round() / 1000.0;
+        let sc = &self.scene;
+        json!({
+            "fps": sc.fps,
+            "actors": self.schedules.iter().zip(&sc.actors).map(|(s, a)| {
+                let Some(path) = a.path.as_ref() else {
+                    let end = s.state(s.end());
+                    return json!({
+                        "name": s.actor,
+                        "input": a.input.as_ref().map(Vec::len).unwrap_or(0),
+                        "ends": {"at": [round(end.pos.x), round(end.pos.y)], "heading_deg": round(end.heading_deg), "time": round(s.end())},
+                    });
+                };
+                json!({
+                    "name": s.actor,
+                    "start": {"at": path[0].at, "heading_deg": round(s.start_heading)},
+                    "points": s.segments.iter().map(|g| json!({
+                        "entry": g.entry,
+                        "at": path[g.entry].at,
+                        "action": g.action.as_str(),
+                        "frame": round(g.end * sc.fps),
+                        "time": round(g.end),
+                        "speed_mps": round(g.speed),
+                        "gait": g.gait,
+                    })).collect::<Vec<_>>(),
+                    "warnings": s.warnings,
+                })
+            }).collect::<Vec<_>>(),
+        })
+    }
+}
