@@ -34,6 +34,25 @@ fn clamps_json(c: &[Clamp]) -> Value {
         .collect::<Vec<_>>())
 }
 
+mod stage;
+pub use stage::Stage;
+
+/// Per part, the column-major matrix that takes its bind-pose vertices to the pose.
+pub(crate) fn part_matrices(rig: &Rig, body: &Body, pose: &Pose) -> Vec<f32> {
+    let t = body.fk(pose);
+    let mut out = Vec::with_capacity(rig.parts.len() * 16);
+    for p in &rig.parts {
+        let m = match p.joint {
+            Some(j) => {
+                glam::Mat4::from_rotation_translation(t[j].rot, t[j].pos) * glam::Mat4::from_translation(-body.bind[j])
+            }
+            None => glam::Mat4::IDENTITY,
+        };
+        out.extend_from_slice(&m.to_cols_array());
+    }
+    out
+}
+
 /// The bundled default actor's file name (what a project file names when it uses it).
 pub const MANNEQUIN: &str = "mannequin.3ds";
 
@@ -90,21 +109,8 @@ impl Session {
         project::pose_from_json(&self.body, &parse(pose_json, "pose")?, "pose").map_err(err)
     }
 
-    /// Per part, the column-major matrix that takes its bind-pose vertices to the pose.
     fn matrices(&self, pose: &Pose) -> Vec<f32> {
-        let t = self.body.fk(pose);
-        let mut out = Vec::with_capacity(self.rig.parts.len() * 16);
-        for p in &self.rig.parts {
-            let m = match p.joint {
-                Some(j) => {
-                    glam::Mat4::from_rotation_translation(t[j].rot, t[j].pos)
-                        * glam::Mat4::from_translation(-self.body.bind[j])
-                }
-                None => glam::Mat4::IDENTITY,
-            };
-            out.extend_from_slice(&m.to_cols_array());
-        }
-        out
+        part_matrices(&self.rig, &self.body, pose)
     }
 
     fn rerig_with(&mut self, opts: RigOptions) -> Out<Vec<String>> {

@@ -56,12 +56,13 @@ impl Cast {
         Ok(self.members.len() - 1)
     }
 
-    fn gaits(&mut self, i: usize) -> Result<&Gaits> {
+    /// Member `i`'s body along a schedule at `fps` (its gaits made the first time).
+    pub fn animate(&mut self, i: usize, sched: &Schedule, fps: f32) -> Result<Baked> {
         let m = &mut self.members[i];
         if m.gaits.is_none() {
             m.gaits = Some(Gaits::new(&m.human)?);
         }
-        Ok(m.gaits.as_ref().expect("made above"))
+        Ok(animate(&m.human, m.gaits.as_ref().expect("made above"), sched, fps))
     }
 }
 
@@ -112,10 +113,10 @@ impl Stage {
     pub fn bodies(&self, cast: &mut Cast, fps: f32) -> Result<Vec<Baked>> {
         let mut out = Vec::with_capacity(self.schedules.len());
         for (i, s) in self.schedules.iter().enumerate() {
-            let m = self.members[i];
-            cast.gaits(m).map_err(|e| Error::Input(format!("scene: actors[{i}].model: {e}")))?;
-            let member = &cast.members[m];
-            out.push(animate(&member.human, member.gaits.as_ref().expect("made above"), s, fps));
+            out.push(
+                cast.animate(self.members[i], s, fps)
+                    .map_err(|e| Error::Input(format!("scene: actors[{i}].model: {e}")))?,
+            );
         }
         Ok(out)
     }

@@ -1,0 +1,246 @@
+//! Scenes for the studio: a [`Stage`] holds the model files the user gave, the rigs made from them
+//! (kept while paths are edited), the staged scene and every actor's body along its schedule.
+//! The scene itself is the core's JSON (docs/scene.md); the studio edits it and sets it again.
+
+use super::{err, part_matrices, Out, MANNEQUIN};
+use actorkit::motion::bake::Baked;
+use actorkit::pose::Body;
+use actorkit::scene::format::{self, Actor, Command};
+use actorkit::scene::schedule::schedule;
+use actorkit::scene::stage::{self, Cast};
+use actorkit::scene::{live, props};
+use actorkit::{import, Model};
+use serde_json::json;
+use wasm_bindgen::prelude::*;
+
+#[wasm_bindgen]
+pub struct Stage {
+    files: Vec<(String, Vec<u8>)>,
+    cast: Cast,
+    staged: Option<stage::Stage>,
+    bodies: Vec<Baked>,
+    /// Each actor's body made again as it is needed (one part list per cast member).
+    bodies_of: Vec<Body>,
+    prop_meshes: Vec<props::PropMesh>,
+}
+
+impl Stage {
+    fn staged(&self) -> Out<&stage::Stage> {
+        self.staged.as_ref().ok_or_else(|| err("no scene set"))
+    }
+
+    /// A model a scene names: a file the user gave (by its name, or the last part of its path),
+    /// else the bundled mannequin for "mannequin.3ds".
+    fn load(files: &[(String, Vec<u8>)], name: &str) -> Result<Model, String> {
+        let base = name.rsplit(['/', '\\']).next().unwrap_or(name);
+        let format = import::Format::from_file_name(base).ok_or_else(|| format!("{name}: unknown model format"))?;
+        let companion = |rel: &str| -> Option<Vec<u8>> {
+            let b = rel.rsplit(['/', '\\']).next().unwrap_or(rel);
+            files.iter().find(|(n, _)| n.eq_ignore_ascii_case(b)).map(|(_, x)| x.clone())
+        };
+        let bytes = match files.iter().find(|(n, _)| n.eq_ignore_ascii_case(base)) {
+            Some((_, b)) => b.clone(),
+            None if base.eq_ignore_ascii_case(MANNEQUIN) => actorkit::mannequin::tds_bytes(),
+            None => return Err(format!("{name} was not given: open it together with the scene")),
+        };
+        import::import(format, &bytes, &companion).map_err(|e| format!("{name}: {e}"))
+    }
+
+    fn member_of(&self, actor: usize) -> Out<usize> {
+        self.staged()?.members.get(actor).copied().ok_or_else(|| err(format!("no actor {actor}")))
+    }
+}
+
+#[wasm_bindgen]
+impl Stage {
+    #[wasm_bindgen(constructor)]
+    pub fn new() -> Stage {
+        Stage {
+            files: Vec::new(),
+            cast: Cast::default(),
+            staged: None,
+            bodies: Vec::new(),
+            bodies_of: Vec::new(),
+            prop_meshes: Vec::new(),
+        }
+    }
+
+    /// A model (or companion) file scenes may name.
+    pub fn add_file(&mut self, name: &str, bytes: &[u8]) {
+        self.files.retain(|(n, _)| !n.eq_ignore_ascii_case(name));
+        self.files.push((name.into(), bytes.to_vec()));
+        // A new file may replace a model already rigged under that name.
+        self.cast.members.retain(|m| !m.model.eq_ignore_ascii_case(name));
+    }
+
+    /// Sets the scene (its JSON text): validates, rigs what is new, schedules every actor, makes
+    /// the bodies. Returns the schedules as `actorkit scene check --json` prints them.
+    pub fn set_scene(&mut self, text: &str) -> Out<String> {
+        let sc = format::parse(text).map_err(err)?;
+        let files = &self.files;
+        let st = stage::stage(sc, &mut self.cast, &mut |name| Stage::load(files, name)).map_err(err)?;
+        let fps = st.scene.fps;
+        self.bodies = st.bodies(&mut self.cast, fps).map_err(err)?;
+        self.bodies_of = self.cast.members.iter().map(|m| m.human.body.clone()).collect();
+        self.prop_meshes =
+            st.scene.props.iter().zip(&st.props).flat_map(|(p, m)| props::meshes(p, m.as_ref())).collect();
+        let out = st.schedule_json().to_string();
+        self.staged = Some(st);
+        Ok(out)
+    }
+
+    #[wasm_bindgen(getter)]
+    pub fn end(&self) -> f32 {
+        self.staged.as_ref().map(|s| s.end()).unwrap_or(0.0)
+    }
+
+    /// Where an actor is at time t: `{x, y, z, heading_deg, speed_mps, action}`.
+    pub fn state(&self, actor: usize, t: f32) -> Out<String> {
+        let s = self.staged()?.schedules.get(actor).ok_or_else(|| err(format!("no actor {actor}")))?.state(t);
+        Ok(json!({"x": s.pos.x, "y": 0.0, "z": s.pos.y, "heading_deg": s.heading_deg, "speed_mps": s.speed, "action": s.action.as_str()}).to_string())
+    }
+
+    /// An actor's eye height (m).
+    pub fn eye_height(&self, actor: usize) -> Out<f32> {
+        Ok(stage::EYE * self.staged()?.height(&self.cast, actor))
+    }
+
+    // --- drawing ----------------------------------------------------------------------------
+
+    pub fn part_count(&self, actor: usize) -> Out<usize> {
+        Ok(self.cast.members[self.member_of(actor)?].rig.model.parts.len())
+    }
+    pub fn part_positions(&self, actor: usize, part: usize) -> Out<Vec<f32>> {
+        let m = &self.cast.members[self.member_of(actor)?].rig.model;
+        Ok(m.parts.get(part).map(|p| p.positions.iter().flat_map(|v| v.to_array()).collect()).unwrap_or_default())
+    }
+    pub fn part_triangles(&self, actor: usize, part: usize) -> Out<Vec<u32>> {
+        let m = &self.cast.members[self.member_of(actor)?].rig.model;
+        Ok(m.parts.get(part).map(|p| p.triangles.iter().flatten().copied().collect()).unwrap_or_default())
+    }
+    pub fn part_color(&self, actor: usize, part: usize) -> Out<Vec<f32>> {
+        let m = &self.cast.members[self.member_of(actor)?].rig.model;
+        Ok(m.parts.get(part).and_then(|p| p.color).map(|c| c.to_vec()).unwrap_or_default())
+    }
+
+    /// An actor's part matrices at time t (its body at the nearest scene frame).
+    pub fn matrices(&self, actor: usize, t: f32) -> Out<Vec<f32>> {
+        let m = self.member_of(actor)?;
+        let b = self.bodies.get(actor).ok_or_else(|| err(format!("no actor {actor}")))?;
+        let f = ((t.max(0.0) * b.fps).round() as usize).min(b.poses.len() - 1);
+        Ok(part_matrices(&self.cast.members[m].rig, &self.bodies_of[m], &b.poses[f]))
+    }
+
+    #[wasm_bindgen(getter)]
+    pub fn prop_count(&self) -> usize {
+        self.prop_meshes.len()
+    }
+    pub fn prop_name(&self, i: usize) -> String {
+        self.prop_meshes.get(i).map(|p| p.name.clone()).unwrap_or_default()
+    }
+    pub fn prop_positions(&self, i: usize) -> Vec<f32> {
+        self.prop_meshes.get(i).map(|p| p.positions.iter().flat_map(|v| v.to_array()).collect()).unwrap_or_default()
+    }
+    pub fn prop_triangles(&self, i: usize) -> Vec<u32> {
+        self.prop_meshes.get(i).map(|p| p.triangles.iter().flatten().copied().collect()).unwrap_or_default()
+    }
+
+    // --- reports and exports ----------------------------------------------------------------
+
+    /// The time–position CSV, byte for byte what `actorkit scene play --report` writes.
+    pub fn report(&self, step: f32) -> Out<String> {
+        if !(step.is_finite() && step > 0.0) {
+            return Err(err(format!("report step {step}: a positive number of seconds")));
+        }
+        Ok(self.staged()?.report(step))
+    }
+
+    /// Line of sight from an actor's eyes to an actor (by name) or a point `x,y,z` at time t:
+    /// `{visible, distance_m, blocked_by, from: [x,y,z], to: [x,y,z]}`.
+    pub fn sight(&self, from: usize, target: &str, t: f32) -> Out<String> {
+        let st = self.staged()?;
+        let (to, point) = st.target(target).map_err(err)?;
+        let s = st.sight(&self.cast, from, to, point, t);
+        let eye = |i: usize| {
+            let p = st.schedules[i].state(t).pos;
+            [p.x, stage::EYE * st.height(&self.cast, i), p.y]
+        };
+        let end = match to {
+            Some(i) => eye(i),
+            None => point.to_array(),
+        };
+        Ok(json!({"visible": s.visible, "distance_m": s.distance, "blocked_by": s.blocked_by, "from": eye(from), "to": end})
+            .to_string())
+    }
+
+    /// Sight lines `ACTOR:TARGET` every `step` s, the CSV `scene play --los` writes.
+    pub fn sight_csv(&self, pairs: Vec<String>, step: f32) -> Out<String> {
+        self.staged()?.sight_csv(&self.cast, &pairs, step).map_err(err)
+    }
+
+    /// The whole scene as glb (what `actorkit scene play --out` writes).
+    pub fn glb(&mut self) -> Out<Vec<u8>> {
+        let st = self.staged.as_ref().ok_or_else(|| err("no scene set"))?;
+        st.glb(&mut self.cast, st.scene.fps).map_err(err)
+    }
+
+    // --- live control -----------------------------------------------------------------------
+
+    /// Live control of one actor: its recorded commands `[{step, command}]` (120 steps/s) run from
+    /// `start` ([x, z]) facing `heading`, up to `seconds`. Returns the state at the end and the part
+    /// matrices of its body then: `{x, y, z, heading_deg, speed_mps, action, matrices: [...]}`.
+    pub fn live(&mut self, actor: usize, input_json: &str, seconds: f32) -> Out<String> {
+        let m = self.member_of(actor)?;
+        let st = self.staged()?;
+        let a = &st.scene.actors[actor];
+        let input: Vec<Command> = serde_json::from_str(input_json).map_err(|e| err(format!("live input: {e}")))?;
+        let leg = self.cast.members[m].human.leg_length;
+        let states =
+            live::run(&input, glam_vec2(0.0, 0.0), a.heading.unwrap_or(0.0), leg, actor, Some(seconds.max(0.0)))
+                .map_err(err)?;
+        let s = states.last().copied().ok_or_else(|| err("no live state"))?;
+        // The body: the same schedule a recorded input gives, animated up to now.
+        let rec = Actor { path: None, input: Some(input), ..a.clone() };
+        let mut sched = schedule(&rec, actor, st.scene.fps, leg).map_err(err)?;
+        sched.live = Some(states);
+        let fps = st.scene.fps;
+        let body = self.cast.animate(m, &sched, fps).map_err(err)?;
+        let pose = body.poses.last().ok_or_else(|| err("no live pose"))?;
+        let mats = part_matrices(&self.cast.members[m].rig, &self.bodies_of[m], pose);
+        Ok(json!({
+            "x": s.pos.x, "y": 0.0, "z": s.pos.y, "heading_deg": s.heading_deg, "speed_mps": s.speed,
+            "action": s.action.as_str(), "matrices": mats,
+        })
+        .to_string())
+    }
+}
+
+impl Default for Stage {
+    fn default() -> Stage {
+        Stage::new()
+    }
+}
+
+fn glam_vec2(x: f32, y: f32) -> actorkit::glam::Vec2 {
+    actorkit::glam::Vec2::new(x, y)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::Value;
+
+    const SCENE: &str = include_str!("../../../examples/reconstruction.json");
+
+    #[test]
+    fn example_scene_report_is_the_cli_s() {
+        let mut s = Stage::new();
+        let sched: Value = serde_json::from_str(&s.set_scene(SCENE).unwrap()).unwrap();
+        assert_eq!(sched["actors"].as_array().unwrap().len(), 2);
+        let csv = s.report(0.05).unwrap();
+        assert!(csv.starts_with("t,actor,x,y,z,heading_deg,speed_mps,action\n"));
+        assert_eq!(s.matrices(0, 1.0).unwrap().len(), s.part_count(0).unwrap() * 16);
+        let v: Value = serde_json::from_str(&s.sight(0, "B", 3.0).unwrap()).unwrap();
+        assert!(v["distance_m"].as_f64().unwrap() > 0.0);
+    }
+}
