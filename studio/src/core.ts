@@ -1,8 +1,8 @@
 // The core, built for the browser (crates/actorkit-wasm): every stage runs there; this file only
 // gives its JSON answers TypeScript shapes.
-import init, { Session } from '../pkg/actorkit_wasm.js';
+import init, { Session, Stage } from '../pkg/actorkit_wasm.js';
 
-export { Session };
+export { Session, Stage };
 
 export async function loadCore(): Promise<void> {
   await init();

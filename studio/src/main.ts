@@ -5,6 +5,7 @@ import { AXES, type Angles, type ClipInfo, type JointInfo, type ModelFiles, type
 import { History } from './history';
 import * as store from './store';
 import { View } from './view';
+import { EMPTY_SCENE, SceneMode, type SceneFile } from './scene';
 
 const $ = <T extends HTMLElement = HTMLElement>(id: string) => document.getElementById(id) as T;
 const MANNEQUIN = 'mannequin.3ds';
@@ -30,15 +31,44 @@ class App {
   private saveTimer = 0;
   private measureTimer = 0;
 
+  scenes: SceneMode;
+  mode: 'edit' | 'control' | 'scene' = 'edit';
+
   constructor() {
     this.view = new View($('viewport'));
     this.view.onPick = (j) => j >= 0 && this.select(j);
+    this.scenes = new SceneMode(this.view);
+    this.scenes.onToast = (t, info) => this.toast(t, info);
+  }
+
+  setMode(m: 'edit' | 'control' | 'scene'): void {
+    if (m !== 'edit' && !this.scenes.scene.actors.length) {
+      // A scene to start from: the actor being edited, standing at the origin.
+      this.scenes.set({ ...structuredClone(EMPTY_SCENE), actors: [{ name: 'A', model: this.session.file, path: [{ at: [0, 0] }, { at: [0, 0], action: 'stand', frames: 30 }] }] }, false);
+      if (this.model && this.model.name !== MANNEQUIN) this.model.files.forEach((f) => this.scenes.addFile(f.name, f.bytes));
+      this.scenes.set(this.scenes.scene, false);
+    }
+    this.mode = m;
+    document.body.dataset.mode = m;
+    $<HTMLSelectElement>('mode').value = m;
+    this.view.setEditorVisible(m === 'edit');
+    this.scenes.mode = m === 'control' ? 'control' : 'scene';
+    this.scenes.play(false);
+    if (m === 'control') this.scenes.startLive();
+    else this.scenes.stopLive();
+    if (m !== 'edit') {
+      this.scenes.rebuild();
+      this.scenes.frame();
+    } else this.view.frameAll();
+    this.renderHistory();
+    store.saveMode(m).catch(() => {});
   }
 
   // --- session --------------------------------------------------------------------------
 
   async boot(): Promise<void> {
     await loadCore();
+    this.scenes.init();
     let session: Session | null = null;
     try {
       const m = await store.loadModel();
@@ -64,6 +94,14 @@ class App {
     }
     this.ensureClip();
     this.setFrame(this.frame);
+    try {
+      await this.scenes.restore();
+      this.renderModelChoices();
+      const m = await store.loadMode();
+      if (m === 'scene' || m === 'control') this.setMode(m);
+    } catch (e) {
+      this.toast(`autosaved scene could not be restored: ${msg(e)}`);
+    }
   }
 
   /** Takes a new session (a model opened): fresh rig, fresh history. */
@@ -128,10 +166,12 @@ class App {
   }
 
   undo(): void {
+    if (this.mode !== 'edit') return this.scenes.undo(), this.renderHistory();
     const s = this.history.undo(this.snapshot());
     if (s) this.restore(s);
   }
   redo(): void {
+    if (this.mode !== 'edit') return this.scenes.redo(), this.renderHistory();
     const s = this.history.redo(this.snapshot());
     if (s) this.restore(s);
   }
@@ -285,10 +325,18 @@ class App {
     const files = await Promise.all([...list].map(async (f) => ({ name: f.name, bytes: new Uint8Array(await f.arrayBuffer()) })));
     document.body.dataset.busy = '1';
     try {
+      const jsons = files.filter((f) => isProject(f.name)).map((f) => ({ f, v: JSON.parse(new TextDecoder().decode(f.bytes)) }));
+      const sceneFile = jsons.find((j) => Array.isArray(j.v.actors));
+      if (sceneFile) return await this.openScene(sceneFile.v, files.filter((f) => f !== sceneFile.f));
       const modelFile = files.find((f) => isModel(f.name));
       const projectFile = files.find((f) => isProject(f.name) && !isModel(f.name));
       const projectText = projectFile && new TextDecoder().decode(projectFile.bytes);
-      if (modelFile) {
+      if (modelFile && this.mode !== 'edit') {
+        // In the scene modes a model becomes a choice for new actors.
+        files.forEach((f) => this.scenes.addFile(f.name, f.bytes));
+        this.renderModelChoices();
+        this.toast(`${modelFile.name}: ready for new actors (Add actor)`, true);
+      } else if (modelFile) {
         const m: ModelFiles = { name: modelFile.name, files: files.filter((f) => f !== projectFile) };
         const s = openModel(m);
         if (projectText) s.load_project(projectText);
@@ -321,6 +369,23 @@ class App {
     } finally {
       delete document.body.dataset.busy;
     }
+  }
+
+  /** A scene file (with the model files it names): the scene modes take it. */
+  async openScene(v: SceneFile, files: { name: string; bytes: Uint8Array }[]): Promise<void> {
+    files.forEach((f) => this.scenes.addFile(f.name, f.bytes));
+    this.scenes.history.clear();
+    if (this.scenes.set(v, false)) {
+      this.scenes.t = 0;
+      this.setMode(this.mode === 'edit' ? 'scene' : this.mode);
+      this.scenes.frame();
+      this.renderModelChoices();
+    }
+  }
+
+  renderModelChoices(): void {
+    const names = [MANNEQUIN, ...this.scenes.files.map((f) => f.name).filter((n) => isModel(n))];
+    $<HTMLSelectElement>('actor-model').replaceChildren(...[...new Set(names)].map((n) => new Option(n, n)));
   }
 
   async newSession(): Promise<void> {
@@ -535,8 +600,9 @@ class App {
   }
 
   renderHistory(): void {
-    $<HTMLButtonElement>('undo').disabled = !this.history.canUndo;
-    $<HTMLButtonElement>('redo').disabled = !this.history.canRedo;
+    const h = this.mode === 'edit' ? this.history : this.scenes.history;
+    $<HTMLButtonElement>('undo').disabled = !h.canUndo;
+    $<HTMLButtonElement>('redo').disabled = !h.canRedo;
   }
 
   renderAmplitudeChoices(): void {
@@ -624,7 +690,88 @@ function wire(): void {
   click('new', () => app.newSession());
   click('undo', () => app.undo());
   click('redo', () => app.redo());
-  click('export-glb', () => app.download(app.session.export_glb() as BlobPart, `${app.base()}.glb`, 'model/gltf-binary'));
+  click('export-glb', () => {
+    if (app.mode === 'edit') return app.download(app.session.export_glb() as BlobPart, `${app.base()}.glb`, 'model/gltf-binary');
+    try {
+      app.download(app.scenes.stage.glb() as BlobPart, 'scene.glb', 'model/gltf-binary');
+    } catch (e) {
+      app.toast(msg(e));
+    }
+  });
+  click('export-csv', () => {
+    try {
+      app.download(app.scenes.stage.report(0.05), 'scene.csv', 'text/csv');
+    } catch (e) {
+      app.toast(msg(e));
+    }
+  });
+  click('export-video', () => {
+    if (!app.scenes.scene.actors.length) return app.toast('add an actor first');
+    app.scenes.recordVideo((b, name) => app.download(b, name, 'video/webm'));
+  });
+  click('save-scene', () => app.download(JSON.stringify(app.scenes.scene, null, 2), 'scene.json', 'application/json'));
+  click('new-scene', () => {
+    app.scenes.stopLive();
+    app.scenes.set(structuredClone(EMPTY_SCENE));
+    app.renderHistory();
+  });
+  $<HTMLSelectElement>('mode').onchange = (e) => app.setMode((e.target as HTMLSelectElement).value as App['mode']);
+  const sc = app.scenes;
+  click('add-actor', () => sc.setTool('place-actor'));
+  click('remove-actor', () => {
+    if (!sc.scene.actors.length) return;
+    sc.edit((s) => s.actors.splice(sc.actor, 1));
+    app.renderHistory();
+  });
+  $<HTMLInputElement>('actor-name').onchange = (e) => {
+    const name = (e.target as HTMLInputElement).value.trim();
+    if (name) sc.edit((s) => (s.actors[sc.actor].name = name));
+  };
+  $<HTMLInputElement>('actor-heading').onchange = (e) => sc.edit((s) => (s.actors[sc.actor].heading = Number((e.target as HTMLInputElement).value) || 0));
+  click('add-point', () => sc.setTool(sc.tool === 'add-point' ? 'none' : 'add-point'));
+  click('delete-point', () => sc.deletePoint());
+  click('hold-point', () => sc.addHold());
+  click('measure', () => sc.setTool(sc.tool === 'measure' ? 'none' : 'measure'));
+  click('add-label', () => sc.setTool('label'));
+  click('add-camera', () => {
+    const p = app.view.camera.position;
+    const t = app.view.controls.target;
+    const r = (v: number) => Math.round(v * 100) / 100;
+    sc.edit((s) => s.cameras.push({ name: `camera ${s.cameras.length + 1}`, position: [r(p.x), r(p.y), r(p.z)], look_at: [r(t.x), r(t.y), r(t.z)], fov: Math.round(app.view.camera.fov) }));
+  });
+  click('add-prop', () => {
+    const t = app.view.controls.target;
+    sc.edit((s) => s.props.push({ name: `box ${s.props.length + 1}`, box: [1, 1, 1], position: [Math.round(t.x * 10) / 10, 0.5, Math.round(t.z * 10) / 10] }));
+    sc.prop = sc.scene.props.length - 1;
+    sc.rebuild();
+  });
+  $<HTMLInputElement>('prop-input').onchange = async (e) => {
+    const input = e.target as HTMLInputElement;
+    const files = await Promise.all([...(input.files ?? [])].map(async (f) => ({ name: f.name, bytes: new Uint8Array(await f.arrayBuffer()) })));
+    input.value = '';
+    const main = files.find((f) => isModel(f.name));
+    if (!main) return app.toast('no model file among them (3DS, OBJ, glTF, GLB)');
+    files.forEach((f) => sc.addFile(f.name, f.bytes));
+    const t = app.view.controls.target;
+    sc.edit((s) => s.props.push({ name: main.name.replace(/\.[^.]+$/, ''), file: main.name, position: [Math.round(t.x * 10) / 10, 0, Math.round(t.z * 10) / 10] }));
+  };
+  click('remove-prop', () => {
+    if (sc.prop < 0) return app.toast('select a prop first');
+    sc.edit((s) => s.props.splice(sc.prop, 1));
+    sc.prop = -1;
+    sc.rebuild();
+  });
+  click('record', () => sc.toggleRecord());
+  click('scene-play', () => sc.play());
+  $<HTMLInputElement>('scene-scrub').oninput = (e) => {
+    sc.t = Number((e.target as HTMLInputElement).value);
+    sc.show();
+  };
+  ['los-from', 'los-to'].forEach((id) => ($(id).onchange = () => (sc.renderPanels(), sc.show())));
+  $('view-select').onchange = () => sc.show();
+  window.addEventListener('keyup', (e) => {
+    if (app.mode === 'control' && sc.key(e, false)) e.preventDefault();
+  });
   click('export-bvh', () => app.download(app.session.export_bvh(app.clip), `${app.base()}-${app.current().name}.bvh`, 'text/plain'));
   click('export-project', () => app.download(JSON.stringify(JSON.parse(app.session.project()), null, 1), `${app.base()}.actorkit.json`, 'application/json'));
   click('help', () => ($('help-overlay').hidden = !$('help-overlay').hidden));
@@ -749,6 +896,15 @@ function wire(): void {
     if (typing || numberKey || (t.tagName === 'SELECT' && !e.ctrlKey)) return;
     const k = e.key;
     const ctrl = e.ctrlKey || e.metaKey;
+    if (app.mode === 'control' && !ctrl && sc.key(e, true)) return e.preventDefault();
+    if (app.mode !== 'edit' && !ctrl) {
+      if (k === ' ') sc.play();
+      else if (k === 'Escape') sc.setTool('none');
+      else if ((k === 'Delete' || k === 'Backspace') && app.mode === 'scene') sc.deletePoint();
+      else if (k === '?') $('help').click();
+      else return;
+      return e.preventDefault();
+    }
     if (ctrl && k.toLowerCase() === 'z') (e.shiftKey ? app.redo() : app.undo());
     else if (ctrl && k.toLowerCase() === 'y') app.redo();
     else if (ctrl && k.toLowerCase() === 'c') $('copy-pose').click();
@@ -775,6 +931,7 @@ app
   .boot()
   .then(() => {
     app.changed();
+    document.body.dataset.mode = app.mode;
     document.body.dataset.ready = '1';
   })
   .catch((e) => app.toast(`the core did not start: ${msg(e)}`));

@@ -40,3 +40,13 @@ export const saveState = (st: SavedState) => run('readwrite', (s) => s.put(st, '
 export const loadModel = () => run<ModelFiles | null>('readonly', (s) => s.get('model'));
 export const loadState = () => run<SavedState>('readonly', (s) => s.get('state'));
 export const clearAll = () => run('readwrite', (s) => s.clear());
+
+export interface SavedScene {
+  text: string;
+  files: { name: string; bytes: Uint8Array }[];
+  t: number;
+}
+export const saveScene = (s: SavedScene | null) => run('readwrite', (st) => st.put(s, 'scene'));
+export const loadScene = () => run<SavedScene | null>('readonly', (s) => s.get('scene'));
+export const saveMode = (m: string) => run('readwrite', (s) => s.put(m, 'mode'));
+export const loadMode = () => run<string>('readonly', (s) => s.get('mode'));

@@ -34,6 +34,8 @@ export class View {
   readonly controls: OrbitControls;
   private actor: Actor | null = null;
   private root = new THREE.Group();
+  /** What the scene modes draw (the editor's actor is hidden meanwhile). */
+  readonly sceneRoot = new THREE.Group();
   private selected = -1;
   private dirty = true;
   toggles: Toggles = { loops: false, joints: true, bones: true, frames: false, accessories: true, onion: false };
@@ -50,7 +52,8 @@ export class View {
     sun.position.set(2, 4, 3);
     this.scene.add(sun);
     const grid = new THREE.GridHelper(20, 20, 0x59606b, 0x3b4049);
-    this.scene.add(grid, this.root);
+    this.scene.add(grid, this.root, this.sceneRoot);
+    this.sceneRoot.visible = false;
     this.camera.position.set(2.2, 1.6, 3.2);
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
     this.controls.target.set(0, 0.9, 0);
@@ -82,7 +85,7 @@ export class View {
     let down: [number, number] | null = null;
     el.addEventListener('pointerdown', (e) => (down = [e.clientX, e.clientY]));
     el.addEventListener('pointerup', (e) => {
-      if (!down || Math.hypot(e.clientX - down[0], e.clientY - down[1]) > 4 || !this.actor) return;
+      if (!down || Math.hypot(e.clientX - down[0], e.clientY - down[1]) > 4 || !this.actor || !this.root.visible) return;
       down = null;
       const r = el.getBoundingClientRect();
       const ndc = new THREE.Vector2(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1);
@@ -271,6 +274,34 @@ export class View {
     this.controls.target.copy(c);
     this.controls.update();
     this.dirty = true;
+  }
+
+  /** Edit mode shows the editor's actor; the scene modes show the scene. */
+  setEditorVisible(on: boolean): void {
+    this.root.visible = on;
+    this.sceneRoot.visible = !on;
+    this.dirty = true;
+  }
+
+  invalidate(): void {
+    this.dirty = true;
+  }
+
+  /** Where a pointer event meets the ground (y = 0), if it does. */
+  groundAt(clientX: number, clientY: number): THREE.Vector3 | null {
+    const r = this.renderer.domElement.getBoundingClientRect();
+    const ndc = new THREE.Vector2(((clientX - r.left) / r.width) * 2 - 1, -((clientY - r.top) / r.height) * 2 + 1);
+    const ray = new THREE.Raycaster();
+    ray.setFromCamera(ndc, this.camera);
+    const hit = new THREE.Vector3();
+    return ray.ray.intersectPlane(new THREE.Plane(new THREE.Vector3(0, 1, 0), 0), hit) ? hit : null;
+  }
+
+  /** Screen position (client pixels) of a world point. */
+  toScreen(p: THREE.Vector3): [number, number] {
+    const r = this.renderer.domElement.getBoundingClientRect();
+    const v = p.clone().project(this.camera);
+    return [r.left + ((v.x + 1) / 2) * r.width, r.top + ((1 - v.y) / 2) * r.height];
   }
 
   get selectedJoint(): number {

@@ -184,6 +184,30 @@ impl Stage {
         st.glb(&mut self.cast, st.scene.fps).map_err(err)
     }
 
+    /// An actor's path on the ground as drawn: points (x, z) every 5 cm along the straight lines
+    /// and the rounded corners; empty for an actor driven by recorded input.
+    pub fn path_line(&self, actor: usize) -> Out<Vec<f32>> {
+        let s = self.staged()?.schedules.get(actor).ok_or_else(|| err(format!("no actor {actor}")))?;
+        if s.live.is_some() {
+            return Ok(Vec::new());
+        }
+        let n = ((s.path.length / 0.05).ceil() as usize).clamp(1, 200_000);
+        Ok((0..=n).flat_map(|k| s.path.at(s.path.length * k as f32 / n as f32).0.to_array()).collect())
+    }
+
+    /// Walk and run speed of an actor's live controller (m/s).
+    pub fn live_speeds(&self, actor: usize) -> Out<Vec<f32>> {
+        let m = self.member_of(actor)?;
+        Ok(live::speeds(self.cast.members[m].human.leg_length).to_vec())
+    }
+
+    /// The speeds a path segment can have for an actor: `{walk: [lo, hi], run: [lo, hi]}` (m/s).
+    pub fn speed_ranges(&self, actor: usize) -> Out<String> {
+        let m = self.member_of(actor)?;
+        let (w, r) = actorkit::scene::schedule::speed_ranges(self.cast.members[m].human.leg_length);
+        Ok(json!({"walk": w, "run": r}).to_string())
+    }
+
     // --- live control -----------------------------------------------------------------------
 
     /// Live control of one actor: its recorded commands `[{step, command}]` (120 steps/s) run from

@@ -44,6 +44,13 @@ fn parse(c: &str) -> Option<Cmd> {
     })
 }
 
+/// The speeds the controller walks and runs at (m/s) for legs `leg_length` long, at normal pace
+/// (speed-up / slow-down scale them by up to 1.4 / down to 0.5).
+pub fn speeds(leg_length: f32) -> [f32; 2] {
+    let scale = (leg_length / 0.9).sqrt();
+    [1.2 * scale, 3.2 * scale]
+}
+
 /// Runs a command stream for an actor whose legs are `leg_length` long, starting at `start`
 /// facing `heading` degrees, until `seconds` or one second after the last command. Returns the
 /// state at every step.
@@ -65,7 +72,7 @@ pub fn run(
         }
         cmds.push((c.step, cmd));
     }
-    let scale = (leg_length / 0.9).sqrt();
+    let [walk, run] = speeds(leg_length);
     let last = cmds.last().map(|c| c.0).unwrap_or(0);
     let steps = seconds.map(|s| (s * STEP_HZ).round() as u64).unwrap_or(last + STEP_HZ as u64);
     let dt = 1.0 / STEP_HZ;
@@ -92,8 +99,8 @@ pub fn run(
         }
         let target = match mode {
             _ if jump_left > 0 => 0.0,
-            Action::Walk => 1.2 * scale * pace,
-            Action::Run => 3.2 * scale * pace,
+            Action::Walk => walk * pace,
+            Action::Run => run * pace,
             _ => 0.0,
         };
         let dv = (target - speed).clamp(-3.0 * dt, 3.0 * dt);
