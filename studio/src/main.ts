@@ -713,6 +713,7 @@ function wire(): void {
   click('new-scene', () => {
     app.scenes.stopLive();
     app.scenes.set(structuredClone(EMPTY_SCENE));
+    app.scenes.frame();
     app.renderHistory();
   });
   $<HTMLSelectElement>('mode').onchange = (e) => app.setMode((e.target as HTMLSelectElement).value as App['mode']);

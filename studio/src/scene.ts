@@ -237,8 +237,9 @@ export class SceneMode {
     const box = new THREE.Box3();
     for (const a of this.scene.actors) for (const p of a.path ?? [{ at: [0, 0] as [number, number] }]) box.expandByPoint(new THREE.Vector3(p.at[0], 0, p.at[1]));
     for (const p of this.scene.props) box.expandByPoint(new THREE.Vector3(...p.position));
-    if (box.isEmpty()) box.set(new THREE.Vector3(-3, 0, -3), new THREE.Vector3(3, 0, 3));
     box.expandByScalar(1.5);
+    // At least the ten metres square round the origin: room to place the first points.
+    box.union(new THREE.Box3(new THREE.Vector3(-5, 0, -5), new THREE.Vector3(5, 0, 5)));
     const c = box.getCenter(new THREE.Vector3());
     const r = Math.max(3, box.getSize(new THREE.Vector3()).length() / 2);
     const cam = this.view.camera;

@@ -366,7 +366,8 @@ fn robot_expressive_walks_and_runs_a_scene_path() {
     let m = &v["measurements"];
     println!("RobotExpressive scene: {m}");
     assert_eq!(m["limit_violations"], 0, "{v}");
-    // Its 0.95 m feet: the stance holds within 2 cm (today 1.63 cm; the mannequin's under 1).
-    assert!(m["slip_cm"]["max"].as_f64().unwrap() < 2.0, "{v}");
+    // Its 0.95 m feet: the stance holds within 2.5 cm (today 2.29 cm, 1.63 before corners became
+    // S-curves that pass through their point exactly; the mannequin's under 1).
+    assert!(m["slip_cm"]["max"].as_f64().unwrap() < 2.5, "{v}");
     assert!(m["stances"].as_u64().unwrap() >= 6, "{v}");
 }

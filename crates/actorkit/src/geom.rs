@@ -212,3 +212,15 @@ pub fn box_mesh(min: Vec3, max: Vec3) -> (Vec<Vec3>, Vec<[u32; 3]>) {
     let faces = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
     ((0..8).map(corner).collect(), faces.iter().flat_map(|f| [[f[0], f[1], f[2]], [f[0], f[2], f[3]]]).collect())
 }
+
+// Trigonometry from `libm`, not the platform's: native and wasm32 builds then give the same bits,
+// so a scene's report is byte for byte the same from the CLI and from the studio.
+pub fn sin(x: f32) -> f32 {
+    libm::sinf(x)
+}
+pub fn cos(x: f32) -> f32 {
+    libm::cosf(x)
+}
+pub fn atan2(y: f32, x: f32) -> f32 {
+    libm::atan2f(y, x)
+}

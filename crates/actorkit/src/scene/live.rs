@@ -124,7 +124,7 @@ pub fn run(
         let d = speed * dt;
         travelled += d;
         let h = heading.to_radians();
-        pos += Vec2::new(d * h.sin(), d * h.cos());
+        pos += Vec2::new(d * crate::geom::sin(h), d * crate::geom::cos(h));
         jump_left = jump_left.saturating_sub(1);
     }
     Ok(out)

@@ -1,38 +1,62 @@
 //! A path through ground points: straight lines, and at each corner a smooth curve that still
-//! passes through the point — two circular arcs, from `V − r·d₁` to V and from V to `V + r·d₂`,
-//! each turning half the corner, tangent to the lines and to each other at V (the bisector). For
-//! a turn of φ their radius is `r / (2 sin(φ/4))`. Positions are parameterised by arc length.
+//! passes through the point: two cubic Bézier curves, from `V − r·d₁` (tangent to the first line)
+//! to V (heading along the bisector) and from V to `V + r·d₂` (tangent to the second line),
+//! mirror images of each other. A circle tangent to a line cannot meet that line again, so a
+//! curve that leaves the line and still reaches V swings out a little first (an S); its largest
+//! curvature for a corner of size r is `κ̂(φ)/r`, which `corner_for` inverts. Positions are
+//! parameterised by arc length.
 
+use crate::geom::{atan2, cos, sin};
 use glam::Vec2;
 
 #[derive(Debug, Clone, PartialEq)]
 enum Piece {
     Line(Vec2, Vec2),
-    /// From `start` heading `dir`, turning with signed `curvature` (1/m, left positive) over `length`.
-    Arc {
-        start: Vec2,
-        dir: Vec2,
-        curvature: f32,
-        length: f32,
-    },
+    /// A cubic Bézier curve by its four control points.
+    Curve([Vec2; 4]),
 }
+
+/// How far along its tangent each Bézier control point sits, as a share of the corner size: the
+/// value with the least peak curvature (0.4 for turns from 30° to 150°).
+const HANDLE: f32 = 0.4;
 
 impl Piece {
     fn at(&self, t: f32) -> Vec2 {
         match self {
             Piece::Line(a, b) => a.lerp(*b, t),
-            Piece::Arc { start, dir, curvature, length } => {
-                let u = t * length;
-                let left = Vec2::new(-dir.y, dir.x);
-                let a = curvature * u;
-                if curvature.abs() < 1e-9 {
-                    *start + *dir * u
-                } else {
-                    *start + *dir * (a.sin() / curvature) + left * ((1.0 - a.cos()) / curvature)
-                }
+            Piece::Curve([a, b, c, d]) => {
+                let u = 1.0 - t;
+                *a * (u * u * u) + *b * (3.0 * u * u * t) + *c * (3.0 * u * t * t) + *d * (t * t * t)
             }
         }
     }
+
+    /// The largest curvature (1/m), sampled.
+    fn max_curvature(&self) -> f32 {
+        let Piece::Curve([a, b, c, d]) = self else { return 0.0 };
+        (0..=64)
+            .map(|i| {
+                let t = i as f32 / 64.0;
+                let u = 1.0 - t;
+                let v = (*b - *a) * (3.0 * u * u) + (*c - *b) * (6.0 * u * t) + (*d - *c) * (3.0 * t * t);
+                let w = (*c - *b * 2.0 + *a) * (6.0 * u) + (*d - *c * 2.0 + *b) * (6.0 * t);
+                let n = v.length();
+                if n < 1e-9 {
+                    0.0
+                } else {
+                    v.perp_dot(w).abs() / (n * n * n)
+                }
+            })
+            .fold(0.0, f32::max)
+    }
+}
+
+/// The two curves of a corner at `v` of size `r`, coming in along `d1` and leaving along `d2`.
+fn corner(v: Vec2, d1: Vec2, d2: Vec2, r: f32) -> [Piece; 2] {
+    let phi = atan2(d1.perp_dot(d2), d1.dot(d2));
+    let mid = Vec2::new(cos(phi / 2.0), sin(phi / 2.0)).rotate(d1);
+    let (p, q, h) = (v - d1 * r, v + d2 * r, r * HANDLE);
+    [Piece::Curve([p, p + d1 * h, v - mid * h, v]), Piece::Curve([v, v + mid * h, q - d2 * h, q])]
 }
 
 /// Arc-length table of a piece: cumulative lengths at evenly spaced t.
@@ -72,14 +96,10 @@ impl Path {
             }
             if r[k] > 0.0 {
                 let d2 = (points[k + 1] - points[k]).normalize_or_zero();
-                let phi = d.perp_dot(d2).atan2(d.dot(d2)); // signed turn, left positive
-                let radius = r[k] / (2.0 * (phi.abs() / 4.0).sin());
-                let curvature = phi.signum() / radius;
-                let length = radius * phi.abs() / 2.0;
-                let mid = Vec2::from_angle(phi / 2.0).rotate(d);
-                pieces.push(Piece::Arc { start: points[k] - d * r[k], dir: d, curvature, length });
+                let [a, b] = corner(points[k], d, d2, r[k]);
+                pieces.push(a);
                 vertex_piece[k] = (pieces.len() - 1, 1.0);
-                pieces.push(Piece::Arc { start: points[k], dir: mid, curvature, length });
+                pieces.push(b);
                 cursor = points[k] + d2 * r[k];
             } else {
                 vertex_piece[k] = (pieces.len().saturating_sub(1), 1.0);
@@ -137,19 +157,18 @@ impl Path {
         (p, dir)
     }
 
-    /// The largest curvature on the path (1/m): the corners' arcs.
+    /// The largest curvature on the path (1/m): the corners' curves.
     pub fn max_curvature(&self) -> f32 {
-        self.pieces
-            .iter()
-            .map(|p| if let Piece::Arc { curvature, .. } = p { curvature.abs() } else { 0.0 })
-            .fold(0.0, f32::max)
+        self.pieces.iter().map(Piece::max_curvature).fold(0.0, f32::max)
     }
 }
 
 /// The corner size `r` (distance from the point to where the curve leaves the line) for which
-/// a turn of `phi` radians has curvature at most `k` (1/m).
+/// a turn of `phi` radians has curvature at most `k` (1/m): curvature scales as 1/r.
 pub fn corner_for(phi: f32, k: f32) -> f32 {
-    2.0 * (phi.abs() / 4.0).sin() / k.max(1e-9)
+    let d2 = Vec2::new(-sin(phi.abs()), cos(phi.abs()));
+    let unit = corner(Vec2::ZERO, Vec2::Y, d2, 1.0);
+    unit.iter().map(Piece::max_curvature).fold(0.0, f32::max) / k.max(1e-9)
 }
 
 #[cfg(test)]
@@ -166,10 +185,18 @@ mod tests {
         assert!(dir.distance(Vec2::new(1.0, 1.0).normalize()) < 0.02, "{dir}");
         assert!(p.at(0.5).0.distance(Vec2::new(0.0, 0.5)) < 1e-4, "straight before the corner");
         assert!((p.at(p.length).0 - pts[2]).length() < 1e-4);
-        // Passing through the corner point on arcs is a little longer than the lines.
-        assert!(p.length > 7.0 && p.length < 7.1, "{}", p.length);
-        // A right angle with r = 1: two 45° arcs of radius 1 / (2 sin 22.5°) = 1.307 m.
-        assert!((p.max_curvature() - 2.0 * (22.5f32).to_radians().sin()).abs() < 1e-5, "{}", p.max_curvature());
+        // Passing through the corner point is a little longer than the lines.
+        assert!(p.length > 7.0 && p.length < 7.2, "{}", p.length);
+        // No jumps: 1 cm of arc length never moves the point more than 1 cm.
+        let n = (p.length / 0.01) as usize;
+        for i in 1..=n {
+            let (a, b) = (p.at((i - 1) as f32 * 0.01).0, p.at(i as f32 * 0.01).0);
+            assert!(a.distance(b) <= 0.0101, "jump of {} at {} m", a.distance(b), i as f32 * 0.01);
+        }
+        // The corner size for a curvature limit gives that curvature.
+        let r = corner_for(std::f32::consts::FRAC_PI_2, 0.5);
+        let q = Path::new(&[Vec2::ZERO, Vec2::new(0.0, 20.0), Vec2::new(20.0, 20.0)], &[0.0, r, 0.0]);
+        assert!((q.max_curvature() - 0.5).abs() < 0.01, "{} at r = {r}", q.max_curvature());
     }
 
     #[test]

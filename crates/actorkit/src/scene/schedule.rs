@@ -64,7 +64,7 @@ pub struct State {
 
 /// Heading of a ground direction (x, z): 0 = +Z, counter-clockwise seen from above.
 pub fn heading_of(d: Vec2) -> f32 {
-    d.x.atan2(d.y).to_degrees()
+    crate::geom::atan2(d.x, d.y).to_degrees()
 }
 
 impl Schedule {
@@ -249,7 +249,7 @@ pub fn schedule(actor: &Actor, index: usize, fps: f32, leg_length: f32) -> Resul
             let rate = acts.iter().map(|&a| max_turn_rate(a)).fold(f32::INFINITY, f32::min);
             let (d1, d2) =
                 ((verts[v] - verts[v - 1]).normalize_or_zero(), (verts[v + 1] - verts[v]).normalize_or_zero());
-            let phi = d1.perp_dot(d2).atan2(d1.dot(d2));
+            let phi = crate::geom::atan2(d1.perp_dot(d2), d1.dot(d2));
             // Turning at `rate` while moving at v needs curvature v / rate at most.
             radius[v] = super::path::corner_for(phi, 0.9 * rate / v_in.max(v_out).max(1e-3)).max(0.1 * leg_length);
         }

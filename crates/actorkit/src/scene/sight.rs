@@ -38,7 +38,7 @@ pub fn blocks(scene: &Scene, models: &[Option<crate::Model>]) -> Vec<Block> {
 /// Where the segment a → b first enters the box, as a fraction of the way (slab method in the
 /// box's own frame); None if it misses.
 fn hit_block(a: Vec3, b: Vec3, k: &Block) -> Option<f32> {
-    let (s, c) = k.yaw.sin_cos();
+    let (s, c) = (crate::geom::sin(k.yaw), crate::geom::cos(k.yaw));
     // World → box frame: undo the yaw about Y.
     let local = |p: Vec3| {
         let d = p - k.centre;

@@ -1,0 +1,176 @@
+// Studio part 2 in headless Chromium: live control, the example reconstruction against the CLI,
+// path points placed by clicking, line of sight. Fails on any console error.
+import { mkdtempSync, readFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { afterAll, afterEach, beforeAll, describe, expect, it } from 'vitest';
+import validator from 'gltf-validator';
+import type { Page } from 'playwright-core';
+import { ROOT, cli, openStudio, ready, shot, type Studio } from './browser';
+
+let s: Studio;
+let page: Page;
+const EXAMPLE = join(ROOT, 'examples/reconstruction.json');
+
+beforeAll(async () => {
+  s = await openStudio();
+  page = s.page;
+});
+afterAll(async () => s?.stop());
+afterEach(() => {
+  const errors = s.errors.splice(0);
+  expect(errors, 'console errors').toEqual([]);
+});
+
+const position = async (): Promise<number[]> => JSON.parse((await page.getAttribute('[data-testid="actor-position"]', 'data-xyz')) || 'null');
+const heading = async () => Number(await page.getAttribute('[data-testid="actor-position"]', 'data-heading'));
+
+async function hold(keys: string[], ms: number): Promise<void> {
+  for (const k of keys) await page.keyboard.down(k);
+  await page.waitForTimeout(ms);
+  for (const k of [...keys].reverse()) await page.keyboard.up(k);
+}
+
+async function scrubTo(t: number): Promise<void> {
+  await page.fill('#scene-scrub', String(t));
+  await page.dispatchEvent('#scene-scrub', 'input');
+  await expect.poll(async () => Number(await page.textContent('[data-testid="clock"]'))).toBeCloseTo(t, 1);
+}
+
+async function download(testid: string): Promise<Buffer> {
+  const [d] = await Promise.all([page.waitForEvent('download', { timeout: 60_000 }), page.click(`[data-testid="${testid}"]`)]);
+  return readFileSync((await d.path())!);
+}
+
+describe('live control', () => {
+  it('walks with W at the walk speed, turns with A, runs with Shift, and a recording replays exactly', async () => {
+    await page.selectOption('[data-testid="mode"]', 'control');
+    await page.click('#viewport canvas', { position: { x: 5, y: 5 } }); // focus the page, not a control
+    const walk = Number(await page.getAttribute('#live-speeds', 'data-walk'));
+    expect(walk).toBeGreaterThan(1);
+    const p0 = await position();
+    expect(p0).toEqual([0, 0, 0]);
+    const t0 = Date.now();
+    await hold(['w'], 2000);
+    const held = (Date.now() - t0) / 1000;
+    await page.waitForTimeout(700); // the stop step
+    const p1 = await position();
+    const walked = Math.hypot(p1[0] - p0[0], p1[2] - p0[2]);
+    // Speed ramps up and down at the same rate, so the distance is the speed times the time held.
+    expect(walked).toBeGreaterThan(0.9 * walk * held);
+    expect(walked).toBeLessThan(1.1 * walk * held);
+    expect(Math.abs(p1[0])).toBeLessThan(0.01); // straight ahead: +Z
+    await shot(page, 'scene-01-walked');
+
+    const h0 = await heading();
+    await hold(['a'], 1000);
+    await page.waitForTimeout(200);
+    expect((await heading()) - h0).toBeGreaterThan(70); // 90°/s on the spot, to the left
+    expect((await heading()) - h0).toBeLessThan(110);
+
+    const p2 = await position();
+    await hold(['Shift', 'w'], 2000);
+    await page.waitForTimeout(1300);
+    const p3 = await position();
+    const ran = Math.hypot(p3[0] - p2[0], p3[2] - p2[2]);
+    expect(ran).toBeGreaterThan(1.5 * walked);
+    await shot(page, 'scene-02-ran');
+
+    await page.click('[data-testid="record"]');
+    await page.click('#viewport canvas', { position: { x: 5, y: 5 } });
+    await hold(['w'], 1200);
+    await hold(['w', 'd'], 600);
+    await page.waitForTimeout(1200);
+    await page.click('[data-testid="record"]');
+    const end = JSON.parse((await page.getAttribute('#live-note', 'data-end'))!);
+    expect(Math.hypot(end[0], end[2])).toBeGreaterThan(1);
+    await page.selectOption('[data-testid="mode"]', 'scene');
+    await scrubTo(Number(await page.getAttribute('#scene-scrub', 'max')));
+    const replay = await position();
+    expect(Math.hypot(replay[0] - end[0], replay[1] - end[1], replay[2] - end[2])).toBeLessThanOrEqual(1e-6);
+    await shot(page, 'scene-03-replayed');
+  });
+});
+
+describe('the example reconstruction', () => {
+  it('exports the CLI’s CSV byte for byte, and each actor reaches each point on schedule', async () => {
+    await page.setInputFiles('[data-testid="model-input"]', EXAMPLE);
+    await ready(page);
+    expect(await page.inputValue('[data-testid="mode"]')).toBe('scene');
+    const dir = mkdtempSync(join(tmpdir(), 'actorkit-studio-'));
+    await cli('scene', 'play', EXAMPLE, '--report', join(dir, 'r.csv'), '--los', 'A:B');
+    expect((await download('export-csv')).toString('utf8')).toBe(readFileSync(join(dir, 'r.csv'), 'utf8'));
+    const scene = JSON.parse(readFileSync(EXAMPLE, 'utf8'));
+    for (const [i, actor] of scene.actors.entries()) {
+      await page.click(`[data-testid="actor-${actor.name}"]`);
+      for (let k = 1; k < actor.path.length; k++) {
+        const t = Number(await page.textContent(`[data-testid="time-${k}"]`));
+        await scrubTo(t);
+        const p = await position();
+        const want = actor.path[k].at;
+        expect(Math.hypot(p[0] - want[0], p[2] - want[1]), `${actor.name} point ${k} at ${t} s`).toBeLessThan(0.01);
+      }
+      if (i === 0) await shot(page, 'scene-04-reconstruction');
+    }
+    // The scene glb passes the validator.
+    const glb = await download('export-glb');
+    const v = await validator.validateBytes(new Uint8Array(glb));
+    expect(v.issues.numErrors).toBe(0);
+    expect(v.issues.numWarnings).toBe(0);
+
+    // Line of sight A → B changes when the CLI says it does.
+    const los = readFileSync(join(dir, 'r.los.csv'), 'utf8').trim().split('\n').slice(1).map((r) => r.split(','));
+    const change = los.findIndex((r, i) => i > 0 && r[3] !== los[i - 1][3]);
+    expect(change).toBeGreaterThan(0);
+    await page.selectOption('#los-from', '0');
+    await page.selectOption('#los-to', 'B');
+    const first = `${los[change][3] === 'true' ? 'visible' : 'occluded'} at ${los[change][0]} s`;
+    expect((await page.textContent('[data-testid="los-changes"]'))!.split(' · ')[0]).toBe(first);
+    await scrubTo(Number(los[change - 1][0]));
+    expect(await page.getAttribute('[data-testid="los-state"]', 'data-visible')).toBe(los[change - 1][3]);
+    await scrubTo(Number(los[change][0]));
+    expect(await page.getAttribute('[data-testid="los-state"]', 'data-visible')).toBe(los[change][3]);
+    await page.selectOption('[data-testid="view"]', 'camera:0');
+    await shot(page, 'scene-05-line-of-sight-witness-1');
+    await page.selectOption('[data-testid="view"]', 'orbit');
+  });
+});
+
+describe('path points', () => {
+  it('places three points by clicking, a run segment is faster, the actor arrives on schedule', async () => {
+    await page.selectOption('[data-testid="mode"]', 'scene');
+    await page.click('#new-scene');
+    await page.click('[data-testid="add-actor"]');
+    const at: [number, number][] = [
+      [-2, -3],
+      [-2, 1],
+      [2, 4],
+    ];
+    for (const [x, z] of at) {
+      const [sx, sy] = await page.evaluate(([x, z]) => (window as any).studio.scenes.screenOf(x, z), [x, z]);
+      await page.mouse.click(sx, sy);
+    }
+    await page.keyboard.press('Escape');
+    const rows = await page.$$('[data-testid="point-table"] tr[data-entry]');
+    expect(rows.length).toBe(3);
+    await page.selectOption('[data-testid="action-2"]', 'run');
+    const walkSpeed = Number(await page.textContent('[data-testid="speed-1"]'));
+    const runSpeed = Number(await page.textContent('[data-testid="speed-2"]'));
+    expect(runSpeed).toBeGreaterThan(1.5 * walkSpeed);
+    for (const k of [1, 2]) {
+      await scrubTo(Number(await page.textContent(`[data-testid="time-${k}"]`)));
+      const p = await position();
+      expect(Math.hypot(p[0] - at[k][0], p[2] - at[k][1]), `point ${k} at ${p}`).toBeLessThan(0.02);
+    }
+    await shot(page, 'scene-06-three-points');
+    // Undo takes the run back.
+    await page.click('[data-testid="undo"]');
+    expect(await page.inputValue('[data-testid="action-2"]')).toBe('walk');
+    await page.click('[data-testid="redo"]');
+    expect(await page.inputValue('[data-testid="action-2"]')).toBe('run');
+    // A video of the view over the timeline, with the clock burned in.
+    const webm = await download('export-video');
+    expect(webm.length).toBeGreaterThan(1000);
+    expect(webm.subarray(0, 4).toString('hex')).toBe('1a45dfa3'); // EBML (WebM) header
+  });
+});
