@@ -71,6 +71,8 @@ pub struct Path {
     starts: Vec<f32>,
     /// Arc length of each vertex (the corner curves pass through them at their middle).
     pub vertex_at: Vec<f32>,
+    /// Peak curvature of the corner at each vertex (1/m; 0 at the ends and at sharp corners).
+    pub corner_curvature: Vec<f32>,
     pub length: f32,
 }
 
@@ -87,6 +89,7 @@ impl Path {
         }
         let mut pieces = Vec::new();
         let mut vertex_piece = vec![(0usize, 0.0f32); n];
+        let mut corner_curvature = vec![0f32; n];
         let mut cursor = points[0];
         for k in 1..n {
             let d = (points[k] - points[k - 1]).normalize_or_zero();
@@ -97,6 +100,7 @@ impl Path {
             if r[k] > 0.0 {
                 let d2 = (points[k + 1] - points[k]).normalize_or_zero();
                 let [a, b] = corner(points[k], d, d2, r[k]);
+                corner_curvature[k] = a.max_curvature().max(b.max_curvature());
                 pieces.push(a);
                 vertex_piece[k] = (pieces.len() - 1, 1.0);
                 pieces.push(b);
@@ -136,7 +140,7 @@ impl Path {
         };
         let vertex_at =
             (0..n).map(|k| if k == 0 { 0.0 } else { arc_of(vertex_piece[k].0, vertex_piece[k].1) }).collect();
-        Path { pieces, tables, starts, vertex_at, length: total }
+        Path { pieces, tables, starts, vertex_at, corner_curvature, length: total }
     }
 
     /// Position and unit direction at arc length `s` (clamped to the path).

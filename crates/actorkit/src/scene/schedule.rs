@@ -103,16 +103,27 @@ impl Schedule {
             (0..i)
                 .rev()
                 .find(|&k| !self.segments[k].action.in_place())
-                .map(|k| heading_of(self.path.at(self.segments[k].s1).1))
+                .map(|k| heading_of(self.path.at((self.segments[k].s1 - 1e-3).max(self.segments[k].s0)).1))
                 .unwrap_or(self.start_heading)
         };
         if t > seg.end {
             return hold(seg, heading_before(self.segments.len()));
         }
         if seg.action.in_place() {
+            // Stopped at a corner, the actor turns on the spot to face the way on, at the end of
+            // the hold (90°/s, eased), so it sets off already facing the next line.
+            let before = heading_before(i);
+            let after = self.segments[i + 1..]
+                .iter()
+                .find(|s| !s.action.in_place())
+                .map(|s| heading_of(self.path.at(s.s0 + 1e-3).1))
+                .unwrap_or(before);
+            let turn = (after - before + 180.0).rem_euclid(360.0) - 180.0;
+            let time = (turn.abs() / 90.0).min(seg.end - seg.start);
+            let u = if time > 0.0 { ((t - (seg.end - time)) / time).clamp(0.0, 1.0) } else { 0.0 };
             return State {
                 pos: self.path.at(seg.s0).0,
-                heading_deg: heading_before(i),
+                heading_deg: before + turn * u * u * (3.0 - 2.0 * u),
                 speed: 0.0,
                 action: seg.action,
                 travelled: seg.s0,
@@ -246,6 +257,11 @@ pub fn schedule(actor: &Actor, index: usize, fps: f32, leg_length: f32) -> Resul
                 .filter(|s| !s.action.in_place() && vertex_of_entry[s.entry] == v + 1)
                 .map(|s| s.speed)
                 .fold(0.0, f32::max);
+            // Where the actor stops (marks time or stands at the point) it turns on the spot.
+            if segments.iter().any(|s| s.action.in_place() && vertex_of_entry[s.entry] == v) {
+                radius[v] = 0.0;
+                continue;
+            }
             let rate = acts.iter().map(|&a| max_turn_rate(a)).fold(f32::INFINITY, f32::min);
             let (d1, d2) =
                 ((verts[v] - verts[v - 1]).normalize_or_zero(), (verts[v + 1] - verts[v]).normalize_or_zero());
@@ -304,14 +320,23 @@ pub fn schedule(actor: &Actor, index: usize, fps: f32, leg_length: f32) -> Resul
             _ => {}
         }
     }
-    // Report corners the gait cannot turn smoothly (the radius was capped by short segments).
-    let kmax = geo.max_curvature();
-    let vmax = segments.iter().map(|s| s.speed).fold(0.0, f32::max);
-    if kmax * vmax > max_turn_rate(Action::Walk) * 1.001 {
-        warnings.push(format!(
-            "scene: actors[{index}]: a corner is tighter than the gait can turn smoothly ({:.0}°/s)",
-            (kmax * vmax).to_degrees()
-        ));
+    // Report corners the gait cannot turn smoothly (the radius was capped by short segments):
+    // each corner's curvature at the faster of the speeds into and out of it.
+    for v in 1..verts.len().saturating_sub(1) {
+        let speed = segments
+            .iter()
+            .filter(|s| !s.action.in_place() && (vertex_of_entry[s.entry] == v || vertex_of_entry[s.entry] == v + 1))
+            .map(|s| s.speed)
+            .fold(0.0, f32::max);
+        let rate = geo.corner_curvature[v] * speed;
+        if rate > max_turn_rate(Action::Walk) * 1.001 {
+            warnings.push(format!(
+                "scene: actors[{index}]: the corner at ({:.2}, {:.2}) is tighter than the gait can turn smoothly ({:.0}°/s)",
+                verts[v].x,
+                verts[v].y,
+                rate.to_degrees()
+            ));
+        }
     }
     let first_dir = geo.at(0.0).1;
     let start_heading = actor.heading.unwrap_or_else(|| heading_of(first_dir));
