@@ -3,6 +3,7 @@
 // (docs/scene.md); the core's Stage schedules, animates, reports and exports it; this file edits
 // the JSON and draws what the Stage answers.
 import * as THREE from 'three';
+import { TransformControls } from 'three/addons/controls/TransformControls.js';
 import { Stage } from './core';
 import { History } from './history';
 import * as store from './store';
@@ -22,6 +23,7 @@ export interface SceneActor {
   heading?: number;
   path?: PathPoint[];
   input?: { step: number; command: string }[];
+  start?: [number, number];
 }
 export interface SceneProp {
   name: string;
@@ -92,10 +94,26 @@ export class SceneMode {
   private sightLine: THREE.Line | null = null;
   private saveTimer = 0;
   private frameReq = 0;
+  /** The move gizmo of the selected prop, on a stand-in object at the prop's position. */
+  private gizmo: TransformControls;
+  private gizmoTarget = new THREE.Object3D();
   onToast: (text: string, info?: boolean) => void = () => {};
 
   constructor(private readonly view: View) {
     view.sceneRoot.add(this.overlay);
+    this.gizmo = new TransformControls(view.camera, view.renderer.domElement);
+    this.gizmo.showY = false;
+    this.gizmo.addEventListener('change', () => view.invalidate());
+    this.gizmo.addEventListener('dragging-changed', (e) => {
+      view.controls.enabled = !e.value;
+      if (!e.value && this.prop >= 0) {
+        const p = this.gizmoTarget.position;
+        this.edit((sc) => {
+          const q = sc.props[this.prop];
+          q.position = [round(p.x, 3), q.position[1], round(p.z, 3)];
+        });
+      }
+    });
     this.listen();
   }
 
@@ -199,6 +217,12 @@ export class SceneMode {
       const mesh = new THREE.Mesh(g, new THREE.MeshStandardMaterial({ color: name === sel || name.startsWith(`${sel}_`) ? 0xa08050 : 0x8a8f98, roughness: 0.9, transparent: true, opacity: 0.9 }));
       root.add(mesh);
     }
+    const sel = this.scene.props[this.prop];
+    if (sel && this.mode === 'scene') {
+      this.gizmoTarget.position.set(...sel.position);
+      root.add(this.gizmoTarget, this.gizmo.getHelper());
+      this.gizmo.attach(this.gizmoTarget);
+    } else this.gizmo.detach();
     // Paths, rounded as the core rounds them, and the points.
     this.scene.actors.forEach((actor, a) => {
       const line = this.stage.path_line(a);
@@ -495,9 +519,12 @@ export class SceneMode {
       tr.append(td(String(k)), td(`${round(p.at[0])}, ${round(p.at[1])}`), td(action), td(timing), td(s ? s.time.toFixed(3) : ''), td(s ? s.speed_mps.toFixed(2) : ''), gait);
       tr.children[4].setAttribute('data-testid', `time-${k}`);
       tr.children[5].setAttribute('data-testid', `speed-${k}`);
+      for (const w of (sched?.warnings ?? []).filter((w) => w.includes(`path[${k}]`))) {
+        tr.children[1].appendChild(Object.assign(document.createElement('div'), { className: 'warn', textContent: w.replace(/^scene: actors\[\d+\]\.path\[\d+\][.\w]*: /, '') }));
+      }
       return tr;
     });
-    const warn = (sched?.warnings ?? []).map((w) => {
+    const warn = (sched?.warnings ?? []).filter((w) => !/path\[\d+\]/.test(w)).map((w) => {
       const tr = document.createElement('tr');
       tr.innerHTML = `<td colspan="7" class="warn"></td>`;
       tr.firstElementChild!.textContent = w;
@@ -606,7 +633,7 @@ export class SceneMode {
     const el = this.view.renderer.domElement;
     let down: { x: number; y: number; drag: [number, number] | null } | null = null;
     el.addEventListener('pointerdown', (e) => {
-      if (this.mode !== 'scene' || e.button !== 0) return;
+      if (this.mode !== 'scene' || e.button !== 0 || this.gizmo.axis !== null) return;
       const hit = this.pickPoint(e.clientX, e.clientY);
       down = { x: e.clientX, y: e.clientY, drag: hit };
       if (hit) {
@@ -788,6 +815,8 @@ export class SceneMode {
     this.t = Math.min(seconds, this.stage.end);
     this.scene.actors.forEach((_, a) => a !== l.actor && place(this.groups[a], this.stage.matrices(a, this.t)));
     this.renderClock();
+    $('scene-clock').textContent = seconds.toFixed(2);
+    $('scene-frame').textContent = String(Math.round(seconds * this.scene.fps));
     this.view.invalidate();
   }
 
@@ -858,10 +887,12 @@ export class SceneMode {
     }
     const { actor, commands } = this.live;
     const end = this.live.last;
+    const start = [...this.stage.live_start(actor)] as [number, number];
     const ok = this.edit((s) => {
       const a = s.actors[actor];
       delete a.path;
       a.input = commands.length ? commands : [{ step: 0, command: 'stop' }];
+      a.start = start;
     });
     $('record').textContent = 'Record';
     $('live-note').textContent = ok ? `recorded ${commands.length} commands; they replay in Scene mode${end ? ` (ended at ${fmt(end)})` : ''}` : '';

@@ -174,3 +174,30 @@ describe('path points', () => {
     expect(webm.subarray(0, 4).toString('hex')).toBe('1a45dfa3'); // EBML (WebM) header
   });
 });
+
+describe('scene edits', () => {
+  it('adds a box prop, moves it, and the scene comes back after a reload', async () => {
+    await page.selectOption('[data-testid="mode"]', 'scene');
+    const props = () => page.$$eval('#prop-list li', (ls) => ls.length);
+    const before = await props();
+    await page.click('[data-testid="add-prop"]');
+    expect(await props()).toBe(before + 1);
+    const x = page.locator('#prop-edit input').first();
+    await x.fill('2.5');
+    await x.press('Enter');
+    await expect.poll(() => page.evaluate(() => (window as any).studio.scenes.scene.props.at(-1).position[0])).toBe(2.5);
+    await page.fill('#label-text', 'gate');
+    await page.click('[data-testid="add-label"]');
+    const [sx, sy] = await page.evaluate(() => (window as any).studio.scenes.screenOf(1, 1));
+    await page.mouse.click(sx, sy);
+    await expect.poll(() => page.evaluate(() => (window as any).studio.scenes.scene.labels.map((l: any) => l.text))).toContain('gate');
+    const scene = await page.evaluate(() => JSON.stringify((window as any).studio.scenes.scene));
+    await page.waitForTimeout(400); // the autosave
+    await page.reload();
+    await ready(page);
+    expect(await page.inputValue('[data-testid="mode"]')).toBe('scene');
+    expect(await page.evaluate(() => JSON.stringify((window as any).studio.scenes.scene))).toBe(scene);
+    expect(await page.inputValue('[data-testid="action-2"]')).toBe('run');
+    await shot(page, 'scene-07-reloaded');
+  });
+});

@@ -195,6 +195,13 @@ impl Stage {
         Ok((0..=n).flat_map(|k| s.path.at(s.path.length * k as f32 / n as f32).0.to_array()).collect())
     }
 
+    /// Where live control of an actor begins: its recorded input's start, else its path's first
+    /// point ([x, z]); a recording keeps it as the actor's `start`.
+    pub fn live_start(&self, actor: usize) -> Out<Vec<f32>> {
+        let a = self.staged()?.scene.actors.get(actor).ok_or_else(|| err(format!("no actor {actor}")))?;
+        Ok(a.start.or_else(|| a.path.as_ref().and_then(|p| p.first()).map(|p| p.at)).unwrap_or([0.0, 0.0]).to_vec())
+    }
+
     /// Walk and run speed of an actor's live controller (m/s).
     pub fn live_speeds(&self, actor: usize) -> Out<Vec<f32>> {
         let m = self.member_of(actor)?;
@@ -219,12 +226,19 @@ impl Stage {
         let a = &st.scene.actors[actor];
         let input: Vec<Command> = serde_json::from_str(input_json).map_err(|e| err(format!("live input: {e}")))?;
         let leg = self.cast.members[m].human.leg_length;
-        let states =
-            live::run(&input, glam_vec2(0.0, 0.0), a.heading.unwrap_or(0.0), leg, actor, Some(seconds.max(0.0)))
-                .map_err(err)?;
+        let start = self.live_start(actor)?;
+        let states = live::run(
+            &input,
+            glam_vec2(start[0], start[1]),
+            a.heading.unwrap_or(0.0),
+            leg,
+            actor,
+            Some(seconds.max(0.0)),
+        )
+        .map_err(err)?;
         let s = states.last().copied().ok_or_else(|| err("no live state"))?;
         // The body: the same schedule a recorded input gives, animated up to now.
-        let rec = Actor { path: None, input: Some(input), ..a.clone() };
+        let rec = Actor { path: None, input: Some(input), start: Some([start[0], start[1]]), ..a.clone() };
         let mut sched = schedule(&rec, actor, st.scene.fps, leg).map_err(err)?;
         sched.live = Some(states);
         let fps = st.scene.fps;

@@ -51,6 +51,9 @@ pub struct Actor {
     /// A recorded command stream (from the studio's live control): replayed exactly.
     #[serde(default)]
     pub input: Option<Vec<Command>>,
+    /// Where an actor with recorded input starts, on the ground [x, z] (default the origin).
+    #[serde(default)]
+    pub start: Option<[f32; 2]>,
 }
 
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -198,6 +201,15 @@ fn validate(s: &Scene) -> crate::Result<()> {
             (Some(_), Some(_)) => return Err(bad(f("path"), "an actor has either a path or an input, not both")),
             (None, None) => return Err(bad(f("path"), "an actor needs a path (or a recorded input)")),
             _ => {}
+        }
+        if a.start.is_some() && a.input.is_none() {
+            return Err(bad(
+                f("start"),
+                "only an actor with recorded input has a start (a path starts at its first point)",
+            ));
+        }
+        if a.start.is_some_and(|s| !s.iter().all(|v| v.is_finite())) {
+            return Err(bad(f("start"), "coordinates must be finite numbers"));
         }
         if let Some(p) = &a.path {
             if p.len() < 2 {

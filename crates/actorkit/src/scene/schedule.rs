@@ -154,11 +154,12 @@ fn duration(pt: &super::format::PathPoint, length: f32, prev_time: f32, fps: f32
 /// Schedules an actor (scene entry `index`) whose legs are `leg_length` long.
 pub fn schedule(actor: &Actor, index: usize, fps: f32, leg_length: f32) -> Result<Schedule> {
     let Some(path) = actor.path.as_ref() else {
-        // Recorded input: replay it through the live controller from the origin.
+        // Recorded input: replay it through the live controller from its start.
         let input = actor.input.as_deref().unwrap_or(&[]);
         let heading = actor.heading.unwrap_or(0.0);
-        let states = super::live::run(input, Vec2::ZERO, heading, leg_length, index, None)?;
-        let path = Path::new(&[Vec2::ZERO], &[0.0]);
+        let start = actor.start.map(Vec2::from).unwrap_or(Vec2::ZERO);
+        let states = super::live::run(input, start, heading, leg_length, index, None)?;
+        let path = Path::new(&[start], &[0.0]);
         return Ok(Schedule {
             actor: actor.name.clone(),
             path,
@@ -399,5 +400,22 @@ mod tests {
         assert!(e.contains("stays in place"), "{e}");
         let s = scene(r#"[{"at": [0, 0]}, {"at": [0, 10], "action": "run", "speed": 2.0}]"#).unwrap();
         assert!(s.segments[0].gait.starts_with("walk:") && s.warnings[0].contains("blends"), "{:?}", s.segments[0]);
+    }
+
+    #[test]
+    fn recorded_input_starts_where_it_says() {
+        let s = parse(
+            r#"{"version": 1, "actors": [{"name": "A", "model": "m.3ds", "start": [2, 3], "heading": 90,
+            "input": [{"step": 0, "command": "walk"}, {"step": 240, "command": "stop"}]}]}"#,
+        )
+        .unwrap();
+        let sc = schedule(&s.actors[0], 0, s.fps, 0.9).unwrap();
+        assert_eq!(sc.state(0.0).pos, Vec2::new(2.0, 3.0));
+        // Heading 90° walks towards +X: two seconds at 1.2 m/s (ramps cancel) then the stop step.
+        let end = sc.state(sc.end()).pos;
+        assert!((end.x - 2.0 - 2.4).abs() < 0.02 && (end.y - 3.0).abs() < 1e-3, "{end}");
+        let bad = parse(r#"{"version": 1, "actors": [{"name": "A", "model": "m.3ds", "start": [0, 0],
+            "path": [{"at": [0, 0]}, {"at": [0, 1], "action": "walk", "speed": 1}]}]}"#);
+        assert!(bad.unwrap_err().to_string().contains("actors[0].start"));
     }
 }
