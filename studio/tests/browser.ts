@@ -5,6 +5,7 @@ import { mkdirSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium, type Browser, type BrowserContext, type Page } from 'playwright-core';
+import { afterAll, afterEach, beforeAll, expect } from 'vitest';
 
 export const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
 export const BIN = join(ROOT, 'target/release/actorkit');
@@ -79,4 +80,20 @@ export async function cli(...args: string[]): Promise<string> {
   const code: number = await new Promise((ok) => p.on('exit', ok));
   if (code !== 0) throw new Error(`actorkit ${args.join(' ')}: ${err}`);
   return out;
+}
+
+/** One studio for a test file: opened before its tests, closed after, and every test fails on a
+ * console error it caused. Read `.page` inside the tests. */
+export function useStudio(): { page: Page; studio: Studio } {
+  const box = {} as { page: Page; studio: Studio };
+  beforeAll(async () => {
+    box.studio = await openStudio();
+    box.page = box.studio.page;
+  });
+  afterAll(async () => box.studio?.stop());
+  afterEach(() => {
+    const errors = box.studio.errors.splice(0);
+    expect(errors, 'console errors').toEqual([]);
+  });
+  return box;
 }

@@ -3,23 +3,17 @@
 import { mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { afterAll, afterEach, beforeAll, describe, expect, it } from 'vitest';
+import { beforeEach, describe, expect, it } from 'vitest';
 import validator from 'gltf-validator';
 import type { Page } from 'playwright-core';
-import { ROOT, cli, openStudio, ready, shot, type Studio } from './browser';
+import { ROOT, cli, ready, shot, useStudio } from './browser';
 
-let s: Studio;
+const box = useStudio();
 let page: Page;
 const EXAMPLE = join(ROOT, 'examples/reconstruction.json');
 
-beforeAll(async () => {
-  s = await openStudio();
-  page = s.page;
-});
-afterAll(async () => s?.stop());
-afterEach(() => {
-  const errors = s.errors.splice(0);
-  expect(errors, 'console errors').toEqual([]);
+beforeEach(() => {
+  page = box.page;
 });
 
 const position = async (): Promise<number[]> => JSON.parse((await page.getAttribute('[data-testid="actor-position"]', 'data-xyz')) || 'null');

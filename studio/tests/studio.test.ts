@@ -2,22 +2,16 @@
 // data-testid controls. Every test also fails on any console error.
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { afterAll, afterEach, beforeAll, describe, expect, it } from 'vitest';
+import { beforeEach, describe, expect, it } from 'vitest';
 import validator from 'gltf-validator';
 import type { Page } from 'playwright-core';
-import { ASSETS, ROOT, cli, openStudio, ready, shot, type Studio } from './browser';
+import { ASSETS, ROOT, cli, ready, shot, useStudio } from './browser';
 
-let s: Studio;
+const box = useStudio();
 let page: Page;
 
-beforeAll(async () => {
-  s = await openStudio();
-  page = s.page;
-});
-afterAll(async () => s?.stop());
-afterEach(() => {
-  const errors = s.errors.splice(0);
-  expect(errors, 'console errors').toEqual([]);
+beforeEach(() => {
+  page = box.page;
 });
 
 /** An asset from ../shared/assets: required under CI, a printed skip elsewhere. */
