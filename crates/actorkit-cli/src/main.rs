@@ -281,8 +281,8 @@ fn run(cli: Cli) -> Result<(), String> {
                 Ok(())
             }
             SceneCommand::Play { scene, fps, report, report_step, los, out } => {
-                if !(report_step.is_finite() && report_step > 0.0) {
-                    return Err(format!("--report-step must be a positive number of seconds, not {report_step}"));
+                if !(report_step.is_finite() && report_step >= 0.001) {
+                    return Err(format!("--report-step must be at least 0.001 seconds, not {report_step}"));
                 }
                 if let Some(f) = fps {
                     if !(f.is_finite() && f > 0.0) {

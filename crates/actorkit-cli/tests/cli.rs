@@ -227,3 +227,24 @@ fn another_limit_profile_is_used() {
     assert_eq!(knee["limits"]["bend"], serde_json::json!([0.0, 90.0]));
     let _ = Path::new("");
 }
+
+#[test]
+fn lengths_past_an_hour_are_refused_before_anything_is_made() {
+    let d = std::env::temp_dir().join(format!("actorkit-long-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    let out = d.join("x.glb");
+    let model = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/mannequin.3ds");
+    for (flag, v) in [("--seconds", "1e9"), ("--fps", "1e9")] {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_actorkit"))
+            .args(["animate"])
+            .arg(&model)
+            .args(["--motion", "walk", flag, v, "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{flag} {v}: {err}");
+        assert!(err.contains("the most is 108000"), "{err}");
+        assert!(!out.exists());
+    }
+}

@@ -143,6 +143,19 @@ fn bad_scenes_name_the_field() {
     let full = scene_with(GOOD);
     expect_bad("truncated", &full[..full.len() / 2], &["scene:", "EOF"]);
     expect_bad("too-fast", &scene_with(&GOOD.replace("120", "12")), &["actors[0].path[1]", "m/s", "walking goes"]);
+    // Lengths from the file are checked before anything is made for them.
+    expect_bad(
+        "a-year-long",
+        &scene_with(
+            r#"{"name": "A", "model": "mannequin.3ds", "path": [{"at": [0, 0]}, {"at": [0, 0], "action": "stand", "arrive": 3e7}]}"#,
+        ),
+        &["actors[0].path", "the most is 3600 s"],
+    );
+    expect_bad(
+        "far-step",
+        &scene_with(r#"{"name": "A", "model": "mannequin.3ds", "input": [{"step": 100000000000, "command": "walk"}]}"#),
+        &["actors[0].input[0].step", "past an hour"],
+    );
     expect_bad(
         "two-timings",
         &scene_with(&GOOD.replace("\"frames\": 120", "\"frames\": 120, \"speed\": 1")),

@@ -53,6 +53,14 @@ pub(crate) fn part_matrices(rig: &Rig, body: &Body, pose: &Pose) -> Vec<f32> {
     out
 }
 
+/// An error for a frame past the longest motion the core makes.
+fn within(frame: u32) -> Out<()> {
+    if frame > actorkit::clip::MAX_FRAMES {
+        return Err(err(format!("frame {frame} is past the longest motion ({} frames)", actorkit::clip::MAX_FRAMES)));
+    }
+    Ok(())
+}
+
 /// The bundled default actor's file name (what a project file names when it uses it).
 pub const MANNEQUIN: &str = "mannequin.3ds";
 
@@ -375,6 +383,7 @@ impl Session {
 
     /// Sets (or replaces) the key at `frame`; returns the clamps it made (JSON).
     pub fn set_key(&mut self, i: usize, frame: u32, pose_json: &str) -> Out<String> {
+        within(frame)?;
         let p = self.pose(pose_json)?;
         let c = self.clip(i)?;
         let contact = c.key_at(frame).map(|k| c.keys[k].contact).unwrap_or_else(|| c.contact(frame as f32));
@@ -390,6 +399,7 @@ impl Session {
     }
 
     pub fn move_key(&mut self, i: usize, from: u32, to: u32) -> Out<()> {
+        within(to)?;
         let c = edit::move_key(self.clip(i)?, from, to).map_err(err)?;
         self.put(i, c);
         Ok(())
@@ -405,7 +415,8 @@ impl Session {
 
     /// Frequency: `n` in-between frames between consecutive keys.
     pub fn set_inbetweens(&mut self, i: usize, n: u32) -> Out<()> {
-        let c = edit::set_inbetweens(self.clip(i)?, n);
+        let c = edit::set_inbetweens(self.clip(i)?, n.min(actorkit::clip::MAX_FRAMES));
+        within(c.last_frame())?;
         self.put(i, c);
         Ok(())
     }

@@ -149,8 +149,8 @@ impl Stage {
 
     /// The time–position CSV, byte for byte what `actorkit scene play --report` writes.
     pub fn report(&self, step: f32) -> Out<String> {
-        if !(step.is_finite() && step > 0.0) {
-            return Err(err(format!("report step {step}: a positive number of seconds")));
+        if !(step.is_finite() && step >= 0.001) {
+            return Err(err(format!("report step {step}: at least 0.001 seconds")));
         }
         Ok(self.staged()?.report(step))
     }
@@ -175,6 +175,9 @@ impl Stage {
 
     /// Sight lines `ACTOR:TARGET` every `step` s, the CSV `scene play --los` writes.
     pub fn sight_csv(&self, pairs: Vec<String>, step: f32) -> Out<String> {
+        if !(step.is_finite() && step >= 0.001) {
+            return Err(err(format!("sight step {step}: at least 0.001 seconds")));
+        }
         self.staged()?.sight_csv(&self.cast, &pairs, step).map_err(err)
     }
 

@@ -10,6 +10,21 @@ use crate::pose::{Body, Pose};
 use crate::rig::anatomy::{Angles, Axis};
 use glam::Vec3;
 
+/// The longest motion any stage makes or reads (frames): an hour at 30 frames/s. Lengths come
+/// from users and files, and every frame costs a pose, so they are checked against it first.
+pub const MAX_FRAMES: u32 = 108_000;
+
+/// An error unless `seconds` at `fps` stays within [`MAX_FRAMES`].
+pub fn check_length(seconds: f32, fps: f32) -> crate::Result<()> {
+    let frames = seconds as f64 * fps as f64;
+    if frames.is_finite() && frames <= MAX_FRAMES as f64 {
+        return Ok(());
+    }
+    Err(crate::Error::Input(format!(
+        "{seconds} s at {fps} frames/s is {frames:.0} frames; the most is {MAX_FRAMES} (an hour at 30 frames/s)"
+    )))
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Interp {
     #[default]

@@ -118,11 +118,10 @@ pub fn clip_from_json(body: &Body, v: &Value, at: &str) -> Result<Clip> {
     let keys = v.get("keys").and_then(Value::as_array).ok_or_else(|| bad(&format!("{at}.keys: expected an array")))?;
     for (i, k) in keys.iter().enumerate() {
         let kat = format!("{at}.keys[{i}]");
-        let frame = k
-            .get("frame")
-            .and_then(Value::as_u64)
-            .filter(|f| *f <= 10_000_000)
-            .ok_or_else(|| bad(&format!("{kat}.frame: expected a frame number")))? as u32;
+        let frame =
+            k.get("frame").and_then(Value::as_u64).filter(|f| *f <= crate::clip::MAX_FRAMES as u64).ok_or_else(
+                || bad(&format!("{kat}.frame: expected a frame number up to {}", crate::clip::MAX_FRAMES)),
+            )? as u32;
         let contact = match k.get("contact") {
             None => [false, false],
             Some(c) => match (c.get(0).and_then(Value::as_bool), c.get(1).and_then(Value::as_bool)) {

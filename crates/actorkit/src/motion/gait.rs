@@ -164,6 +164,7 @@ pub fn synthesize(h: &Humanoid, gait: Gait, o: &Options) -> Result<Clip> {
     if !(o.fps.is_finite() && o.fps > 0.0 && o.seconds.is_finite() && o.seconds > 0.0 && o.key_every >= 1) {
         return Err(Error::Input("a gait needs a positive frame rate, length and key spacing".into()));
     }
+    crate::clip::check_length(o.seconds, o.fps)?;
     match gait {
         Gait::Stand => Ok(stand(h, o)),
         Gait::Jump => jump(h, o),

@@ -65,6 +65,12 @@ pub fn run(
     let mut cmds = Vec::with_capacity(input.len());
     for (k, c) in input.iter().enumerate() {
         let cmd = parse(c.command.trim()).ok_or_else(|| Error::Input(format!("scene: actors[{index}].input[{k}].command: unknown command \"{}\" (walk, run, stop, mark-time, jump, turn-left, turn-right, straight, speed-up, slow-down)", c.command)))?;
+        if c.step as f64 > crate::clip::MAX_FRAMES as f64 / 30.0 * STEP_HZ as f64 {
+            return Err(Error::Input(format!(
+                "scene: actors[{index}].input[{k}].step: {} is past an hour of steps at {STEP_HZ} Hz",
+                c.step
+            )));
+        }
         if k > 0 && c.step < input[k - 1].step {
             return Err(Error::Input(format!(
                 "scene: actors[{index}].input[{k}].step: steps must not go back in time"
@@ -74,7 +80,8 @@ pub fn run(
     }
     let [walk, run] = speeds(leg_length);
     let last = cmds.last().map(|c| c.0).unwrap_or(0);
-    let steps = seconds.map(|s| (s * STEP_HZ).round() as u64).unwrap_or(last + STEP_HZ as u64);
+    let most = (crate::clip::MAX_FRAMES as f32 / 30.0 * STEP_HZ) as u64 + STEP_HZ as u64;
+    let steps = seconds.map(|s| (s * STEP_HZ).round() as u64).unwrap_or(last + STEP_HZ as u64).min(most);
     let dt = 1.0 / STEP_HZ;
     let (mut pos, mut heading, mut speed, mut travelled) = (start, heading, 0.0f32, 0.0f32);
     let (mut mode, mut turn, mut pace) = (Action::Stand, 0.0f32, 1.0f32);

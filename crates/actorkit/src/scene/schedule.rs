@@ -341,6 +341,13 @@ pub fn schedule(actor: &Actor, index: usize, fps: f32, leg_length: f32) -> Resul
     }
     let first_dir = geo.at(0.0).1;
     let start_heading = actor.heading.unwrap_or_else(|| heading_of(first_dir));
+    let end = segments.last().map(|s| s.end).unwrap_or(0.0);
+    let most = crate::clip::MAX_FRAMES as f32 / 30.0;
+    if end > most {
+        return Err(Error::Input(format!(
+            "scene: actors[{index}].path: the schedule lasts {end:.0} s; the most is {most:.0} s (an hour)"
+        )));
+    }
     Ok(Schedule { actor: actor.name.clone(), path: geo, segments, start_heading, warnings, live: None })
 }
 
@@ -414,8 +421,10 @@ mod tests {
         // Heading 90° walks towards +X: two seconds at 1.2 m/s (ramps cancel) then the stop step.
         let end = sc.state(sc.end()).pos;
         assert!((end.x - 2.0 - 2.4).abs() < 0.02 && (end.y - 3.0).abs() < 1e-3, "{end}");
-        let bad = parse(r#"{"version": 1, "actors": [{"name": "A", "model": "m.3ds", "start": [0, 0],
-            "path": [{"at": [0, 0]}, {"at": [0, 1], "action": "walk", "speed": 1}]}]}"#);
+        let bad = parse(
+            r#"{"version": 1, "actors": [{"name": "A", "model": "m.3ds", "start": [0, 0],
+            "path": [{"at": [0, 0]}, {"at": [0, 1], "action": "walk", "speed": 1}]}]}"#,
+        );
         assert!(bad.unwrap_err().to_string().contains("actors[0].start"));
     }
 }

@@ -111,6 +111,8 @@ impl Stage {
 
     /// Every actor's body along its schedule at `fps`.
     pub fn bodies(&self, cast: &mut Cast, fps: f32) -> Result<Vec<Baked>> {
+        crate::clip::check_length(self.end(), fps)
+            .map_err(|e| Error::Input(format!("scene: too long to animate: {e}")))?;
         let mut out = Vec::with_capacity(self.schedules.len());
         for (i, s) in self.schedules.iter().enumerate() {
             out.push(
