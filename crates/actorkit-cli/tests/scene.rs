@@ -163,13 +163,22 @@ fn bad_scenes_name_the_field() {
     );
 }
 
+/// When B of the sight scenes has walked `d` of its 8 m in 8 s: it speeds up at 3 m/s² to the
+/// cruising speed v that still covers 8 m in 8 s (8 = v·8 − v²/3), cruises, and slows at 3 m/s².
+fn when_walked(d: f32) -> f32 {
+    let v = (8.0 - (64.0f32 - 2.0 * 2.0 * 8.0 / 3.0).sqrt()) * 3.0 / 2.0;
+    let up = v / 3.0;
+    up + (d - 0.5 * v * up) / v
+}
+
 #[test]
 fn line_of_sight_is_blocked_while_the_wall_is_between() {
     let d = temp("sight");
     std::fs::copy(root().join("examples/mannequin.3ds"), d.join("mannequin.3ds")).unwrap();
-    // A stands at the origin; B walks along z = 5 from x = −4 to 4 at 1 m/s; a 2 m wide wall,
-    // 3 m tall, stands across z = 2.5. Eyes at the same height: the sight line crosses the wall's
-    // faces (z 2.4 and 2.6) at 0.48 x and 0.52 x, so the wall hides B while |x| < 1 / 0.48.
+    // A stands at the origin; B walks along z = 5 from x = −4 to 4 in 8 s (setting off and
+    // stopping at 3 m/s²); a 2 m wide wall, 3 m tall, stands across z = 2.5. Eyes at the same
+    // height: the sight line crosses the wall's faces (z 2.4 and 2.6) at 0.48 x and 0.52 x, so the
+    // wall hides B while |x| < 1 / 0.48.
     let scene = r#"{"version": 1, "actors": [
         {"name": "A", "model": "mannequin.3ds", "path": [{"at": [0, 0]}, {"at": [0, 0], "action": "stand", "frames": 240}]},
         {"name": "B", "model": "mannequin.3ds", "path": [{"at": [-4, 5]}, {"at": [4, 5], "action": "walk", "frames": 240}]}],
@@ -197,8 +206,8 @@ fn line_of_sight_is_blocked_while_the_wall_is_between() {
     let hidden: Vec<f32> = rows.iter().filter(|r| !r.1).map(|r| r.0).collect();
     let (first, last) = (hidden[0], *hidden.last().unwrap());
     let edge = 1.0 / 0.48;
-    assert!((first - (4.0 - edge)).abs() <= 0.05 + 1e-4, "hidden from {first}");
-    assert!((last - (4.0 + edge)).abs() <= 0.05 + 1e-4, "hidden until {last}");
+    assert!((first - when_walked(4.0 - edge)).abs() <= 0.05 + 1e-4, "hidden from {first}");
+    assert!((last - when_walked(4.0 + edge)).abs() <= 0.05 + 1e-4, "hidden until {last}");
     assert!(rows.iter().filter(|r| !r.1).all(|r| r.2 == "wall"));
     assert_eq!(hidden.len(), ((last - first) / 0.05).round() as usize + 1, "one hidden stretch");
 }
@@ -312,8 +321,12 @@ fn a_model_prop_blocks_sight_and_is_written_to_the_scene_glb() {
         .map(|l| l.split(',').next().unwrap().parse().unwrap())
         .collect();
     let edge = 1.0 / 0.48;
-    assert!((hidden[0] - (4.0 - edge)).abs() <= 0.05 + 1e-4, "hidden from {}", hidden[0]);
-    assert!((hidden.last().unwrap() - (4.0 + edge)).abs() <= 0.05 + 1e-4, "hidden until {:?}", hidden.last());
+    assert!((hidden[0] - when_walked(4.0 - edge)).abs() <= 0.05 + 1e-4, "hidden from {}", hidden[0]);
+    assert!(
+        (hidden.last().unwrap() - when_walked(4.0 + edge)).abs() <= 0.05 + 1e-4,
+        "hidden until {:?}",
+        hidden.last()
+    );
     let glb = std::fs::read(d.join("s.glb")).unwrap();
     let json_len = u32::from_le_bytes(glb[12..16].try_into().unwrap()) as usize;
     let doc: serde_json::Value = serde_json::from_slice(&glb[20..20 + json_len]).unwrap();

@@ -34,9 +34,54 @@ pub struct Segment {
     /// Arc length at the start and end.
     pub s0: f32,
     pub s1: f32,
+    /// Average speed (length over time).
     pub speed: f32,
     /// The gait that makes this speed: walk, run, or a blend.
     pub gait: String,
+    /// Whether the segment sets off from rest and comes to rest (start and stop steps).
+    pub ramp: [bool; 2],
+    /// Cruising speed and the acceleration of the ramps (the average when there are none).
+    pub peak: f32,
+    pub accel: f32,
+}
+
+/// How fast an actor speeds up setting off and slows down stopping (m/s², as the live controller).
+pub const ACCEL: f32 = 3.0;
+
+impl Segment {
+    /// Distance from the segment's start and speed, `tau` seconds into it: speed ramps up from rest
+    /// and down to rest at `accel` where the segment starts or ends standing, cruising between,
+    /// so the actor still covers the segment in its time.
+    pub fn progress(&self, tau: f32) -> (f32, f32) {
+        let (len, dur) = (self.s1 - self.s0, self.end - self.start);
+        let tau = tau.clamp(0.0, dur);
+        let (v, a) = (self.peak, self.accel);
+        if a <= 0.0 || v <= 0.0 {
+            return (len * tau / dur.max(1e-9), self.speed);
+        }
+        let up = if self.ramp[0] { v / a } else { 0.0 };
+        let down = if self.ramp[1] { v / a } else { 0.0 };
+        if tau < up {
+            (0.5 * a * tau * tau, a * tau)
+        } else if tau > dur - down {
+            let r = dur - tau;
+            (len - 0.5 * a * r * r, a * r)
+        } else {
+            (0.5 * v * up + v * (tau - up), v)
+        }
+    }
+}
+
+/// Cruising speed and acceleration for `len` metres in `dur` seconds with `ramps` (0–2) ramps
+/// at [`ACCEL`], or steeper ones when the time is too short to cruise at all.
+fn profile(len: f32, dur: f32, ramps: u32) -> (f32, f32) {
+    if ramps == 0 || len <= 0.0 || dur <= 0.0 {
+        return (len / dur.max(1e-9), 0.0);
+    }
+    let r = ramps as f32;
+    let a = ACCEL.max(2.0 * r * len / (dur * dur));
+    let v = (dur - (dur * dur - 2.0 * r * len / a).max(0.0).sqrt()) * a / r;
+    (v, a)
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -111,7 +156,7 @@ impl Schedule {
         }
         if seg.action.in_place() {
             // Stopped at a corner, the actor turns on the spot to face the way on, at the end of
-            // the hold (90°/s, eased), so it sets off already facing the next line.
+            // the hold (eased, 60°/s on average and 90°/s at most), so it sets off facing the next line.
             let before = heading_before(i);
             let after = self.segments[i + 1..]
                 .iter()
@@ -119,7 +164,7 @@ impl Schedule {
                 .map(|s| heading_of(self.path.at(s.s0 + 1e-3).1))
                 .unwrap_or(before);
             let turn = (after - before + 180.0).rem_euclid(360.0) - 180.0;
-            let time = (turn.abs() / 90.0).min(seg.end - seg.start);
+            let time = (turn.abs() / 60.0).min(seg.end - seg.start);
             let u = if time > 0.0 { ((t - (seg.end - time)) / time).clamp(0.0, 1.0) } else { 0.0 };
             return State {
                 pos: self.path.at(seg.s0).0,
@@ -129,10 +174,10 @@ impl Schedule {
                 travelled: seg.s0,
             };
         }
-        let u = ((t - seg.start) / (seg.end - seg.start)).clamp(0.0, 1.0);
-        let along = seg.s0 + (seg.s1 - seg.s0) * u;
+        let (dist, speed) = seg.progress(t - seg.start);
+        let along = seg.s0 + dist;
         let (p, d) = self.path.at(along);
-        State { pos: p, heading_deg: heading_of(d), speed: seg.speed, action: seg.action, travelled: along }
+        State { pos: p, heading_deg: heading_of(d), speed, action: seg.action, travelled: along }
     }
 }
 
@@ -228,6 +273,14 @@ pub fn schedule(actor: &Actor, index: usize, fps: f32, leg_length: f32) -> Resul
             // Every point is reached on a whole frame: its scheduled frame.
             let dt = ((t + dt) * fps).round().max((t * fps).round() + 1.0) / fps - t;
             let speed = if action.in_place() { 0.0 } else { len / dt };
+            // From rest (the start, or a hold before) it sets off; before a hold or the end it stops.
+            let rest = |j: usize| j == 0 || j >= path.len() || path[j].action.expect("validated").in_place();
+            let ramp = if action.in_place() { [false, false] } else { [rest(k - 1), rest(k + 1)] };
+            let (peak, accel) = if action.in_place() {
+                (0.0, 0.0)
+            } else {
+                profile(len, dt, ramp.iter().filter(|r| **r).count() as u32)
+            };
             segments.push(Segment {
                 entry: k,
                 action,
@@ -237,6 +290,9 @@ pub fn schedule(actor: &Actor, index: usize, fps: f32, leg_length: f32) -> Resul
                 s1,
                 speed,
                 gait: action.as_str().into(),
+                ramp,
+                peak,
+                accel,
             });
             t += dt;
         }
@@ -251,12 +307,12 @@ pub fn schedule(actor: &Actor, index: usize, fps: f32, leg_length: f32) -> Resul
             let v_in = segments
                 .iter()
                 .filter(|s| !s.action.in_place() && vertex_of_entry[s.entry] == v)
-                .map(|s| s.speed)
+                .map(|s| s.peak)
                 .fold(0.0, f32::max);
             let v_out = segments
                 .iter()
                 .filter(|s| !s.action.in_place() && vertex_of_entry[s.entry] == v + 1)
-                .map(|s| s.speed)
+                .map(|s| s.peak)
                 .fold(0.0, f32::max);
             // Where the actor stops (marks time or stands at the point) it turns on the spot.
             if segments.iter().any(|s| s.action.in_place() && vertex_of_entry[s.entry] == v) {
@@ -327,7 +383,7 @@ pub fn schedule(actor: &Actor, index: usize, fps: f32, leg_length: f32) -> Resul
         let speed = segments
             .iter()
             .filter(|s| !s.action.in_place() && (vertex_of_entry[s.entry] == v || vertex_of_entry[s.entry] == v + 1))
-            .map(|s| s.speed)
+            .map(|s| s.peak)
             .fold(0.0, f32::max);
         let rate = geo.corner_curvature[v] * speed;
         if rate > max_turn_rate(Action::Walk) * 1.001 {
@@ -426,5 +482,25 @@ mod tests {
             "path": [{"at": [0, 0]}, {"at": [0, 1], "action": "walk", "speed": 1}]}]}"#,
         );
         assert!(bad.unwrap_err().to_string().contains("actors[0].start"));
+    }
+
+    #[test]
+    fn setting_off_and_stopping_ramp_at_three_metres_per_second_squared() {
+        // 4 m in 4 s from rest to rest: 4 = v·4 − v²/3 → v = 1.1436 m/s, ramps of v/3 = 0.381 s.
+        let s = scene(r#"[{"at": [0, 0]}, {"at": [0, 4], "action": "walk", "frames": 120}]"#).unwrap();
+        let v = (4.0 - (16.0f32 - 16.0 / 3.0).sqrt()) * 1.5;
+        assert!((s.segments[0].peak - v).abs() < 1e-4, "{}", s.segments[0].peak);
+        assert!((s.segments[0].speed - 1.0).abs() < 1e-5, "the average stays 1 m/s");
+        assert_eq!(s.state(0.0).speed, 0.0);
+        assert!((s.state(0.2).speed - 0.6).abs() < 1e-4);
+        assert!((s.state(2.0).speed - v).abs() < 1e-4);
+        assert!((s.state(4.0 - 0.1).speed - 0.3).abs() < 1e-3);
+        assert!((s.state(4.0).pos.y - 4.0).abs() < 1e-4, "arrives on its frame");
+        assert!((s.state(0.2).pos.y - 0.5 * 3.0 * 0.04).abs() < 1e-5);
+        // Walking on into a second segment, the first does not stop at the joint.
+        let s = scene(r#"[{"at": [0, 0]}, {"at": [0, 4], "action": "walk", "frames": 120}, {"at": [0, 8], "action": "walk", "frames": 120}]"#).unwrap();
+        assert_eq!(s.segments[0].ramp, [true, false]);
+        assert_eq!(s.segments[1].ramp, [false, true]);
+        assert!((s.state(4.0).speed - s.segments[0].peak).abs() < 1e-4);
     }
 }
