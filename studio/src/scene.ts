@@ -467,7 +467,7 @@ export class SceneMode {
       return;
     }
     const head = document.createElement('tr');
-    head.innerHTML = '<th>#</th><th>at (x, z)</th><th>action</th><th>timing</th><th>time s</th><th>m/s</th><th>gait</th>';
+    head.innerHTML = '<th>#</th><th>at (x, z)</th><th>action</th><th>timing</th><th>time s</th><th title="average speed of the segment">avg m/s</th><th>gait</th>';
     const rows = a.path.map((p, k) => {
       const tr = document.createElement('tr');
       tr.dataset.entry = String(k);
