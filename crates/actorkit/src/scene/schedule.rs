@@ -73,13 +73,16 @@ impl Segment {
 }
 
 /// Cruising speed and acceleration for `len` metres in `dur` seconds with `ramps` (0–2) ramps
-/// at [`ACCEL`], or steeper ones when the time is too short to cruise at all.
+/// at [`ACCEL`], or steeper ones where that would cruise more than 15 % above the average (a
+/// short sprint from standing starts harder than a stroll).
 fn profile(len: f32, dur: f32, ramps: u32) -> (f32, f32) {
     if ramps == 0 || len <= 0.0 || dur <= 0.0 {
         return (len / dur.max(1e-9), 0.0);
     }
     let r = ramps as f32;
-    let a = ACCEL.max(2.0 * r * len / (dur * dur));
+    // Cruising at k × the average needs a = r·k²·len / (2·dur²·(k − 1)).
+    let k = 1.15;
+    let a = ACCEL.max(r * k * k * len / (2.0 * dur * dur * (k - 1.0)));
     let v = (dur - (dur * dur - 2.0 * r * len / a).max(0.0).sqrt()) * a / r;
     (v, a)
 }
@@ -176,7 +179,10 @@ impl Schedule {
         }
         let (dist, speed) = seg.progress(t - seg.start);
         let along = seg.s0 + dist;
-        let (p, d) = self.path.at(along);
+        let p = self.path.at(along).0;
+        // The heading just before the end: at a sharp corner (a hold) the end point's own
+        // direction is already the next line's.
+        let d = self.path.at(along.min(seg.s1 - 1e-4).max(seg.s0)).1;
         State { pos: p, heading_deg: heading_of(d), speed, action: seg.action, travelled: along }
     }
 }
@@ -502,5 +508,26 @@ mod tests {
         assert_eq!(s.segments[0].ramp, [true, false]);
         assert_eq!(s.segments[1].ramp, [false, true]);
         assert!((s.state(4.0).speed - s.segments[0].peak).abs() < 1e-4);
+    }
+
+    #[test]
+    fn a_short_sprint_from_rest_starts_harder_instead_of_cruising_far_above_its_average() {
+        // 6 m in 1.5 s from rest to rest (4 m/s on average): at 3 m/s² it would have to cruise
+        // at 6.4 m/s; instead it cruises at 1.15 × 4 = 4.6 m/s and accelerates at
+        // 2·1.15²·6 / (2·1.5²·0.15) = 23.5 m/s².
+        let s = scene(r#"[{"at": [0, 0]}, {"at": [0, 6], "action": "run", "frames": 45}]"#).unwrap();
+        let seg = &s.segments[0];
+        assert!((seg.peak - 4.6).abs() < 1e-3, "{}", seg.peak);
+        assert!((seg.accel - 2.0 * 1.15 * 1.15 * 6.0 / (2.0 * 2.25 * 0.15)).abs() < 1e-2, "{}", seg.accel);
+        assert!((s.state(1.5).pos.y - 6.0).abs() < 1e-4, "arrives on its frame");
+    }
+
+    #[test]
+    fn arriving_at_a_hold_the_actor_still_faces_the_way_it_came() {
+        // North, hold, then east: at the very frame it arrives it faces north (0°), not east.
+        let s = scene(r#"[{"at": [0, 0]}, {"at": [0, 4], "action": "walk", "frames": 120}, {"at": [0, 4], "action": "stand", "frames": 60}, {"at": [4, 4], "action": "walk", "frames": 120}]"#).unwrap();
+        assert!(s.state(4.0).heading_deg.abs() < 1e-3, "{}", s.state(4.0).heading_deg);
+        assert!((s.state(4.0).pos.y - 4.0).abs() < 1e-4);
+        assert!((s.state(6.5).heading_deg - 90.0).abs() < 1e-3, "{}", s.state(6.5).heading_deg);
     }
 }
