@@ -630,6 +630,7 @@ class App {
     if (m.slip_cm) {
       rows.push(['worst foot slip', `${m.slip_cm.max.toFixed(2)} cm`]);
       rows.push(['stances', String(m.stances)]);
+      rows.push(['deepest sole below ground', `${m.sink_cm.toFixed(2)} cm`]);
       rows.push(['knee peak L / R', `${m.knee_peak_deg.left.toFixed(1)}° / ${m.knee_peak_deg.right.toFixed(1)}°`]);
       rows.push(['cadence', `${m.cadence_spm.toFixed(1)} steps/min`]);
       rows.push(['speed', `${m.speed_mps.toFixed(2)} m/s`]);

@@ -85,6 +85,10 @@ fn every_motion_and_edit_keeps_feet_still_and_joints_in_limits() {
         println!("{spec}: slip {:.2} cm, {} violations", r.max_slip_cm, v);
         assert_eq!(v, 0, "{spec}");
         assert!(r.max_slip_cm <= 1.0, "{spec}: slip {} cm ({:?})", r.max_slip_cm, r.slip_cm);
+        if spec == "jump" {
+            // Both feet land together: landings, not steps (no cadence).
+            assert_eq!(r.cadence_spm, 0.0, "jump cadence");
+        }
     }
 }
 

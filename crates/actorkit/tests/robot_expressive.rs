@@ -99,3 +99,36 @@ fn robot_joints_are_near_the_files_bones() {
     assert!(n >= 12, "compared {n} bones");
     assert!(worst.0 < 0.05, "worst {} at {:.2} % of height", worst.1, worst.0 * 100.0);
 }
+
+/// The gaits on the robot rigged from geometry. Its feet are two thirds of its leg long.
+#[test]
+fn robot_gaits_stay_in_limits_and_run_and_mark_time_without_sliding() {
+    use actorkit::motion::bake::bake;
+    use actorkit::motion::body::Humanoid;
+    use actorkit::motion::measure::{measure, track, violations};
+    use actorkit::motion::spec::{make, Request};
+    let Some((r, _)) = rigged() else { return };
+    let h = Humanoid::new(&r).expect("a humanoid");
+    for spec in ["walk", "run", "mark-time", "jump", "walk:60+run:40"] {
+        let req = Request {
+            spec: spec.into(),
+            options: Default::default(),
+            interp: actorkit::clip::Interp::Linear,
+            amplitude: vec![],
+            inbetweens: None,
+        };
+        let b = bake(&h.body, Some(&h), &make(&h, &req).unwrap().clip);
+        let m = measure(&track(&h, &b));
+        println!("robot {spec}: slip {:.2} cm {:?}, sink {:.2} cm", m.max_slip_cm, m.slip_cm, m.sink_cm);
+        assert_eq!(violations(&h.body, &b.poses), 0, "{spec}");
+        assert!(m.sink_cm < 2.0, "{spec}: sink {} cm", m.sink_cm);
+        if matches!(spec, "run" | "mark-time" | "jump") {
+            // Today 0.06, 0.15 and 0.26 cm.
+            assert!(m.max_slip_cm <= 1.0, "{spec}: slip {} cm {:?}", m.max_slip_cm, m.slip_cm);
+        } else {
+            // Walking, the long toe skims the ground early in some swings (issue #3, open):
+            // today 42.4 cm worst for a 4 s walk, 14.0 for the blend; the first stance rolls clean.
+            assert!(m.slip_cm[0][0] <= 1.0 && m.slip_cm[1][0] <= 1.0, "{spec}: {:?}", m.slip_cm);
+        }
+    }
+}

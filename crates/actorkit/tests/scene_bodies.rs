@@ -152,3 +152,26 @@ fn turning_on_the_spot_steps_round() {
         assert!(d.z < 0.0 && d.x.abs() < 0.3 * d.z.abs(), "{d}");
     }
 }
+
+#[test]
+fn setting_off_from_standing_into_a_run_keeps_a_foot_on_the_ground() {
+    let (h, g) = mannequin();
+    // From rest straight into a run (3 m/s over 9 m): the foot it pushes off from stays down
+    // while the run fades in, instead of both feet lifting clear for the fade.
+    let (s, b) = one_actor(
+        &h,
+        &g,
+        r#"{"version": 1, "actors": [{"name": "R", "model": "m.3ds", "path": [{"at": [0, 0]},
+        {"at": [0, 9], "action": "run", "speed": 3.0}]}]}"#,
+    );
+    assert_eq!(violations(&h.body, &b.poses), 0);
+    for (f, p) in b.poses.iter().enumerate().take(8) {
+        let so = actorkit::motion::bake::soles(&h, p);
+        let low = so.iter().flatten().map(|q| q.y).fold(f32::MAX, f32::min);
+        assert!(low < h.ground + 0.005, "frame {f}: lowest sole {:.3} m above the ground", low - h.ground);
+    }
+    let r = measure(&track(&h, &b));
+    println!("run from rest: slip {:.2} cm over {} stances", r.max_slip_cm, r.stances);
+    assert!(r.max_slip_cm < 1.0, "slip {} cm: {:?}", r.max_slip_cm, r.slip_cm);
+    assert!((s.state(s.end()).pos.y - 9.0).abs() < 1e-3);
+}

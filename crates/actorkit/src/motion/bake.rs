@@ -183,15 +183,19 @@ pub fn lock_feet(h: &Humanoid, poses: &mut [Pose], contact: &[[bool; 2]]) {
             carry[k] = None;
             // Which points hold: those down now (or, for a planted foot off the ground, its lowest).
             let lowest_i = if now[0].y <= now[1].y { 0 } else { 1 };
+            let down = [0, 1].map(|i| now[i].y <= ground + LOW || i == lowest_i);
+            // A point that comes down while the other holds is anchored where the hold puts it,
+            // not where the keys do (a long foot hands over from heel to toe without a jump).
+            let still = [0, 1].map(|i| down[i] && anchor[k][i].is_some());
+            let (drift, _) = foot_error(anchor[k], still, None, now);
             let mut was_held = [false; 2];
             for i in 0..2 {
-                let down = now[i].y <= ground + LOW || i == lowest_i;
-                if !down {
+                if !down[i] {
                     anchor[k][i] = None;
                 } else if anchor[k][i].is_some() {
                     was_held[i] = true;
                 } else {
-                    anchor[k][i] = Some(now[i]);
+                    anchor[k][i] = Some(now[i] + drift);
                 }
             }
             // The foot's direction is set once it is flat (heel and toe down).

@@ -305,8 +305,14 @@ fn stepping(h: &Humanoid, gait: Gait, o: &Options) -> Result<Clip> {
         let s = st[i];
         if t < s.lift {
             // On the ground: heel rocker, flat, toe rocker.
-            let finite = s.land.is_finite() && s.lift.is_finite();
-            let u = if finite { (t - s.land) / (s.lift - s.land) } else { 0.5 };
+            // The first stance (standing before the first step) rolls onto its toe over the
+            // last stance-length before it lifts, like any other: a flat foot lifting at once
+            // would tip a long foot's toe down and drag it.
+            let u = match (s.land.is_finite(), s.lift.is_finite()) {
+                (true, true) => (t - s.land) / (s.lift - s.land),
+                (false, true) => (1.0 - (s.lift - t) / stance_t).max(0.0),
+                _ => 0.5,
+            };
             let foot_len = leg.toe.z - leg.heel.z;
             let (hs, to) = rockers(&spec, foot_len, l);
             let first = !s.land.is_finite();

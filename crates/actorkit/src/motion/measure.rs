@@ -1,8 +1,10 @@
 //! Measurements of a motion (`actorkit check`): per foot the horizontal slip during each stance,
 //! peak knee flexion, cadence, speed, and joint-limit violations.
 //!
-//! Stance: frames where the foot's lowest sole point is within 2 cm of the ground (the lowest sole
-//! point of the whole motion). Slip: the horizontal path a sole point travels while it stays in
+//! Ground: the height the feet stand on — the lowest sole point of a frame, taken at its tenth
+//! percentile over the motion, so one foot poking through the floor does not move the ground
+//! (how deep a foot goes below it is measured too: sink). Stance: frames where the foot's lowest
+//! sole point is within 2 cm of the ground. Slip: the horizontal path a sole point travels while it stays in
 //! contact, the worst point of the stance — so a foot rolling heel to toe does not slip, a foot
 //! sliding does. Knee flexion: the angle between thigh (hip → knee) and shank (knee → ankle).
 
@@ -30,6 +32,8 @@ pub struct Report {
     pub cadence_spm: f32,
     pub speed_mps: f32,
     pub stances: usize,
+    /// How far the deepest sole point goes below the ground (cm; 0 when none does).
+    pub sink_cm: f32,
 }
 
 impl Report {
@@ -43,6 +47,7 @@ impl Report {
             "cadence_spm": round(self.cadence_spm),
             "speed_mps": round(self.speed_mps),
             "stances": self.stances,
+            "sink_cm": round(self.sink_cm),
             "limit_violations": violations,
         })
     }
@@ -50,10 +55,26 @@ impl Report {
 
 const CONTACT: f32 = 0.02;
 
+/// The ground under a motion: the tenth percentile of each frame's lowest sole point.
+fn ground_of(t: &Track) -> f32 {
+    let frames = t.root.len();
+    let mut lows: Vec<f32> = (0..frames)
+        .map(|f| t.sole.iter().flat_map(|foot| foot.get(f)).flatten().map(|p| p.y).fold(f32::INFINITY, f32::min))
+        .filter(|y| y.is_finite())
+        .collect();
+    if lows.is_empty() {
+        return 0.0;
+    }
+    lows.sort_by(f32::total_cmp);
+    lows[lows.len() / 10]
+}
+
 pub fn measure(t: &Track) -> Report {
     let frames = t.root.len();
     let mut r = Report::default();
-    let ground = t.sole.iter().flatten().flatten().map(|p| p.y).fold(f32::INFINITY, f32::min);
+    let ground = ground_of(t);
+    let deepest = t.sole.iter().flatten().flatten().map(|p| p.y).fold(f32::INFINITY, f32::min);
+    r.sink_cm = ((ground - deepest) * 100.0).max(0.0);
     let mut strikes: Vec<(usize, usize)> = Vec::new(); // (frame, foot)
     for k in 0..2 {
         let low = |f: usize| t.sole[k][f].iter().map(|p| p.y).fold(f32::INFINITY, f32::min);
@@ -97,7 +118,8 @@ pub fn measure(t: &Track) -> Report {
     // Cadence and speed over the steps between the first and the last strike, leaving out the
     // start and stop steps when there are enough.
     let steps: Vec<(usize, usize)> =
-        strikes.windows(2).filter(|w| w[0].1 != w[1].1).map(|w| (w[0].0, w[1].0)).collect();
+        // (Both feet landing on one frame — a jump — is a landing, not a step.)
+        strikes.windows(2).filter(|w| w[0].1 != w[1].1 && w[1].0 > w[0].0).map(|w| (w[0].0, w[1].0)).collect();
     let core: &[(usize, usize)] = if steps.len() >= 5 { &steps[1..steps.len() - 1] } else { &steps };
     if let (Some(first), Some(last)) = (core.first(), core.last()) {
         let span = ((last.1 - first.0) as f32 / t.fps).max(1e-6);

@@ -141,8 +141,8 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
     let fade = (fps / 3.0).max(1.0);
     let mut prev: Option<(Use, Pose)> = None;
     let mut since_change = f32::INFINITY;
-    // Contacts of the last frame before a change, and whether the change sets off from standing.
-    let (mut last_c, mut from_stand) = ([true, true], false);
+    // Contacts of the last frame before a change, and which feet a change's fade holds down.
+    let (mut last_c, mut keep) = ([true, true], [false, false]);
     // Where (m), when (s) and at which phase the current gait began.
     let (mut d0, mut t0, mut u0, mut phase) = (0.0, 0.0, 0.0, 0.0);
     let run_above = 1.9 * (h.leg_length / 0.9).sqrt();
@@ -169,7 +169,6 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
         if was != Some(now) {
             if was.is_some() {
                 since_change = 0.0;
-                from_stand = was == Some(Use::Stand) && now != Use::Run;
             }
             (d0, t0) = (st.travelled, t);
             // Setting off (or landing) the body is over its left foot: the left mid-stance.
@@ -191,10 +190,18 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
             }
             _ => (g.stand.clone(), [true, true]),
         };
-        // A new gait fades in from the last pose. Setting off from standing into a walk or
-        // marking time, a foot down in both (the left, at its mid-stance) stays held; otherwise
-        // no foot is held and the foot locking lifts any that skims the ground. (Holding feet
-        // down in both gaits at every change was tried: it merges stances and slides.)
+        // A new gait fades in from the last pose. Setting off from standing or marking time (into
+        // a walk, a run, or from standing into marking time), a foot down before and in the new
+        // gait stays held. Otherwise — stopping, landing, between walking and running
+        // (phase-matched) — no foot is held and the foot locking lifts any that skims the ground:
+        // holding both there merges stances and slides, and a foot held where a walk left it
+        // cannot reach the ground under a body rising to stand. (So for the fade of a stop, a
+        // third of a second, both feet hover 2.5 cm up — just clear of the stance threshold —
+        // before they come down: left for a real stop step.)
+        if since_change == 0.0 {
+            let sets_off = matches!(was, Some(Use::Stand | Use::Mark)) && now != Use::Stand;
+            keep = if sets_off { last_c } else { [false, false] };
+        }
         let (local, c) = match &prev {
             Some((_, last)) if since_change < fade => {
                 let w = (since_change + 1.0) / (fade + 1.0);
@@ -203,7 +210,7 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
                         root: last.root.lerp(local.root, w),
                         angles: last.angles.iter().zip(&local.angles).map(|(x, y)| x.lerp(*y, w)).collect(),
                     },
-                    if from_stand { [c[0] && last_c[0], c[1] && last_c[1]] } else { [false, false] },
+                    [c[0] && keep[0], c[1] && keep[1]],
                 )
             }
             _ => (local, c),
