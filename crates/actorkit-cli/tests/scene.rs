@@ -392,11 +392,9 @@ fn robot_expressive_walks_and_runs_a_scene_path() {
     let m = &v["measurements"];
     println!("RobotExpressive scene: {m}");
     assert_eq!(m["limit_violations"], 0, "{v}");
-    // Its 0.95 m feet: planted feet hold, but where the ankle reaches its limit early in a swing
-    // the long toe tips down and skims the ground within 2 cm (today 27.7 cm worst, most stances
-    // under 1 cm; the mannequin's all under 1). Open in issue #3: swing toe clearance for long
-    // feet. Asserted here so it only gets better; nothing sinks into the floor.
-    assert!(m["slip_cm"]["max"].as_f64().unwrap() < 30.0, "{v}");
-    assert!(m["sink_cm"].as_f64().unwrap() < 1.5, "{v}");
+    // Its 0.95 m feet (two thirds of its leg) hold like the mannequin's: under 1 cm in every
+    // stance (today 0.2 cm), and no sole sinks a centimetre into the floor (today 0.3 cm).
+    assert!(m["slip_cm"]["max"].as_f64().unwrap() < 1.0, "{v}");
+    assert!(m["sink_cm"].as_f64().unwrap() < 1.0, "{v}");
     assert!(m["stances"].as_u64().unwrap() >= 6, "{v}");
 }

@@ -102,33 +102,45 @@ fn robot_joints_are_near_the_files_bones() {
 
 /// The gaits on the robot rigged from geometry. Its feet are two thirds of its leg long.
 #[test]
-fn robot_gaits_stay_in_limits_and_run_and_mark_time_without_sliding() {
+fn robot_gaits_stay_in_limits_and_keep_their_long_feet_still() {
     use actorkit::motion::bake::bake;
     use actorkit::motion::body::Humanoid;
     use actorkit::motion::measure::{measure, track, violations};
     use actorkit::motion::spec::{make, Request};
     let Some((r, _)) = rigged() else { return };
     let h = Humanoid::new(&r).expect("a humanoid");
-    for spec in ["walk", "run", "mark-time", "jump", "walk:60+run:40"] {
-        let req = Request {
+    use actorkit::clip::Interp;
+    type Tweak = Box<dyn Fn(&mut Request)>;
+    let cases: Vec<(&str, Tweak)> = vec![
+        ("walk", Box::new(|_| {})),
+        ("run", Box::new(|_| {})),
+        ("mark-time", Box::new(|_| {})),
+        ("jump", Box::new(|_| {})),
+        ("walk:60+run:40", Box::new(|_| {})),
+        ("walk,run,walk", Box::new(|_| {})),
+        ("walk", Box::new(|r| r.amplitude = vec![("all".into(), 0.5)])),
+        ("walk", Box::new(|r| r.amplitude = vec![("all".into(), 2.0)])),
+        ("walk", Box::new(|r| r.inbetweens = Some(0))),
+        ("walk", Box::new(|r| r.inbetweens = Some(3))),
+        ("run", Box::new(|r| r.interp = Interp::Cubic)),
+        ("walk", Box::new(|r| r.interp = Interp::Slerp)),
+    ];
+    for (spec, tweak) in cases {
+        let mut req = Request {
             spec: spec.into(),
-            options: Default::default(),
-            interp: actorkit::clip::Interp::Linear,
+            options: actorkit::motion::gait::Options { seconds: 6.0, ..Default::default() },
+            interp: Interp::Linear,
             amplitude: vec![],
             inbetweens: None,
         };
+        tweak(&mut req);
         let b = bake(&h.body, Some(&h), &make(&h, &req).unwrap().clip);
         let m = measure(&track(&h, &b));
         println!("robot {spec}: slip {:.2} cm {:?}, sink {:.2} cm", m.max_slip_cm, m.slip_cm, m.sink_cm);
         assert_eq!(violations(&h.body, &b.poses), 0, "{spec}");
         assert!(m.sink_cm < 2.0, "{spec}: sink {} cm", m.sink_cm);
-        if matches!(spec, "run" | "mark-time" | "jump") {
-            // Today 0.06, 0.15 and 0.26 cm.
-            assert!(m.max_slip_cm <= 1.0, "{spec}: slip {} cm {:?}", m.max_slip_cm, m.slip_cm);
-        } else {
-            // Walking, the long toe skims the ground early in some swings (issue #3, open):
-            // today 42.4 cm worst for a 4 s walk, 14.0 for the blend; the first stance rolls clean.
-            assert!(m.slip_cm[0][0] <= 1.0 && m.slip_cm[1][0] <= 1.0, "{spec}: {:?}", m.slip_cm);
-        }
+        // Today at most 0.34 cm over these (walk 0.22, ×2 amplitude 0.21): the long toe clears the
+        // ground in early swing by raising the foot up and forward.
+        assert!(m.max_slip_cm <= 1.0, "{spec}: slip {} cm {:?}", m.max_slip_cm, m.slip_cm);
     }
 }

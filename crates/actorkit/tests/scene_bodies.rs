@@ -42,7 +42,7 @@ fn the_example_scene_walks_runs_and_marks_time_without_sliding() {
         );
         assert_eq!(violations(&h.body, &b.poses), 0, "{}", a.name);
         // On the straight, through corners, starts, stops and changes of gait no foot slips 1 cm
-        // (today: A 0.37 cm, B 0.43 cm).
+        // (today: A 0.25 cm, B 0.21 cm).
         assert!(r.max_slip_cm < 1.0, "{}: slip {} cm: {:?}", a.name, r.max_slip_cm, r.slip_cm);
         // The body follows the ground track: the root over the scheduled point at every frame.
         for f in (0..b.frames()).step_by(7) {

@@ -6,7 +6,7 @@
 //! the keys' travel and follows a ballistic arc. A second planted foot is held where it is by the leg
 //! solver (foot locking), so edits that change the legs never make a foot slide.
 
-use super::body::{set_foot, solve_leg_turned, Humanoid};
+use super::body::{clear_foot, set_foot, solve_leg_turned, Humanoid};
 use crate::clip::Clip;
 use crate::pose::{Body, Pose};
 use glam::Vec3;
@@ -231,7 +231,9 @@ pub fn lock_feet(h: &Humanoid, poses: &mut [Pose], contact: &[[bool; 2]]) {
             let moved = (now[0] + now[1] - start[0] - start[1]) * 0.5;
             fix[k] = Some((Vec3::new(moved.x, 0.0, moved.z), poses[f].angles[h.legs[k].hip].roll - start_roll));
             if shift.length() > UNREACHABLE || turn.abs() > UNTURNABLE {
+                // Out of reach: it lets go now, lifting clear rather than dragging where it stands.
                 released[k] = true;
+                lift_clear(h, &mut poses[f], k, ground);
             }
         }
     }
@@ -247,18 +249,12 @@ const CARRY: usize = 5;
 /// How far (m) a held foot may stay from its anchor before it counts as out of reach.
 const UNREACHABLE: f32 = 0.0015;
 
-/// Lifts foot `k` until its lowest sole point clears the stance threshold. Lifting the ankle
-/// bends the knee, which can tip a long foot's toe back down where the ankle is at its limit:
-/// lift again until it clears.
+/// How high a swinging foot is lifted: just clear of the stance threshold.
+pub const CLEAR: f32 = LOW + 0.005;
+
+/// Lifts foot `k` clear of the stance threshold (see [`clear_foot`]).
 fn lift_clear(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32) {
-    for _ in 0..8 {
-        let now = soles(h, pose)[k];
-        let lowest = now[0].y.min(now[1].y);
-        if lowest > ground + LOW {
-            break;
-        }
-        move_foot(h, pose, k, now, Vec3::Y * (ground + LOW + 0.005 - lowest));
-    }
+    clear_foot(h, pose, k, ground, CLEAR);
 }
 
 /// How far a held foot is from its anchors: the mean horizontal drift of the held sole points,
@@ -281,14 +277,8 @@ fn foot_error(anchor: [Option<Vec3>; 2], held: [bool; 2], facing: Option<Vec3>, 
     (Vec3::new(d.x, 0.0, d.z), turn)
 }
 
-/// Moves foot `k` (whose sole points are `sole`) by `shift` with the leg solver, keeping the
-/// sole's direction, and clamps the pose back into the limits.
-fn move_foot(h: &Humanoid, pose: &mut Pose, k: usize, sole: [Vec3; 2], shift: Vec3) {
-    let roll = pose.angles[h.legs[k].hip].roll;
-    move_foot_turned(h, pose, k, sole, shift, roll);
-}
-
-/// [`move_foot`] with the hip rolled to `roll`.
+/// Moves foot `k` (whose sole points are `sole`) by `shift` with the leg solver, with the hip
+/// rolled to `roll`, keeping the sole's direction, and clamps the pose back into the limits.
 fn move_foot_turned(h: &Humanoid, pose: &mut Pose, k: usize, sole: [Vec3; 2], shift: Vec3, roll: f32) {
     let leg = h.legs[k].clone();
     let t = h.body.fk(pose);

@@ -189,3 +189,78 @@ pub fn set_foot(h: &Humanoid, pose: &mut Pose, leg: &Leg, sole_dir: Vec3) {
     let a = b.frames[ankle].angles_to(sole, local);
     pose.angles[ankle] = Angles { bend: a.bend, askew: 0.0, roll: 0.0 };
 }
+
+/// Raises foot `k` until its lowest sole point is `clear` above `ground`, keeping the hip's
+/// roll and, where the ankle allows, the sole's direction. Straight up, or, where that only
+/// tips the toe further down — the ankle at its limit, the knee bending, the shank tilting back:
+/// a long foot's (a robot's) — up and forward, the shank more upright. Just enough (bisection),
+/// at most a third of the leg; if neither way clears, straight up by the gap, repeatedly.
+pub fn clear_foot(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32, clear: f32) {
+    let leg = h.legs[k].clone();
+    let lowest = |p: &Pose| super::bake::soles(h, p)[k].iter().map(|q| q.y).fold(f32::INFINITY, f32::min);
+    let gap = ground + clear - lowest(pose);
+    if gap <= 0.0 {
+        return;
+    }
+    let sole = super::bake::soles(h, pose)[k];
+    let dir = (sole[1] - sole[0]).normalize_or_zero();
+    let end = leg.ankle.map(|a| h.body.fk(pose)[a].pos).unwrap_or(sole[0]);
+    let roll = pose.angles[leg.hip].roll;
+    let moved = |way: Vec3, m: f32| {
+        let mut p = pose.clone();
+        solve_leg_turned(h, &mut p, &leg, end + way * m, roll);
+        set_foot(h, &mut p, &leg, dir);
+        h.body.clamp(&p).0
+    };
+    let reach = h.leg_length / 3.0;
+    let forward = Vec3::new(dir.x, 0.0, dir.z).normalize_or_zero();
+    // The least move along `way` that clears (bisection).
+    let least = |way: Vec3| -> Option<f32> {
+        if lowest(&moved(way, reach)) < ground + clear {
+            return None;
+        }
+        let (mut lo, mut hi) = (0.0, reach);
+        for _ in 0..14 {
+            let mid = 0.5 * (lo + hi);
+            if lowest(&moved(way, mid)) >= ground + clear {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        Some(hi)
+    };
+    // Straight up unless that needs half as much again as the gap (the toe tipping down).
+    let up = least(Vec3::Y);
+    let best = match up {
+        Some(m) if m <= 1.5 * gap => Some((Vec3::Y, m)),
+        _ => {
+            let way = (Vec3::Y + forward).normalize_or_zero();
+            least(way).map(|m| (way, m)).or(up.map(|m| (Vec3::Y, m)))
+        }
+    };
+    if let Some((way, m)) = best {
+        *pose = moved(way, m);
+        return;
+    }
+    // Neither clears within reach: lift by the gap again and again (each lift tips the toe back
+    // a little), keeping the highest.
+    for _ in 0..8 {
+        let gap = ground + clear - lowest(pose);
+        if gap <= 0.0 {
+            break;
+        }
+        let up = {
+            let s = super::bake::soles(h, pose)[k];
+            let end = leg.ankle.map(|a| h.body.fk(pose)[a].pos).unwrap_or(s[0]);
+            let mut p = pose.clone();
+            solve_leg_turned(h, &mut p, &leg, end + Vec3::Y * gap, roll);
+            set_foot(h, &mut p, &leg, dir);
+            h.body.clamp(&p).0
+        };
+        if lowest(&up) <= lowest(pose) {
+            break;
+        }
+        *pose = up;
+    }
+}

@@ -8,7 +8,7 @@
 //! targets into hip and knee angles. Arms counter-swing. The root's travel is then re-derived from
 //! the planted feet when the clip is baked, so edits keep the feet still.
 
-use super::body::{set_foot, solve_leg, Humanoid, Leg};
+use super::body::{clear_foot, set_foot, solve_leg, Humanoid, Leg};
 use crate::clip::{Clip, Interp, Key};
 use crate::pose::Pose;
 use crate::rig::anatomy::Angles;
@@ -242,6 +242,18 @@ fn place_foot(h: &Humanoid, pose: &mut Pose, leg: &Leg, pivot: Vec3, p: f32, hee
             return;
         }
         p = achieved;
+    }
+}
+
+/// Puts a swinging foot at its ankle target with its sole direction. Where the ankle cannot turn
+/// the foot that far (at its limit early in a swing) a long foot's toe tips into the ground:
+/// the foot is then raised just clear of it (see [`clear_foot`]), as the foot locking would.
+fn swing_foot(h: &Humanoid, pose: &mut Pose, leg: &Leg, k: usize, (ankle, dir): (Vec3, Vec3)) {
+    solve_leg(h, pose, leg, ankle);
+    set_foot(h, pose, leg, dir);
+    let sole = super::bake::soles(h, &h.body.clamp(pose).0)[k];
+    if sole[1].y < sole[0].y {
+        clear_foot(h, pose, k, h.ground, super::bake::CLEAR);
     }
 }
 
@@ -506,10 +518,7 @@ fn stepping(h: &Humanoid, gait: Gait, o: &Options) -> Result<Clip> {
                 let leg = h.legs[k].clone();
                 match pivots[k] {
                     Some((pivot, p, heel_pivot)) => place_foot(h, &mut pose, &leg, pivot, p, heel_pivot),
-                    None => {
-                        solve_leg(h, &mut pose, &leg, targets[k].0);
-                        set_foot(h, &mut pose, &leg, targets[k].1);
-                    }
+                    None => swing_foot(h, &mut pose, &leg, k, targets[k]),
                 }
                 if !contact[k] {
                     peak = peak.max(pose.angles[leg.knee].bend.to_degrees());
