@@ -3,7 +3,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { mkdtempSync, readFileSync } from 'node:fs';
+import { existsSync, mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, resolve, dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -15,21 +15,26 @@ import { BVHLoader } from 'three/examples/jsm/loaders/BVHLoader.js';
 const root = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
 const bin = join(root, 'target/release/actorkit');
 const mannequin = join(root, 'examples/mannequin.3ds');
+const robot = resolve(root, '../shared/assets/gltf/RobotExpressive.glb');
 const out = mkdtempSync(join(tmpdir(), 'actorkit-motion-'));
 
-function animate(motion, file) {
+function animate(motion, file, model = mannequin) {
   const path = join(out, file);
-  const report = JSON.parse(execFileSync(bin, ['animate', mannequin, '--motion', motion, '--out', path, '--json', '--seconds', '4'], { encoding: 'utf8' }));
+  const report = JSON.parse(execFileSync(bin, ['animate', model, '--motion', motion, '--out', path, '--json', '--seconds', '4'], { encoding: 'utf8' }));
   return { bytes: readFileSync(path), report };
+}
+
+async function validate(bytes) {
+  const v = await validator.validateBytes(new Uint8Array(bytes));
+  const issues = v.issues.messages.filter((x) => x.severity <= 1).map((x) => `${x.code} ${x.pointer ?? ''}: ${x.message}`);
+  assert.equal(v.issues.numErrors, 0, issues.join('\n'));
+  assert.equal(v.issues.numWarnings, 0, issues.join('\n'));
 }
 
 for (const motion of ['walk', 'run', 'walk,run,walk', 'walk:60+run:40', 'jump']) {
   test(`animated glb of ${motion} is valid and plays in three.js`, async () => {
     const { bytes, report } = animate(motion, `${motion.replace(/[^a-z]/g, '_')}.glb`);
-    const v = await validator.validateBytes(new Uint8Array(bytes));
-    const issues = v.issues.messages.filter((x) => x.severity <= 1).map((x) => `${x.code} ${x.pointer ?? ''}: ${x.message}`);
-    assert.equal(v.issues.numErrors, 0, issues.join('\n'));
-    assert.equal(v.issues.numWarnings, 0, issues.join('\n'));
+    await validate(bytes);
     const ab = bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength);
     const gltf = await new Promise((ok, fail) => new GLTFLoader().parse(ab, '', ok, fail));
     assert.equal(gltf.animations.length, 1);
@@ -71,4 +76,39 @@ test('BVH reads in three.js BVHLoader with the rig joint names', () => {
   const check = JSON.parse(execFileSync(bin, ['check', join(out, 'walk.bvh'), '--rig', mannequin, '--json'], { encoding: 'utf8' }));
   assert.equal(check.measurements.limit_violations, 0);
   assert.ok(Math.abs(check.measurements.speed_mps - report.measurements.speed_mps) < 0.05);
+});
+
+test('RobotExpressive rigged from geometry walks: valid glb, three.js plays it, BVHLoader reads it', async (t) => {
+  if (!existsSync(robot)) {
+    if (process.env.CI === 'true') assert.fail(`asset ${robot} is missing under CI`);
+    t.skip(`asset ${robot} is missing; see shared/assets/README.md`);
+    return;
+  }
+  const { bytes, report } = animate('walk', 'robot_walk.glb', robot);
+  await validate(bytes);
+  assert.equal(report.measurements.limit_violations, 0);
+  assert.ok(report.measurements.slip_cm.max <= 1.0, `slip ${report.measurements.slip_cm.max} cm`);
+  const ab = bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength);
+  const gltf = await new Promise((ok, fail) => new GLTFLoader().parse(ab, '', ok, fail));
+  assert.equal(gltf.animations.length, 1);
+  const mixer = new AnimationMixer(gltf.scene);
+  const action = mixer.clipAction(gltf.animations[0]);
+  action.setLoop(LoopOnce, 1);
+  action.clampWhenFinished = true;
+  action.play();
+  let skinned;
+  gltf.scene.traverse((o) => { if (o.isSkinnedMesh && !skinned) skinned = o; });
+  assert.ok(skinned, 'a skinned mesh');
+  const top = skinned.skeleton.bones.find((b) => !b.parent?.isBone);
+  mixer.setTime(0);
+  gltf.scene.updateMatrixWorld(true);
+  const root0 = top.getWorldPosition(new Vector3());
+  mixer.setTime(gltf.animations[0].duration);
+  gltf.scene.updateMatrixWorld(true);
+  const root1 = top.getWorldPosition(new Vector3());
+  assert.ok(root1.z - root0.z > 1.0, `the robot travels forward (+Z): ${root0.z} → ${root1.z}`);
+  const bvh = animate('walk', 'robot_walk.bvh', robot).bytes.toString('utf8');
+  const parsed = new BVHLoader().parse(bvh);
+  assert.equal(parsed.skeleton.bones.length >= 12, true, `${parsed.skeleton.bones.length} bones`);
+  assert.ok(Math.abs(parsed.clip.duration - report.seconds) < 0.05);
 });
