@@ -175,3 +175,34 @@ fn setting_off_from_standing_into_a_run_keeps_a_foot_on_the_ground() {
     assert!(r.max_slip_cm < 1.0, "slip {} cm: {:?}", r.max_slip_cm, r.slip_cm);
     assert!((s.state(s.end()).pos.y - 9.0).abs() < 1e-3);
 }
+
+#[test]
+fn stopping_into_a_stand_steps_twice_with_a_foot_always_down() {
+    let (h, g) = mannequin();
+    // Walk 4 m in 4 s, stand 2 s, then walk on: the stop is two steps (the foot nearer its place
+    // stays while the other steps beside it, then it steps too), never both feet in the air.
+    let (_, b) = one_actor(
+        &h,
+        &g,
+        r#"{"version": 1, "actors": [{"name": "P", "model": "m.3ds", "path": [{"at": [0, 0]},
+        {"at": [0, 4], "action": "walk", "frames": 120}, {"at": [0, 4], "action": "stand", "frames": 60},
+        {"at": [0, 8], "action": "walk", "frames": 120}]}]}"#,
+    );
+    assert_eq!(violations(&h.body, &b.poses), 0);
+    let low = |f: usize| {
+        let so = actorkit::motion::bake::soles(&h, &b.poses[f]);
+        [0, 1].map(|k| so[k][0].y.min(so[k][1].y) - h.ground)
+    };
+    for f in 120..180 {
+        let l = low(f);
+        assert!(l[0].min(l[1]) < 0.01, "frame {f}: both feet up ({:.3}, {:.3} m)", l[0], l[1]);
+    }
+    // Standing, both feet on the ground well before it sets off again.
+    for f in 150..180 {
+        let l = low(f);
+        assert!(l[0].abs() < 0.005 && l[1].abs() < 0.005, "frame {f}: {l:?}");
+    }
+    let r = measure(&track(&h, &b));
+    println!("stop and go: slip {:.2} cm over {} stances", r.max_slip_cm, r.stances);
+    assert!(r.max_slip_cm < 1.0, "slip {} cm: {:?}", r.max_slip_cm, r.slip_cm);
+}

@@ -147,17 +147,18 @@ pub fn lock_feet(h: &Humanoid, poses: &mut [Pose], contact: &[[bool; 2]]) {
     let mut facing: [Option<Vec3>; 2] = [None; 2];
     // A planted foot whose anchor falls out of the leg's reach (the outer foot late in a tight
     // turn) lets go and lifts for the rest of that stance: an early toe-off, not a drag.
-    let mut released = [false; 2];
+    // The frame a held foot let go (out of reach); it may set down again a step later.
+    let mut released: [Option<usize>; 2] = [None; 2];
     // What holding last did to a foot (sole shift, hip roll); when the foot lets go this fades
     // out over the first frames of the swing, so the foot leaves its place smoothly.
     let mut fix: [Option<(Vec3, f32)>; 2] = [None; 2];
     let mut carry: [Option<(Vec3, f32, usize)>; 2] = [None; 2];
     for f in 0..=last {
         for k in 0..2 {
-            if !contact[f][k] {
-                released[k] = false;
+            if !contact[f][k] || released[k].is_some_and(|at| f >= at + RESTEP) {
+                released[k] = None;
             }
-            let planted = contact[f][k] && !released[k];
+            let planted = contact[f][k] && released[k].is_none();
             let now = soles(h, &poses[f])[k];
             let lowest = now[0].y.min(now[1].y);
             let low = lowest <= ground + LOW;
@@ -232,7 +233,7 @@ pub fn lock_feet(h: &Humanoid, poses: &mut [Pose], contact: &[[bool; 2]]) {
             fix[k] = Some((Vec3::new(moved.x, 0.0, moved.z), poses[f].angles[h.legs[k].hip].roll - start_roll));
             if shift.length() > UNREACHABLE || turn.abs() > UNTURNABLE {
                 // Out of reach: it lets go now, lifting clear rather than dragging where it stands.
-                released[k] = true;
+                released[k] = Some(f);
                 lift_clear(h, &mut poses[f], k, ground);
             }
         }
@@ -242,6 +243,10 @@ pub fn lock_feet(h: &Humanoid, poses: &mut [Pose], contact: &[[bool; 2]]) {
 /// How far (rad) a held foot may stay turned from its direction (the hip's roll at its limit)
 /// before it lets go.
 const UNTURNABLE: f32 = 0.015;
+
+/// Frames after which a foot that let go, still meant to be down (a long stand after the
+/// stop that left it out of reach), sets down again where the pose puts it: a small step.
+const RESTEP: usize = 8;
 
 /// Frames over which a released foot's last hold fades out.
 const CARRY: usize = 5;

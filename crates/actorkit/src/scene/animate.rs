@@ -8,8 +8,8 @@
 
 use super::format::Action;
 use super::schedule::Schedule;
-use crate::motion::bake::{bake, lock_feet, Baked};
-use crate::motion::body::Humanoid;
+use crate::motion::bake::{bake, lock_feet, soles, Baked};
+use crate::motion::body::{set_foot, solve_leg_turned, Humanoid};
 use crate::motion::gait::{self, Gait, Options};
 use crate::pose::Pose;
 use crate::Result;
@@ -133,6 +133,29 @@ fn turning(sched: &Schedule, t: f32) -> bool {
     d.abs() > 5.0 * 0.2
 }
 
+/// Where foot `k` is in a pose: its ankle (or heel) and its sole points (heel, toe).
+fn foot_at(h: &Humanoid, pose: &Pose, k: usize) -> [Vec3; 3] {
+    let sole = soles(h, pose)[k];
+    let end = h.legs[k].ankle.map(|a| h.body.fk(pose)[a].pos).unwrap_or(sole[0]);
+    [end, sole[0], sole[1]]
+}
+
+/// Puts foot `k` back where it was (`at`, from [`foot_at`]) with the leg solver, lowering the
+/// hips first if the leg cannot reach that far from where they are.
+fn stand_on(h: &Humanoid, pose: &mut Pose, k: usize, at: [Vec3; 3]) {
+    let leg = &h.legs[k];
+    let d = at[0] - h.body.fk(pose)[leg.hip].pos;
+    let reach = 0.995 * (leg.thigh + leg.shank);
+    let across = Vec3::new(d.x, 0.0, d.z).length();
+    if across < reach {
+        pose.root.y -= (-d.y - (reach * reach - across * across).sqrt()).clamp(0.0, 0.1 * h.leg_length);
+    }
+    let roll = pose.angles[leg.hip].roll;
+    solve_leg_turned(h, pose, leg, at[0], roll);
+    set_foot(h, pose, leg, (at[2] - at[1]).normalize_or_zero());
+    *pose = h.body.clamp(pose).0;
+}
+
 /// The body's animation along a schedule at `fps`.
 pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
     let n = (sched.end() * fps).ceil() as usize + 1;
@@ -143,6 +166,8 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
     let mut since_change = f32::INFINITY;
     // Contacts of the last frame before a change, and which feet a change's fade holds down.
     let (mut last_c, mut keep) = ([true, true], [false, false]);
+    // Stopping into a stand: the foot that stays while the other steps, and its sole points.
+    let mut stay: Option<(usize, [Vec3; 3])> = None;
     // Where (m), when (s) and at which phase the current gait began.
     let (mut d0, mut t0, mut u0, mut phase) = (0.0, 0.0, 0.0, 0.0);
     let run_above = 1.9 * (h.leg_length / 0.9).sqrt();
@@ -192,16 +217,31 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
         };
         // A new gait fades in from the last pose. Setting off from standing or marking time (into
         // a walk, a run, or from standing into marking time), a foot down before and in the new
-        // gait stays held. Otherwise — stopping, landing, between walking and running
-        // (phase-matched) — no foot is held and the foot locking lifts any that skims the ground:
-        // holding both there merges stances and slides, and a foot held where a walk left it
-        // cannot reach the ground under a body rising to stand. (So for the fade of a stop, a
-        // third of a second, both feet hover 2.5 cm up — just clear of the stance threshold —
-        // before they come down: left for a real stop step.)
+        // gait stays held. Stopping into a stand takes two steps: the foot nearer its place in
+        // the stand stays, the hips low enough for its leg to reach it, while the other steps
+        // beside it; then it steps too. Otherwise — landing, stopping into marking time, between
+        // walking and running (phase-matched) — no foot is held and the foot locking lifts any
+        // that skims the ground (holding both there merges stances and slides).
         if since_change == 0.0 {
             let sets_off = matches!(was, Some(Use::Stand | Use::Mark)) && now != Use::Stand;
-            keep = if sets_off { last_c } else { [false, false] };
+            let stops = was.is_some_and(Use::travels) && now == Use::Stand;
+            stay = None;
+            keep = if sets_off {
+                last_c
+            } else if let (true, Some((_, last)), Some(at)) = (stops && last_c.contains(&true), &prev, poses.last()) {
+                let (a, b) = (soles(h, last), soles(h, &local));
+                let off = |k: usize| if last_c[k] { (a[k][0] - b[k][0]).with_y(0.0).length() } else { f32::INFINITY };
+                let k = if off(0) <= off(1) { 0 } else { 1 };
+                stay = Some((k, foot_at(h, at, k)));
+                [k == 0, k == 1]
+            } else {
+                [false, false]
+            };
+        } else if let (Some((k, _)), true) = (stay, since_change >= fade && now == Use::Stand) {
+            // The other foot is down beside it: now this one steps to its place.
+            (since_change, stay, keep) = (0.0, None, [k == 1, k == 0]);
         }
+        let fading = prev.is_some() && since_change < fade;
         let (local, c) = match &prev {
             Some((_, last)) if since_change < fade => {
                 let w = (since_change + 1.0) / (fade + 1.0);
@@ -216,11 +256,29 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
             _ => (local, c),
         };
         since_change += 1.0;
-        prev = Some((now, local.clone()));
         if since_change > fade {
             last_c = c;
         }
-        poses.push(h.body.clamp(&place(h, local, st.pos, st.heading_deg)).0);
+        let mut local = local;
+        let mut placed = h.body.clamp(&place(h, local.clone(), st.pos, st.heading_deg)).0;
+        if fading && stay.is_none() && c.contains(&true) {
+            // The foot kept down stays on the ground: blending angles alone would push it into
+            // the floor or lift it off, so the hips ride down or up with it instead.
+            let so = soles(h, &placed);
+            let low = (0..2).filter(|&k| c[k]).map(|k| so[k][0].y.min(so[k][1].y)).fold(f32::INFINITY, f32::min);
+            placed.root.y += h.ground - low;
+        }
+        if let (true, Some((k, at))) = (fading, stay) {
+            stand_on(h, &mut placed, k, at);
+            // The fade goes on from the pose as held.
+            let leg = &h.legs[k];
+            for j in [Some(leg.hip), Some(leg.knee), leg.ankle].into_iter().flatten() {
+                local.angles[j] = placed.angles[j];
+            }
+            local.root.y = placed.root.y;
+        }
+        prev = Some((now, local));
+        poses.push(placed);
         contact.push(c);
     }
     lock_feet(h, &mut poses, &contact);
