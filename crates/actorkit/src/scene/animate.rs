@@ -133,11 +133,13 @@ fn turning(sched: &Schedule, t: f32) -> bool {
     d.abs() > 5.0 * 0.2
 }
 
-/// Where foot `k` is in a pose: its ankle (or heel) and its sole points (heel, toe).
+/// Where foot `k` is in a pose, set down on the ground: its ankle (or heel) and its sole points
+/// (heel, toe), lowered or raised so the lower sole point is on the ground.
 fn foot_at(h: &Humanoid, pose: &Pose, k: usize) -> [Vec3; 3] {
     let sole = soles(h, pose)[k];
     let end = h.legs[k].ankle.map(|a| h.body.fk(pose)[a].pos).unwrap_or(sole[0]);
-    [end, sole[0], sole[1]]
+    let down = Vec3::Y * (h.ground - sole[0].y.min(sole[1].y));
+    [end + down, sole[0] + down, sole[1] + down]
 }
 
 /// Puts foot `k` back where it was (`at`, from [`foot_at`]) with the leg solver, lowering the
@@ -168,6 +170,8 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
     let (mut last_c, mut keep) = ([true, true], [false, false]);
     // Stopping into a stand: the foot that stays while the other steps, and its sole points.
     let mut stay: Option<(usize, [Vec3; 3])> = None;
+    // Handing over between walking and running: the gait left, its phase and distance then.
+    let mut handover: Option<(&Cycle, f32, f32)> = None;
     // Where (m), when (s) and at which phase the current gait began.
     let (mut d0, mut t0, mut u0, mut phase) = (0.0, 0.0, 0.0, 0.0);
     let run_above = 1.9 * (h.leg_length / 0.9).sqrt();
@@ -195,6 +199,13 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
             if was.is_some() {
                 since_change = 0.0;
             }
+            // Walking into running or back, the gait left goes on (at the same phase) through
+            // the fade, so a foot is held where both have it down.
+            handover = match was {
+                Some(Use::Walk) if now.travels() => Some((&g.walk, phase, st.travelled)),
+                Some(Use::Run) if now.travels() => Some((&g.run, phase, st.travelled)),
+                _ => None,
+            };
             (d0, t0) = (st.travelled, t);
             // Setting off (or landing) the body is over its left foot: the left mid-stance.
             u0 = match (was, cycle) {
@@ -219,18 +230,21 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
         // a walk, a run, or from standing into marking time), a foot down before and in the new
         // gait stays held. Stopping into a stand takes two steps: the foot nearer its place in
         // the stand stays, the hips low enough for its leg to reach it, while the other steps
-        // beside it; then it steps too. Otherwise — landing, stopping into marking time, between
-        // walking and running (phase-matched) — no foot is held and the foot locking lifts any
-        // that skims the ground (holding both there merges stances and slides).
+        // beside it; then it steps too (into marking time, the first step only: then it marks
+        // time). Otherwise — landing, between walking and running (phase-matched) — no foot is
+        // held and the foot locking lifts any that skims the ground (holding both there merges
+        // stances and slides).
         if since_change == 0.0 {
             let sets_off = matches!(was, Some(Use::Stand | Use::Mark)) && now != Use::Stand;
-            let stops = was.is_some_and(Use::travels) && now == Use::Stand;
+            let stops = was.is_some_and(Use::travels) && matches!(now, Use::Stand | Use::Mark);
             stay = None;
             keep = if sets_off {
                 last_c
-            } else if let (true, Some((_, last)), Some(at)) = (stops && last_c.contains(&true), &prev, poses.last()) {
+            } else if let (true, Some((_, last)), Some(at)) = (stops, &prev, poses.last()) {
+                // (Out of a run's flight, with no foot down, either may land and stay.)
                 let (a, b) = (soles(h, last), soles(h, &local));
-                let off = |k: usize| if last_c[k] { (a[k][0] - b[k][0]).with_y(0.0).length() } else { f32::INFINITY };
+                let may = |k: usize| last_c[k] || !last_c.contains(&true);
+                let off = |k: usize| if may(k) { (a[k][0] - b[k][0]).with_y(0.0).length() } else { f32::INFINITY };
                 let k = if off(0) <= off(1) { 0 } else { 1 };
                 stay = Some((k, foot_at(h, at, k)));
                 [k == 0, k == 1]
@@ -250,7 +264,13 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
                         root: last.root.lerp(local.root, w),
                         angles: last.angles.iter().zip(&local.angles).map(|(x, y)| x.lerp(*y, w)).collect(),
                     },
-                    [c[0] && keep[0], c[1] && keep[1]],
+                    match handover {
+                        Some((old, u, d)) => {
+                            let was_down = old.at(u + (st.travelled - d) / old.stride.max(1e-6)).1;
+                            [c[0] && was_down[0], c[1] && was_down[1]]
+                        }
+                        None => [0, 1].map(|k| (c[k] || stay.is_some()) && keep[k]),
+                    },
                 )
             }
             _ => (local, c),
