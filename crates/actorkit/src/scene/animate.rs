@@ -170,6 +170,8 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
     let (mut last_c, mut keep) = ([true, true], [false, false]);
     // Stopping into a stand: the foot that stays while the other steps, and its sole points.
     let mut stay: Option<(usize, [Vec3; 3])> = None;
+    // Then the foot that stayed, stepping to its place.
+    let mut stepping: Option<usize> = None;
     // Handing over between walking and running: the gait left, its phase and distance then.
     let mut handover: Option<(&Cycle, f32, f32)> = None;
     // Where (m), when (s) and at which phase the current gait began.
@@ -235,9 +237,14 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
         // held and the foot locking lifts any that skims the ground (holding both there merges
         // stances and slides).
         if since_change == 0.0 {
-            let sets_off = matches!(was, Some(Use::Stand | Use::Mark)) && now != Use::Stand;
-            let stops = was.is_some_and(Use::travels) && matches!(now, Use::Stand | Use::Mark);
-            stay = None;
+            let sets_off = was == Some(Use::Stand) && now != Use::Stand;
+            // Stopping, or changing between marking time and anything but standing still.
+            let stops = match was {
+                Some(w) if w.travels() => matches!(now, Use::Stand | Use::Mark),
+                Some(Use::Mark) => true,
+                _ => false,
+            };
+            (stay, stepping) = (None, None);
             keep = if sets_off {
                 last_c
             } else if let (true, Some((_, last)), Some(at)) = (stops, &prev, poses.last()) {
@@ -251,9 +258,10 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
             } else {
                 [false, false]
             };
-        } else if let (Some((k, _)), true) = (stay, since_change >= fade && now == Use::Stand) {
-            // The other foot is down beside it: now this one steps to its place.
-            (since_change, stay, keep) = (0.0, None, [k == 1, k == 0]);
+        } else if let (Some((k, _)), true) = (stay, since_change >= fade) {
+            // The other foot is down beside it: now this one steps to its place (or, into a
+            // gait, takes up its part in it).
+            (since_change, stay, stepping, keep) = (0.0, None, Some(k), [k == 1, k == 0]);
         }
         let fading = prev.is_some() && since_change < fade;
         let (local, c) = match &prev {
@@ -269,7 +277,13 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
                             let was_down = old.at(u + (st.travelled - d) / old.stride.max(1e-6)).1;
                             [c[0] && was_down[0], c[1] && was_down[1]]
                         }
-                        None => [0, 1].map(|k| (c[k] || stay.is_some()) && keep[k]),
+                        None => match (stepping, now) {
+                            // The foot that stepped first stands and the other steps to its
+                            // place; into marking time or a gait, each takes up its part.
+                            (Some(_), Use::Stand) => keep,
+                            (Some(_), _) => c,
+                            _ => [0, 1].map(|k| (c[k] || stay.is_some()) && keep[k]),
+                        },
                     },
                 )
             }
