@@ -228,14 +228,14 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
             }
             _ => (g.stand.clone(), [true, true]),
         };
-        // A new gait fades in from the last pose. Setting off from standing or marking time (into
-        // a walk, a run, or from standing into marking time), a foot down before and in the new
-        // gait stays held. Stopping into a stand takes two steps: the foot nearer its place in
-        // the stand stays, the hips low enough for its leg to reach it, while the other steps
-        // beside it; then it steps too (into marking time, the first step only: then it marks
-        // time). Otherwise — landing, between walking and running (phase-matched) — no foot is
-        // held and the foot locking lifts any that skims the ground (holding both there merges
-        // stances and slides).
+        // A new gait fades in from the last pose, a third of a second. Setting off from standing,
+        // a foot down before and in the new gait stays held. Stopping (a walk or run into a stand
+        // or marking time) and any change out of marking time take two steps: the foot nearer its
+        // place in the new pose stays, the hips low enough for its leg to reach it, while the
+        // other steps; then it steps to its place in a stand, or takes up its part in the gait.
+        // Between walking and running, a foot is held where both gaits have it down (above).
+        // Otherwise (into or out of a jump) no foot is held and the foot locking lifts any that
+        // skims the ground.
         if since_change == 0.0 {
             let sets_off = was == Some(Use::Stand) && now != Use::Stand;
             // Stopping, or changing between marking time and anything but standing still.
