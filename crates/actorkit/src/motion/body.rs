@@ -214,13 +214,13 @@ pub fn clear_foot(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32, clear: f
     };
     let reach = h.leg_length / 3.0;
     let forward = Vec3::new(dir.x, 0.0, dir.z).normalize_or_zero();
-    // The least move along `way` that clears (bisection).
+    // The least move along `way` that clears (bisection, to a 256th of the reach: about a mm).
     let least = |way: Vec3| -> Option<f32> {
         if lowest(&moved(way, reach)) < ground + clear {
             return None;
         }
         let (mut lo, mut hi) = (0.0, reach);
-        for _ in 0..14 {
+        for _ in 0..8 {
             let mid = 0.5 * (lo + hi);
             if lowest(&moved(way, mid)) >= ground + clear {
                 hi = mid;
@@ -230,7 +230,22 @@ pub fn clear_foot(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32, clear: f
         }
         Some(hi)
     };
-    // Straight up unless that needs half as much again as the gap (the toe tipping down).
+    // Usually lifting by what is missing, once or twice more, is enough (each lift tips the toe
+    // back a little) and cheap; if not, straight up unless that needs half as much again as the
+    // gap (the toe tipping down).
+    let mut m = gap;
+    for _ in 0..3 {
+        let lifted = moved(Vec3::Y, m);
+        let short = ground + clear - lowest(&lifted);
+        if short <= 0.0 {
+            *pose = lifted;
+            return;
+        }
+        if short > 0.5 * gap || m > 1.5 * gap {
+            break;
+        }
+        m += short;
+    }
     let up = least(Vec3::Y);
     let best = match up {
         Some(m) if m <= 1.5 * gap => Some((Vec3::Y, m)),
