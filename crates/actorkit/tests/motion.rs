@@ -1,5 +1,6 @@
 //! Key-frame motion on the default mannequin: gait targets, edits, limits, slip, exports.
 
+mod common;
 use actorkit::clip::Interp;
 use actorkit::import::{import, Format};
 use actorkit::motion::bake::{bake, Baked};
@@ -10,6 +11,7 @@ use actorkit::motion::measure::{measure, track, violations, Report};
 use actorkit::motion::spec::{make, Request};
 use actorkit::rig::anatomy::Axis;
 use actorkit::Rig;
+use common::fastest_turn;
 
 fn rig() -> Rig {
     let m = import(Format::Tds, &actorkit::mannequin::tds_bytes(), &|_| None).unwrap();
@@ -76,6 +78,7 @@ fn every_motion_and_edit_keeps_feet_still_and_joints_in_limits() {
         ("walk", Box::new(|r| r.amplitude = vec![("all".into(), 2.0)])),
         ("walk", Box::new(|r| r.amplitude = vec![("knee".into(), 1.5), ("shoulder_l".into(), 2.0)])),
         ("walk", Box::new(|r| r.inbetweens = Some(0))),
+        ("walk", Box::new(|r| r.inbetweens = Some(2))),
         ("walk", Box::new(|r| r.inbetweens = Some(3))),
         ("run", Box::new(|r| r.interp = Interp::Cubic)),
         ("walk", Box::new(|r| r.interp = Interp::Slerp)),
@@ -173,19 +176,9 @@ fn a_transition_is_five_to_ten_frames_and_no_faster_than_its_clips() {
     if from[0] != from[1] {
         assert_eq!(from, runc.contact(t.target as f32), "same stance foot");
     }
-    let rate = |clip: &actorkit::clip::Clip, frames: std::ops::Range<u32>| -> f32 {
-        let b = &h.body;
-        frames
-            .map(|f| {
-                let (p, q) = (clip.sample(b, f as f32), clip.sample(b, f as f32 + 1.0));
-                (1..b.len())
-                    .flat_map(|j| Axis::ALL.map(|a| (q.angles[j].get(a) - p.angles[j].get(a)).abs()))
-                    .fold(0.0, f32::max)
-            })
-            .fold(0.0, f32::max)
-    };
-    let inside = rate(&c, t.at..t.at + t.frames + 1);
-    let own = rate(&walk, 0..walk.last_frame()).max(rate(&runc, 0..runc.last_frame()));
+    let b = &h.body;
+    let inside = fastest_turn(b, &c, t.at..t.at + t.frames + 1);
+    let own = fastest_turn(b, &walk, 0..walk.last_frame()).max(fastest_turn(b, &runc, 0..runc.last_frame()));
     assert!(inside <= own + 1e-4, "transition turns {inside} rad/frame, the clips at most {own}");
 }
 
@@ -249,23 +242,26 @@ fn check_reads_back_what_animate_measured() {
 }
 
 #[test]
-fn dbg_glb_body() {
+fn a_walk_read_back_from_its_glb_stays_in_limits() {
+    // The glb's rotations, read back as the rig's anatomical angles, are the walk's: none past a
+    // limit by more than 0.5°.
     let rig = rig();
     let h = Humanoid::new(&rig).unwrap();
     let (b, _, _) = run(&h, "walk", |_| {});
     let glb = actorkit::export::gltf::write_glb_animated(&rig, std::slice::from_ref(&b));
     let m = actorkit::motion::check::from_glb(&glb).unwrap();
     let gb = m.body.as_ref().unwrap();
-    let mut shown = 0;
+    let mut beyond = Vec::new();
     for f in 0..m.local.len() {
         for j in 1..gb.len() {
             let y = gb.angles_of_local(j, m.local[f][j]);
-            if gb.limits[j].excess(y) > 0.5f32.to_radians() && shown < 8 {
-                shown += 1;
-                println!("f {f} {} glb {:?} pose {:?} limits {:?}", gb.names[j], y, b.poses[f].angles[j], gb.limits[j]);
+            if gb.limits[j].excess(y) > 0.5f32.to_radians() {
+                beyond.push((f, gb.names[j].clone(), y, b.poses[f].angles[j]));
             }
         }
     }
+    assert_eq!(m.local.len(), b.frames());
+    assert!(beyond.is_empty(), "{} beyond a limit, first {:?}", beyond.len(), beyond.first());
 }
 
 /// Knee flexion of a DeepMimic mocap cycle (degrees, both legs): frames are

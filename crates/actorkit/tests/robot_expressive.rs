@@ -121,6 +121,7 @@ fn robot_gaits_stay_in_limits_and_keep_their_long_feet_still() {
         ("walk", Box::new(|r| r.amplitude = vec![("all".into(), 0.5)])),
         ("walk", Box::new(|r| r.amplitude = vec![("all".into(), 2.0)])),
         ("walk", Box::new(|r| r.inbetweens = Some(0))),
+        ("walk", Box::new(|r| r.inbetweens = Some(2))),
         ("walk", Box::new(|r| r.inbetweens = Some(3))),
         ("run", Box::new(|r| r.interp = Interp::Cubic)),
         ("walk", Box::new(|r| r.interp = Interp::Slerp)),
@@ -143,4 +144,24 @@ fn robot_gaits_stay_in_limits_and_keep_their_long_feet_still() {
         // ground in early swing by raising the foot up and forward.
         assert!(m.max_slip_cm <= 1.0, "{spec}: slip {} cm {:?}", m.max_slip_cm, m.slip_cm);
     }
+}
+
+#[test]
+fn a_robot_transition_is_five_to_ten_frames_and_no_faster_than_its_clips() {
+    use actorkit::motion::body::Humanoid;
+    use actorkit::motion::edit;
+    use actorkit::motion::gait::{synthesize, Gait, Options};
+    let Some((r, _)) = rigged() else { return };
+    let h = Humanoid::new(&r).expect("a humanoid");
+    let o = Options { seconds: 6.0, ..Default::default() };
+    let (walk, run) = (synthesize(&h, Gait::Walk, &o).unwrap(), synthesize(&h, Gait::Run, &o).unwrap());
+    let last = run.last_frame();
+    let (c, t) = edit::transition_within(&h.body, &walk, 100, &run, last / 4..=last * 3 / 4).unwrap();
+    assert!((5..=10).contains(&t.frames), "{t:?}");
+    let b = &h.body;
+    let inside = common::fastest_turn(b, &c, t.at..t.at + t.frames + 1);
+    let own =
+        common::fastest_turn(b, &walk, 0..walk.last_frame()).max(common::fastest_turn(b, &run, 0..run.last_frame()));
+    println!("robot walk -> run: {} frames, {inside:.4} rad/frame inside, clips {own:.4}", t.frames);
+    assert!(inside <= own + 1e-4, "transition turns {inside} rad/frame, the clips at most {own}");
 }

@@ -1,5 +1,8 @@
 //! Shared helpers for tests that read the third-party models in `../shared/assets/`.
 
+// Each test file uses some of these.
+#![allow(dead_code)]
+
 use actorkit::import::{import, Format};
 use actorkit::rig::{rig, Rig, RigOptions};
 use std::path::PathBuf;
@@ -41,4 +44,17 @@ pub fn parent_part(r: &Rig, part: &str) -> Option<String> {
 
 pub fn joint_of(r: &Rig, part: &str) -> Option<usize> {
     r.parts.iter().find(|p| p.name == part || p.object == part).and_then(|p| p.joint)
+}
+
+/// The fastest any joint turns about any axis from one frame to the next over `frames` (rad).
+pub fn fastest_turn(body: &actorkit::pose::Body, clip: &actorkit::clip::Clip, frames: std::ops::Range<u32>) -> f32 {
+    use actorkit::rig::anatomy::Axis;
+    frames
+        .map(|f| {
+            let (p, q) = (clip.sample(body, f as f32), clip.sample(body, f as f32 + 1.0));
+            (1..body.len())
+                .flat_map(|j| Axis::ALL.map(|a| (q.angles[j].get(a) - p.angles[j].get(a)).abs()))
+                .fold(0.0, f32::max)
+        })
+        .fold(0.0, f32::max)
 }
