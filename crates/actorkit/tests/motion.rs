@@ -68,22 +68,7 @@ fn run_meets_its_targets() {
 fn every_motion_and_edit_keeps_feet_still_and_joints_in_limits() {
     let rig = rig();
     let h = Humanoid::new(&rig).unwrap();
-    let cases: Vec<(&str, Box<dyn Fn(&mut Request)>)> = vec![
-        ("mark-time", Box::new(|_| {})),
-        ("jump", Box::new(|_| {})),
-        ("stand", Box::new(|_| {})),
-        ("walk,run,walk", Box::new(|_| {})),
-        ("walk:60+run:40", Box::new(|_| {})),
-        ("walk", Box::new(|r| r.amplitude = vec![("all".into(), 0.5)])),
-        ("walk", Box::new(|r| r.amplitude = vec![("all".into(), 2.0)])),
-        ("walk", Box::new(|r| r.amplitude = vec![("knee".into(), 1.5), ("shoulder_l".into(), 2.0)])),
-        ("walk", Box::new(|r| r.inbetweens = Some(0))),
-        ("walk", Box::new(|r| r.inbetweens = Some(2))),
-        ("walk", Box::new(|r| r.inbetweens = Some(3))),
-        ("run", Box::new(|r| r.interp = Interp::Cubic)),
-        ("walk", Box::new(|r| r.interp = Interp::Slerp)),
-    ];
-    for (spec, tweak) in cases {
+    for (spec, tweak) in common::motion_cases() {
         let (_, r, v) = run(&h, spec, tweak);
         println!("{spec}: slip {:.2} cm, {} violations", r.max_slip_cm, v);
         assert_eq!(v, 0, "{spec}");

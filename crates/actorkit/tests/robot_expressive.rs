@@ -110,23 +110,7 @@ fn robot_gaits_stay_in_limits_and_keep_their_long_feet_still() {
     let Some((r, _)) = rigged() else { return };
     let h = Humanoid::new(&r).expect("a humanoid");
     use actorkit::clip::Interp;
-    type Tweak = Box<dyn Fn(&mut Request)>;
-    let cases: Vec<(&str, Tweak)> = vec![
-        ("walk", Box::new(|_| {})),
-        ("run", Box::new(|_| {})),
-        ("mark-time", Box::new(|_| {})),
-        ("jump", Box::new(|_| {})),
-        ("walk:60+run:40", Box::new(|_| {})),
-        ("walk,run,walk", Box::new(|_| {})),
-        ("walk", Box::new(|r| r.amplitude = vec![("all".into(), 0.5)])),
-        ("walk", Box::new(|r| r.amplitude = vec![("all".into(), 2.0)])),
-        ("walk", Box::new(|r| r.inbetweens = Some(0))),
-        ("walk", Box::new(|r| r.inbetweens = Some(2))),
-        ("walk", Box::new(|r| r.inbetweens = Some(3))),
-        ("run", Box::new(|r| r.interp = Interp::Cubic)),
-        ("walk", Box::new(|r| r.interp = Interp::Slerp)),
-    ];
-    for (spec, tweak) in cases {
+    for (spec, tweak) in common::motion_cases() {
         let mut req = Request {
             spec: spec.into(),
             options: actorkit::motion::gait::Options { seconds: 6.0, ..Default::default() },

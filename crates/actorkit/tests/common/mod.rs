@@ -58,3 +58,30 @@ pub fn fastest_turn(body: &actorkit::pose::Body, clip: &actorkit::clip::Clip, fr
         })
         .fold(0.0, f32::max)
 }
+
+/// An edit of a motion request.
+pub type Tweak = Box<dyn Fn(&mut actorkit::motion::spec::Request)>;
+
+/// Every kind of motion and edit the slip and limit targets cover: each gait, a sequence with
+/// transitions, a blend, amplitude ×0.5 and ×2 (whole clip, per kind, per joint), in-betweens
+/// halved and doubled, and the other interpolations.
+pub fn motion_cases() -> Vec<(&'static str, Tweak)> {
+    use actorkit::clip::Interp;
+    vec![
+        ("walk", Box::new(|_| {})),
+        ("run", Box::new(|_| {})),
+        ("mark-time", Box::new(|_| {})),
+        ("jump", Box::new(|_| {})),
+        ("stand", Box::new(|_| {})),
+        ("walk,run,walk", Box::new(|_| {})),
+        ("walk:60+run:40", Box::new(|_| {})),
+        ("walk", Box::new(|r| r.amplitude = vec![("all".into(), 0.5)])),
+        ("walk", Box::new(|r| r.amplitude = vec![("all".into(), 2.0)])),
+        ("walk", Box::new(|r| r.amplitude = vec![("knee".into(), 1.5), ("shoulder_l".into(), 2.0)])),
+        ("walk", Box::new(|r| r.inbetweens = Some(0))),
+        ("walk", Box::new(|r| r.inbetweens = Some(2))),
+        ("walk", Box::new(|r| r.inbetweens = Some(3))),
+        ("run", Box::new(|r| r.interp = Interp::Cubic)),
+        ("walk", Box::new(|r| r.interp = Interp::Slerp)),
+    ]
+}
