@@ -36,3 +36,20 @@ for (const [name, s] of actors) {
     time(`${name} play one frame of the walk`, 2000, (i) => s.play_matrices(clip, i % 180));
   }
 }
+
+// Live control: after a minute at the keys, what one display frame costs (the controller run
+// from its recorded commands, the body stepped on from the last frame, its part matrices).
+{
+  const { Stage } = await import('../pkg/actorkit_wasm.js');
+  const stage = new Stage();
+  stage.set_scene(readFileSync(new URL('../../examples/reconstruction.json', import.meta.url), 'utf8'));
+  const cmds = [];
+  for (let s = 0; s < 60 * 120; s += 240) cmds.push({ step: s, command: ['walk', 'turn-left', 'straight', 'run', 'walk'][(s / 240) % 5] });
+  const input = JSON.stringify(cmds);
+  for (let f = 1; f <= 60 * 30; f++) stage.live(0, input, f / 30);
+  let t = 60;
+  time('live control: one display frame after 60 s at the keys (mannequin)', 200, () => {
+    t += 1 / 60;
+    stage.live(0, input, t);
+  });
+}

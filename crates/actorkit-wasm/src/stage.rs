@@ -4,7 +4,8 @@
 
 use super::{err, part_matrices, Out, MANNEQUIN};
 use actorkit::motion::bake::Baked;
-use actorkit::pose::Body;
+use actorkit::pose::{Body, Pose};
+use actorkit::scene::animate::Stepper;
 use actorkit::scene::format::{self, Actor, Command};
 use actorkit::scene::schedule::schedule;
 use actorkit::scene::stage::{self, Cast};
@@ -22,6 +23,18 @@ pub struct Stage {
     /// Each actor's body made again as it is needed (one part list per cast member).
     bodies_of: Vec<Body>,
     prop_meshes: Vec<props::PropMesh>,
+    /// The body under live control so far, so each call only steps on from the last.
+    live_body: Option<LiveBody>,
+}
+
+/// A body under live control: whose, from where, the commands it has stepped through, and its
+/// stepping state and last pose.
+struct LiveBody {
+    actor: usize,
+    start: Vec<f32>,
+    input: Vec<Command>,
+    stepper: Stepper,
+    pose: Pose,
 }
 
 impl Stage {
@@ -62,6 +75,7 @@ impl Stage {
             bodies: Vec::new(),
             bodies_of: Vec::new(),
             prop_meshes: Vec::new(),
+            live_body: None,
         }
     }
 
@@ -240,14 +254,39 @@ impl Stage {
         )
         .map_err(err)?;
         let s = states.last().copied().ok_or_else(|| err("no live state"))?;
-        // The body: the same schedule a recorded input gives, animated up to now.
-        let rec = Actor { path: None, input: Some(input), start: Some([start[0], start[1]]), ..a.clone() };
-        let mut sched = schedule(&rec, actor, st.scene.fps, leg).map_err(err)?;
-        sched.live = Some(states);
+        // The body: the same schedule a recorded input gives, stepped on up to now — from the
+        // last call's body if all that came since are commands at or after its last frame (what
+        // they change is later), else afresh.
         let fps = st.scene.fps;
-        let body = self.cast.animate(m, &sched, fps).map_err(err)?;
-        let pose = body.poses.last().ok_or_else(|| err("no live pose"))?;
-        let mats = part_matrices(&self.cast.members[m].rig, &self.bodies_of[m], pose);
+        let rec = Actor { path: None, input: Some(input.clone()), start: Some([start[0], start[1]]), ..a.clone() };
+        let mut sched = schedule(&rec, actor, fps, leg).map_err(err)?;
+        sched.live = Some(states);
+        let frames = (sched.end() * fps).ceil() as usize + 1;
+        let goes_on = self.live_body.as_ref().is_some_and(|b| {
+            let last = b.stepper.frames().saturating_sub(1) as f32 / fps;
+            b.actor == actor
+                && b.start == start
+                && b.stepper.frames() <= frames
+                && input.starts_with(&b.input)
+                && input[b.input.len()..].iter().all(|c| c.step as f32 / live::STEP_HZ >= last)
+        });
+        let (human, gaits) = self.cast.gaits(m).map_err(err)?;
+        if !goes_on {
+            let stepper = Stepper::new(human, fps);
+            self.live_body = Some(LiveBody {
+                actor,
+                start: start.clone(),
+                input: Vec::new(),
+                stepper,
+                pose: human.body.rest_pose(),
+            });
+        }
+        let body = self.live_body.as_mut().expect("set above");
+        while body.stepper.frames() < frames {
+            body.pose = body.stepper.next(human, gaits, &sched).0;
+        }
+        body.input = input;
+        let mats = part_matrices(&self.cast.members[m].rig, &self.bodies_of[m], &body.pose);
         Ok(json!({
             "x": s.pos.x, "y": 0.0, "z": s.pos.y, "heading_deg": s.heading_deg, "speed_mps": s.speed,
             "action": s.action.as_str(), "matrices": mats,
@@ -283,5 +322,40 @@ mod tests {
         assert_eq!(s.matrices(0, 1.0).unwrap().len(), s.part_count(0).unwrap() * 16);
         let v: Value = serde_json::from_str(&s.sight(0, "B", 3.0).unwrap()).unwrap();
         assert!(v["distance_m"].as_f64().unwrap() > 0.0);
+    }
+
+    #[test]
+    fn live_control_steps_on_from_the_last_call_to_the_same_body_as_afresh() {
+        // Commands arrive as the user presses keys; each display frame asks for the body now.
+        let cmds = [(0, "walk"), (150, "turn-left"), (260, "straight"), (300, "run"), (420, "stop")];
+        let input = |upto: f32| {
+            let c: Vec<Value> = cmds
+                .iter()
+                .filter(|(step, _)| (*step as f32) <= upto * 120.0)
+                .map(|(step, c)| json!({"step": step, "command": c}))
+                .collect();
+            Value::Array(c).to_string()
+        };
+        let mut live = Stage::new();
+        live.set_scene(SCENE).unwrap();
+        let mut last = String::new();
+        for i in 1..=150 {
+            let t = i as f32 / 30.0;
+            last = live.live(0, &input(t), t).unwrap();
+        }
+        let mut fresh = Stage::new();
+        fresh.set_scene(SCENE).unwrap();
+        let once = fresh.live(0, &input(5.0), 5.0).unwrap();
+        let (a, b): (Value, Value) = (serde_json::from_str(&last).unwrap(), serde_json::from_str(&once).unwrap());
+        assert_eq!(a["x"], b["x"]);
+        assert_eq!(a["z"], b["z"]);
+        let (ma, mb) = (a["matrices"].as_array().unwrap(), b["matrices"].as_array().unwrap());
+        assert_eq!(ma.len(), mb.len());
+        let worst =
+            ma.iter().zip(mb).map(|(x, y)| (x.as_f64().unwrap() - y.as_f64().unwrap()).abs()).fold(0.0, f64::max);
+        assert!(worst < 1e-5, "the body stepped on differs from afresh by {worst}");
+        // Another actor, or an input that is not the last one carried on, starts afresh.
+        let other = live.live(1, &input(1.0), 1.0).unwrap();
+        assert!(other.contains("matrices"));
     }
 }

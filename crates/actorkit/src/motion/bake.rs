@@ -133,109 +133,129 @@ pub fn bake(body: &Body, h: Option<&Humanoid>, clip: &Clip) -> Baked {
 /// Holds feet still (see [`bake`]): a planted foot — by `contact` or within 2 cm of the ground —
 /// stays where it came down while it stays down; a swinging foot that skims the ground is lifted.
 pub fn lock_feet(h: &Humanoid, poses: &mut [Pose], contact: &[[bool; 2]]) {
-    let ground = h.ground;
-    let last = poses.len().saturating_sub(1);
-    // Foot locking: a planted foot — or any foot that comes within 2 cm of the ground, whatever
-    // the keys say (a blend's, an edit's) — is held where it came down while it stays down. Each
-    // sole point (heel, toe) is anchored where it touched the ground and released when it rises,
-    // and the leg solver moves the foot by the mean of the anchored points' drift: a foot rolling
-    // heel → toe rolls, a foot whose pose changes under it stays put. Anchors, not the previous
-    // frame, so small solver errors never add up.
-    let mut anchor: [[Option<Vec3>; 2]; 2] = [[None; 2]; 2];
-    // The heel → toe direction a held foot keeps (set where it came down): the body turning above
-    // it (a corner) rolls the leg back instead of turning the foot.
-    let mut facing: [Option<Vec3>; 2] = [None; 2];
-    // A planted foot whose anchor falls out of the leg's reach (the outer foot late in a tight
-    // turn) lets go and lifts for the rest of that stance: an early toe-off, not a drag.
-    // The frame a held foot let go (out of reach); it may set down again a step later.
-    let mut released: [Option<usize>; 2] = [None; 2];
-    // What holding last did to a foot (sole shift, hip roll); when the foot lets go this fades
-    // out over the first frames of the swing, so the foot leaves its place smoothly.
-    let mut fix: [Option<(Vec3, f32)>; 2] = [None; 2];
-    let mut carry: [Option<(Vec3, f32, usize)>; 2] = [None; 2];
-    for f in 0..=last {
+    let mut lock = FootLock::default();
+    for (pose, c) in poses.iter_mut().zip(contact) {
+        lock.hold(h, pose, *c);
+    }
+}
+
+/// Foot locking, frame by frame: a planted foot — or any foot that comes within 2 cm of the
+/// ground, whatever the keys say (a blend's, an edit's) — is held where it came down while it
+/// stays down. Each sole point (heel, toe) is anchored where it touched the ground and released
+/// when it rises, and the leg solver moves the foot by the mean of the anchored points' drift: a
+/// foot rolling heel → toe rolls, a foot whose pose changes under it stays put. Anchors, not the
+/// previous frame, so small solver errors never add up. Only earlier frames matter, so live
+/// control goes on from the last frame.
+#[derive(Debug, Clone, Default)]
+pub struct FootLock {
+    /// Frames held so far.
+    frame: usize,
+    anchor: [[Option<Vec3>; 2]; 2],
+    /// The heel → toe direction a held foot keeps (set where it came down): the body turning
+    /// above it (a corner) rolls the leg back instead of turning the foot.
+    facing: [Option<Vec3>; 2],
+    /// The frame a held foot let go because its anchor fell out of the leg's reach (the outer
+    /// foot late in a tight turn): an early toe-off, not a drag. It may set down again a step
+    /// later.
+    released: [Option<usize>; 2],
+    /// What holding last did to a foot (sole shift, hip roll); when the foot lets go this fades
+    /// out over the first frames of the swing, so the foot leaves its place smoothly.
+    fix: [Option<(Vec3, f32)>; 2],
+    carry: [Option<(Vec3, f32, usize)>; 2],
+}
+
+impl FootLock {
+    /// Holds the feet of the next frame's pose, planted as `contact` says.
+    pub fn hold(&mut self, h: &Humanoid, pose: &mut Pose, contact: [bool; 2]) {
         for k in 0..2 {
-            if !contact[f][k] || released[k].is_some_and(|at| f >= at + RESTEP) {
-                released[k] = None;
+            self.hold_foot(h, pose, k, contact[k]);
+        }
+        self.frame += 1;
+    }
+
+    fn hold_foot(&mut self, h: &Humanoid, pose: &mut Pose, k: usize, contact: bool) {
+        let (ground, f) = (h.ground, self.frame);
+        if !contact || self.released[k].is_some_and(|at| f >= at + RESTEP) {
+            self.released[k] = None;
+        }
+        let planted = contact && self.released[k].is_none();
+        let now = soles(h, pose)[k];
+        let lowest = now[0].y.min(now[1].y);
+        let low = lowest <= ground + LOW;
+        if !planted {
+            // Swinging: let go of the ground, fade out the last hold, and lift a foot that skims
+            // the ground (a gait made smaller) clear of it rather than drag it.
+            self.anchor[k] = [None; 2];
+            self.facing[k] = None;
+            if let Some(done) = self.fix[k].take() {
+                self.carry[k] = Some((done.0, done.1, CARRY));
             }
-            let planted = contact[f][k] && released[k].is_none();
-            let now = soles(h, &poses[f])[k];
-            let lowest = now[0].y.min(now[1].y);
-            let low = lowest <= ground + LOW;
-            if !planted {
-                // Swinging: let go of the ground, fade out the last hold, and lift a foot that skims
-                // the ground (a gait made smaller) clear of it rather than drag it.
-                anchor[k] = [None; 2];
-                facing[k] = None;
-                if let Some(done) = fix[k].take() {
-                    carry[k] = Some((done.0, done.1, CARRY));
-                }
-                if let Some((shift, roll, left)) = carry[k] {
-                    let w = left as f32 / (CARRY + 1) as f32;
-                    let r = poses[f].angles[h.legs[k].hip].roll + roll * w;
-                    move_foot_turned(h, &mut poses[f], k, now, shift * w, r);
-                    carry[k] = (left > 1).then_some((shift, roll, left - 1));
-                }
-                if low || carry[k].is_some() {
-                    lift_clear(h, &mut poses[f], k, ground);
-                }
-                continue;
+            if let Some((shift, roll, left)) = self.carry[k] {
+                let w = left as f32 / (CARRY + 1) as f32;
+                let r = pose.angles[h.legs[k].hip].roll + roll * w;
+                move_foot_turned(h, pose, k, now, shift * w, r);
+                self.carry[k] = (left > 1).then_some((shift, roll, left - 1));
             }
-            carry[k] = None;
-            // Which points hold: those down now (or, for a planted foot off the ground, its lowest).
-            let lowest_i = if now[0].y <= now[1].y { 0 } else { 1 };
-            let down = [0, 1].map(|i| now[i].y <= ground + LOW || i == lowest_i);
-            // A point that comes down while the other holds is anchored where the hold puts it,
-            // not where the keys do (a long foot hands over from heel to toe without a jump).
-            let still = [0, 1].map(|i| down[i] && anchor[k][i].is_some());
-            let (drift, _) = foot_error(anchor[k], still, None, now);
-            let mut was_held = [false; 2];
-            for i in 0..2 {
-                if !down[i] {
-                    anchor[k][i] = None;
-                } else if anchor[k][i].is_some() {
-                    was_held[i] = true;
-                } else {
-                    anchor[k][i] = Some(now[i] + drift);
-                }
+            if low || self.carry[k].is_some() {
+                lift_clear(h, pose, k, ground);
             }
-            // The foot's direction is set once it is flat (heel and toe down).
-            if facing[k].is_none() && anchor[k][0].is_some() && anchor[k][1].is_some() {
-                facing[k] = anchor[k][1].zip(anchor[k][0]).map(|(t, h)| t - h);
+            return;
+        }
+        self.carry[k] = None;
+        let anchor = &mut self.anchor[k];
+        // Which points hold: those down now (or, for a planted foot off the ground, its lowest).
+        let lowest_i = if now[0].y <= now[1].y { 0 } else { 1 };
+        let down = [0, 1].map(|i| now[i].y <= ground + LOW || i == lowest_i);
+        // A point that comes down while the other holds is anchored where the hold puts it,
+        // not where the keys do (a long foot hands over from heel to toe without a jump).
+        let still = [0, 1].map(|i| down[i] && anchor[i].is_some());
+        let (drift, _) = foot_error(*anchor, still, None, now);
+        let mut was_held = [false; 2];
+        for i in 0..2 {
+            if !down[i] {
+                anchor[i] = None;
+            } else if anchor[i].is_some() {
+                was_held[i] = true;
+            } else {
+                anchor[i] = Some(now[i] + drift);
             }
-            let dir = facing[k];
-            if was_held == [false, false] {
-                continue;
+        }
+        // The foot's direction is set once it is flat (heel and toe down).
+        if self.facing[k].is_none() && anchor[0].is_some() && anchor[1].is_some() {
+            self.facing[k] = anchor[1].zip(anchor[0]).map(|(t, h)| t - h);
+        }
+        let (anchor, dir) = (*anchor, self.facing[k]);
+        if was_held == [false, false] {
+            return;
+        }
+        // Turning the foot about its ankle moves heel and toe as well, so correct again from
+        // where they end up; two or three passes leave well under a millimetre.
+        // A pass that makes it worse (the anchor out of the leg's reach) is undone.
+        let leg = &h.legs[k];
+        let (start, start_roll) = (now, pose.angles[leg.hip].roll);
+        let mut now = now;
+        let (mut shift, mut turn) = foot_error(anchor, was_held, dir, now);
+        for pass in 0..4 {
+            if shift.length() < 2e-4 && turn.abs() < 1e-3 {
+                break;
             }
-            // Turning the foot about its ankle moves heel and toe as well, so correct again from
-            // where they end up; two or three passes leave well under a millimetre.
-            // A pass that makes it worse (the anchor out of the leg's reach) is undone.
-            let (start, start_roll) = (now, poses[f].angles[h.legs[k].hip].roll);
-            let mut now = now;
-            let (mut shift, mut turn) = foot_error(anchor[k], was_held, dir, now);
-            for pass in 0..4 {
-                if shift.length() < 2e-4 && turn.abs() < 1e-3 {
-                    break;
-                }
-                let before = poses[f].clone();
-                let leg = &h.legs[k];
-                let roll = poses[f].angles[leg.hip].roll - turn * h.body.sides[leg.hip].sign();
-                move_foot_turned(h, &mut poses[f], k, now, shift, roll);
-                let after = soles(h, &poses[f])[k];
-                let (s2, t2) = foot_error(anchor[k], was_held, dir, after);
-                if pass > 0 && s2.length() + 0.1 * t2.abs() > shift.length() + 0.1 * turn.abs() {
-                    poses[f] = before;
-                    break;
-                }
-                (now, shift, turn) = (after, s2, t2);
+            let before = pose.clone();
+            let roll = pose.angles[leg.hip].roll - turn * h.body.sides[leg.hip].sign();
+            move_foot_turned(h, pose, k, now, shift, roll);
+            let after = soles(h, pose)[k];
+            let (s2, t2) = foot_error(anchor, was_held, dir, after);
+            if pass > 0 && s2.length() + 0.1 * t2.abs() > shift.length() + 0.1 * turn.abs() {
+                *pose = before;
+                break;
             }
-            let moved = (now[0] + now[1] - start[0] - start[1]) * 0.5;
-            fix[k] = Some((Vec3::new(moved.x, 0.0, moved.z), poses[f].angles[h.legs[k].hip].roll - start_roll));
-            if shift.length() > UNREACHABLE || turn.abs() > UNTURNABLE {
-                // Out of reach: it lets go now, lifting clear rather than dragging where it stands.
-                released[k] = Some(f);
-                lift_clear(h, &mut poses[f], k, ground);
-            }
+            (now, shift, turn) = (after, s2, t2);
+        }
+        let moved = (now[0] + now[1] - start[0] - start[1]) * 0.5;
+        self.fix[k] = Some((Vec3::new(moved.x, 0.0, moved.z), pose.angles[leg.hip].roll - start_roll));
+        if shift.length() > UNREACHABLE || turn.abs() > UNTURNABLE {
+            // Out of reach: it lets go now, lifting clear rather than dragging where it stands.
+            self.released[k] = Some(f);
+            lift_clear(h, pose, k, ground);
         }
     }
 }

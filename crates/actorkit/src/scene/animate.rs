@@ -8,7 +8,7 @@
 
 use super::format::Action;
 use super::schedule::Schedule;
-use crate::motion::bake::{bake, lock_feet, soles, Baked};
+use crate::motion::bake::{bake, soles, Baked, FootLock};
 use crate::motion::body::{set_foot, solve_leg_turned, Humanoid};
 use crate::motion::gait::{self, Gait, Options};
 use crate::pose::Pose;
@@ -81,6 +81,17 @@ pub struct Gaits {
 }
 
 impl Gaits {
+    /// The cycle a gait steps with (none for standing).
+    fn cycle(&self, u: Use) -> Option<&Cycle> {
+        match u {
+            Use::Walk => Some(&self.walk),
+            Use::Run => Some(&self.run),
+            Use::Mark => Some(&self.mark),
+            Use::Jump => Some(&self.jump),
+            Use::Stand => None,
+        }
+    }
+
     pub fn new(h: &Humanoid) -> Result<Gaits> {
         let mut stand =
             gait::synthesize(h, Gait::Stand, &Options { seconds: 1.0, ..Default::default() })?.keys[0].pose.clone();
@@ -161,27 +172,82 @@ fn stand_on(h: &Humanoid, pose: &mut Pose, k: usize, at: [Vec3; 3]) {
 /// The body's animation along a schedule at `fps`.
 pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
     let n = (sched.end() * fps).ceil() as usize + 1;
-    let mut poses = Vec::with_capacity(n);
-    let mut contact = Vec::with_capacity(n);
-    let fade = (fps / 3.0).max(1.0);
-    let mut prev: Option<(Use, Pose)> = None;
-    let mut since_change = f32::INFINITY;
-    // Contacts of the last frame before a change, and which feet a change's fade holds down.
-    let (mut last_c, mut keep) = ([true, true], [false, false]);
-    // Stopping into a stand: the foot that stays while the other steps, and its sole points.
-    let mut stay: Option<(usize, [Vec3; 3])> = None;
-    // Then the foot that stayed, stepping to its place.
-    let mut stepping: Option<usize> = None;
-    // Handing over between walking and running: the gait left, its phase and distance then.
-    let mut handover: Option<(&Cycle, f32, f32)> = None;
-    // Where (m), when (s) and at which phase the current gait began.
-    let (mut d0, mut t0, mut u0, mut phase) = (0.0, 0.0, 0.0, 0.0);
-    let run_above = 1.9 * (h.leg_length / 0.9).sqrt();
-    for f in 0..n {
-        let t = f as f32 / fps;
+    let (mut poses, mut contact) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    let mut stepper = Stepper::new(h, fps);
+    for _ in 0..n {
+        let (pose, c) = stepper.next(h, g, sched);
+        poses.push(pose);
+        contact.push(c);
+    }
+    Baked { name: sched.actor.clone(), fps, poses, contact }
+}
+
+/// A body stepping along a schedule, one frame after another: its gait, where in its stride it
+/// is, what the last change of gait is doing with the feet, and the foot locking. Each frame
+/// needs only the ones before it, so live control goes on from where the last frame left off.
+#[derive(Debug, Clone)]
+pub struct Stepper {
+    fps: f32,
+    /// The next frame.
+    frame: usize,
+    /// Frames a change of gait fades over (a third of a second).
+    fade: f32,
+    run_above: f32,
+    /// The last frame's gait and pose (before placing), and its pose as placed.
+    prev: Option<(Use, Pose)>,
+    last_placed: Option<Pose>,
+    since_change: f32,
+    /// Contacts of the last frame before a change, and which feet a change's fade holds down.
+    last_c: [bool; 2],
+    keep: [bool; 2],
+    /// Stopping: the foot that stays while the other steps, and where it is ([`foot_at`]).
+    stay: Option<(usize, [Vec3; 3])>,
+    /// Then the foot that stayed, stepping to its place.
+    stepping: Option<usize>,
+    /// Handing over between walking and running: the gait left, its phase and distance then.
+    handover: Option<(Use, f32, f32)>,
+    /// Where (m), when (s) and at which phase the current gait began; the phase now.
+    d0: f32,
+    t0: f32,
+    u0: f32,
+    phase: f32,
+    lock: FootLock,
+}
+
+impl Stepper {
+    pub fn new(h: &Humanoid, fps: f32) -> Stepper {
+        Stepper {
+            fps,
+            frame: 0,
+            fade: (fps / 3.0).max(1.0),
+            run_above: 1.9 * (h.leg_length / 0.9).sqrt(),
+            prev: None,
+            last_placed: None,
+            since_change: f32::INFINITY,
+            last_c: [true, true],
+            keep: [false, false],
+            stay: None,
+            stepping: None,
+            handover: None,
+            d0: 0.0,
+            t0: 0.0,
+            u0: 0.0,
+            phase: 0.0,
+            lock: FootLock::default(),
+        }
+    }
+
+    /// Frames made so far.
+    pub fn frames(&self) -> usize {
+        self.frame
+    }
+
+    /// The next frame: the pose, placed and with its feet held, and which feet are planted.
+    pub fn next(&mut self, h: &Humanoid, g: &Gaits, sched: &Schedule) -> (Pose, [bool; 2]) {
+        let t = self.frame as f32 / self.fps;
         let st = sched.state(t);
         let now = match st.action {
-            Action::Walk if st.speed <= run_above => Use::Walk,
+            Action::Walk if st.speed <= self.run_above => Use::Walk,
             Action::Walk | Action::Run => Use::Run,
             Action::MarkTime => Use::Mark,
             Action::Jump => Use::Jump,
@@ -189,29 +255,19 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
             Action::Stand if turning(sched, t) => Use::Mark,
             Action::Stand => Use::Stand,
         };
-        let cycle = match now {
-            Use::Walk => Some(&g.walk),
-            Use::Run => Some(&g.run),
-            Use::Mark => Some(&g.mark),
-            Use::Jump => Some(&g.jump),
-            Use::Stand => None,
-        };
-        let was = prev.as_ref().map(|p| p.0);
+        let cycle = g.cycle(now);
+        let was = self.prev.as_ref().map(|p| p.0);
         if was != Some(now) {
             if was.is_some() {
-                since_change = 0.0;
+                self.since_change = 0.0;
             }
             // Walking into running or back, the gait left goes on (at the same phase) through
             // the fade, so a foot is held where both have it down.
-            handover = match was {
-                Some(Use::Walk) if now.travels() => Some((&g.walk, phase, st.travelled)),
-                Some(Use::Run) if now.travels() => Some((&g.run, phase, st.travelled)),
-                _ => None,
-            };
-            (d0, t0) = (st.travelled, t);
+            self.handover = was.filter(|w| w.travels() && now.travels()).map(|w| (w, self.phase, st.travelled));
+            (self.d0, self.t0) = (st.travelled, t);
             // Setting off (or landing) the body is over its left foot: the left mid-stance.
-            u0 = match (was, cycle) {
-                (Some(w), _) if w.travels() && now.travels() => phase,
+            self.u0 = match (was, cycle) {
+                (Some(w), _) if w.travels() && now.travels() => self.phase,
                 (_, Some(c)) if now != Use::Mark => c.mid_stance,
                 _ => 0.0,
             };
@@ -219,90 +275,47 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
         // Walking and running are paced by the ground covered, marking time and jumping by time.
         let (local, c) = match (now, cycle) {
             (Use::Walk | Use::Run, Some(cy)) => {
-                phase = u0 + (st.travelled - d0) / cy.stride.max(1e-6);
-                cy.at(phase)
+                self.phase = self.u0 + (st.travelled - self.d0) / cy.stride.max(1e-6);
+                cy.at(self.phase)
             }
             (_, Some(cy)) => {
-                phase = u0 + (t - t0) * cy.fps / cy.poses.len() as f32;
-                cy.at(phase)
+                self.phase = self.u0 + (t - self.t0) * cy.fps / cy.poses.len() as f32;
+                cy.at(self.phase)
             }
             _ => (g.stand.clone(), [true, true]),
         };
-        // A new gait fades in from the last pose, a third of a second. Setting off from standing,
-        // a foot down before and in the new gait stays held. Stopping (a walk or run into a stand
-        // or marking time) and any change out of marking time take two steps: the foot nearer its
-        // place in the new pose stays, the hips low enough for its leg to reach it, while the
-        // other steps; then it steps to its place in a stand, or takes up its part in the gait.
-        // Between walking and running, a foot is held where both gaits have it down (above).
-        // Otherwise (into or out of a jump) no foot is held and the foot locking lifts any that
-        // skims the ground.
-        if since_change == 0.0 {
-            let sets_off = was == Some(Use::Stand) && now != Use::Stand;
-            // Stopping, or changing between marking time and anything but standing still.
-            let stops = match was {
-                Some(w) if w.travels() => matches!(now, Use::Stand | Use::Mark),
-                Some(Use::Mark) => true,
-                _ => false,
-            };
-            (stay, stepping) = (None, None);
-            keep = if sets_off {
-                last_c
-            } else if let (true, Some((_, last)), Some(at)) = (stops, &prev, poses.last()) {
-                // (Out of a run's flight, with no foot down, either may land and stay.)
-                let (a, b) = (soles(h, last), soles(h, &local));
-                let may = |k: usize| last_c[k] || !last_c.contains(&true);
-                let off = |k: usize| if may(k) { (a[k][0] - b[k][0]).with_y(0.0).length() } else { f32::INFINITY };
-                let k = if off(0) <= off(1) { 0 } else { 1 };
-                stay = Some((k, foot_at(h, at, k)));
-                [k == 0, k == 1]
-            } else {
-                [false, false]
-            };
-        } else if let (Some((k, _)), true) = (stay, since_change >= fade) {
+        if self.since_change == 0.0 {
+            self.begin_change(h, was, now, &local);
+        } else if let (Some((k, _)), true) = (self.stay, self.since_change >= self.fade) {
             // The other foot is down beside it: now this one steps to its place (or, into a
             // gait, takes up its part in it).
-            (since_change, stay, stepping, keep) = (0.0, None, Some(k), [k == 1, k == 0]);
+            (self.since_change, self.stay, self.stepping, self.keep) = (0.0, None, Some(k), [k == 1, k == 0]);
         }
-        let fading = prev.is_some() && since_change < fade;
-        let (local, c) = match &prev {
-            Some((_, last)) if since_change < fade => {
-                let w = (since_change + 1.0) / (fade + 1.0);
-                (
-                    Pose {
-                        root: last.root.lerp(local.root, w),
-                        angles: last.angles.iter().zip(&local.angles).map(|(x, y)| x.lerp(*y, w)).collect(),
-                    },
-                    match handover {
-                        Some((old, u, d)) => {
-                            let was_down = old.at(u + (st.travelled - d) / old.stride.max(1e-6)).1;
-                            [c[0] && was_down[0], c[1] && was_down[1]]
-                        }
-                        None => match (stepping, now) {
-                            // The foot that stepped first stands and the other steps to its
-                            // place; into marking time or a gait, each takes up its part.
-                            (Some(_), Use::Stand) => keep,
-                            (Some(_), _) => c,
-                            _ => [0, 1].map(|k| (c[k] || stay.is_some()) && keep[k]),
-                        },
-                    },
-                )
+        let fading = self.prev.is_some() && self.since_change < self.fade;
+        let (mut local, c) = match &self.prev {
+            Some((_, last)) if fading => {
+                let w = (self.since_change + 1.0) / (self.fade + 1.0);
+                let pose = Pose {
+                    root: last.root.lerp(local.root, w),
+                    angles: last.angles.iter().zip(&local.angles).map(|(x, y)| x.lerp(*y, w)).collect(),
+                };
+                (pose, self.fade_contacts(g, now, st.travelled, c))
             }
             _ => (local, c),
         };
-        since_change += 1.0;
-        if since_change > fade {
-            last_c = c;
+        self.since_change += 1.0;
+        if self.since_change > self.fade {
+            self.last_c = c;
         }
-        let mut local = local;
         let mut placed = h.body.clamp(&place(h, local.clone(), st.pos, st.heading_deg)).0;
-        if fading && stay.is_none() && c.contains(&true) {
+        if fading && self.stay.is_none() && c.contains(&true) {
             // The foot kept down stays on the ground: blending angles alone would push it into
             // the floor or lift it off, so the hips ride down or up with it instead.
             let so = soles(h, &placed);
             let low = (0..2).filter(|&k| c[k]).map(|k| so[k][0].y.min(so[k][1].y)).fold(f32::INFINITY, f32::min);
             placed.root.y += h.ground - low;
         }
-        if let (true, Some((k, at))) = (fading, stay) {
+        if let (true, Some((k, at))) = (fading, self.stay) {
             stand_on(h, &mut placed, k, at);
             // The fade goes on from the pose as held.
             let leg = &h.legs[k];
@@ -311,10 +324,56 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
             }
             local.root.y = placed.root.y;
         }
-        prev = Some((now, local));
-        poses.push(placed);
-        contact.push(c);
+        self.prev = Some((now, local));
+        self.last_placed = Some(placed.clone());
+        self.lock.hold(h, &mut placed, c);
+        self.frame += 1;
+        (placed, c)
     }
-    lock_feet(h, &mut poses, &contact);
-    Baked { name: sched.actor.clone(), fps, poses, contact }
+
+    /// What a change of gait does with the feet through its fade. Setting off from standing, a
+    /// foot down before and in the new gait stays held. Stopping (a walk or run into a stand or
+    /// marking time) and any change out of marking time take two steps: the foot nearer its
+    /// place in the new pose stays, the hips low enough for its leg to reach it, while the other
+    /// steps; then it steps to its place in a stand, or takes up its part in the gait. Between
+    /// walking and running, a foot is held where both gaits have it down. Otherwise (into or out
+    /// of a jump) no foot is held and the foot locking lifts any that skims the ground.
+    fn begin_change(&mut self, h: &Humanoid, was: Option<Use>, now: Use, local: &Pose) {
+        let sets_off = was == Some(Use::Stand) && now != Use::Stand;
+        let stops = match was {
+            Some(w) if w.travels() => matches!(now, Use::Stand | Use::Mark),
+            Some(Use::Mark) => true,
+            _ => false,
+        };
+        (self.stay, self.stepping) = (None, None);
+        self.keep = if sets_off {
+            self.last_c
+        } else if let (true, Some((_, last)), Some(at)) = (stops, &self.prev, &self.last_placed) {
+            // (Out of a run's flight, with no foot down, either may land and stay.)
+            let (a, b) = (soles(h, last), soles(h, local));
+            let may = |k: usize| self.last_c[k] || !self.last_c.contains(&true);
+            let off = |k: usize| if may(k) { (a[k][0] - b[k][0]).with_y(0.0).length() } else { f32::INFINITY };
+            let k = if off(0) <= off(1) { 0 } else { 1 };
+            self.stay = Some((k, foot_at(h, at, k)));
+            [k == 0, k == 1]
+        } else {
+            [false, false]
+        };
+    }
+
+    /// Which feet are planted during a fade, `c` being the new gait's contacts.
+    fn fade_contacts(&self, g: &Gaits, now: Use, travelled: f32, c: [bool; 2]) -> [bool; 2] {
+        if let Some((old, u, d)) = self.handover {
+            let old = g.cycle(old).expect("walking or running");
+            let was_down = old.at(u + (travelled - d) / old.stride.max(1e-6)).1;
+            return [c[0] && was_down[0], c[1] && was_down[1]];
+        }
+        match (self.stepping, now) {
+            // The foot that stepped first stands and the other steps to its place; into
+            // marking time or a gait, each takes up its part.
+            (Some(_), Use::Stand) => self.keep,
+            (Some(_), _) => c,
+            _ => [0, 1].map(|k| (c[k] || self.stay.is_some()) && self.keep[k]),
+        }
+    }
 }

@@ -58,11 +58,17 @@ impl Cast {
 
     /// Member `i`'s body along a schedule at `fps` (its gaits made the first time).
     pub fn animate(&mut self, i: usize, sched: &Schedule, fps: f32) -> Result<Baked> {
+        let (human, gaits) = self.gaits(i)?;
+        Ok(animate(human, gaits, sched, fps))
+    }
+
+    /// A member's body and its gaits (made the first time they are needed).
+    pub fn gaits(&mut self, i: usize) -> Result<(&Humanoid, &Gaits)> {
         let m = &mut self.members[i];
         if m.gaits.is_none() {
             m.gaits = Some(Gaits::new(&m.human)?);
         }
-        Ok(animate(&m.human, m.gaits.as_ref().expect("made above"), sched, fps))
+        Ok((&m.human, m.gaits.as_ref().expect("made above")))
     }
 }
 
