@@ -3,8 +3,10 @@
 //! the steady stride of the synthesised gait, paced by the distance travelled so a step covers
 //! the ground it should, and handed over between gaits at the same phase (same foot, same part
 //! of the stride); standing, the stand pose; marking time and jumping, their cycles by time. A
-//! change of gait cross-fades over a third of a second. Planted feet are then held where they came
+//! change of gait cross-fades over a third of a second, with a foot kept down through it where
+//! one can be (stops take two steps: see [`Stepper`]). Planted feet are then held where they came
 //! down by the leg solver (the bake's foot locking), so turning and changing speed do not slide.
+//! A [`Stepper`] makes one frame after another, so live control steps on from the last frame.
 
 use super::format::Action;
 use super::schedule::Schedule;
