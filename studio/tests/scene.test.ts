@@ -151,10 +151,14 @@ describe('path points', () => {
     const walkSpeed = Number(await page.textContent('[data-testid="speed-1"]'));
     const runSpeed = Number(await page.textContent('[data-testid="speed-2"]'));
     expect(runSpeed).toBeGreaterThan(1.5 * walkSpeed);
+    // The points land where they were clicked (to a few pixels of the view), and the actor is on
+    // each placed point at its scheduled time.
+    const placed: [number, number][] = await page.evaluate(() => (window as any).studio.scenes.scene.actors.at(-1).path.map((e: any) => e.at));
+    for (const k of [0, 1, 2]) expect(Math.hypot(placed[k][0] - at[k][0], placed[k][1] - at[k][1]), `click ${k}`).toBeLessThan(0.15);
     for (const k of [1, 2]) {
       await scrubTo(Number(await page.textContent(`[data-testid="time-${k}"]`)));
       const p = await position();
-      expect(Math.hypot(p[0] - at[k][0], p[2] - at[k][1]), `point ${k} at ${p}`).toBeLessThan(0.02);
+      expect(Math.hypot(p[0] - placed[k][0], p[2] - placed[k][1]), `point ${k} at ${p}`).toBeLessThan(0.02);
     }
     await shot(page, 'scene-06-three-points');
     // Undo takes the run back.
