@@ -16,6 +16,12 @@ fn mannequin() -> (Humanoid, Gaits) {
     (h, g)
 }
 
+/// How high each foot's lowest sole point is above the ground (m).
+fn feet_up(h: &Humanoid, pose: &actorkit::pose::Pose) -> [f32; 2] {
+    let so = actorkit::motion::bake::soles(h, pose);
+    [0, 1].map(|k| so[k][0].y.min(so[k][1].y) - h.ground)
+}
+
 /// The schedule and body motion at 30 fps of a scene's only actor.
 fn one_actor(h: &Humanoid, g: &Gaits, scene: &str) -> (Schedule, actorkit::motion::bake::Baked) {
     let sc = parse(scene).unwrap();
@@ -140,9 +146,8 @@ fn turning_on_the_spot_steps_round() {
     // ground. (Later, a foot that lets go because the hip cannot turn it further lifts a few
     // frames before the other lands — a short hop, left for the start-step work of issue #4.)
     for (f, p) in b.poses.iter().enumerate().take(26) {
-        let so = actorkit::motion::bake::soles(&h, p);
-        let down = so.iter().any(|foot| foot.iter().map(|q| q.y).fold(f32::MAX, f32::min) < h.ground + 0.005);
-        assert!(down, "frame {f}: both feet in the air");
+        let up = feet_up(&h, p);
+        assert!(up[0].min(up[1]) < 0.005, "frame {f}: both feet in the air");
     }
     let last = actorkit::motion::bake::soles(&h, b.poses.last().unwrap());
     assert!(last.iter().flatten().all(|p| (p.y - h.ground).abs() < 0.005), "{last:?}");
@@ -166,9 +171,9 @@ fn setting_off_from_standing_into_a_run_keeps_a_foot_on_the_ground() {
     );
     assert_eq!(violations(&h.body, &b.poses), 0);
     for (f, p) in b.poses.iter().enumerate().take(8) {
-        let so = actorkit::motion::bake::soles(&h, p);
-        let low = so.iter().flatten().map(|q| q.y).fold(f32::MAX, f32::min);
-        assert!(low < h.ground + 0.005, "frame {f}: lowest sole {:.3} m above the ground", low - h.ground);
+        let up = feet_up(&h, p);
+        let low = up[0].min(up[1]);
+        assert!(low < 0.005, "frame {f}: lowest sole {low:.3} m above the ground");
     }
     let r = measure(&track(&h, &b));
     println!("run from rest: slip {:.2} cm over {} stances", r.max_slip_cm, r.stances);
@@ -189,10 +194,7 @@ fn stopping_into_a_stand_steps_twice_with_a_foot_always_down() {
         {"at": [0, 8], "action": "walk", "frames": 120}]}]}"#,
     );
     assert_eq!(violations(&h.body, &b.poses), 0);
-    let low = |f: usize| {
-        let so = actorkit::motion::bake::soles(&h, &b.poses[f]);
-        [0, 1].map(|k| so[k][0].y.min(so[k][1].y) - h.ground)
-    };
+    let low = |f: usize| feet_up(&h, &b.poses[f]);
     for f in 120..180 {
         let l = low(f);
         assert!(l[0].min(l[1]) < 0.01, "frame {f}: both feet up ({:.3}, {:.3} m)", l[0], l[1]);

@@ -204,14 +204,16 @@ pub fn clear_foot(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32, clear: f
     }
     let sole = super::bake::soles(h, pose)[k];
     let dir = (sole[1] - sole[0]).normalize_or_zero();
-    let end = leg.ankle.map(|a| h.body.fk(pose)[a].pos).unwrap_or(sole[0]);
     let roll = pose.angles[leg.hip].roll;
-    let moved = |way: Vec3, m: f32| {
-        let mut p = pose.clone();
-        solve_leg_turned(h, &mut p, &leg, end + way * m, roll);
+    // `from` with its ankle (or heel), at `end`, moved by `by`.
+    let moved_from = |from: &Pose, end: Vec3, by: Vec3| {
+        let mut p = from.clone();
+        solve_leg_turned(h, &mut p, &leg, end + by, roll);
         set_foot(h, &mut p, &leg, dir);
         h.body.clamp(&p).0
     };
+    let end = leg.ankle.map(|a| h.body.fk(pose)[a].pos).unwrap_or(sole[0]);
+    let moved = |way: Vec3, m: f32| moved_from(pose, end, way * m);
     let reach = h.leg_length / 3.0;
     let forward = Vec3::new(dir.x, 0.0, dir.z).normalize_or_zero();
     // The least move along `way` that clears (bisection, to a 256th of the reach: about a mm).
@@ -265,14 +267,8 @@ pub fn clear_foot(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32, clear: f
         if gap <= 0.0 {
             break;
         }
-        let up = {
-            let s = super::bake::soles(h, pose)[k];
-            let end = leg.ankle.map(|a| h.body.fk(pose)[a].pos).unwrap_or(s[0]);
-            let mut p = pose.clone();
-            solve_leg_turned(h, &mut p, &leg, end + Vec3::Y * gap, roll);
-            set_foot(h, &mut p, &leg, dir);
-            h.body.clamp(&p).0
-        };
+        let end = leg.ankle.map(|a| h.body.fk(pose)[a].pos).unwrap_or_else(|| super::bake::soles(h, pose)[k][0]);
+        let up = moved_from(pose, end, Vec3::Y * gap);
         if lowest(&up) <= lowest(pose) {
             break;
         }
