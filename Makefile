@@ -4,7 +4,7 @@ CARGO ?= cargo
 BIN := target/release/actorkit
 JS := tests/js
 
-.PHONY: run test build bench wasm-check wasm-tools js-deps studio studio-deps chromium fmt-check clean
+.PHONY: run test build lint bench wasm-check wasm-tools js-deps studio studio-deps chromium fmt-check clean
 
 WASM_BINDGEN_VERSION := 0.2.130
 WASM := target/wasm32-unknown-unknown/release/actorkit_wasm.wasm
@@ -26,13 +26,17 @@ run: build studio
 	$(BIN) scene play examples/reconstruction.json --out out/reconstruction.glb --report out/reconstruction.csv
 	$(BIN) studio --dir studio/dist --port $(PORT) --host $(HOST)
 
-test: build fmt-check wasm-check js-deps studio chromium
+test: build fmt-check lint wasm-check js-deps studio chromium
 	$(CARGO) test --release --workspace
 	cd $(JS) && node --test
 	cd studio && npx vitest run
 
 fmt-check:
 	$(CARGO) fmt --all -- --check
+
+# The core's trigonometry is libm's (crates/actorkit/clippy.toml), so native and wasm agree bit for bit.
+lint:
+	$(CARGO) clippy --release -p actorkit --lib -- -A clippy::all -D clippy::disallowed_methods
 
 # The core must keep building for the browser (the studio's build does it through actorkit-wasm).
 wasm-check: $(PKG)

@@ -332,13 +332,6 @@ impl Session {
         Ok(())
     }
 
-    pub fn rename_clip(&mut self, i: usize, name: &str) -> Out<()> {
-        let mut c = self.clip(i)?.clone();
-        c.name = name.into();
-        self.put(i, c);
-        Ok(())
-    }
-
     pub fn set_interp(&mut self, i: usize, interp: &str) -> Out<()> {
         let mut c = self.clip(i)?.clone();
         c.interp = Interp::parse(interp).ok_or_else(|| err(format!("\"{interp}\": use linear, slerp or cubic")))?;

@@ -356,6 +356,10 @@ mod tests {
         assert!(worst < 1e-5, "the body stepped on differs from afresh by {worst}");
         // Another actor, or an input that is not the last one carried on, starts afresh.
         let other = live.live(1, &input(1.0), 1.0).unwrap();
-        assert!(other.contains("matrices"));
+        let mut fresh_other = Stage::new();
+        fresh_other.set_scene(SCENE).unwrap();
+        assert_eq!(other, fresh_other.live(1, &input(1.0), 1.0).unwrap(), "another actor starts afresh");
+        let o: Value = serde_json::from_str(&other).unwrap();
+        assert!(o["speed_mps"].as_f64().unwrap() > 1.0, "walking 1 s after the walk command: {o}");
     }
 }

@@ -133,7 +133,7 @@ pub fn solid_angle(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> f64 {
     let (la, lb, lc) = (a.length(), b.length(), c.length());
     let num = a.dot(b.cross(c));
     let den = la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;
-    2.0 * num.atan2(den)
+    2.0 * libm::atan2(num, den)
 }
 
 /// Generalised winding number of a triangle surface around `p`: ≈1 inside a closed surface,
@@ -223,4 +223,13 @@ pub fn cos(x: f32) -> f32 {
 }
 pub fn atan2(y: f32, x: f32) -> f32 {
     libm::atan2f(y, x)
+}
+pub fn asin(x: f32) -> f32 {
+    libm::asinf(x)
+}
+pub fn acos(x: f32) -> f32 {
+    libm::acosf(x)
+}
+pub fn powf(x: f32, y: f32) -> f32 {
+    libm::powf(x, y)
 }

@@ -155,12 +155,11 @@ fn a_transition_is_five_to_ten_frames_and_no_faster_than_its_clips() {
     let walk = gait::synthesize(&h, Gait::Walk, &opts()).unwrap();
     let runc = gait::synthesize(&h, Gait::Run, &opts()).unwrap();
     let last = runc.last_frame();
-    let (c, t) = edit::transition_within(&h.body, &walk, 100, &runc, last / 4..=last * 3 / 4).unwrap();
+    // Leave the walk on a frame with one foot down, so "the same foot down" has one meaning.
+    let at = (100..walk.last_frame()).find(|&f| walk.contact(f as f32)[0] != walk.contact(f as f32)[1]).unwrap();
+    let (c, t) = edit::transition_within(&h.body, &walk, at, &runc, last / 4..=last * 3 / 4).unwrap();
     assert!((5..=10).contains(&t.frames), "{t:?}");
-    let from = walk.contact(100.0);
-    if from[0] != from[1] {
-        assert_eq!(from, runc.contact(t.target as f32), "same stance foot");
-    }
+    assert_eq!(walk.contact(at as f32), runc.contact(t.target as f32), "same stance foot");
     let b = &h.body;
     let inside = fastest_turn(b, &c, t.at..t.at + t.frames + 1);
     let own = fastest_turn(b, &walk, 0..walk.last_frame()).max(fastest_turn(b, &runc, 0..runc.last_frame()));

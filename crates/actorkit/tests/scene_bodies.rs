@@ -18,7 +18,7 @@ fn mannequin() -> (Humanoid, Gaits) {
 
 /// How high each foot's lowest sole point is above the ground (m).
 fn feet_up(h: &Humanoid, pose: &actorkit::pose::Pose) -> [f32; 2] {
-    let so = actorkit::motion::bake::soles(h, pose);
+    let so = h.soles(pose);
     [0, 1].map(|k| so[k][0].y.min(so[k][1].y) - h.ground)
 }
 
@@ -100,7 +100,7 @@ fn jumping_on_a_path_point_leaves_the_ground_and_lands_in_place() {
     let top = b.poses[30..120].iter().map(|p| p.root.y).fold(f32::MIN, f32::max);
     // Both feet off the ground at the top of a jump.
     let airborne = (30..120).any(|f| {
-        let so = actorkit::motion::bake::soles(&h, &b.poses[f]);
+        let so = h.soles(&b.poses[f]);
         so.iter().flatten().all(|p| p.y > h.ground + 0.03)
     });
     println!("jump: chest {stand:.3} → {top:.3} m, airborne {airborne}");
@@ -149,7 +149,7 @@ fn turning_on_the_spot_steps_round() {
         let up = feet_up(&h, p);
         assert!(up[0].min(up[1]) < 0.005, "frame {f}: both feet in the air");
     }
-    let last = actorkit::motion::bake::soles(&h, b.poses.last().unwrap());
+    let last = h.soles(b.poses.last().unwrap());
     assert!(last.iter().flatten().all(|p| (p.y - h.ground).abs() < 0.005), "{last:?}");
     // The feet end turned with the body: heel → toe along the final heading (180°, facing −Z).
     for foot in last {

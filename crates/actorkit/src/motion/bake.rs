@@ -28,15 +28,6 @@ impl Baked {
 
 const G: f32 = 9.81;
 
-/// Sole points (heel, toe) of each foot, world, for a pose.
-pub fn soles(h: &Humanoid, pose: &Pose) -> [[Vec3; 2]; 2] {
-    let t = h.body.fk(pose);
-    [0, 1].map(|k| {
-        let leg = &h.legs[k];
-        [h.body.place(&t, leg.sole_joint, leg.heel), h.body.place(&t, leg.sole_joint, leg.toe)]
-    })
-}
-
 /// Bakes a clip. `h` is needed for planted clips (gaits); without it the keys' root is used.
 pub fn bake(body: &Body, h: Option<&Humanoid>, clip: &Clip) -> Baked {
     let last = clip.last_frame() as usize;
@@ -52,7 +43,7 @@ pub fn bake(body: &Body, h: Option<&Humanoid>, clip: &Clip) -> Baked {
         .map(|p| {
             let mut q = p.clone();
             q.root = Vec3::ZERO;
-            soles(h, &q)
+            h.soles(&q)
         })
         .collect();
     let mut planted_for = [0usize; 2];
@@ -179,7 +170,7 @@ impl FootLock {
             self.released[k] = None;
         }
         let planted = contact && self.released[k].is_none();
-        let now = soles(h, pose)[k];
+        let now = h.soles(pose)[k];
         let lowest = now[0].y.min(now[1].y);
         let low = lowest <= ground + LOW;
         if !planted {
@@ -242,7 +233,7 @@ impl FootLock {
             let before = pose.clone();
             let roll = pose.angles[leg.hip].roll - turn * h.body.sides[leg.hip].sign();
             move_foot_turned(h, pose, k, now, shift, roll);
-            let after = soles(h, pose)[k];
+            let after = h.soles(pose)[k];
             let (s2, t2) = foot_error(anchor, was_held, dir, after);
             if pass > 0 && s2.length() + 0.1 * t2.abs() > shift.length() + 0.1 * turn.abs() {
                 *pose = before;
@@ -294,7 +285,7 @@ fn foot_error(anchor: [Option<Vec3>; 2], held: [bool; 2], facing: Option<Vec3>, 
         }
     }
     let d = drift / n.max(1) as f32;
-    let yaw = |v: Vec3| v.x.atan2(v.z);
+    let yaw = |v: Vec3| crate::geom::atan2(v.x, v.z);
     let turn = facing.map_or(0.0, |want| {
         let e = yaw(want) - yaw(now[1] - now[0]);
         (e + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU) - std::f32::consts::PI

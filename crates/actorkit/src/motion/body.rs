@@ -55,6 +55,15 @@ fn find(body: &Body, kind: JointKind, side: Side) -> Option<usize> {
 }
 
 impl Humanoid {
+    /// Sole points (heel, toe) of each foot, world, for a pose.
+    pub fn soles(&self, pose: &Pose) -> [[Vec3; 2]; 2] {
+        let t = self.body.fk(pose);
+        [0, 1].map(|k| {
+            let leg = &self.legs[k];
+            [self.body.place(&t, leg.sole_joint, leg.heel), self.body.place(&t, leg.sole_joint, leg.toe)]
+        })
+    }
+
     /// Reads the legs, arms and spine of a humanoid rig; any other rig gets a clear error.
     pub fn new(rig: &Rig) -> Result<Humanoid> {
         let body = Body::new(rig);
@@ -153,7 +162,7 @@ fn solve_leg_once(h: &Humanoid, pose: &mut Pose, leg: &Leg, target: Vec3) {
     // Swing the leg's plane sideways about the forward axis until it holds the target (askew).
     let down = lateral.cross(forward);
     let raw = target - hip;
-    let side = raw.dot(lateral).atan2(raw.dot(down).max(1e-6));
+    let side = crate::geom::atan2(raw.dot(lateral), raw.dot(down).max(1e-6));
     let tilt = Quat::from_axis_angle(forward, side);
     let lateral = tilt * lateral;
     let mut d = raw;
@@ -162,9 +171,9 @@ fn solve_leg_once(h: &Humanoid, pose: &mut Pose, leg: &Leg, target: Vec3) {
     let dist = d.length().clamp((l1 - l2).abs() + 1e-4, (l1 + l2) * 0.9999);
     let dir = d.try_normalize().unwrap_or(-Vec3::Y);
     let cos_knee = ((l1 * l1 + l2 * l2 - dist * dist) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
-    let flex = std::f32::consts::PI - cos_knee.acos();
+    let flex = std::f32::consts::PI - crate::geom::acos(cos_knee);
     let cos_hip = ((l1 * l1 + dist * dist - l2 * l2) / (2.0 * l1 * dist)).clamp(-1.0, 1.0);
-    let alpha = cos_hip.acos();
+    let alpha = crate::geom::acos(cos_hip);
     // The thigh leans from the hip→target line toward the front, so the knee bends backward.
     let a = Quat::from_axis_angle(lateral, alpha) * dir;
     let bq = Quat::from_axis_angle(lateral, -alpha) * dir;
@@ -197,12 +206,12 @@ pub fn set_foot(h: &Humanoid, pose: &mut Pose, leg: &Leg, sole_dir: Vec3) {
 /// at most a third of the leg; if neither way clears, straight up by the gap, repeatedly.
 pub fn clear_foot(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32, clear: f32) {
     let leg = h.legs[k].clone();
-    let lowest = |p: &Pose| super::bake::soles(h, p)[k].iter().map(|q| q.y).fold(f32::INFINITY, f32::min);
+    let lowest = |p: &Pose| h.soles(p)[k].iter().map(|q| q.y).fold(f32::INFINITY, f32::min);
     let gap = ground + clear - lowest(pose);
     if gap <= 0.0 {
         return;
     }
-    let sole = super::bake::soles(h, pose)[k];
+    let sole = h.soles(pose)[k];
     let dir = (sole[1] - sole[0]).normalize_or_zero();
     let roll = pose.angles[leg.hip].roll;
     // `from` with its ankle (or heel), at `end`, moved by `by`.
@@ -267,7 +276,7 @@ pub fn clear_foot(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32, clear: f
         if gap <= 0.0 {
             break;
         }
-        let end = leg.ankle.map(|a| h.body.fk(pose)[a].pos).unwrap_or_else(|| super::bake::soles(h, pose)[k][0]);
+        let end = leg.ankle.map(|a| h.body.fk(pose)[a].pos).unwrap_or_else(|| h.soles(pose)[k][0]);
         let up = moved_from(pose, end, Vec3::Y * gap);
         if lowest(&up) <= lowest(pose) {
             break;

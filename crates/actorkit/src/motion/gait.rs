@@ -155,7 +155,7 @@ fn pitch(p: f32) -> Quat {
 /// Heel-strike and toe-off pitch (radians), capped so that rolling over a long foot (a robot's)
 /// lifts the ankle no more than a tenth of the leg.
 fn rockers(spec: &Spec, foot_len: f32, leg: f32) -> (f32, f32) {
-    let cap = (0.1 * leg / foot_len.max(1e-6)).min(1.0).asin();
+    let cap = crate::geom::asin((0.1 * leg / foot_len.max(1e-6)).min(1.0));
     (spec.heel_strike.to_radians().min(cap), spec.toe_off.to_radians().min(cap))
 }
 
@@ -237,7 +237,7 @@ fn place_foot(h: &Humanoid, pose: &mut Pose, leg: &Leg, pivot: Vec3, p: f32, hee
         pose.angles[ankle] = clamped;
         let t = h.body.fk(pose);
         let sole = t[leg.sole_joint].rot * (leg.toe - leg.heel);
-        let achieved = sole.y.atan2(Vec3::new(sole.x, 0.0, sole.z).length());
+        let achieved = crate::geom::atan2(sole.y, Vec3::new(sole.x, 0.0, sole.z).length());
         if (achieved - p).abs() < 0.2f32.to_radians() {
             return;
         }
@@ -251,7 +251,7 @@ fn place_foot(h: &Humanoid, pose: &mut Pose, leg: &Leg, pivot: Vec3, p: f32, hee
 fn swing_foot(h: &Humanoid, pose: &mut Pose, leg: &Leg, k: usize, (ankle, dir): (Vec3, Vec3)) {
     solve_leg(h, pose, leg, ankle);
     set_foot(h, pose, leg, dir);
-    let sole = super::bake::soles(h, &h.body.clamp(pose).0)[k];
+    let sole = h.soles(&h.body.clamp(pose).0)[k];
     if sole[1].y < sole[0].y {
         clear_foot(h, pose, k, h.ground, super::bake::CLEAR);
     }
@@ -350,7 +350,7 @@ fn stepping(h: &Humanoid, gait: Gait, o: &Options) -> Result<Clip> {
         // nor skids within the last centimetres.
         let delay = if gait == Gait::Run { 0.1 } else { 0.2 };
         let m = min_jerk((w - delay) / (0.8 - delay));
-        let bump = (std::f32::consts::PI * w.powf(0.6)).sin().max(0.0);
+        let bump = crate::geom::sin(std::f32::consts::PI * crate::geom::powf(w, 0.6)).max(0.0);
         let mut a = a0.lerp(a1, m);
         a.y = a0.y + (a1.y - a0.y) * min_jerk(w) + lift_h * bump;
         let p = -to + (hs + to) * smooth(w);
@@ -427,8 +427,8 @@ fn stepping(h: &Humanoid, gait: Gait, o: &Options) -> Result<Clip> {
                     let s = st[i];
                     if planted && s.land.is_finite() && s.lift.is_finite() {
                         let u = (t - s.land) / (s.lift - s.land);
-                        let knee = spec.knee_stance.to_radians() * (std::f32::consts::PI * u).sin().max(0.0);
-                        dip = dip.max(h.legs[k].thigh * (1.0 - knee.cos()) * 0.8);
+                        let knee = spec.knee_stance.to_radians() * crate::geom::sin(std::f32::consts::PI * u).max(0.0);
+                        dip = dip.max(h.legs[k].thigh * (1.0 - crate::geom::cos(knee)) * 0.8);
                     }
                 }
                 let mut y = y - dip * amount_at(t).max(0.3);
@@ -595,7 +595,7 @@ fn jump(h: &Humanoid, o: &Options) -> Result<Clip> {
             if in_air {
                 // Tuck: the feet come up under the body.
                 let s = (t - times[2]) / flight;
-                target.y += 0.25 * l * (std::f32::consts::PI * s).sin() + (y - heights[2]);
+                target.y += 0.25 * l * crate::geom::sin(std::f32::consts::PI * s) + (y - heights[2]);
             }
             solve_leg(h, &mut pose, &leg, target);
             set_foot(h, &mut pose, &leg, dir);

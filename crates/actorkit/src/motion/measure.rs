@@ -108,7 +108,7 @@ pub fn measure(t: &Track) -> Report {
         }
         for f in 0..frames {
             let (th, sh) = (t.knee[k][f] - t.hip[k][f], t.ankle[k][f] - t.knee[k][f]);
-            let a = th.normalize_or_zero().dot(sh.normalize_or_zero()).clamp(-1.0, 1.0).acos().to_degrees();
+            let a = crate::geom::acos(th.normalize_or_zero().dot(sh.normalize_or_zero()).clamp(-1.0, 1.0)).to_degrees();
             r.knee_peak_deg[k] = r.knee_peak_deg[k].max(a);
         }
     }

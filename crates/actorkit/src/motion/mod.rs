@@ -5,5 +5,6 @@ pub mod body;
 pub mod check;
 pub mod edit;
 pub mod gait;
+pub mod locomotion;
 pub mod measure;
 pub mod spec;

@@ -283,10 +283,11 @@ impl Frame {
         let v = v.try_normalize().unwrap_or(n);
         let (outer, inner) = if self.bend_first { (self.bend, self.askew) } else { (self.askew, self.bend) };
         let sigma = inner.cross(n).dot(outer).signum();
-        let a_inner = (sigma * v.dot(outer)).clamp(-1.0, 1.0).asin();
+        let a_inner = crate::geom::asin((sigma * v.dot(outer)).clamp(-1.0, 1.0));
         // At ±90° of the inner swing the bone lies along the outer axis and any outer angle gives
         // the same direction: call it 0 rather than let rounding pick one.
-        let a_outer = if a_inner.cos() < 1e-4 { 0.0 } else { v.dot(outer.cross(n)).atan2(v.dot(n)) };
+        let a_outer =
+            if crate::geom::cos(a_inner) < 1e-4 { 0.0 } else { crate::geom::atan2(v.dot(outer.cross(n)), v.dot(n)) };
         let (bend, askew) = if self.bend_first { (a_outer, a_inner) } else { (a_inner, a_outer) };
         Angles { bend, askew, roll: 0.0 }
     }
@@ -298,7 +299,7 @@ impl Frame {
         let swing = self.rotation(a);
         let twist = swing.inverse() * q;
         let axis = self.roll.normalize_or_zero();
-        a.roll = 2.0 * glam::Vec3::new(twist.x, twist.y, twist.z).dot(axis).atan2(twist.w);
+        a.roll = 2.0 * crate::geom::atan2(glam::Vec3::new(twist.x, twist.y, twist.z).dot(axis), twist.w);
         if a.roll > std::f32::consts::PI {
             a.roll -= std::f32::consts::TAU;
         } else if a.roll < -std::f32::consts::PI {

@@ -207,7 +207,7 @@ mod tests {
         for ring in 0..2 {
             for i in 0..n {
                 let a = i as f32 / n as f32 * std::f32::consts::TAU;
-                p.push(Vec3::new(r * a.cos(), ring as f32 * h, r * a.sin()));
+                p.push(Vec3::new(r * crate::geom::cos(a), ring as f32 * h, r * crate::geom::sin(a)));
             }
         }
         let mut t = Vec::new();

@@ -3,6 +3,7 @@
 //! one that rises — with part names as side hints (Le/Ri, L/R, Left/Right, Li/Re).
 
 use super::anatomy::{JointKind, Side};
+use super::tuning::TUNING;
 use glam::Vec3;
 
 /// What naming needs to know of one joint of the tree.
@@ -140,7 +141,8 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
     };
     out.kinds[root] = JointKind::Root;
     let ground = nodes.iter().map(|x| x.low).fold(f32::INFINITY, f32::min);
-    let reaches_ground = |i: usize| subtree(nodes, i).iter().any(|&k| nodes[k].low < ground + 0.08 * height);
+    let reaches_ground =
+        |i: usize| subtree(nodes, i).iter().any(|&k| nodes[k].low < ground + TUNING.ground_band * height);
     let name_side = |ids: &[usize]| -> Option<Side> {
         let (mut l, mut r) = (0, 0);
         for &i in ids {
@@ -162,7 +164,7 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
     let mut fork = root;
     let legs: Vec<usize> = loop {
         let down: Vec<usize> = children(nodes, fork).into_iter().filter(|&c| reaches_ground(c)).collect();
-        if down.len() == 1 && spine.len() < 4 {
+        if down.len() == 1 && spine.len() < TUNING.spine_pieces {
             fork = down[0];
             spine.push(fork);
             continue;
@@ -173,7 +175,7 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
         children(nodes, root).into_iter().filter(|c| !spine.contains(c) && !legs.contains(c)).collect();
     let lateral = |i: usize| {
         (nodes[i].joint.x - nodes[root].joint.x).abs().max((nodes[i].centre.x - nodes[root].joint.x).abs())
-            > 0.06 * height
+            > TUNING.lateral * height
     };
     let arms: Vec<usize> = root_kids.iter().copied().filter(|&c| lateral(c)).collect();
     let head = root_kids
@@ -246,13 +248,24 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
     }
     for c in &arm_chains {
         let side = side_of(c);
-        let kinds =
-            limb_kinds(nodes, c, 0.1 * height, [JointKind::Shoulder, JointKind::Elbow, JointKind::Wrist], false);
+        let kinds = limb_kinds(
+            nodes,
+            c,
+            TUNING.arm_long_link * height,
+            [JointKind::Shoulder, JointKind::Elbow, JointKind::Wrist],
+            false,
+        );
         name_limb(c, &kinds, "arm", side, &mut out);
     }
     for c in &leg_chains {
         let side = side_of(c);
-        let kinds = limb_kinds(nodes, c, 0.12 * height, [JointKind::Hip, JointKind::Knee, JointKind::Ankle], true);
+        let kinds = limb_kinds(
+            nodes,
+            c,
+            TUNING.leg_long_link * height,
+            [JointKind::Hip, JointKind::Knee, JointKind::Ankle],
+            true,
+        );
         name_limb(c, &kinds, "leg", side, &mut out);
     }
     if let Some(h) = head {

@@ -272,7 +272,7 @@ fn compare_with_file(model: &Model, joints: &[Joint], parts: &[PartInfo]) -> Vec
 pub(super) fn hinge_roll(axis: Vec3, flex: Vec3, v: Vec3) -> Option<f32> {
     let v = v.try_normalize()?;
     let p = v - axis * v.dot(axis);
-    if p.length() < TUNING.hinge_roll_min_deg.to_radians().sin() {
+    if p.length() < crate::geom::sin(TUNING.hinge_roll_min_deg.to_radians()) {
         return None;
     }
     let t = (flex - axis * flex.dot(axis)).try_normalize()?;

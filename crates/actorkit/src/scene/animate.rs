@@ -10,9 +10,10 @@
 
 use super::format::Action;
 use super::schedule::Schedule;
-use crate::motion::bake::{bake, soles, Baked, FootLock};
+use crate::motion::bake::{bake, Baked, FootLock};
 use crate::motion::body::{set_foot, solve_leg_turned, Humanoid};
 use crate::motion::gait::{self, Gait, Options};
+use crate::motion::locomotion::{froude_scale, RUN_STRIDE_ABOVE};
 use crate::pose::Pose;
 use crate::Result;
 use glam::{Quat, Vec3};
@@ -149,7 +150,7 @@ fn turning(sched: &Schedule, t: f32) -> bool {
 /// Where foot `k` is in a pose, set down on the ground: its ankle (or heel) and its sole points
 /// (heel, toe), lowered or raised so the lower sole point is on the ground.
 fn foot_at(h: &Humanoid, pose: &Pose, k: usize) -> [Vec3; 3] {
-    let sole = soles(h, pose)[k];
+    let sole = h.soles(pose)[k];
     let end = h.legs[k].ankle.map(|a| h.body.fk(pose)[a].pos).unwrap_or(sole[0]);
     let down = Vec3::Y * (h.ground - sole[0].y.min(sole[1].y));
     [end + down, sole[0] + down, sole[1] + down]
@@ -222,7 +223,7 @@ impl Stepper {
             fps,
             frame: 0,
             fade: (fps / 3.0).max(1.0),
-            run_above: 1.9 * (h.leg_length / 0.9).sqrt(),
+            run_above: RUN_STRIDE_ABOVE * froude_scale(h.leg_length),
             prev: None,
             last_placed: None,
             since_change: f32::INFINITY,
@@ -313,7 +314,7 @@ impl Stepper {
         if fading && self.stay.is_none() && c.contains(&true) {
             // The foot kept down stays on the ground: blending angles alone would push it into
             // the floor or lift it off, so the hips ride down or up with it instead.
-            let so = soles(h, &placed);
+            let so = h.soles(&placed);
             let low = (0..2).filter(|&k| c[k]).map(|k| so[k][0].y.min(so[k][1].y)).fold(f32::INFINITY, f32::min);
             placed.root.y += h.ground - low;
         }
@@ -352,7 +353,7 @@ impl Stepper {
             self.last_c
         } else if let (true, Some((_, last)), Some(at)) = (stops, &self.prev, &self.last_placed) {
             // (Out of a run's flight, with no foot down, either may land and stay.)
-            let (a, b) = (soles(h, last), soles(h, local));
+            let (a, b) = (h.soles(last), h.soles(local));
             let may = |k: usize| self.last_c[k] || !self.last_c.contains(&true);
             let off = |k: usize| if may(k) { (a[k][0] - b[k][0]).with_y(0.0).length() } else { f32::INFINITY };
             let k = if off(0) <= off(1) { 0 } else { 1 };

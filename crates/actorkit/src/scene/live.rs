@@ -8,11 +8,12 @@
 //! steps); turning runs at 90°/s walking, 60°/s running, 90°/s on the spot (stepping round).
 
 use super::format::{Action, Command};
-use super::schedule::State;
+use super::state::State;
+use crate::motion::locomotion::{self, ACCEL, LIVE_JUMP_S, LIVE_PACE, LIVE_PACE_STEP, LIVE_TURN_DEG_S};
 use crate::{Error, Result};
 use glam::Vec2;
 
-pub const STEP_HZ: f32 = 120.0;
+pub const STEP_HZ: f32 = locomotion::LIVE_HZ;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Cmd {
@@ -47,8 +48,7 @@ fn parse(c: &str) -> Option<Cmd> {
 /// The speeds the controller walks and runs at (m/s) for legs `leg_length` long, at normal pace
 /// (speed-up / slow-down scale them by up to 1.4 / down to 0.5).
 pub fn speeds(leg_length: f32) -> [f32; 2] {
-    let scale = (leg_length / 0.9).sqrt();
-    [1.2 * scale, 3.2 * scale]
+    locomotion::LIVE_SPEEDS.map(|v| v * locomotion::froude_scale(leg_length))
 }
 
 /// Runs a command stream for an actor whose legs are `leg_length` long, starting at `start`
@@ -95,12 +95,12 @@ pub fn run(
                 Cmd::Run => mode = Action::Run,
                 Cmd::Stop => mode = Action::Stand,
                 Cmd::MarkTime => mode = Action::MarkTime,
-                Cmd::Jump => jump_left = (1.2 * STEP_HZ) as u64,
+                Cmd::Jump => jump_left = (LIVE_JUMP_S * STEP_HZ) as u64,
                 Cmd::Left => turn = 1.0,
                 Cmd::Right => turn = -1.0,
                 Cmd::Straight => turn = 0.0,
-                Cmd::Faster => pace = (pace * 1.15).min(1.4),
-                Cmd::Slower => pace = (pace / 1.15).max(0.5),
+                Cmd::Faster => pace = (pace * LIVE_PACE_STEP).min(LIVE_PACE[1]),
+                Cmd::Slower => pace = (pace / LIVE_PACE_STEP).max(LIVE_PACE[0]),
             }
             next += 1;
         }
@@ -110,12 +110,12 @@ pub fn run(
             Action::Run => run * pace,
             _ => 0.0,
         };
-        let dv = (target - speed).clamp(-3.0 * dt, 3.0 * dt);
+        let dv = (target - speed).clamp(-ACCEL * dt, ACCEL * dt);
         speed += dv;
         // Counter-clockwise seen from above is a left turn: heading grows.
         let rate = match mode {
-            Action::Run if speed > 0.1 => 60.0,
-            _ => 90.0,
+            Action::Run if speed > 0.1 => LIVE_TURN_DEG_S[1],
+            _ => LIVE_TURN_DEG_S[0],
         };
         heading += turn * rate * dt;
         let action = if jump_left > 0 && speed < 0.01 {
@@ -139,18 +139,7 @@ pub fn run(
 
 /// The state at time t from per-step states (linear between steps).
 pub fn state_at(states: &[State], t: f32) -> State {
-    let x = (t * STEP_HZ).max(0.0);
-    let i = (x.floor() as usize).min(states.len() - 1);
-    let j = (i + 1).min(states.len() - 1);
-    let u = (x - i as f32).clamp(0.0, 1.0);
-    let (a, b) = (states[i], states[j]);
-    State {
-        pos: a.pos.lerp(b.pos, u),
-        heading_deg: a.heading_deg + (b.heading_deg - a.heading_deg) * u,
-        speed: a.speed + (b.speed - a.speed) * u,
-        action: if u < 0.5 { a.action } else { b.action },
-        travelled: a.travelled + (b.travelled - a.travelled) * u,
-    }
+    super::state::state_at(states, STEP_HZ, t)
 }
 
 #[cfg(test)]

@@ -10,3 +10,4 @@ pub mod report;
 pub mod schedule;
 pub mod sight;
 pub mod stage;
+pub mod state;

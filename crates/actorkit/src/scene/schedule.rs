@@ -7,20 +7,19 @@
 
 use super::format::{Action, Actor};
 use super::path::Path;
+pub use super::state::{heading_of, State};
+use crate::motion::locomotion::{self, ACCEL, CRUISE_OVER_AVERAGE, LIVE_HZ, PATH_TURN_DEG_S};
 use crate::{Error, Result};
 use glam::Vec2;
 
-/// Speeds the gaits cover for a leg of this length (m/s), scaled from a 0.9 m leg by the square
-/// root of the length (equal Froude number): walk 0.3–1.7, run 2.4–6.5, and between them a blend.
-pub fn speed_ranges(leg_length: f32) -> ([f32; 2], [f32; 2]) {
-    let s = (leg_length / 0.9).sqrt();
-    ([0.3 * s, 1.7 * s], [2.4 * s, 6.5 * s])
-}
+/// Speeds the gaits cover for a leg of this length (m/s): `locomotion::WALK` and `RUN` scaled by
+/// the Froude rule; between them a blend.
+pub use locomotion::speed_ranges;
 
 fn max_turn_rate(a: Action) -> f32 {
     match a {
-        Action::Run => 90f32.to_radians(),
-        _ => 120f32.to_radians(),
+        Action::Run => PATH_TURN_DEG_S[1].to_radians(),
+        _ => PATH_TURN_DEG_S[0].to_radians(),
     }
 }
 
@@ -44,9 +43,6 @@ pub struct Segment {
     pub peak: f32,
     pub accel: f32,
 }
-
-/// How fast an actor speeds up setting off and slows down stopping (m/s², as the live controller).
-pub const ACCEL: f32 = 3.0;
 
 impl Segment {
     /// Distance from the segment's start and speed, `tau` seconds into it: speed ramps up from rest
@@ -81,7 +77,7 @@ fn profile(len: f32, dur: f32, ramps: u32) -> (f32, f32) {
     }
     let r = ramps as f32;
     // Cruising at k × the average needs a = r·k²·len / (2·dur²·(k − 1)).
-    let k = 1.15;
+    let k = CRUISE_OVER_AVERAGE;
     let a = ACCEL.max(r * k * k * len / (2.0 * dur * dur * (k - 1.0)));
     let v = (dur - (dur * dur - 2.0 * r * len / a).max(0.0).sqrt()) * a / r;
     (v, a)
@@ -99,33 +95,17 @@ pub struct Schedule {
     pub live: Option<Vec<State>>,
 }
 
-/// Where an actor is at a time.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct State {
-    pub pos: Vec2,
-    pub heading_deg: f32,
-    pub speed: f32,
-    pub action: Action,
-    /// Distance travelled along the ground since the start (m): what paces the steps.
-    pub travelled: f32,
-}
-
-/// Heading of a ground direction (x, z): 0 = +Z, counter-clockwise seen from above.
-pub fn heading_of(d: Vec2) -> f32 {
-    crate::geom::atan2(d.x, d.y).to_degrees()
-}
-
 impl Schedule {
     pub fn end(&self) -> f32 {
         if let Some(l) = &self.live {
-            return (l.len().saturating_sub(1)) as f32 / super::live::STEP_HZ;
+            return (l.len().saturating_sub(1)) as f32 / LIVE_HZ;
         }
         self.segments.last().map(|s| s.end).unwrap_or(0.0)
     }
 
     pub fn state(&self, t: f32) -> State {
         if let Some(l) = &self.live {
-            return super::live::state_at(l, t);
+            return super::state::state_at(l, LIVE_HZ, t);
         }
         let first = &self.segments[0];
         let hold = |s: &Segment, heading: f32| State {
