@@ -213,6 +213,96 @@ pub fn box_mesh(min: Vec3, max: Vec3) -> (Vec<Vec3>, Vec<[u32; 3]>) {
     ((0..8).map(corner).collect(), faces.iter().flat_map(|f| [[f[0], f[1], f[2]], [f[0], f[2], f[3]]]).collect())
 }
 
+/// One side of a sliced mesh: its own vertices and triangles.
+pub type Piece = (Vec<Vec3>, Vec<[u32; 3]>);
+
+/// Cuts a triangle mesh by the plane through `point` with normal `normal`: triangles crossing it
+/// are split along the plane (a new vertex where an edge crosses, shared by both sides), so each
+/// side's surface ends in an open loop on the plane. Returns (below, above) — below is the side
+/// `normal` points away from; a vertex within `1e-6` of the plane's distance scale counts as on it.
+/// Linear in the triangles; at most 2 new vertices and 3 triangles per input triangle.
+pub fn slice(positions: &[Vec3], triangles: &[[u32; 3]], point: Vec3, normal: Vec3) -> [Piece; 2] {
+    let n = normal.normalize_or_zero();
+    let scale = positions.iter().map(|p| (*p - point).length()).fold(0.0f32, f32::max).max(1e-12);
+    let eps = 1e-6 * scale;
+    let side: Vec<f32> = positions
+        .iter()
+        .map(|p| {
+            let d = (*p - point).dot(n);
+            if d.abs() <= eps {
+                0.0
+            } else {
+                d
+            }
+        })
+        .collect();
+    // Vertices of the sliced mesh: the originals, then one per crossed edge.
+    let mut verts: Vec<Vec3> = positions.to_vec();
+    let mut dist: Vec<f32> = side.clone();
+    let mut on_edge = std::collections::HashMap::new();
+    let mut cut = |a: u32, b: u32, verts: &mut Vec<Vec3>, dist: &mut Vec<f32>| -> u32 {
+        let key = (a.min(b), a.max(b));
+        *on_edge.entry(key).or_insert_with(|| {
+            let (pa, pb) = (positions[key.0 as usize], positions[key.1 as usize]);
+            let (da, db) = (side[key.0 as usize], side[key.1 as usize]);
+            verts.push(pa + (pb - pa) * (da / (da - db)));
+            dist.push(0.0);
+            (verts.len() - 1) as u32
+        })
+    };
+    let mut tris: [Vec<[u32; 3]>; 2] = [Vec::new(), Vec::new()];
+    for t in triangles {
+        let d = t.map(|i| side[i as usize]);
+        if d.iter().all(|&x| x >= 0.0) || d.iter().all(|&x| x <= 0.0) {
+            let up = d.iter().any(|&x| x > 0.0) || d.iter().all(|&x| x == 0.0);
+            tris[up as usize].push(*t);
+            continue;
+        }
+        let mut poly: Vec<u32> = Vec::with_capacity(5);
+        for k in 0..3 {
+            let (i, j) = (t[k], t[(k + 1) % 3]);
+            poly.push(i);
+            let (di, dj) = (side[i as usize], side[j as usize]);
+            if di * dj < 0.0 {
+                poly.push(cut(i, j, &mut verts, &mut dist));
+            }
+        }
+        // The triangle with its crossing points inserted is convex, and so is each side's part
+        // of it: that side's corners in the same cyclic order, fanned from the first.
+        for up in [false, true] {
+            let mine: Vec<u32> = poly
+                .iter()
+                .copied()
+                .filter(|&v| if up { dist[v as usize] >= 0.0 } else { dist[v as usize] <= 0.0 })
+                .collect();
+            for k in 1..mine.len().saturating_sub(1) {
+                tris[up as usize].push([mine[0], mine[k], mine[k + 1]]);
+            }
+        }
+    }
+    let [below, above] = tris;
+    [compact(&verts, below), compact(&verts, above)]
+}
+
+/// The vertices `tris` use, renumbered in order of first use.
+fn compact(verts: &[Vec3], tris: Vec<[u32; 3]>) -> Piece {
+    let mut map = vec![u32::MAX; verts.len()];
+    let mut out = Vec::new();
+    let tris = tris
+        .into_iter()
+        .map(|t| {
+            t.map(|i| {
+                if map[i as usize] == u32::MAX {
+                    map[i as usize] = out.len() as u32;
+                    out.push(verts[i as usize]);
+                }
+                map[i as usize]
+            })
+        })
+        .collect();
+    (out, tris)
+}
+
 // Trigonometry from `libm`, not the platform's: native and wasm32 builds then give the same bits,
 // so a scene's report is byte for byte the same from the CLI and from the studio.
 pub fn sin(x: f32) -> f32 {
@@ -232,4 +322,42 @@ pub fn acos(x: f32) -> f32 {
 }
 pub fn powf(x: f32, y: f32) -> f32 {
     libm::powf(x, y)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn area(p: &[Vec3], t: &[[u32; 3]]) -> f64 {
+        surface_centroid(p, t).1
+    }
+
+    #[test]
+    fn a_box_sliced_across_keeps_its_area_and_ends_in_one_loop_on_the_plane() {
+        let (p, t) = box_mesh(Vec3::ZERO, Vec3::new(1.0, 2.0, 1.0));
+        let [below, above] = slice(&p, &t, Vec3::new(0.5, 0.5, 0.5), Vec3::Y);
+        assert!((area(&below.0, &below.1) + area(&above.0, &above.1) - area(&p, &t)).abs() < 1e-5);
+        // Below: the bottom (1) and four sides 0.5 high (2): 3 m²; above: 1 + 4 × 1.5 = 7 m².
+        assert!((area(&below.0, &below.1) - 3.0).abs() < 1e-5);
+        assert!(below.0.iter().all(|v| v.y <= 0.5 + 1e-6) && above.0.iter().all(|v| v.y >= 0.5 - 1e-6));
+        for piece in [&below, &above] {
+            let counts = crate::rig::boundary::count_edges(piece.0.len(), &piece.1);
+            let loops = crate::rig::boundary::loops(&piece.0, &counts.boundary);
+            assert_eq!(loops.len(), 1, "one open loop where it was cut");
+            // 4 corners and 4 points where the faces' diagonals cross the plane, all on it.
+            assert_eq!(loops[0].vertices.len(), 8);
+            assert!(loops[0].vertices.iter().all(|&v| (piece.0[v as usize].y - 0.5).abs() < 1e-6));
+            assert_eq!(counts.non_manifold, 0);
+        }
+    }
+
+    #[test]
+    fn a_plane_that_misses_leaves_the_mesh_whole_on_one_side() {
+        let (p, t) = box_mesh(Vec3::ZERO, Vec3::ONE);
+        let [below, above] = slice(&p, &t, Vec3::new(0.0, 5.0, 0.0), Vec3::Y);
+        assert_eq!((below.1.len(), above.1.len()), (12, 0));
+        // A plane through a face keeps the face with the rest of the box.
+        let [below, above] = slice(&p, &t, Vec3::ZERO, Vec3::Y);
+        assert_eq!((below.1.len(), above.1.len()), (0, 12));
+    }
 }

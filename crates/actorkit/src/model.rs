@@ -44,17 +44,21 @@ impl Model {
     }
 }
 
+/// A point turned by `quarters` quarter turns counter-clockwise about +Y, exactly (as [`Model::turn_y`]).
+pub fn turned_y(v: Vec3, quarters: i32) -> Vec3 {
+    match quarters.rem_euclid(4) {
+        1 => Vec3::new(v.z, v.y, -v.x),
+        2 => Vec3::new(-v.x, v.y, -v.z),
+        3 => Vec3::new(-v.z, v.y, v.x),
+        _ => v,
+    }
+}
+
 impl Model {
     /// Turns the model by `quarters` quarter turns counter-clockwise about +Y (seen from above),
     /// with exact signs so that coordinates stay bit-identical under four turns.
     pub fn turn_y(&mut self, quarters: i32) {
-        let q = quarters.rem_euclid(4);
-        let f = |v: Vec3| match q {
-            1 => Vec3::new(v.z, v.y, -v.x),
-            2 => Vec3::new(-v.x, v.y, -v.z),
-            3 => Vec3::new(-v.z, v.y, v.x),
-            _ => v,
-        };
+        let f = |v: Vec3| turned_y(v, quarters);
         for p in &mut self.parts {
             for v in &mut p.positions {
                 *v = f(*v);

@@ -7,6 +7,7 @@
 //! solver (foot locking), so edits that change the legs never make a foot slide.
 
 use super::body::{clear_foot, set_foot, solve_leg_turned, Humanoid};
+use super::locomotion::{stance_height, swing_clearance};
 use crate::clip::Clip;
 use crate::pose::{Body, Pose};
 use glam::Vec3;
@@ -172,7 +173,7 @@ impl FootLock {
         let planted = contact && self.released[k].is_none();
         let now = h.soles(pose)[k];
         let lowest = now[0].y.min(now[1].y);
-        let low = lowest <= ground + LOW;
+        let low = lowest <= ground + stance_height(h.leg_length);
         if !planted {
             // Swinging: let go of the ground, fade out the last hold, and lift a foot that skims
             // the ground (a gait made smaller) clear of it rather than drag it.
@@ -196,7 +197,7 @@ impl FootLock {
         let anchor = &mut self.anchor[k];
         // Which points hold: those down now (or, for a planted foot off the ground, its lowest).
         let lowest_i = if now[0].y <= now[1].y { 0 } else { 1 };
-        let down = [0, 1].map(|i| now[i].y <= ground + LOW || i == lowest_i);
+        let down = [0, 1].map(|i| now[i].y <= ground + stance_height(h.leg_length) || i == lowest_i);
         // A point that comes down while the other holds is anchored where the hold puts it,
         // not where the keys do (a long foot hands over from heel to toe without a jump).
         let still = [0, 1].map(|i| down[i] && anchor[i].is_some());
@@ -265,12 +266,9 @@ const CARRY: usize = 5;
 /// How far (m) a held foot may stay from its anchor before it counts as out of reach.
 const UNREACHABLE: f32 = 0.0015;
 
-/// How high a swinging foot is lifted: just clear of the stance threshold.
-pub const CLEAR: f32 = LOW + 0.005;
-
 /// Lifts foot `k` clear of the stance threshold (see [`clear_foot`]).
 fn lift_clear(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32) {
-    clear_foot(h, pose, k, ground, CLEAR);
+    clear_foot(h, pose, k, ground, swing_clearance(h.leg_length));
 }
 
 /// How far a held foot is from its anchors: the mean horizontal drift of the held sole points,
@@ -303,6 +301,3 @@ fn move_foot_turned(h: &Humanoid, pose: &mut Pose, k: usize, sole: [Vec3; 2], sh
     set_foot(h, pose, &leg, (sole[1] - sole[0]).normalize_or_zero());
     *pose = h.body.clamp(pose).0;
 }
-
-/// How close to the ground a foot must come to be held (the measurements' stance threshold).
-const LOW: f32 = 0.02;

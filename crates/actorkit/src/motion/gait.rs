@@ -253,7 +253,7 @@ fn swing_foot(h: &Humanoid, pose: &mut Pose, leg: &Leg, k: usize, (ankle, dir): 
     set_foot(h, pose, leg, dir);
     let sole = h.soles(&h.body.clamp(pose).0)[k];
     if sole[1].y < sole[0].y {
-        clear_foot(h, pose, k, h.ground, super::bake::CLEAR);
+        clear_foot(h, pose, k, h.ground, super::locomotion::swing_clearance(h.leg_length));
     }
 }
 

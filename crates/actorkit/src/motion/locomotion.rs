@@ -39,6 +39,33 @@ pub const LIVE_TURN_DEG_S: [f32; 2] = [90.0, 60.0];
 /// Live control: how long a jump lasts (s).
 pub const LIVE_JUMP_S: f32 = 1.2;
 
+/// A foot is on the ground (a stance, for the bake's holding and for the measurements) when its
+/// lowest sole point is within this height of the ground (m, reference leg)...
+pub const STANCE_HEIGHT: f32 = 0.02;
+/// ...and a swinging foot is lifted this much above that (m, reference leg).
+pub const SWING_CLEARANCE: f32 = 0.005;
+
+/// Heights near the ground shrink with legs shorter than the reference leg (a figurine's 2 cm is
+/// a person's 10) and stay as they are for longer legs.
+pub fn ground_scale(leg_length: f32) -> f32 {
+    if leg_length > 0.0 && leg_length.is_finite() {
+        (leg_length / REFERENCE_LEG).min(1.0)
+    } else {
+        1.0
+    }
+}
+
+/// [`STANCE_HEIGHT`] for legs `leg_length` long.
+pub fn stance_height(leg_length: f32) -> f32 {
+    STANCE_HEIGHT * ground_scale(leg_length)
+}
+
+/// How high a swinging foot's lowest point is lifted for legs `leg_length` long: just clear of
+/// the stance threshold.
+pub fn swing_clearance(leg_length: f32) -> f32 {
+    (STANCE_HEIGHT + SWING_CLEARANCE) * ground_scale(leg_length)
+}
+
 /// Walking and running speed ranges (m/s) for legs `leg_length` long.
 pub fn speed_ranges(leg_length: f32) -> ([f32; 2], [f32; 2]) {
     let s = froude_scale(leg_length);

@@ -53,7 +53,17 @@ impl Report {
     }
 }
 
-const CONTACT: f32 = 0.02;
+/// The legs' length from the first frame (hip → knee → ankle → the lowest sole point), which
+/// scales the stance threshold; 0 when the track has no legs.
+fn leg_of(t: &Track) -> f32 {
+    let (Some(h), Some(k), Some(a), Some(s)) =
+        (t.hip[0].first(), t.knee[0].first(), t.ankle[0].first(), t.sole[0].first())
+    else {
+        return 0.0;
+    };
+    let low = s.iter().map(|p| p.y).fold(a.y, f32::min);
+    h.distance(*k) + k.distance(*a) + (a.y - low)
+}
 
 /// The ground under a motion: the tenth percentile of each frame's lowest sole point.
 fn ground_of(t: &Track) -> f32 {
@@ -73,6 +83,7 @@ pub fn measure(t: &Track) -> Report {
     let frames = t.root.len();
     let mut r = Report::default();
     let ground = ground_of(t);
+    let contact = super::locomotion::stance_height(leg_of(t));
     let deepest = t.sole.iter().flatten().flatten().map(|p| p.y).fold(f32::INFINITY, f32::min);
     r.sink_cm = ((ground - deepest) * 100.0).max(0.0);
     let mut strikes: Vec<(usize, usize)> = Vec::new(); // (frame, foot)
@@ -80,12 +91,12 @@ pub fn measure(t: &Track) -> Report {
         let low = |f: usize| t.sole[k][f].iter().map(|p| p.y).fold(f32::INFINITY, f32::min);
         let mut f = 0;
         while f < frames {
-            if low(f) > ground + CONTACT {
+            if low(f) > ground + contact {
                 f += 1;
                 continue;
             }
             let start = f;
-            while f < frames && low(f) <= ground + CONTACT {
+            while f < frames && low(f) <= ground + contact {
                 f += 1;
             }
             // [start, f) is one stance.
@@ -95,7 +106,7 @@ pub fn measure(t: &Track) -> Report {
                 let mut path = 0.0;
                 for g in start + 1..f {
                     let (a, b) = (t.sole[k][g - 1][i], t.sole[k][g][i]);
-                    if a.y <= ground + CONTACT && b.y <= ground + CONTACT {
+                    if a.y <= ground + contact && b.y <= ground + contact {
                         path += Vec3::new(b.x - a.x, 0.0, b.z - a.z).length();
                     }
                 }

@@ -20,6 +20,8 @@ pub struct Node {
     pub length: f32,
     /// Centre of the accessories riding on this part, if any (eyes, glasses).
     pub accessories: Option<Vec3>,
+    /// The kind this part must take (a piece cut from a whole-limb chunk), if any.
+    pub kind: Option<JointKind>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -299,6 +301,13 @@ fn limb_kinds(
     let len =
         |k: usize| if k + 1 < c.len() { nodes[c[k]].joint.distance(nodes[c[k + 1]].joint) } else { nodes[c[k]].length };
     let mut kinds = vec![JointKind::Generic; c.len()];
+    if c.iter().any(|&i| nodes[i].kind.is_some()) {
+        // Pieces cut at inferred joints say what they are; the rest of the chain stays generic.
+        for (k, &i) in c.iter().enumerate() {
+            kinds[k] = nodes[i].kind.unwrap_or(JointKind::Generic);
+        }
+        return kinds;
+    }
     let Some(u) = (0..c.len()).find(|&k| len(k) >= long).or(Some(0)) else { return kinds };
     kinds[u] = upper;
     let l = (u + 1..c.len()).find(|&k| len(k) >= 0.5 * len(u) && len(k) >= 0.5 * long);

@@ -16,6 +16,7 @@ pub mod anatomy;
 pub mod boundary;
 pub mod contact;
 pub mod humanoid;
+mod infer;
 mod links;
 mod parts;
 pub mod report;
@@ -59,6 +60,8 @@ pub enum FoundBy {
     File,
     /// The root: its part's centre.
     Centre,
+    /// Inside a whole-limb chunk, cut there (`infer`): knees and elbows of one-piece limbs.
+    Inferred,
 }
 
 impl FoundBy {
@@ -68,6 +71,7 @@ impl FoundBy {
             FoundBy::Contact => "contact",
             FoundBy::File => "file",
             FoundBy::Centre => "centre",
+            FoundBy::Inferred => "inferred",
         }
     }
 }
@@ -145,29 +149,21 @@ pub fn rig_owned(mut model: Model, opts: &RigOptions) -> Result<Rig> {
         return Err(Error::Input("the model has no parts".into()));
     }
     let mut geo = analyse(&model);
-    let scenery = find_scenery(&geo);
+    let mut scenery = find_scenery(&geo);
     if scenery.iter().all(|s| *s) {
         return Err(Error::Input("the model holds only scenery".into()));
     }
-    let mut height = body_bounds(&geo, &scenery).size().y;
-    if let Some(target) = opts.height {
-        if !(target.is_finite() && target > 0.0) {
-            return Err(Error::Input(format!("height must be a positive number of metres, not {target}")));
-        }
-        if height <= 0.0 {
-            return Err(Error::Input("the model is flat, so it cannot be scaled to a height".into()));
-        }
-        model.scale(target / height);
+    let height = scale_to_height(&mut model, &mut geo, &scenery, opts.height)?;
+    let mut hints = Vec::new();
+    let mut tree = build_tree(&model, &geo, &scenery, height, opts, &hints)?;
+    // Whole-limb chunks: cut them at the joints they lack and rig the pieces.
+    let splits = infer::plan(&model, &geo, &tree);
+    if !splits.is_empty() {
+        hints = infer::apply(&mut model, &splits);
+        scenery.resize(model.parts.len(), false);
         geo = analyse(&model);
-        height = target;
+        tree = build_tree(&model, &geo, &scenery, height, opts, &hints)?;
     }
-    if height <= 0.0 {
-        height = body_bounds(&geo, &scenery).size().max_element();
-    }
-    if height <= 0.0 {
-        return Err(Error::Input("the model has no extent".into()));
-    }
-    let mut tree = build_tree(&model, &geo, &scenery, height, opts)?;
     let mut facing = "+Z (as in the file; no facing cue)".to_string();
     if let Some((f, cue)) = tree.naming.facing.clone() {
         let quarters = if f == Vec3::Z {
@@ -182,14 +178,41 @@ pub fn rig_owned(mut model: Model, opts: &RigOptions) -> Result<Rig> {
         let was = axis_name(f);
         if quarters != 0 {
             model.turn_y(quarters);
+            for h in hints.iter_mut().flatten() {
+                h.at = h.at.map(|p| crate::model::turned_y(p, quarters));
+            }
             geo = analyse(&model);
-            tree = build_tree(&model, &geo, &scenery, height, opts)?;
+            tree = build_tree(&model, &geo, &scenery, height, opts, &hints)?;
             facing = format!("+Z (from the {cue}; the file faced {was}, turned to +Z)");
         } else {
             facing = format!("+Z (from the {cue})");
         }
     }
     Ok(finish(Built { model, geo, scenery, tree, height }, profile, facing))
+}
+
+/// The actor's height: the body's vertical extent, or `target` metres after rescaling the model
+/// to it (then `geo` is measured again); a flat model's largest extent.
+fn scale_to_height(model: &mut Model, geo: &mut Vec<parts::Geo>, scenery: &[bool], target: Option<f32>) -> Result<f32> {
+    let mut height = body_bounds(geo, scenery).size().y;
+    if let Some(target) = target {
+        if !(target.is_finite() && target > 0.0) {
+            return Err(Error::Input(format!("height must be a positive number of metres, not {target}")));
+        }
+        if height <= 0.0 {
+            return Err(Error::Input("the model is flat, so it cannot be scaled to a height".into()));
+        }
+        model.scale(target / height);
+        *geo = analyse(model);
+        height = target;
+    }
+    if height <= 0.0 {
+        height = body_bounds(geo, scenery).size().max_element();
+    }
+    if height <= 0.0 {
+        return Err(Error::Input("the model has no extent".into()));
+    }
+    Ok(height)
 }
 
 fn axis_name(f: Vec3) -> &'static str {

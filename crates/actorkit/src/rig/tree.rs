@@ -4,6 +4,7 @@
 
 use super::accessories::find_accessories;
 use super::humanoid;
+use super::infer::Piece;
 use super::links::{find_links, neighbours, root_of, strength, Link};
 use super::parts::Geo;
 use super::tuning::TUNING;
@@ -23,7 +24,14 @@ pub(super) struct Tree {
 }
 
 /// Links, accessories, forest, root, hanging, names: steps 2–5 over the non-scenery parts.
-pub(super) fn build_tree(model: &Model, geo: &[Geo], scenery: &[bool], height: f32, opts: &RigOptions) -> Result<Tree> {
+pub(super) fn build_tree(
+    model: &Model,
+    geo: &[Geo],
+    scenery: &[bool],
+    height: f32,
+    opts: &RigOptions,
+    hints: &[Option<Piece>],
+) -> Result<Tree> {
     let n = model.parts.len();
     let body: Vec<usize> = (0..n).filter(|&i| !scenery[i]).collect();
     let reach = TUNING.contact_reach * height;
@@ -34,8 +42,9 @@ pub(super) fn build_tree(model: &Model, geo: &[Geo], scenery: &[bool], height: f
     links.retain(|l| host[l.a].is_none() && host[l.b].is_none());
     let tree_links = spanning_forest(model, &links, reach);
     let root = pick_root(model, geo, scenery, &members, &tree_links, height, opts)?;
-    let hung = hang(model, geo, &members, &host, &tree_links, root);
-    let naming = name(model, geo, &hung, &host, height);
+    let mut hung = hang(model, geo, &members, &host, &tree_links, root);
+    mark_inferred(model, hints, &mut hung);
+    let naming = name(model, geo, &hung, &host, hints, height);
     Ok(Tree { order: hung.order, parent: hung.parent, link_at: hung.link_at, host, naming, warnings: hung.warnings })
 }
 
@@ -226,8 +235,42 @@ fn grow(start: usize, tree_links: &[Link], h: &mut Hung, in_tree: &mut [bool]) {
     }
 }
 
-/// Step 5: names, kinds and sides of the hung tree (`humanoid::name`).
-fn name(model: &Model, geo: &[Geo], hung: &Hung, host: &[Option<usize>], height: f32) -> humanoid::Naming {
+/// A piece cut from a whole-limb chunk hangs from the piece before it by an inferred joint, on
+/// the limb's axis where it was cut.
+fn mark_inferred(model: &Model, hints: &[Option<Piece>], hung: &mut Hung) {
+    for i in 0..model.parts.len() {
+        let (Some(p), Some(Some(Piece { at: Some(at), .. }))) = (hung.parent[i], hints.get(i)) else { continue };
+        if model.parts[p].object == model.parts[i].object && hints.get(p).is_some_and(|h| h.is_some()) {
+            hung.link_at[i] = Some((*at, FoundBy::Inferred));
+        }
+    }
+    // A middle joint (knee, elbow) lies on the line from the joint above to the joint below, so a
+    // straight limb stays straight whatever the contact above found.
+    let n = model.parts.len();
+    for i in 0..n {
+        let Some((at, FoundBy::Inferred)) = hung.link_at[i] else { continue };
+        let Some(child) =
+            (0..n).find(|&c| hung.parent[c] == Some(i) && matches!(hung.link_at[c], Some((_, FoundBy::Inferred))))
+        else {
+            continue;
+        };
+        let (Some(p), Some((below, _))) = (hung.parent[i], hung.link_at[child]) else { continue };
+        let Some((above, _)) = hung.link_at[p] else { continue };
+        let u = (below - above).normalize_or_zero();
+        hung.link_at[i] = Some((above + u * (at - above).dot(u), FoundBy::Inferred));
+    }
+}
+
+/// Step 5: names, kinds and sides of the hung tree (`humanoid::name`); `hints` are the kinds of
+/// pieces cut from whole-limb chunks.
+fn name(
+    model: &Model,
+    geo: &[Geo],
+    hung: &Hung,
+    host: &[Option<usize>],
+    hints: &[Option<Piece>],
+    height: f32,
+) -> humanoid::Naming {
     let n = model.parts.len();
     let index_of = |part: usize| hung.order.iter().position(|&x| x == part);
     let nodes: Vec<humanoid::Node> = hung
@@ -245,6 +288,7 @@ fn name(model: &Model, geo: &[Geo], hung: &Hung, host: &[Option<usize>], height:
                 low: geo[i].bounds.min.y,
                 length: far,
                 accessories: if acc.is_empty() { None } else { Some(crate::geom::mean(&acc)) },
+                kind: hints.get(i).copied().flatten().map(|h| h.kind),
             }
         })
         .collect();
