@@ -466,10 +466,13 @@ fn summary(path: &Path, rig: &Rig, out: Option<&Path>) -> String {
     );
     let _ = writeln!(
         s,
-        "height {:.3} m, facing {}, {}",
+        "height {:.3} m, facing {}, {}, {} legs ({}){}",
         rig.height,
         rig.facing,
-        if rig.humanoid { "humanoid" } else { "not humanoid (generic joint names)" }
+        rig.body_plan.as_str(),
+        rig.legs.len(),
+        rig.legs.iter().map(|l| rig.skeleton.joints[l[0]].name.as_str()).collect::<Vec<_>>().join(", "),
+        if rig.humanoid { ", humanoid" } else { "" }
     );
     let _ = writeln!(s, "{} joints, root \"{}\":", j.len(), j.first().map(|x| x.name.as_str()).unwrap_or("-"));
     fn walk(s: &mut String, j: &[actorkit::rig::Joint], rig: &Rig, i: usize, depth: usize) {

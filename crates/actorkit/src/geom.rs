@@ -176,6 +176,27 @@ pub fn principal_axis(points: &[Vec3]) -> Vec3 {
     v.as_vec3()
 }
 
+/// Extents of a point set along its principal axes, largest first (the axes by power iteration:
+/// the first, then the first of what lies across it, then across both).
+pub fn extents(points: &[Vec3]) -> [f32; 3] {
+    if points.is_empty() {
+        return [0.0; 3];
+    }
+    let a1 = principal_axis(points);
+    let across: Vec<Vec3> = points.iter().map(|p| *p - a1 * p.dot(a1)).collect();
+    let a2 = principal_axis(&across);
+    let a2 = (a2 - a1 * a2.dot(a1)).try_normalize().unwrap_or_else(|| a1.any_orthonormal_vector());
+    let a3 = a1.cross(a2);
+    let range = |a: Vec3| {
+        let (lo, hi) =
+            points.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(l, h), p| (l.min(p.dot(a)), h.max(p.dot(a))));
+        hi - lo
+    };
+    let mut e = [range(a1), range(a2), range(a3)];
+    e.sort_by(|x, y| y.total_cmp(x));
+    e
+}
+
 /// Splits every triangle into four at its edge midpoints (shared edges share their midpoint, so a
 /// closed or open surface keeps its boundary). Used to make large test meshes.
 pub fn subdivide(positions: &[Vec3], triangles: &[[u32; 3]]) -> (Vec<Vec3>, Vec<[u32; 3]>) {

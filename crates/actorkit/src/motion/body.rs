@@ -50,6 +50,9 @@ pub struct Humanoid {
     pub leg_length: f32,
 }
 
+/// A knee or ankle resting this far (degrees) outside its limits folds another way.
+const FOLDS_ANOTHER_WAY_DEG: f32 = 20.0;
+
 fn find(body: &Body, kind: JointKind, side: Side) -> Option<usize> {
     (0..body.len()).find(|&j| body.kinds[j] == kind && body.sides[j] == side)
 }
@@ -68,13 +71,31 @@ impl Humanoid {
     pub fn new(rig: &Rig) -> Result<Humanoid> {
         let body = Body::new(rig);
         let no_gait = |why: &str| Error::Input(format!("no gait for this rig: {why}"));
-        if !rig.humanoid {
-            return Err(no_gait("it is not a humanoid (two legs that reach the ground and two arms)"));
+        if rig.body_plan != crate::rig::BodyPlan::Biped {
+            return Err(no_gait(&format!(
+                "it is a {} ({} legs); the gaits are for bipeds: two legs that reach the ground",
+                rig.body_plan.as_str(),
+                rig.legs.len()
+            )));
         }
         let mut legs = Vec::new();
         for side in [Side::Left, Side::Right] {
             let hip = find(&body, JointKind::Hip, side).ok_or_else(|| no_gait("a leg has no hip"))?;
             let knee = find(&body, JointKind::Knee, side).ok_or_else(|| no_gait("a leg is one chunk (no knee)"))?;
+            // A knee or ankle that rests far outside the human range folds another way (a
+            // bird's): the human gaits would bend it through itself.
+            for j in [Some(knee), find(&body, JointKind::Ankle, side)].into_iter().flatten() {
+                let jt = &rig.skeleton.joints[j];
+                let rest = jt.rest.bend.to_degrees() + jt.limits.bend_zero;
+                if let Some([lo, hi]) = jt.limits.bend {
+                    if rest < lo - FOLDS_ANOTHER_WAY_DEG || rest > hi + FOLDS_ANOTHER_WAY_DEG {
+                        return Err(no_gait(&format!(
+                            "\"{}\" rests at a bend of {rest:.0}°, outside the {} profile's {lo:.0}…{hi:.0}°: the leg folds another way (a bird's?) and needs a limit profile of its own",
+                            jt.name, rig.profile
+                        )));
+                    }
+                }
+            }
             let ankle = find(&body, JointKind::Ankle, side);
             let sole_joint = ankle.unwrap_or(knee);
             // The sole: the lowest points of the parts the sole joint moves (accessories included).

@@ -22,6 +22,45 @@ pub struct Node {
     pub accessories: Option<Vec3>,
     /// The kind this part must take (a piece cut from a whole-limb chunk), if any.
     pub kind: Option<JointKind>,
+    /// A plate rather than a rod (its middle extent near its largest, its smallest far less):
+    /// a wing, not an arm.
+    pub flat: bool,
+}
+
+/// How many legs carry the body.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum BodyPlan {
+    Biped,
+    Quadruped,
+    Hexapod,
+    Octopod,
+    /// Another number of legs.
+    Multiped,
+    #[default]
+    None,
+}
+
+impl BodyPlan {
+    pub fn of_legs(n: usize) -> BodyPlan {
+        match n {
+            0 => BodyPlan::None,
+            2 => BodyPlan::Biped,
+            4 => BodyPlan::Quadruped,
+            6 => BodyPlan::Hexapod,
+            8 => BodyPlan::Octopod,
+            _ => BodyPlan::Multiped,
+        }
+    }
+    pub fn as_str(self) -> &'static str {
+        match self {
+            BodyPlan::Biped => "biped",
+            BodyPlan::Quadruped => "quadruped",
+            BodyPlan::Hexapod => "hexapod",
+            BodyPlan::Octopod => "octopod",
+            BodyPlan::Multiped => "multiped",
+            BodyPlan::None => "none",
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -30,6 +69,9 @@ pub struct Naming {
     pub sides: Vec<Side>,
     pub names: Vec<String>,
     pub humanoid: bool,
+    pub plan: BodyPlan,
+    /// Each leg's nodes, from the body down to the foot.
+    pub legs: Vec<Vec<usize>>,
     /// Forward direction found (snapped to ±X/±Z) and the cue that gave it.
     pub facing: Option<(Vec3, String)>,
 }
@@ -131,20 +173,89 @@ fn snap(d: Vec3) -> Option<Vec3> {
     Some(if h.x.abs() > h.z.abs() { Vec3::X * h.x.signum() } else { Vec3::Z * h.z.signum() })
 }
 
+/// The body and its legs: the trunk is the root and the pieces between it and a fork of legs
+/// (a waist, a pelvis carrying the hind legs); the legs are the chains that leave the trunk and
+/// carry it on the ground, plus a leg held up (a flamingo's) that mirrors one of them — as many
+/// links, attached as high, as long. Tails, trunks, antennae, wings and arms do not reach down.
+pub struct Found {
+    /// Trunk pieces below the root, root side first (the humanoid's waist).
+    pub spine: Vec<usize>,
+    pub legs: Vec<Vec<usize>>,
+}
+
+pub fn find_legs(nodes: &[Node], root: usize, height: f32) -> Found {
+    let ground = nodes.iter().map(|x| x.low).fold(f32::INFINITY, f32::min);
+    let reaches = |i: usize| subtree(nodes, i).iter().any(|&k| nodes[k].low < ground + TUNING.ground_band * height);
+    let reaching = |i: usize| children(nodes, i).into_iter().filter(|&c| reaches(c)).collect::<Vec<_>>();
+    // A trunk piece leads, through at most a few single pieces, to two or more reaching chains.
+    let forks_below = |c: usize| {
+        let mut x = c;
+        for _ in 0..=TUNING.spine_pieces {
+            match reaching(x)[..] {
+                [] => return false,
+                [one] => x = one,
+                _ => return true,
+            }
+        }
+        false
+    };
+    let mut found = Found { spine: Vec::new(), legs: Vec::new() };
+    let mut trunk = vec![root];
+    let mut k = 0;
+    while k < trunk.len() {
+        for c in reaching(trunk[k]) {
+            if forks_below(c) && found.spine.len() < TUNING.spine_pieces {
+                found.spine.push(c);
+                trunk.push(c);
+            } else {
+                found.legs.push(chain(nodes, c));
+            }
+        }
+        k += 1;
+    }
+    // Legs lift the trunk off the ground: a chain that reaches no lower than the trunk itself
+    // (a shaft sunk into the base of a robot arm) carries nothing.
+    let trunk_low = trunk.iter().map(|&t| nodes[t].low).fold(f32::INFINITY, f32::min);
+    let lowest =
+        |c: &[usize]| c.iter().flat_map(|&i| subtree(nodes, i)).map(|k| nodes[k].low).fold(f32::INFINITY, f32::min);
+    found.legs.retain(|l| lowest(l) < trunk_low - TUNING.legs_lift * height);
+    // A leg held up: a chain off the trunk that mirrors a standing leg.
+    let links = |c: &[usize]| c.windows(2).map(|w| nodes[w[0]].joint.distance(nodes[w[1]].joint)).sum::<f32>();
+    let standing = found.legs.clone();
+    for &t in &trunk {
+        for c in children(nodes, t) {
+            if trunk.contains(&c) || found.legs.iter().any(|l| l[0] == c) {
+                continue;
+            }
+            let held = chain(nodes, c);
+            let mirrors = standing.iter().any(|l| {
+                l.len() >= 2
+                    && l.len() == held.len()
+                    && (nodes[l[0]].joint.y - nodes[c].joint.y).abs() < TUNING.lateral * height
+                    && (links(&held) - links(l)).abs() < 0.3 * links(l)
+            });
+            if mirrors {
+                found.legs.push(held);
+            }
+        }
+    }
+    found
+}
+
 /// Names the tree. `root` is node 0's index in `nodes`; `height` the actor's height.
 pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
     let n = nodes.len();
+    let found = find_legs(nodes, root, height);
     let mut out = Naming {
         kinds: vec![JointKind::Generic; n],
         sides: vec![Side::Center; n],
         names: vec![String::new(); n],
         humanoid: false,
+        plan: BodyPlan::of_legs(found.legs.len()),
+        legs: found.legs.clone(),
         facing: None,
     };
     out.kinds[root] = JointKind::Root;
-    let ground = nodes.iter().map(|x| x.low).fold(f32::INFINITY, f32::min);
-    let reaches_ground =
-        |i: usize| subtree(nodes, i).iter().any(|&k| nodes[k].low < ground + TUNING.ground_band * height);
     let name_side = |ids: &[usize]| -> Option<Side> {
         let (mut l, mut r) = (0, 0);
         for &i in ids {
@@ -161,25 +272,17 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
         }
     };
 
-    // Spine: from the root down the single ground-reaching child until the legs fork.
-    let mut spine = Vec::new();
-    let mut fork = root;
-    let legs: Vec<usize> = loop {
-        let down: Vec<usize> = children(nodes, fork).into_iter().filter(|&c| reaches_ground(c)).collect();
-        if down.len() == 1 && spine.len() < TUNING.spine_pieces {
-            fork = down[0];
-            spine.push(fork);
-            continue;
-        }
-        break down;
-    };
+    let spine = found.spine;
+    let legs: Vec<usize> = found.legs.iter().map(|l| l[0]).collect();
     let root_kids: Vec<usize> =
         children(nodes, root).into_iter().filter(|c| !spine.contains(c) && !legs.contains(c)).collect();
     let lateral = |i: usize| {
         (nodes[i].joint.x - nodes[root].joint.x).abs().max((nodes[i].centre.x - nodes[root].joint.x).abs())
             > TUNING.lateral * height
     };
-    let arms: Vec<usize> = root_kids.iter().copied().filter(|&c| lateral(c)).collect();
+    // Lateral limbs: arms, or wings (plates).
+    let arms: Vec<usize> = root_kids.iter().copied().filter(|&c| lateral(c) && !nodes[c].flat).collect();
+    let wings: Vec<usize> = root_kids.iter().copied().filter(|&c| lateral(c) && nodes[c].flat).collect();
     let head = root_kids
         .iter()
         .copied()
@@ -188,9 +291,15 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
 
     let opposite =
         |a: usize, b: usize| (nodes[a].joint.x - nodes[root].joint.x) * (nodes[b].joint.x - nodes[root].joint.x) < 0.0;
-    out.humanoid = legs.len() == 2 && arms.len() == 2 && opposite(arms[0], arms[1]) && opposite(legs[0], legs[1]);
+    let biped = legs.len() == 2 && opposite(legs[0], legs[1]);
+    out.humanoid = biped && arms.len() == 2 && opposite(arms[0], arms[1]) && wings.is_empty();
+    let leg_chains: Vec<Vec<usize>> = legs.iter().map(|&l| chain(nodes, l)).collect();
+    if legs.len() == 2 && !biped {
+        // Two legs side by side along x: the actor faces ±X; the rig turns it and names again.
+        out.facing = feet_facing(nodes, &leg_chains);
+    }
 
-    if !out.humanoid {
+    if !biped {
         for i in 0..n {
             out.names[i] = slug(&nodes[i].part_name);
             out.sides[i] = side_from_name(&nodes[i].part_name).unwrap_or(Side::Center);
@@ -199,19 +308,11 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
         return out;
     }
 
-    let arm_chains: Vec<Vec<usize>> = arms.iter().map(|&a| chain(nodes, a)).collect();
-    let leg_chains: Vec<Vec<usize>> = legs.iter().map(|&l| chain(nodes, l)).collect();
+    let arm_chains: Vec<Vec<usize>> =
+        if out.humanoid { arms.iter().map(|&a| chain(nodes, a)).collect() } else { Vec::new() };
 
     // Facing: feet point forward; else the face (accessories ahead of the head); else names.
-    let mut facing = None;
-    if leg_chains.iter().all(|c| c.len() >= 3) {
-        // Each leg's foot is its chain's lowest part beyond the knee; toes point ahead of its joint.
-        let foot = |c: &[usize]| {
-            c[2..].iter().copied().min_by(|a, b| nodes[*a].centre.y.total_cmp(&nodes[*b].centre.y)).unwrap_or(c[2])
-        };
-        let d: Vec3 = leg_chains.iter().map(|c| nodes[foot(c)].centre - nodes[foot(c)].joint).sum();
-        facing = snap(d).map(|f| (f, "feet".to_string()));
-    }
+    let mut facing = feet_facing(nodes, &leg_chains);
     if facing.is_none() {
         if let Some(h) = head {
             if let Some(acc) = nodes[h].accessories {
@@ -222,6 +323,9 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
     if facing.is_none() {
         // Names count only when both limbs of a pair name opposite sides ("upper le01" is no "Le").
         for pair in [&arm_chains, &leg_chains] {
+            if pair.len() < 2 {
+                continue;
+            }
             if let (Some(a), Some(b)) = (name_side(&pair[0]), name_side(&pair[1])) {
                 if a != b {
                     let left = (nodes[pair[0][0]].joint - nodes[pair[1][0]].joint) * a.sign();
@@ -270,6 +374,10 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
         );
         name_limb(c, &kinds, "leg", side, &mut out);
     }
+    for &w in &wings {
+        let c = chain(nodes, w);
+        name_limb(&c, &vec![JointKind::Generic; c.len()], "wing", side_of(&c), &mut out);
+    }
     if let Some(h) = head {
         let c = chain(nodes, h);
         let mut kinds = vec![JointKind::Generic; c.len()];
@@ -284,6 +392,19 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
     }
     unique(&mut out.names);
     out
+}
+
+/// Feet point forward: each leg's foot is its chain's lowest part beyond the knee, its toes ahead
+/// of its joint. None unless both legs have three pieces or more.
+fn feet_facing(nodes: &[Node], leg_chains: &[Vec<usize>]) -> Option<(Vec3, String)> {
+    if leg_chains.is_empty() || !leg_chains.iter().all(|c| c.len() >= 3) {
+        return None;
+    }
+    let foot = |c: &[usize]| {
+        c[2..].iter().copied().min_by(|a, b| nodes[*a].centre.y.total_cmp(&nodes[*b].centre.y)).unwrap_or(c[2])
+    };
+    let d: Vec3 = leg_chains.iter().map(|c| nodes[foot(c)].centre - nodes[foot(c)].joint).sum();
+    snap(d).map(|f| (f, "feet".to_string()))
 }
 
 /// Kinds along a limb chain by the length of each link (joint to next joint): short pieces at the

@@ -28,6 +28,7 @@ use crate::error::{Error, Result};
 use crate::model::Model;
 use anatomy::{Angles, Frame, JointKind, Limits, Profile, Side};
 use glam::{Quat, Vec3};
+pub use humanoid::BodyPlan;
 use parts::{analyse, body_bounds, find_scenery};
 use skeleton::{finish, Built};
 use tree::build_tree;
@@ -132,6 +133,9 @@ pub struct Rig {
     /// Which way the actor faces after rigging, and why.
     pub facing: String,
     pub humanoid: bool,
+    /// How many legs carry the body, and each leg's joints from the body down to the foot.
+    pub body_plan: BodyPlan,
+    pub legs: Vec<Vec<usize>>,
     pub warnings: Vec<String>,
     pub profile: String,
 }

@@ -76,10 +76,12 @@ pub fn report(rig: &Rig) -> Value {
         "height": r4(rig.height),
         "facing": rig.facing,
         "humanoid": rig.humanoid,
+        "body_plan": rig.body_plan.as_str(),
+        "legs": rig.legs.iter().map(|l| l.iter().map(|&j| joints[j].name.clone()).collect::<Vec<_>>()).collect::<Vec<_>>(),
         "limits_profile": rig.profile,
         "warnings": rig.warnings,
         "notes": rig.model.notes,
-        "found": {"boundary": count(FoundBy::Boundary), "contact": count(FoundBy::Contact), "file": count(FoundBy::File)},
+        "found": {"boundary": count(FoundBy::Boundary), "contact": count(FoundBy::Contact), "file": count(FoundBy::File), "inferred": count(FoundBy::Inferred)},
         "parts": parts,
         "joints": js,
     })

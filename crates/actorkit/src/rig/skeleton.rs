@@ -45,6 +45,8 @@ pub(super) fn finish(b: Built, profile: Profile, facing: String) -> Rig {
         height: b.height,
         facing,
         humanoid: b.tree.naming.humanoid,
+        body_plan: b.tree.naming.plan,
+        legs: b.tree.naming.legs.clone(),
         warnings,
         profile: profile.name,
     }

@@ -289,8 +289,15 @@ fn name(
                 length: far,
                 accessories: if acc.is_empty() { None } else { Some(crate::geom::mean(&acc)) },
                 kind: hints.get(i).copied().flatten().map(|h| h.kind),
+                flat: is_plate(&model.parts[i].positions),
             }
         })
         .collect();
     humanoid::name(&nodes, 0, height)
+}
+
+/// A plate: its two larger extents alike, its smallest well under them (a wing, a fin).
+fn is_plate(points: &[Vec3]) -> bool {
+    let [a, b, c] = crate::geom::extents(points);
+    b >= TUNING.plate_breadth * a && c < TUNING.plate_thinness * b
 }

@@ -66,6 +66,13 @@ pub struct Tuning {
     pub leg_long_link: f32,
     /// At most this many waist pieces between the chest and the legs' fork.
     pub spine_pieces: usize,
+    /// Legs reach at least this much lower than the trunk they carry.
+    pub legs_lift: f32,
+    /// A lateral limb is a wing, not an arm, when it is a plate: its middle extent at least this
+    /// share of its largest (kenney parrot wing 0.95, a rod-like arm under 0.6)...
+    pub plate_breadth: f32,
+    /// ...and its smallest under this share of its middle (the parrot's wing 0.33).
+    pub plate_thinness: f32,
 
     // Step 6: anatomy.
     /// A child bone bent less than this (degrees) says nothing about its hinge's roll.
@@ -101,6 +108,9 @@ pub const TUNING: Tuning = Tuning {
     arm_long_link: 0.1,
     leg_long_link: 0.12,
     spine_pieces: 4,
+    legs_lift: 0.01,
+    plate_breadth: 0.7,
+    plate_thinness: 0.45,
     hinge_roll_min_deg: 15.0,
     rest_warning_deg: 0.5,
 };

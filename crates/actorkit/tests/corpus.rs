@@ -1,0 +1,88 @@
+//! Every model in ../shared/assets: its body plan, its legs, knees and elbows on every human-like
+//! model, and a walk wherever the gaits apply (`make corpus` prints the same as a table).
+
+mod common;
+use actorkit::motion::{bake, body::Humanoid, gait, measure};
+use actorkit::rig::{BodyPlan, FoundBy};
+use common::*;
+
+/// (file, body plan, legs, humanoid). `3ds/spider.3ds` is left out: assimp wrote the OBJ's Y-up
+/// coordinates into a Z-up format, so the spider lies on its side and no plan is right for it.
+const PLANS: [(&str, BodyPlan, usize, bool); 14] = [
+    ("corpus/kenney_platformer_character.glb", BodyPlan::Biped, 2, true),
+    ("corpus/kenney_graveyard_skeleton.glb", BodyPlan::Biped, 2, true),
+    ("corpus/kenney_minidungeon_orc.obj", BodyPlan::Biped, 2, true),
+    ("corpus/kenney_cubepet_dog.glb", BodyPlan::Quadruped, 4, false),
+    ("corpus/kenney_cubepet_elephant.glb", BodyPlan::Quadruped, 4, false),
+    ("corpus/kenney_cubepet_parrot.glb", BodyPlan::Biped, 2, false),
+    ("corpus/cow_viewpoint.obj", BodyPlan::Quadruped, 4, false),
+    ("corpus/flamingo_vtk.3ds", BodyPlan::Biped, 2, false),
+    ("3ds/ant.3ds", BodyPlan::Hexapod, 6, false),
+    ("3ds/knight.3ds", BodyPlan::Biped, 2, true),
+    ("3ds/robot_arm.3ds", BodyPlan::None, 0, false),
+    ("obj/spider.obj", BodyPlan::Octopod, 8, false),
+    ("gltf/RobotExpressive.glb", BodyPlan::Biped, 2, true),
+    ("3ds/knight.prj", BodyPlan::Biped, 2, true),
+];
+
+#[test]
+fn every_model_has_its_body_plan_and_legs_down_to_the_ground() {
+    for (file, plan, legs, humanoid) in PLANS {
+        let Some(r) = rig_asset(file) else { return };
+        assert_eq!((r.body_plan, r.legs.len(), r.humanoid), (plan, legs, humanoid), "{file}");
+        // Each leg runs from the body down: its last joint is its lowest.
+        for leg in &r.legs {
+            let y = |j: usize| r.skeleton.joints[j].position.y;
+            assert!(leg.windows(2).all(|w| r.skeleton.joints[w[1]].parent == Some(w[0])), "{file}: {leg:?} is a chain");
+            assert!(y(*leg.last().unwrap()) <= y(leg[0]) + 1e-3 * r.height, "{file}: leg {leg:?} ends lowest");
+        }
+    }
+}
+
+#[test]
+fn whole_limb_humanoids_get_knees_and_elbows_and_walk() {
+    for file in [
+        "corpus/kenney_platformer_character.glb",
+        "corpus/kenney_graveyard_skeleton.glb",
+        "corpus/kenney_minidungeon_orc.obj",
+    ] {
+        let Some(r) = rig_asset(file) else { return };
+        for name in ["knee_l", "knee_r", "ankle_l", "ankle_r", "elbow_l", "elbow_r", "wrist_l", "wrist_r"] {
+            let j = r.skeleton.find(name).unwrap_or_else(|| panic!("{file}: no {name}"));
+            assert_eq!(r.skeleton.joints[j].found_by, FoundBy::Inferred, "{file}: {name}");
+        }
+        let h = Humanoid::new(&r).unwrap_or_else(|e| panic!("{file}: {e}"));
+        let clip = gait::synthesize(&h, gait::Gait::Walk, &gait::Options::default()).unwrap();
+        let b = bake::bake(&h.body, Some(&h), &clip);
+        let m = measure::measure(&measure::track(&h, &b));
+        assert!(m.max_slip_cm <= 1.0, "{file}: slip {} cm", m.max_slip_cm);
+        assert!(m.stances >= 6 && m.speed_mps > 0.2, "{file}: {} stances at {} m/s", m.stances, m.speed_mps);
+        assert_eq!(measure::violations(&h.body, &b.poses), 0, "{file}");
+    }
+}
+
+#[test]
+fn a_bird_is_a_biped_whose_wings_are_not_arms() {
+    let Some(r) = rig_asset("corpus/kenney_cubepet_parrot.glb") else { return };
+    assert!(!r.humanoid && r.body_plan == BodyPlan::Biped);
+    assert!(r.skeleton.joints.iter().any(|j| j.name.starts_with("wing_l")), "wings named as wings");
+    assert!(r.skeleton.find("shoulder_l").is_none() && r.skeleton.find("elbow_l").is_none());
+    // Its legs walk with the biped gait.
+    let h = Humanoid::new(&r).unwrap();
+    let clip = gait::synthesize(&h, gait::Gait::Walk, &gait::Options::default()).unwrap();
+    let b = bake::bake(&h.body, Some(&h), &clip);
+    let m = measure::measure(&measure::track(&h, &b));
+    assert!(m.max_slip_cm <= 1.0, "slip {} cm", m.max_slip_cm);
+    assert_eq!(measure::violations(&h.body, &b.poses), 0);
+    // A leg that rests folded the other way is refused with its reason, not walked through itself.
+    let Some(f) = rig_asset("corpus/flamingo_vtk.3ds") else { return };
+    let e = Humanoid::new(&f).unwrap_err().to_string();
+    assert!(e.contains("folds another way"), "{e}");
+}
+
+#[test]
+fn animals_and_insects_are_not_walked_as_bipeds() {
+    let Some(r) = rig_asset("corpus/kenney_cubepet_dog.glb") else { return };
+    let e = Humanoid::new(&r).unwrap_err().to_string();
+    assert!(e.contains("quadruped (4 legs)"), "{e}");
+}
