@@ -4,7 +4,7 @@ CARGO ?= cargo
 BIN := target/release/actorkit
 JS := tests/js
 
-.PHONY: run test build lint bench wasm-check wasm-tools js-deps studio studio-deps chromium fmt-check clean
+.PHONY: run test build lint corpus bench wasm-check wasm-tools js-deps studio studio-deps chromium fmt-check clean
 
 WASM_BINDGEN_VERSION := 0.2.130
 WASM := target/wasm32-unknown-unknown/release/actorkit_wasm.wasm
@@ -72,6 +72,10 @@ js-deps: $(JS)/node_modules/.package-lock.json
 
 $(JS)/node_modules/.package-lock.json: $(JS)/package-lock.json
 	cd $(JS) && npm ci --no-audit --no-fund
+
+# One row per model of ../shared/assets: rig time, parts, joints, body plan, legs, walk quality.
+corpus:
+	$(CARGO) run --release -q -p actorkit-cli --example corpus -- ../shared/assets
 
 bench:
 	$(CARGO) bench -p actorkit --benches

@@ -16,6 +16,7 @@ pub mod pose;
 pub mod project;
 pub mod rig;
 pub mod scene;
+pub mod spatial;
 
 pub use error::{Error, Result};
 pub use glam;

@@ -84,5 +84,5 @@ fn a_bird_is_a_biped_whose_wings_are_not_arms() {
 fn animals_and_insects_are_not_walked_as_bipeds() {
     let Some(r) = rig_asset("corpus/kenney_cubepet_dog.glb") else { return };
     let e = Humanoid::new(&r).unwrap_err().to_string();
-    assert!(e.contains("quadruped (4 legs)"), "{e}");
+    assert!(e.contains("body plan is quadruped (4 legs)"), "{e}");
 }

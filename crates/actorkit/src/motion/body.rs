@@ -73,7 +73,7 @@ impl Humanoid {
         let no_gait = |why: &str| Error::Input(format!("no gait for this rig: {why}"));
         if rig.body_plan != crate::rig::BodyPlan::Biped {
             return Err(no_gait(&format!(
-                "it is a {} ({} legs); the gaits are for bipeds: two legs that reach the ground",
+                "its body plan is {} ({} legs); the gaits are for bipeds: two legs that reach the ground",
                 rig.body_plan.as_str(),
                 rig.legs.len()
             )));

@@ -4,7 +4,8 @@
 //! (measured from the closest approach, so parts with a small gap still meet), and the joint is the
 //! region's centre.
 
-use crate::geom::{closest_on_triangle, winding_number, Aabb};
+use crate::geom::Aabb;
+use crate::spatial::TriangleTree;
 use glam::{DVec3, Vec3};
 
 /// A part's surface for contact queries.
@@ -15,18 +16,23 @@ pub struct Surface<'a> {
     pub bounds: Aabb,
     /// Evenly spread points, each standing for the same area.
     pub samples: Vec<Vec3>,
+    /// Closest distances and inside tests.
+    pub tree: TriangleTree<'a>,
 }
 
 impl<'a> Surface<'a> {
     pub fn new(positions: &'a [Vec3], triangles: &'a [[u32; 3]], spacing: f32, max_samples: usize) -> Self {
         let bounds = Aabb::of(positions.iter().copied());
-        Surface { positions, triangles, bounds, samples: sample_surface(positions, triangles, spacing, max_samples) }
+        let samples = sample_surface(positions, triangles, spacing, max_samples);
+        Surface { positions, triangles, bounds, samples, tree: TriangleTree::new(positions, triangles) }
     }
 }
 
 /// Samples a triangle surface at about `spacing`: each triangle is cut into k² similar pieces
 /// (k from its longest edge) and each piece contributes its centroid, so every sample covers the
-/// same share of its triangle. The spacing grows when the count would pass `max_samples`.
+/// same share of its triangle. The spacing grows when the count would pass `max_samples`; if it
+/// still would (a corrupted vertex far away), every triangle gives one sample. So the samples
+/// never number more than `max_samples` or the triangle count, whatever the coordinates say.
 pub fn sample_surface(positions: &[Vec3], triangles: &[[u32; 3]], spacing: f32, max_samples: usize) -> Vec<Vec3> {
     let longest = |t: &[u32; 3]| {
         let [a, b, c] = t.map(|i| positions[i as usize]);
@@ -39,10 +45,12 @@ pub fn sample_surface(positions: &[Vec3], triangles: &[[u32; 3]], spacing: f32, 
         s *= 1.25;
         guard += 1;
     }
-    let mut out = Vec::new();
+    let limit = max_samples.max(triangles.len());
+    let one_each = count(s) > limit;
+    let mut out = Vec::with_capacity(limit.min(count(s)));
     for t in triangles {
         let [a, b, c] = t.map(|i| positions[i as usize]);
-        let k = (longest(t) / s).ceil().max(1.0).min(4096.0) as usize;
+        let k = if one_each { 1 } else { (longest(t) / s).ceil().max(1.0) as usize };
         let kf = k as f32;
         let (u, v) = ((b - a) / kf, (c - a) / kf);
         for i in 0..k {
@@ -73,47 +81,29 @@ pub struct Contact {
     pub extent: [f32; 2],
 }
 
-/// Distance from `p` to the nearest of `tris` (∞ when the list is empty).
-fn distance_to(p: Vec3, s: &Surface, tris: &[usize]) -> f32 {
-    let mut best = f32::INFINITY;
-    for &t in tris {
-        let [a, b, c] = s.triangles[t].map(|i| s.positions[i as usize]);
-        best = best.min(closest_on_triangle(p, a, b, c).distance_squared(p));
-    }
-    best.sqrt()
-}
-
 /// Finds the contact between two surfaces if they come within `reach` of each other.
 /// `tolerance` is how far past the closest approach a sample may lie and still count as touching.
-/// Cost: samples near the overlap × triangles near it, plus one winding number per such sample.
+/// Cost: the samples near the overlap, each one closest-distance and one winding-number query
+/// through the other part's [`TriangleTree`] (logarithmic in its triangles).
 pub fn contact(a: &Surface, b: &Surface, reach: f32, tolerance: f32) -> Option<Contact> {
     let zone = a.bounds.intersection(&b.bounds).expand(reach);
     if zone.is_empty() {
         return None;
     }
-    let near_tris = |s: &Surface| -> Vec<usize> {
-        let wide = zone.expand(reach);
-        (0..s.triangles.len())
-            .filter(|&t| {
-                let bb = Aabb::of(s.triangles[t].map(|i| s.positions[i as usize]));
-                !bb.intersection(&wide).is_empty()
-            })
-            .collect()
-    };
-    let (ta, tb) = (near_tris(a), near_tris(b));
     // Distance of each sample near the zone to the other surface; 0 when inside it.
-    let measure = |from: &Surface, to: &Surface, tris: &[usize]| -> Vec<(Vec3, f32, bool)> {
+    let measure = |from: &Surface, to: &Surface| -> Vec<(Vec3, f32, bool)> {
         from.samples
             .iter()
             .filter(|p| zone.contains(**p))
             .map(|&p| {
-                let inside = to.bounds.contains(p) && winding_number(p, to.positions, to.triangles) > 0.5;
-                (p, if inside { 0.0 } else { distance_to(p, to, tris) }, inside)
+                let inside = to.bounds.contains(p) && to.tree.winding_number(p) > 0.5;
+                // Beyond reach plus tolerance a sample can be neither the gap nor in the region.
+                (p, if inside { 0.0 } else { to.tree.distance_within(p, reach + tolerance) }, inside)
             })
             .collect()
     };
-    let da = measure(a, b, &tb);
-    let db = measure(b, a, &ta);
+    let da = measure(a, b);
+    let db = measure(b, a);
     let gap = da.iter().chain(db.iter()).map(|x| x.1).fold(f32::INFINITY, f32::min);
     if gap > reach {
         return None;
@@ -153,6 +143,19 @@ mod tests {
         assert_eq!(s.len(), 12 * 225);
         let c = crate::geom::mean(&s);
         assert!(c.distance(Vec3::splat(0.5)) < 1e-4, "{c}");
+    }
+
+    #[test]
+    fn the_budget_holds_whatever_the_triangles_say() {
+        let (p, t) = cube(Vec3::ZERO, Vec3::ONE);
+        assert!(sample_surface(&p, &t, 1e-6, 500).len() <= 500);
+        // One corner a billion metres out (a corrupted number): still the budget, in bounded time.
+        let mut far = p.clone();
+        far[0] = Vec3::splat(-1e9);
+        assert!(sample_surface(&far, &t, 0.01, 500).len() <= 500);
+        assert!(sample_surface(&p, &[], 0.1, 500).is_empty());
+        far[0] = Vec3::splat(f32::MAX);
+        assert!(sample_surface(&far, &t, 0.1, 500).len() <= 500);
     }
 
     #[test]

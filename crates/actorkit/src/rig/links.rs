@@ -9,7 +9,28 @@ use super::FoundBy;
 use crate::geom::principal_axis;
 use crate::model::Model;
 use glam::Vec3;
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
+
+/// Contacts already measured, by part pair (smaller index first): a rig that turns the model a
+/// quarter turn or cuts a few chunks measures again only what changed.
+#[derive(Debug, Default)]
+pub(super) struct ContactCache {
+    pairs: HashMap<(usize, usize), Option<Contact>>,
+}
+
+impl ContactCache {
+    /// Forgets every contact of `part` (its geometry changed).
+    pub fn forget(&mut self, part: usize) {
+        self.pairs.retain(|k, _| k.0 != part && k.1 != part);
+    }
+    /// Turns the contacts with the model (`Model::turn_y`): quarter turns are exact, so a turned
+    /// contact is the one the turned parts would give.
+    pub fn turn(&mut self, quarters: i32) {
+        for c in self.pairs.values_mut().flatten() {
+            c.centre = crate::model::turned_y(c.centre, quarters);
+        }
+    }
+}
 
 /// One candidate link between two parts.
 #[derive(Debug, Clone)]
@@ -43,10 +64,10 @@ pub(super) fn root_of(c: &mut [usize], mut x: usize) -> usize {
 
 /// All links among the `body` parts: coinciding loops first, then contacts between the groups
 /// they leave apart. `height` sets the reach and the sampling.
-pub(super) fn find_links(model: &Model, geo: &[Geo], body: &[usize], height: f32) -> Links {
+pub(super) fn find_links(model: &Model, geo: &[Geo], body: &[usize], height: f32, cache: &mut ContactCache) -> Links {
     let mut comp: Vec<usize> = (0..model.parts.len()).collect();
     let (mut links, loop_used) = loop_links(geo, body, height, &mut comp);
-    links.extend(contact_links(model, geo, body, height, &mut comp));
+    links.extend(contact_links(model, geo, body, height, &mut comp, cache));
     Links { links, loop_used }
 }
 
@@ -88,7 +109,14 @@ fn loop_links(geo: &[Geo], body: &[usize], height: f32, comp: &mut [usize]) -> (
 }
 
 /// Contacts between parts in different groups of `comp` whose bounds lie within reach.
-fn contact_links(model: &Model, geo: &[Geo], body: &[usize], height: f32, comp: &mut [usize]) -> Vec<Link> {
+fn contact_links(
+    model: &Model,
+    geo: &[Geo],
+    body: &[usize],
+    height: f32,
+    comp: &mut [usize],
+    cache: &mut ContactCache,
+) -> Vec<Link> {
     let n = model.parts.len();
     let reach = TUNING.contact_reach * height;
     let spacing = TUNING.sample_spacing * height;
@@ -100,16 +128,20 @@ fn contact_links(model: &Model, geo: &[Geo], body: &[usize], height: f32, comp: 
             if root_of(comp, a) == root_of(comp, b) || geo[a].bounds.distance(&geo[b].bounds) > reach {
                 continue;
             }
-            for i in [a, b] {
-                if surfaces[i].is_none() {
-                    let p = &model.parts[i];
-                    surfaces[i] = Some(Surface::new(&p.positions, &p.triangles, spacing, TUNING.sample_budget));
+            let key = (a.min(b), a.max(b));
+            if !cache.pairs.contains_key(&key) {
+                for i in [a, b] {
+                    if surfaces[i].is_none() {
+                        let p = &model.parts[i];
+                        surfaces[i] = Some(Surface::new(&p.positions, &p.triangles, spacing, TUNING.sample_budget));
+                    }
                 }
+                let (Some(sa), Some(sb)) = (&surfaces[a], &surfaces[b]) else {
+                    continue;
+                };
+                cache.pairs.insert(key, contact(sa, sb, reach, TUNING.contact_tolerance * height));
             }
-            let (Some(sa), Some(sb)) = (&surfaces[a], &surfaces[b]) else {
-                continue;
-            };
-            let Some(c) = contact(sa, sb, reach, TUNING.contact_tolerance * height) else { continue };
+            let Some(Some(c)) = cache.pairs.get(&key).cloned() else { continue };
             for i in [a, b] {
                 if axes[i].is_none() {
                     axes[i] = Some(long_axis(&model.parts[i].positions));

@@ -159,14 +159,18 @@ pub fn rig_owned(mut model: Model, opts: &RigOptions) -> Result<Rig> {
     }
     let height = scale_to_height(&mut model, &mut geo, &scenery, opts.height)?;
     let mut hints = Vec::new();
-    let mut tree = build_tree(&model, &geo, &scenery, height, opts, &hints)?;
+    let mut contacts = links::ContactCache::default();
+    let mut tree = build_tree(&model, &geo, &scenery, height, opts, &hints, &mut contacts)?;
     // Whole-limb chunks: cut them at the joints they lack and rig the pieces.
     let splits = infer::plan(&model, &geo, &tree);
     if !splits.is_empty() {
         hints = infer::apply(&mut model, &splits);
+        for s in &splits {
+            contacts.forget(s.part);
+        }
         scenery.resize(model.parts.len(), false);
         geo = analyse(&model);
-        tree = build_tree(&model, &geo, &scenery, height, opts, &hints)?;
+        tree = build_tree(&model, &geo, &scenery, height, opts, &hints, &mut contacts)?;
     }
     let mut facing = "+Z (as in the file; no facing cue)".to_string();
     if let Some((f, cue)) = tree.naming.facing.clone() {
@@ -185,8 +189,9 @@ pub fn rig_owned(mut model: Model, opts: &RigOptions) -> Result<Rig> {
             for h in hints.iter_mut().flatten() {
                 h.at = h.at.map(|p| crate::model::turned_y(p, quarters));
             }
+            contacts.turn(quarters);
             geo = analyse(&model);
-            tree = build_tree(&model, &geo, &scenery, height, opts, &hints)?;
+            tree = build_tree(&model, &geo, &scenery, height, opts, &hints, &mut contacts)?;
             facing = format!("+Z (from the {cue}; the file faced {was}, turned to +Z)");
         } else {
             facing = format!("+Z (from the {cue})");

@@ -5,7 +5,7 @@
 use super::accessories::find_accessories;
 use super::humanoid;
 use super::infer::Piece;
-use super::links::{find_links, neighbours, root_of, strength, Link};
+use super::links::{find_links, neighbours, root_of, strength, ContactCache, Link};
 use super::parts::Geo;
 use super::tuning::TUNING;
 use super::{FoundBy, RigOptions};
@@ -31,11 +31,12 @@ pub(super) fn build_tree(
     height: f32,
     opts: &RigOptions,
     hints: &[Option<Piece>],
+    cache: &mut ContactCache,
 ) -> Result<Tree> {
     let n = model.parts.len();
     let body: Vec<usize> = (0..n).filter(|&i| !scenery[i]).collect();
     let reach = TUNING.contact_reach * height;
-    let found = find_links(model, geo, &body, height);
+    let found = find_links(model, geo, &body, height, cache);
     let host = find_accessories(geo, &body, &found.links, &found.loop_used, reach);
     let members: Vec<usize> = body.iter().copied().filter(|&i| host[i].is_none()).collect();
     let mut links = found.links;

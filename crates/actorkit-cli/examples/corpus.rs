@@ -1,0 +1,81 @@
+//! `make corpus`: one row per model under a folder (default ../shared/assets): milliseconds to
+//! rig (median of 5 on this machine), parts, joints (inferred ones), body plan, legs, and for a
+//! plan with gaits the walk's worst slip and limit violations — or why it has none.
+
+use actorkit::import::{import, Format};
+use actorkit::motion::{bake, body::Humanoid, gait, measure};
+use actorkit::rig::{rig, FoundBy, RigOptions, Role};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+fn models(dir: &Path, out: &mut Vec<PathBuf>) {
+    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    let mut entries: Vec<PathBuf> = entries.flatten().map(|e| e.path()).collect();
+    entries.sort();
+    for p in entries {
+        if p.is_dir() {
+            models(&p, out);
+        } else if p.to_str().and_then(Format::from_file_name).is_some() {
+            out.push(p);
+        }
+    }
+}
+
+fn main() {
+    let dir = PathBuf::from(std::env::args().nth(1).unwrap_or_else(|| "../shared/assets".into()));
+    let mut files = Vec::new();
+    models(&dir, &mut files);
+    if files.is_empty() {
+        eprintln!("no models under {}", dir.display());
+        std::process::exit(1);
+    }
+    println!(
+        "{:<44} {:>8} {:>11} {:>10} {:<10} {:>4}  {}",
+        "model", "rig ms", "parts b/a", "joints(i)", "plan", "legs", "walk: worst slip, violations"
+    );
+    for path in files {
+        let name = path.strip_prefix(&dir).unwrap_or(&path).display().to_string();
+        let row = (|| -> Result<String, String> {
+            let bytes = std::fs::read(&path).map_err(|e| e.to_string())?;
+            let folder = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+            let companion = move |n: &str| std::fs::read(folder.join(n)).ok();
+            let format = Format::from_file_name(path.to_str().unwrap_or_default()).ok_or("unknown format")?;
+            let model = import(format, &bytes, &companion).map_err(|e| e.to_string())?;
+            let mut times = Vec::new();
+            let mut rigged = None;
+            for _ in 0..5 {
+                let t = Instant::now();
+                rigged = Some(rig(&model, &RigOptions::default()).map_err(|e| e.to_string())?);
+                times.push(t.elapsed().as_secs_f64() * 1e3);
+            }
+            times.sort_by(f64::total_cmp);
+            let r = rigged.unwrap();
+            let count = |role: Role| r.parts.iter().filter(|p| p.role == role).count();
+            let inferred = r.skeleton.joints.iter().filter(|j| j.found_by == FoundBy::Inferred).count();
+            let walk = match Humanoid::new(&r) {
+                Err(e) => e.to_string().replace("no gait for this rig: ", "no gait: "),
+                Ok(h) => match gait::synthesize(&h, gait::Gait::Walk, &gait::Options::default()) {
+                    Err(e) => e.to_string(),
+                    Ok(clip) => {
+                        let b = bake::bake(&h.body, Some(&h), &clip);
+                        let m = measure::measure(&measure::track(&h, &b));
+                        format!("{:.2} cm, {}", m.max_slip_cm, measure::violations(&h.body, &b.poses))
+                    }
+                },
+            };
+            Ok(format!(
+                "{:>8.1} {:>11} {:>10} {:<10} {:>4}  {}",
+                times[2],
+                format!("{}/{}", count(Role::Body), count(Role::Accessory)),
+                format!("{}({})", r.skeleton.joints.len(), inferred),
+                r.body_plan.as_str(),
+                r.legs.len(),
+                walk
+            ))
+        })();
+        match row {
+            Ok(r) => println!("{name:<44} {r}"),
+            Err(e) => println!("{name:<44} error: {e}"),
+        }
+    }
+}

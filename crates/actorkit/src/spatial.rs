@@ -1,0 +1,265 @@
+//! A bounding-volume hierarchy over one triangle surface, for the rig's closest-point and inside
+//! tests: the closest distance by branch and bound, and the fast winding number of Barill,
+//! Dickson, Schmidt, Levin & Jacobson, "Fast Winding Numbers for Soups and Clouds" (SIGGRAPH
+//! 2018) — far clusters of triangles count as one dipole (their area-weighted normal at their
+//! centre), near ones exactly (`geom::solid_angle`). Building is O(n log n) in the triangles; a
+//! query visits O(log n) nodes on well-spread surfaces.
+
+use crate::geom::{closest_on_triangle, solid_angle, Aabb};
+use glam::{DVec3, Vec3};
+
+/// Triangles per leaf.
+const LEAF: usize = 4;
+
+/// Room for the traversal stack: median splits keep the tree log₂(n / LEAF) + 1 deep, and a
+/// depth-first walk holds at most one pending sibling per level.
+const STACK: usize = 64;
+
+/// A small fixed stack for traversals (no allocation per query).
+struct Stack {
+    items: [u32; STACK],
+    len: usize,
+}
+
+impl Stack {
+    fn new(root: usize) -> Stack {
+        let mut s = Stack { items: [0; STACK], len: 0 };
+        s.push(root);
+        s
+    }
+    fn push(&mut self, i: usize) {
+        // Depth is bounded by the median splits; a full stack would mean a broken tree.
+        if self.len < STACK {
+            self.items[self.len] = i as u32;
+            self.len += 1;
+        }
+    }
+    fn pop(&mut self) -> Option<usize> {
+        self.len = self.len.checked_sub(1)?;
+        Some(self.items[self.len] as usize)
+    }
+}
+
+/// A cluster counts as one dipole when the query point is this many cluster radii away (Barill
+/// et al. use β = 2 for a first-order expansion: errors well under the 0.5 the inside test needs).
+const FAR: f64 = 2.0;
+
+#[derive(Debug, Clone)]
+struct Node {
+    bounds: Aabb,
+    /// Leaf: `tris[start..start + count]`; inner: children at `start` and `start + 1`.
+    start: u32,
+    count: u32,
+    /// Half the sum of the triangles' (b − a) × (c − a): the cluster's area vector.
+    area: DVec3,
+    /// Area-weighted centre of the triangles and the largest distance from it to a corner.
+    centre: DVec3,
+    radius: f64,
+}
+
+/// The hierarchy over a surface it borrows.
+#[derive(Debug, Clone)]
+pub struct TriangleTree<'a> {
+    positions: &'a [Vec3],
+    triangles: &'a [[u32; 3]],
+    nodes: Vec<Node>,
+    tris: Vec<u32>,
+}
+
+impl<'a> TriangleTree<'a> {
+    pub fn new(positions: &'a [Vec3], triangles: &'a [[u32; 3]]) -> Self {
+        let mut t =
+            TriangleTree { positions, triangles, nodes: Vec::new(), tris: (0..triangles.len() as u32).collect() };
+        if !triangles.is_empty() {
+            let centroids: Vec<Vec3> = triangles.iter().map(|tri| t.corners(tri).iter().sum::<Vec3>() / 3.0).collect();
+            t.nodes.push(t.node(0, triangles.len()));
+            t.split(0, &centroids);
+        }
+        t
+    }
+
+    fn corners(&self, t: &[u32; 3]) -> [Vec3; 3] {
+        t.map(|i| self.positions[i as usize])
+    }
+
+    /// A leaf node over `tris[start..start + count]` with its bounds and dipole.
+    fn node(&self, start: usize, count: usize) -> Node {
+        let mut bounds = Aabb::EMPTY;
+        let (mut area, mut weighted, mut total) = (DVec3::ZERO, DVec3::ZERO, 0.0f64);
+        for &t in &self.tris[start..start + count] {
+            let [a, b, c] = self.corners(&self.triangles[t as usize]);
+            bounds = bounds.union(&Aabb::of([a, b, c]));
+            let n = (b - a).as_dvec3().cross((c - a).as_dvec3()) * 0.5;
+            let w = n.length();
+            area += n;
+            weighted += (a + b + c).as_dvec3() / 3.0 * w;
+            total += w;
+        }
+        let centre = if total > 0.0 { weighted / total } else { bounds.center().as_dvec3() };
+        let (lo, hi) = (bounds.min, bounds.max);
+        let radius = (0..8)
+            .map(|k| Vec3::new([lo.x, hi.x][k & 1], [lo.y, hi.y][(k >> 1) & 1], [lo.z, hi.z][k >> 2]))
+            .map(|c| c.as_dvec3().distance(centre))
+            .fold(0.0, f64::max);
+        Node { bounds, start: start as u32, count: count as u32, area, centre, radius }
+    }
+
+    /// Splits node `i` at the median centroid along its longest axis until leaves are small.
+    /// Iterative (an explicit stack), so a degenerate surface cannot overflow the call stack.
+    fn split(&mut self, root: usize, centroids: &[Vec3]) {
+        let mut stack = vec![root];
+        while let Some(i) = stack.pop() {
+            let (start, count) = (self.nodes[i].start as usize, self.nodes[i].count as usize);
+            if count <= LEAF {
+                continue;
+            }
+            let size = self.nodes[i].bounds.size();
+            let axis = if size.x >= size.y && size.x >= size.z {
+                0
+            } else if size.y >= size.z {
+                1
+            } else {
+                2
+            };
+            let half = count / 2;
+            self.tris[start..start + count].select_nth_unstable_by(half, |&a, &b| {
+                centroids[a as usize][axis].total_cmp(&centroids[b as usize][axis])
+            });
+            let left = self.nodes.len();
+            let (l, r) = (self.node(start, half), self.node(start + half, count - half));
+            self.nodes.push(l);
+            self.nodes.push(r);
+            self.nodes[i].start = left as u32;
+            self.nodes[i].count = 0;
+            stack.push(left);
+            stack.push(left + 1);
+        }
+    }
+
+    fn is_leaf(n: &Node) -> bool {
+        n.count > 0
+    }
+
+    /// Distance from `p` to the surface (∞ for an empty one).
+    pub fn distance(&self, p: Vec3) -> f32 {
+        self.distance_within(p, f32::INFINITY)
+    }
+
+    /// Distance from `p` to the surface if it is under `most`, else ∞: only the part of the
+    /// hierarchy within `most` is searched, so far points cost a few box tests.
+    pub fn distance_within(&self, p: Vec3, most: f32) -> f32 {
+        if self.nodes.is_empty() {
+            return f32::INFINITY;
+        }
+        let box_d2 = |b: &Aabb| (b.min - p).max(p - b.max).max(Vec3::ZERO).length_squared();
+        let mut best = most * most;
+        let mut stack = Stack::new(0);
+        while let Some(i) = stack.pop() {
+            let n = &self.nodes[i];
+            if box_d2(&n.bounds) >= best {
+                continue;
+            }
+            if Self::is_leaf(n) {
+                for &t in &self.tris[n.start as usize..(n.start + n.count) as usize] {
+                    let [a, b, c] = self.corners(&self.triangles[t as usize]);
+                    best = best.min(closest_on_triangle(p, a, b, c).distance_squared(p));
+                }
+            } else {
+                // Nearer child last, so it is searched first.
+                let (l, r) = (n.start as usize, n.start as usize + 1);
+                let (dl, dr) = (box_d2(&self.nodes[l].bounds), box_d2(&self.nodes[r].bounds));
+                let (far, near) = if dl < dr { (r, l) } else { (l, r) };
+                stack.push(far);
+                stack.push(near);
+            }
+        }
+        if best < most * most {
+            best.sqrt()
+        } else {
+            f32::INFINITY
+        }
+    }
+
+    /// Generalised winding number of the surface around `p` (≈1 inside a closed surface, ≈0
+    /// outside), with far clusters as dipoles.
+    pub fn winding_number(&self, p: Vec3) -> f64 {
+        if self.nodes.is_empty() {
+            return 0.0;
+        }
+        let q = p.as_dvec3();
+        let mut w = 0.0;
+        let mut stack = Stack::new(0);
+        while let Some(i) = stack.pop() {
+            let n = &self.nodes[i];
+            let d = n.centre - q;
+            let r = d.length();
+            if r > FAR * n.radius && r > 0.0 {
+                w += n.area.dot(d) / (r * r * r);
+            } else if Self::is_leaf(n) {
+                for &t in &self.tris[n.start as usize..(n.start + n.count) as usize] {
+                    let [a, b, c] = self.corners(&self.triangles[t as usize]);
+                    w += solid_angle(p, a, b, c);
+                }
+            } else {
+                stack.push(n.start as usize);
+                stack.push(n.start as usize + 1);
+            }
+        }
+        w / (4.0 * std::f64::consts::PI)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::{box_mesh, subdivide, winding_number};
+
+    fn sphere(level: usize) -> (Vec<Vec3>, Vec<[u32; 3]>) {
+        let (mut p, mut t) = box_mesh(Vec3::splat(-1.0), Vec3::ONE);
+        for _ in 0..level {
+            (p, t) = subdivide(&p, &t);
+        }
+        (p.iter().map(|v| v.normalize()).collect(), t)
+    }
+
+    #[test]
+    fn distances_match_the_brute_force_answer() {
+        let (p, t) = sphere(3);
+        let tree = TriangleTree::new(&p, &t);
+        for q in [Vec3::new(0.0, 0.0, 3.0), Vec3::new(0.2, -0.1, 0.3), Vec3::new(-2.0, 1.0, 0.5), Vec3::ZERO] {
+            let brute = t
+                .iter()
+                .map(|tri| {
+                    let [a, b, c] = tri.map(|i| p[i as usize]);
+                    closest_on_triangle(q, a, b, c).distance(q)
+                })
+                .fold(f32::INFINITY, f32::min);
+            assert!((tree.distance(q) - brute).abs() < 1e-6, "{q}: {} vs {brute}", tree.distance(q));
+        }
+    }
+
+    #[test]
+    fn the_fast_winding_number_tells_inside_from_outside_like_the_exact_one() {
+        let (p, t) = sphere(3);
+        let tree = TriangleTree::new(&p, &t);
+        for q in [
+            Vec3::ZERO,
+            Vec3::new(0.5, 0.3, -0.2),
+            Vec3::new(0.0, 0.0, 0.95),
+            Vec3::new(1.5, 0.0, 0.0),
+            Vec3::splat(3.0),
+        ] {
+            let (fast, exact) = (tree.winding_number(q), winding_number(q, &p, &t));
+            assert!((fast - exact).abs() < 0.05, "{q}: fast {fast} exact {exact}");
+            assert_eq!(fast > 0.5, exact > 0.5, "{q}");
+        }
+        assert!((tree.winding_number(Vec3::ZERO) - 1.0).abs() < 0.05, "{}", tree.winding_number(Vec3::ZERO));
+    }
+
+    #[test]
+    fn an_empty_surface_is_far_and_never_around() {
+        let tree = TriangleTree::new(&[], &[]);
+        assert_eq!(tree.distance(Vec3::ZERO), f32::INFINITY);
+        assert_eq!(tree.winding_number(Vec3::ZERO), 0.0);
+    }
+}
