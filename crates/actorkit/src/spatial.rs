@@ -192,9 +192,9 @@ impl<'a> TriangleTree<'a> {
         while let Some(i) = stack.pop() {
             let n = &self.nodes[i];
             let d = n.centre - q;
-            let r = d.length();
-            if r > FAR * n.radius && r > 0.0 {
-                w += n.area.dot(d) / (r * r * r);
+            let r2 = d.length_squared();
+            if r2 > FAR * FAR * n.radius * n.radius && r2 > 0.0 {
+                w += n.area.dot(d) / (r2 * r2.sqrt());
             } else if Self::is_leaf(n) {
                 for &t in &self.tris[n.start as usize..(n.start + n.count) as usize] {
                     let [a, b, c] = self.corners(&self.triangles[t as usize]);

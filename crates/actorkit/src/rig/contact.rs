@@ -91,19 +91,24 @@ pub fn contact(a: &Surface, b: &Surface, reach: f32, tolerance: f32) -> Option<C
         return None;
     }
     // Distance of each sample near the zone to the other surface; 0 when inside it.
-    let measure = |from: &Surface, to: &Surface| -> Vec<(Vec3, f32, bool)> {
+    // Which samples near the zone lie inside the other part; if any do, the gap is 0 and only
+    // samples within the tolerance of the other surface can join the region.
+    let inside = |from: &Surface, to: &Surface| -> Vec<(Vec3, bool)> {
         from.samples
             .iter()
             .filter(|p| zone.contains(**p))
-            .map(|&p| {
-                let inside = to.bounds.contains(p) && to.tree.winding_number(p) > 0.5;
-                // Beyond reach plus tolerance a sample can be neither the gap nor in the region.
-                (p, if inside { 0.0 } else { to.tree.distance_within(p, reach + tolerance) }, inside)
-            })
+            .map(|&p| (p, to.bounds.contains(p) && to.tree.winding_number(p) > 0.5))
             .collect()
     };
-    let da = measure(a, b);
-    let db = measure(b, a);
+    let (ia, ib) = (inside(a, b), inside(b, a));
+    let touching = ia.iter().chain(&ib).any(|x| x.1);
+    // Beyond this a sample can be neither the gap nor in the region.
+    let most = if touching { tolerance } else { reach + tolerance };
+    let measure = |samples: Vec<(Vec3, bool)>, to: &Surface| -> Vec<(Vec3, f32, bool)> {
+        samples.into_iter().map(|(p, i)| (p, if i { 0.0 } else { to.tree.distance_within(p, most) }, i)).collect()
+    };
+    let da = measure(ia, b);
+    let db = measure(ib, a);
     let gap = da.iter().chain(db.iter()).map(|x| x.1).fold(f32::INFINITY, f32::min);
     if gap > reach {
         return None;

@@ -39,6 +39,8 @@ pub(super) struct Cut {
     pub point: Vec3,
     pub normal: Vec3,
     pub kind: JointKind,
+    /// For a middle joint (knee, elbow): its share of the way from the joint above to the one below.
+    pub share: Option<f32>,
 }
 
 /// A limb chunk and its cuts, body side first.
@@ -89,7 +91,7 @@ pub(super) fn plan(model: &Model, geo: &[Geo], tree: &Tree) -> Vec<Split> {
                     PROPORTIONS.upper_arm / (PROPORTIONS.upper_arm + PROPORTIONS.forearm)
                 };
                 let axis = (below - top).normalize_or_zero();
-                vec![Cut { point: top + (below - top) * share, normal: axis, kind: lower }]
+                vec![Cut { point: top + (below - top) * share, normal: axis, kind: lower, share: Some(share) }]
             }
         };
         let cuts: Vec<Cut> = cuts.into_iter().filter(|c| c.normal != Vec3::ZERO).collect();
@@ -125,8 +127,8 @@ fn leg_cuts(points: &[Vec3], top: Vec3) -> Vec<Cut> {
     let share = PROPORTIONS.thigh / (PROPORTIONS.thigh + PROPORTIONS.shank);
     let knee = top + (ankle - top) * share;
     vec![
-        Cut { point: knee, normal: (ankle - top).normalize_or_zero(), kind: JointKind::Knee },
-        Cut { point: ankle, normal: -Vec3::Y, kind: JointKind::Ankle },
+        Cut { point: knee, normal: (ankle - top).normalize_or_zero(), kind: JointKind::Knee, share: Some(share) },
+        Cut { point: ankle, normal: -Vec3::Y, kind: JointKind::Ankle, share: None },
     ]
 }
 
@@ -144,8 +146,18 @@ fn arm_cuts(points: &[Vec3], top: Vec3) -> Vec<Cut> {
     let p = &PROPORTIONS;
     let total = p.upper_arm + p.forearm + p.hand;
     vec![
-        Cut { point: top + axis * length * p.upper_arm / total, normal: axis, kind: JointKind::Elbow },
-        Cut { point: top + axis * length * (p.upper_arm + p.forearm) / total, normal: axis, kind: JointKind::Wrist },
+        Cut {
+            point: top + axis * length * p.upper_arm / total,
+            normal: axis,
+            kind: JointKind::Elbow,
+            share: Some(p.upper_arm / (p.upper_arm + p.forearm)),
+        },
+        Cut {
+            point: top + axis * length * (p.upper_arm + p.forearm) / total,
+            normal: axis,
+            kind: JointKind::Wrist,
+            share: None,
+        },
     ]
 }
 
@@ -155,6 +167,8 @@ fn arm_cuts(points: &[Vec3], top: Vec3) -> Vec<Cut> {
 pub struct Piece {
     pub kind: JointKind,
     pub at: Option<Vec3>,
+    /// A middle joint's share of the way from the joint above to the joint below.
+    pub share: Option<f32>,
 }
 
 /// Cuts the planned chunks in `model`: the first piece keeps the chunk's place, the others are
@@ -166,7 +180,7 @@ pub(super) fn apply(model: &mut Model, splits: &[Split]) -> Vec<Option<Piece>> {
         let original = model.parts[s.part].clone();
         let mut rest = (original.positions.clone(), original.triangles.clone());
         let mut pieces: Vec<(Piece, (Vec<Vec3>, Vec<[u32; 3]>))> = Vec::new();
-        let mut piece = Piece { kind: s.kind, at: None };
+        let mut piece = Piece { kind: s.kind, at: None, share: None };
         for c in &s.cuts {
             let [near, far] = slice(&rest.0, &rest.1, c.point, c.normal);
             if near.1.is_empty() || far.1.is_empty() {
@@ -174,7 +188,7 @@ pub(super) fn apply(model: &mut Model, splits: &[Split]) -> Vec<Option<Piece>> {
             }
             pieces.push((piece, near));
             rest = far;
-            piece = Piece { kind: c.kind, at: Some(c.point) };
+            piece = Piece { kind: c.kind, at: Some(c.point), share: c.share };
         }
         pieces.push((piece, rest));
         if pieces.len() < 2 {

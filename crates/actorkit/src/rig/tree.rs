@@ -245,11 +245,15 @@ fn mark_inferred(model: &Model, hints: &[Option<Piece>], hung: &mut Hung) {
             hung.link_at[i] = Some((*at, FoundBy::Inferred));
         }
     }
-    // A middle joint (knee, elbow) lies on the line from the joint above to the joint below, so a
-    // straight limb stays straight whatever the contact above found.
+    // A middle joint (knee, elbow) lies at its share of the line from the joint above to the
+    // joint below, so a straight limb stays straight whatever the contact above found.
     let n = model.parts.len();
     for i in 0..n {
-        let Some((at, FoundBy::Inferred)) = hung.link_at[i] else { continue };
+        let (Some((_, FoundBy::Inferred)), Some(Some(Piece { share: Some(share), .. }))) =
+            (hung.link_at[i], hints.get(i))
+        else {
+            continue;
+        };
         let Some(child) =
             (0..n).find(|&c| hung.parent[c] == Some(i) && matches!(hung.link_at[c], Some((_, FoundBy::Inferred))))
         else {
@@ -257,8 +261,7 @@ fn mark_inferred(model: &Model, hints: &[Option<Piece>], hung: &mut Hung) {
         };
         let (Some(p), Some((below, _))) = (hung.parent[i], hung.link_at[child]) else { continue };
         let Some((above, _)) = hung.link_at[p] else { continue };
-        let u = (below - above).normalize_or_zero();
-        hung.link_at[i] = Some((above + u * (at - above).dot(u), FoundBy::Inferred));
+        hung.link_at[i] = Some((above + (below - above) * *share, FoundBy::Inferred));
     }
 }
 

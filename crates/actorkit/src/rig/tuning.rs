@@ -90,7 +90,7 @@ pub const TUNING: Tuning = Tuning {
     contact_reach: 0.04,
     contact_tolerance: 0.01,
     sample_spacing: 1.0 / 150.0,
-    sample_budget: 1500,
+    sample_budget: 1000,
     elongated: 1.5,
     boundary_strength: 10.0,
     mid_side_strength: 0.1,
