@@ -24,6 +24,9 @@ const models = [
   { file: join(assets, '3ds/spider.3ds') },
   { file: join(assets, 'obj/spider.obj') },
   { file: join(assets, 'gltf/RobotExpressive.glb') },
+  ...['kenney_platformer_character.glb', 'kenney_graveyard_skeleton.glb', 'kenney_minidungeon_orc.obj',
+    'kenney_cubepet_dog.glb', 'kenney_cubepet_elephant.glb', 'kenney_cubepet_parrot.glb', 'cow_viewpoint.obj',
+    'flamingo_vtk.3ds'].map((f) => ({ file: join(assets, 'corpus', f) })),
 ];
 
 function rig(file, name) {

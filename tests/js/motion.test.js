@@ -112,3 +112,31 @@ test('RobotExpressive rigged from geometry walks: valid glb, three.js plays it, 
   assert.equal(parsed.skeleton.bones.length >= 12, true, `${parsed.skeleton.bones.length} bones`);
   assert.ok(Math.abs(parsed.clip.duration - report.seconds) < 0.05);
 });
+
+test('a character with whole-limb chunks walks with smooth knees: valid glb, two joints blend at the knee', async (t) => {
+  const model = resolve(root, '../shared/assets/corpus/kenney_platformer_character.glb');
+  if (!existsSync(model)) {
+    if (process.env.CI === 'true') assert.fail(`asset ${model} is missing under CI`);
+    t.skip(`asset ${model} is missing; see shared/assets/README.md`);
+    return;
+  }
+  const { bytes, report } = animate('walk', 'kenney_walk.glb', model);
+  await validate(bytes);
+  assert.equal(report.measurements.limit_violations, 0);
+  assert.ok(report.measurements.slip_cm.max <= 1.0, `slip ${report.measurements.slip_cm.max} cm`);
+  const ab = bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength);
+  const gltf = await new Promise((ok, fail) => new GLTFLoader().parse(ab, '', ok, fail));
+  let blended = 0;
+  let knee;
+  gltf.scene.traverse((o) => {
+    if (!o.isSkinnedMesh) return;
+    knee ??= o.skeleton.bones.findIndex((b) => b.name === 'knee_l');
+    const w = o.geometry.getAttribute('skinWeight');
+    const j = o.geometry.getAttribute('skinIndex');
+    for (let i = 0; i < w.count; i++) {
+      if (w.getY(i) > 0.2 && (j.getX(i) === knee || j.getY(i) === knee)) blended++;
+    }
+  });
+  assert.ok(knee >= 0, 'an inferred knee_l bone');
+  assert.ok(blended > 0, 'vertices weighted on the knee and its neighbour');
+});

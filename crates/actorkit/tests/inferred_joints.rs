@@ -88,3 +88,98 @@ fn limbs_that_have_their_joints_are_not_cut() {
     assert!(r.skeleton.joints.iter().all(|j| j.found_by != FoundBy::Inferred));
     assert_eq!(r.model.parts.len(), model.parts.len());
 }
+
+/// A closed cylinder along Y at (x, z): `rings` rings of `n` sides, capped, wound outward.
+fn cylinder(name: &str, x: f32, z: f32, r: f32, y0: f32, y1: f32, n: u32, rings: u32) -> Part {
+    let mut positions = Vec::new();
+    for k in 0..rings {
+        let y = y0 + (y1 - y0) * k as f32 / (rings - 1) as f32;
+        for i in 0..n {
+            let a = i as f32 / n as f32 * std::f32::consts::TAU;
+            positions.push(Vec3::new(x + r * a.cos(), y, z + r * a.sin()));
+        }
+    }
+    let (bottom, top) = (positions.len() as u32, positions.len() as u32 + 1);
+    positions.push(Vec3::new(x, y0, z));
+    positions.push(Vec3::new(x, y1, z));
+    let mut triangles = Vec::new();
+    for k in 0..rings - 1 {
+        for i in 0..n {
+            let (a, b) = (k * n + i, k * n + (i + 1) % n);
+            let (c, d) = (a + n, b + n);
+            triangles.push([a, c, b]);
+            triangles.push([b, c, d]);
+        }
+    }
+    for i in 0..n {
+        let (a, b) = (i, (i + 1) % n);
+        triangles.push([bottom, a, b]);
+        let (c, d) = ((rings - 1) * n + i, (rings - 1) * n + (i + 1) % n);
+        triangles.push([top, d, c]);
+    }
+    Part { name: name.into(), object: name.into(), positions, triangles, ..Default::default() }
+}
+
+/// Signed volume of a closed surface made of several parts' posed vertices.
+fn volume(pieces: &[(Vec<Vec3>, &[[u32; 3]])]) -> f64 {
+    pieces
+        .iter()
+        .flat_map(|(p, t)| t.iter().map(move |tri| tri.map(|i| p[i as usize].as_dvec3())))
+        .map(|[a, b, c]| a.dot(b.cross(c)) / 6.0)
+        .sum()
+}
+
+#[test]
+fn a_cylinder_leg_bent_ninety_degrees_at_its_inferred_knee_keeps_its_volume_and_no_triangle_flips() {
+    let mut model = blocky();
+    model.parts.retain(|p| !p.name.starts_with("leg"));
+    model.parts.push(cylinder("leg-a", 0.1, 0.0, 0.07, 0.0, 0.92, 24, 47));
+    model.parts.push(cylinder("leg-b", -0.1, 0.0, 0.07, 0.0, 0.92, 24, 47));
+    let r = rig(&model, &Default::default()).unwrap();
+    let knee = r.skeleton.find("knee_l").expect("an inferred knee");
+    assert_eq!(r.skeleton.joints[knee].found_by, FoundBy::Inferred);
+    let leg = r.parts[r.skeleton.find("hip_l").map(|h| r.skeleton.joints[h].part).unwrap()].object.clone();
+    let pieces: Vec<usize> = (0..r.parts.len()).filter(|&i| r.parts[i].object == leg).collect();
+    assert_eq!(pieces.len(), 3, "thigh, shank and foot");
+    // The pieces near the knee are smooth-skinned, with weights summing to 1.
+    for &i in &pieces {
+        let w = actorkit::rig::skin::part_weights(&r, i).expect("smooth");
+        assert!(w.iter().all(|x| (x.weights.iter().sum::<f32>() - 1.0).abs() < 1e-5));
+        assert!(w.iter().any(|x| x.weights[1] > 0.2), "part {} blends two joints somewhere", r.parts[i].name);
+    }
+    let body = actorkit::pose::Body::new(&r);
+    let mut pose = body.rest_pose();
+    let rest_t = body.fk(&pose);
+    pose.angles[knee].bend += 90f32.to_radians();
+    let bent_t = body.fk(&pose);
+    let posed = |t: &[actorkit::pose::Transform]| -> Vec<(Vec<Vec3>, &[[u32; 3]])> {
+        pieces
+            .iter()
+            .map(|&i| (actorkit::rig::skin::deform(&r, i, t, &body.bind), r.model.parts[i].triangles.as_slice()))
+            .collect()
+    };
+    let (v0, v1) = (volume(&posed(&rest_t)), volume(&posed(&bent_t)));
+    let want = std::f64::consts::PI * 0.07f64.powi(2) * 0.92;
+    assert!((v0 / want - 1.0).abs() < 0.02, "rest volume {v0} vs the cylinder's {want}");
+    assert!((v1 / v0 - 1.0).abs() < 0.10, "bent volume {v1} vs rest {v0}");
+    // No triangle turns over: each keeps facing the way its dominant joint turns it.
+    let mut flipped = 0;
+    for (k, &i) in pieces.iter().enumerate() {
+        let w = actorkit::rig::skin::part_weights(&r, i).unwrap();
+        let (rest, bent) = (&posed(&rest_t)[k].0, &posed(&bent_t)[k].0);
+        for t in &r.model.parts[i].triangles {
+            let n = |p: &[Vec3]| {
+                let [a, b, c] = t.map(|v| p[v as usize]);
+                (b - a).cross(c - a)
+            };
+            let turn = bent_t[w[t[0] as usize].joints[0] as usize].rot;
+            if n(bent).dot(turn * n(rest)) < 0.0 {
+                flipped += 1;
+            }
+        }
+    }
+    assert_eq!(flipped, 0, "inverted triangles");
+    // The knee really bent: the ankle moved behind the knee.
+    let ankle = r.skeleton.find("ankle_l").unwrap();
+    assert!(bent_t[ankle].pos.z < bent_t[knee].pos.z - 0.2, "{} vs {}", bent_t[ankle].pos, bent_t[knee].pos);
+}

@@ -11,6 +11,7 @@
 
 use crate::motion::bake::Baked;
 use crate::pose::Body;
+use crate::rig::skin::Influence;
 use crate::rig::{Rig, Role};
 use glam::Vec3;
 use serde_json::{json, Value};
@@ -202,7 +203,10 @@ impl Doc {
             }
             let Some(joint) = info.joint else { continue };
             let c = part.color.unwrap_or(PALETTE[pi % PALETTE.len()]);
-            let mesh = self.mesh(&part.name, &part.positions, &part.triangles, c, Some((joint, joints.len() > 256)));
+            // Rigid on its joint, or smooth weights across the inferred joints of a cut limb.
+            let weights = crate::rig::skin::part_weights(rig, pi)
+                .unwrap_or_else(|| vec![Influence::rigid(joint); part.positions.len()]);
+            let mesh = self.mesh(&part.name, &part.positions, &part.triangles, c, Some((&weights, joints.len() > 256)));
             self.nodes.push(json!({"name": format!("{prefix}{}", part.name), "mesh": mesh, "skin": skin}));
             meshes.push(self.nodes.len() - 1);
         }
@@ -210,14 +214,14 @@ impl Doc {
     }
 
     /// Adds a flat-shaded mesh (each triangle its own vertices and normal) and its material;
-    /// `skin` = (joint, wide indices) weighs every vertex 1.0 on that joint.
+    /// `skin` = (each vertex's influences, wide joint indices).
     fn mesh(
         &mut self,
         name: &str,
         positions: &[Vec3],
         triangles: &[[u32; 3]],
         c: [f32; 3],
-        skin: Option<(usize, bool)>,
+        skin: Option<(&[Influence], bool)>,
     ) -> usize {
         let bin = &mut self.bin;
         let mut pos = Vec::with_capacity(triangles.len() * 3);
@@ -237,15 +241,17 @@ impl Doc {
         let nv = bin.view(&f32_bytes(nrm.iter().flat_map(|p| p.to_array())), Some(34962));
         let na = bin.accessor(nv, 5126, count, "VEC3", json!({}));
         let mut attributes = json!({"POSITION": pa, "NORMAL": na});
-        if let Some((joint, wide)) = skin {
+        if let Some((influences, wide)) = skin {
+            // Per triangle corner, as the positions are.
+            let corners: Vec<&Influence> = triangles.iter().flat_map(|t| t.map(|i| &influences[i as usize])).collect();
             let (jbytes, jtype): (Vec<u8>, u32) = if wide {
-                ((0..count).flat_map(|_| [joint as u16, 0, 0, 0].map(u16::to_le_bytes).concat()).collect(), 5123)
+                (corners.iter().flat_map(|c| c.joints.map(u16::to_le_bytes).concat()).collect(), 5123)
             } else {
-                ((0..count).flat_map(|_| [joint as u8, 0, 0, 0]).collect(), 5121)
+                (corners.iter().flat_map(|c| c.joints.map(|j| j as u8)).collect(), 5121)
             };
             let jv = bin.view(&jbytes, Some(34962));
             attributes["JOINTS_0"] = json!(bin.accessor(jv, jtype, count, "VEC4", json!({})));
-            let wv = bin.view(&f32_bytes((0..count).flat_map(|_| [1.0, 0.0, 0.0, 0.0])), Some(34962));
+            let wv = bin.view(&f32_bytes(corners.iter().flat_map(|c| c.weights)), Some(34962));
             attributes["WEIGHTS_0"] = json!(bin.accessor(wv, 5126, count, "VEC4", json!({})));
         }
         let (ibytes, itype): (Vec<u8>, u32) = if count <= 65536 {

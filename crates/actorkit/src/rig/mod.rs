@@ -21,6 +21,7 @@ mod links;
 mod parts;
 pub mod report;
 mod skeleton;
+pub mod skin;
 mod tree;
 pub mod tuning;
 
