@@ -155,7 +155,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 None => None,
             };
             let m = load_model(&model)?;
-            let rig = actorkit::rig::rig_owned(m, &RigOptions { root, height, profile })
+            let rig = actorkit::rig::rig_owned(m, &RigOptions { root, height, profile, metric: false })
                 .map_err(|e| format!("{}: {e}", model.display()))?;
             if let Some(out) = &out {
                 write_atomic(out, &actorkit::export::gltf::write_glb(&rig))?;
@@ -186,7 +186,8 @@ fn run(cli: Cli) -> Result<(), String> {
             };
             let m = load_model(&model)?;
             let at = |e: actorkit::Error| format!("{}: {e}", model.display());
-            let rig = actorkit::rig::rig_owned(m, &RigOptions::default()).map_err(at)?;
+            // Motions in metres: a model in millimetres walks at a person's pace, not a giant's.
+            let rig = actorkit::rig::rig_owned(m, &RigOptions { metric: true, ..Default::default() }).map_err(at)?;
             let h = actorkit::motion::body::Humanoid::new(&rig).map_err(at)?;
             let req = actorkit::motion::spec::Request {
                 spec: motion,

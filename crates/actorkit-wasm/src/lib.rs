@@ -193,7 +193,8 @@ impl Session {
         self.human.is_some()
     }
 
-    /// Re-rigs: `{"root": part name?, "height": metres?, "limits": profile JSON?}`. Returns the
+    /// Re-rigs: `{"root": part name?, "height": metres?, "limits": profile JSON?, "metric": bool?}`
+    /// (`metric`: read the model in its guessed unit and rig it in metres). Returns the
     /// clips dropped because their joints are gone, as a JSON list of messages.
     pub fn rerig(&mut self, options_json: &str) -> Out<String> {
         let v = parse(options_json, "rig options")?;
@@ -201,6 +202,7 @@ impl Session {
             root: v.get("root").and_then(Value::as_str).filter(|s| !s.is_empty()).map(String::from),
             height: v.get("height").and_then(Value::as_f64).map(|h| h as f32),
             profile: None,
+            metric: v.get("metric").and_then(Value::as_bool).unwrap_or(false),
         };
         if let Some(l) = v.get("limits").filter(|l| !l.is_null()) {
             o.profile = Some(Profile::from_json(&l.to_string()).map_err(err)?);

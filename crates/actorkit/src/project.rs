@@ -149,6 +149,9 @@ pub fn to_json(body: &Body, p: &Project) -> Value {
     if let Some(prof) = &p.rig.profile {
         rig.insert("limits".into(), serde_json::to_value(prof).unwrap_or(Value::Null));
     }
+    if p.rig.metric {
+        rig.insert("metric".into(), json!(true));
+    }
     json!({
         "version": VERSION,
         "model": p.model,
@@ -174,6 +177,7 @@ pub fn header(v: &Value) -> Result<(String, RigOptions)> {
     if let Some(r) = v.get("rig") {
         opts.root = r.get("root").and_then(Value::as_str).map(String::from);
         opts.height = r.get("height").and_then(Value::as_f64).map(|h| h as f32);
+        opts.metric = r.get("metric").and_then(Value::as_bool).unwrap_or(false);
         if let Some(l) = r.get("limits") {
             opts.profile = Some(Profile::from_json(&l.to_string())?);
         }

@@ -86,3 +86,21 @@ fn animals_and_insects_are_not_walked_as_bipeds() {
     let e = Humanoid::new(&r).unwrap_err().to_string();
     assert!(e.contains("body plan is quadruped (4 legs)"), "{e}");
 }
+
+#[test]
+fn a_model_in_millimetres_is_read_as_such_and_walks_in_metres() {
+    let Some(bytes) = asset("3ds/knight.3ds") else { return };
+    let model = actorkit::import::import(actorkit::import::Format::Tds, &bytes, &|_| None).unwrap();
+    let as_is = actorkit::rig::rig(&model, &Default::default()).unwrap();
+    assert_eq!((as_is.unit.name, (as_is.height * 100.0).round()), ("mm", 76474.0), "764.74 units tall");
+    let metric = actorkit::rig::rig(&model, &actorkit::rig::RigOptions { metric: true, ..Default::default() }).unwrap();
+    assert!((metric.height - 0.76474).abs() < 1e-4, "{}", metric.height);
+    assert!(metric.warnings[0].contains("read as mm"), "{:?}", metric.warnings);
+    // Four seconds are enough for a walk at a person's pace now (it needed 24.9 s as metres).
+    let h = Humanoid::new(&metric).unwrap();
+    let clip = gait::synthesize(&h, gait::Gait::Walk, &gait::Options::default()).unwrap();
+    let b = bake::bake(&h.body, Some(&h), &clip);
+    let m = measure::measure(&measure::track(&h, &b));
+    assert!(m.max_slip_cm <= 1.0 && m.stances >= 6, "{} cm over {} stances", m.max_slip_cm, m.stances);
+    assert!((0.4..1.5).contains(&m.speed_mps), "{} m/s", m.speed_mps);
+}

@@ -24,6 +24,7 @@ mod skeleton;
 pub mod skin;
 mod tree;
 pub mod tuning;
+pub mod units;
 
 use crate::error::{Error, Result};
 use crate::model::Model;
@@ -42,6 +43,9 @@ pub struct RigOptions {
     pub height: Option<f32>,
     /// Limit profile; the human table of GB 10000-88 when absent.
     pub profile: Option<Profile>,
+    /// Rig in metres: a model whose height says it is in another unit (`units::guess`) is
+    /// scaled to metres first, so motions get real speeds and times. Ignored with `height`.
+    pub metric: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -134,6 +138,8 @@ pub struct Rig {
     /// Which way the actor faces after rigging, and why.
     pub facing: String,
     pub humanoid: bool,
+    /// The unit the file is most likely in (for its height and body plan).
+    pub unit: units::Unit,
     /// How many legs carry the body, and each leg's joints from the body down to the foot.
     pub body_plan: BodyPlan,
     pub legs: Vec<Vec<usize>>,
@@ -148,7 +154,31 @@ pub fn rig(model: &Model, opts: &RigOptions) -> Result<Rig> {
 }
 
 /// [`rig`] for a model the caller hands over (no copy: the rig keeps it).
-pub fn rig_owned(mut model: Model, opts: &RigOptions) -> Result<Rig> {
+pub fn rig_owned(model: Model, opts: &RigOptions) -> Result<Rig> {
+    if !opts.metric || opts.height.is_some() {
+        return rig_as_is(model, opts);
+    }
+    let kept = model.clone();
+    let r = rig_as_is(model, opts)?;
+    if r.unit.metres == 1.0 {
+        return Ok(r);
+    }
+    let mut metres = kept;
+    metres.scale(r.unit.metres);
+    let mut rigged = rig_as_is(metres, opts)?;
+    rigged.unit = r.unit;
+    rigged.warnings.insert(
+        0,
+        format!(
+            "the model is {:.3} units tall: read as {} and rigged in metres ({:.3} m)",
+            r.height, r.unit.name, rigged.height
+        ),
+    );
+    Ok(rigged)
+}
+
+/// [`rig_owned`] in the file's own units.
+fn rig_as_is(mut model: Model, opts: &RigOptions) -> Result<Rig> {
     let profile = opts.profile.clone().unwrap_or_else(Profile::human);
     if model.parts.is_empty() {
         return Err(Error::Input("the model has no parts".into()));

@@ -77,6 +77,7 @@ pub fn report(rig: &Rig) -> Value {
         "facing": rig.facing,
         "humanoid": rig.humanoid,
         "body_plan": rig.body_plan.as_str(),
+        "unit_guess": {"unit": rig.unit.name, "metres_per_unit": (rig.unit.metres as f64 * 1e6).round() / 1e6, "height_m": r4(rig.height * rig.unit.metres)},
         "legs": rig.legs.iter().map(|l| l.iter().map(|&j| joints[j].name.clone()).collect::<Vec<_>>()).collect::<Vec<_>>(),
         "limits_profile": rig.profile,
         "warnings": rig.warnings,

@@ -46,6 +46,7 @@ pub(super) fn finish(b: Built, profile: Profile, facing: String) -> Rig {
         facing,
         humanoid: b.tree.naming.humanoid,
         body_plan: b.tree.naming.plan,
+        unit: super::units::guess(b.height, b.tree.naming.plan, b.tree.naming.humanoid),
         legs: b.tree.naming.legs.clone(),
         warnings,
         profile: profile.name,

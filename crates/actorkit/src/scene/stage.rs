@@ -50,7 +50,9 @@ impl Cast {
             return Ok(i);
         }
         let m = load(model)?;
-        let rig = rig_owned(m, &RigOptions { height, ..Default::default() }).map_err(|e| e.to_string())?;
+        // Scenes are in metres: a model in another unit is read in it and rigged in metres.
+        let rig =
+            rig_owned(m, &RigOptions { height, metric: true, ..Default::default() }).map_err(|e| e.to_string())?;
         let human = Humanoid::new(&rig).map_err(|e| e.to_string())?;
         self.members.push(Member { model: model.into(), height, rig, human, gaits: None });
         Ok(self.members.len() - 1)
