@@ -4,7 +4,7 @@ CARGO ?= cargo
 BIN := target/release/actorkit
 JS := tests/js
 
-.PHONY: run test build lint corpus bench wasm-check wasm-tools js-deps studio studio-deps chromium fmt-check clean
+.PHONY: run test build lint corpus fuzz bench wasm-check wasm-tools js-deps studio studio-deps chromium fmt-check clean
 
 WASM_BINDGEN_VERSION := 0.2.130
 WASM := target/wasm32-unknown-unknown/release/actorkit_wasm.wasm
@@ -72,6 +72,18 @@ js-deps: $(JS)/node_modules/.package-lock.json
 
 $(JS)/node_modules/.package-lock.json: $(JS)/package-lock.json
 	cd $(JS) && npm ci --no-audit --no-fund
+
+# Fuzzing the readers (3DS, OBJ, glTF, BVH, scenes) with the rig behind them: FUZZ_SECONDS each,
+# seeded from ../shared/assets. A finding stops it; make it a regression test (tests/fuzz_findings.rs).
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS := tds obj gltf bvh scene
+fuzz:
+	@cargo fuzz --version >/dev/null 2>&1 || $(CARGO) install cargo-fuzz --locked
+	@rustup toolchain list | grep -q '^nightly' || rustup toolchain install nightly --profile minimal
+	crates/actorkit/fuzz/seed.sh
+	cd crates/actorkit && for t in $(FUZZ_TARGETS); do \
+	  cargo +nightly fuzz run $$t fuzz/corpus/$$t -- -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 || exit 1; \
+	done
 
 # One row per model of ../shared/assets: rig time, parts, joints, body plan, legs, walk quality.
 corpus:

@@ -112,3 +112,20 @@ fn the_3ds_keyframer_gives_parent_hints() {
     assert_eq!(hint("upper leg"), None);
     assert!(m.notes.iter().any(|n| n.contains("light \"Light01\"")), "{:?}", m.notes);
 }
+
+#[test]
+fn a_gltf_that_requires_an_unreadable_extension_gets_one_line_naming_it() {
+    let glb = mannequin_glb();
+    let (mut json, bin) = glb_parts(&glb);
+    json["extensionsRequired"] = serde_json::json!(["KHR_draco_mesh_compression"]);
+    json["extensionsUsed"] = serde_json::json!(["KHR_draco_mesh_compression"]);
+    // The Draco way: accessors without buffer views.
+    for a in json["accessors"].as_array_mut().unwrap() {
+        a.as_object_mut().unwrap().remove("bufferView");
+    }
+    json["buffers"][0]["uri"] = "mannequin.bin".into();
+    let text = serde_json::to_vec(&json).unwrap();
+    let e = import(Format::Gltf, &text, &|_| Some(bin.clone())).unwrap_err().to_string();
+    assert_eq!(e.lines().count(), 1, "{e}");
+    assert!(e.contains("requires extension KHR_draco_mesh_compression, which actorkit cannot read"), "{e}");
+}

@@ -10,13 +10,59 @@ use std::collections::{HashMap, HashSet};
 
 const FMT: &str = "glTF";
 
+/// Extensions a file may require that change nothing the rig reads (materials, texture
+/// coordinates, lights).
+const HARMLESS_EXTENSIONS: [&str; 4] =
+    ["KHR_materials_unlit", "KHR_texture_transform", "KHR_lights_punctual", "KHR_materials_emissive_strength"];
+
+/// The file's JSON: the first chunk of a GLB (bounds-checked), or the whole text.
+fn json_chunk(bytes: &[u8]) -> Option<&[u8]> {
+    if !bytes.starts_with(b"glTF") {
+        return Some(bytes);
+    }
+    let len = u32::from_le_bytes(bytes.get(12..16)?.try_into().ok()?) as usize;
+    bytes.get(20..20usize.checked_add(len)?)
+}
+
+/// One clear error for a file that requires an extension actorkit cannot read (a Draco- or
+/// meshopt-compressed mesh), instead of one error per accessor it leaves without data.
+fn needs_no_unknown_extension(bytes: &[u8]) -> Result<()> {
+    let Some(v) = json_chunk(bytes).and_then(|j| serde_json::from_slice::<serde_json::Value>(j).ok()) else {
+        return Ok(()); // the glTF reader says what is wrong with it
+    };
+    let required = v.get("extensionsRequired").and_then(|e| e.as_array()).cloned().unwrap_or_default();
+    let unknown: Vec<&str> =
+        required.iter().filter_map(|e| e.as_str()).filter(|e| !HARMLESS_EXTENSIONS.contains(e)).collect();
+    if unknown.is_empty() {
+        return Ok(());
+    }
+    Err(Error::format(
+        FMT,
+        format!(
+            "the file requires {} {}, which actorkit cannot read; write it again without it (e.g. `npx @gltf-transform/cli copy IN OUT` decompresses Draco and meshopt)",
+            if unknown.len() == 1 { "extension" } else { "extensions" },
+            unknown.join(", ")
+        ),
+    ))
+}
+
+/// The first few lines of a long message, and how many more there were.
+fn first_lines(message: &str) -> String {
+    let lines: Vec<&str> = message.lines().collect();
+    if lines.len() <= 3 {
+        return message.to_string();
+    }
+    format!("{} (and {} more)", lines[..3].join("; "), lines.len() - 3)
+}
+
 pub fn read(bytes: &[u8], companion: Companion) -> Result<(Vec<RawObject>, Vec<String>)> {
     let looks_binary = bytes.starts_with(b"glTF");
     let looks_json = bytes.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'{');
     if !looks_binary && !looks_json {
         return Err(Error::format(FMT, "not a glTF file: it neither starts with \"glTF\" (GLB) nor is JSON").at(0));
     }
-    let g = ::gltf::Gltf::from_slice(bytes).map_err(|e| Error::format(FMT, e.to_string()))?;
+    needs_no_unknown_extension(bytes)?;
+    let g = ::gltf::Gltf::from_slice(bytes).map_err(|e| Error::format(FMT, first_lines(&e.to_string())))?;
     let doc = &g.document;
     let mut notes = Vec::new();
 

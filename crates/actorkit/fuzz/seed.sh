@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Seeds each fuzz target's corpus from ../shared/assets and the project's examples (copies into
+# the ignored fuzz/corpus folder; nothing from shared/ is committed).
+set -eu
+here=$(cd "$(dirname "$0")" && pwd)
+top=$(cd "$here/../../.." && pwd)
+shared="$top/../shared/assets"
+mkdir -p "$here/corpus"/{tds,obj,gltf,bvh,scene}
+cp "$shared"/3ds/*.3ds "$shared"/3ds/*.prj "$shared"/corpus/*.3ds "$top"/examples/*.3ds "$here/corpus/tds/" 2>/dev/null || true
+cp "$shared"/obj/*.obj "$shared"/corpus/*.obj "$here/corpus/obj/" 2>/dev/null || true
+cp "$shared"/gltf/*.glb "$shared"/corpus/*.glb "$here/corpus/gltf/" 2>/dev/null || true
+cp "$shared"/motion/*.bvh "$here/corpus/bvh/" 2>/dev/null || true
+cp "$top"/examples/*.json "$here/corpus/scene/" 2>/dev/null || true
