@@ -43,6 +43,9 @@ export interface Report {
   height: number;
   facing: string;
   humanoid: boolean;
+  body_plan: string;
+  legs: string[][];
+  unit_guess: { unit: string; metres_per_unit: number; height_m: number };
   limits_profile: string;
   warnings: string[];
   notes: string[];

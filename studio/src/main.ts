@@ -430,7 +430,11 @@ class App {
 
   renderRig(): void {
     const r = this.report;
-    $('rig-summary').textContent = `${r.joints.length} joints · height ${r.height.toFixed(2)} m · ${r.humanoid ? 'humanoid' : 'not humanoid'} · faces ${r.facing}`;
+    const inferred = r.joints.filter((j) => j.found_by === 'inferred').length;
+    $('rig-summary').textContent =
+      `${r.joints.length} joints${inferred ? ` (${inferred} inferred inside whole-limb chunks)` : ''} · height ${r.height.toFixed(2)} m · ` +
+      `${r.body_plan}, ${r.legs.length} legs${r.humanoid ? ' · humanoid' : ''} · faces ${r.facing}`;
+    $('rig-summary').dataset.plan = r.body_plan;
     const tree = $('joint-tree');
     tree.replaceChildren();
     const children = (parent: string | null) => r.joints.map((j, i) => [j, i] as const).filter(([j]) => j.parent === parent);
@@ -442,6 +446,7 @@ class App {
         span.dataset.testid = `joint-${j.name}`;
         span.setAttribute('data-testid', `joint-${j.name}`);
         span.innerHTML = `${esc(j.name)} <span class="how">${esc(j.kind)} · ${esc(j.side)} · ${esc(j.found_by)}</span>`;
+        if (j.found_by === 'inferred') span.classList.add('inferred');
         span.title = `part "${j.part}", found by ${j.found_by}`;
         span.onclick = () => this.select(i);
         li.appendChild(span);
@@ -613,8 +618,10 @@ class App {
       ...kinds.map((k) => new Option(`every ${k}`, k)),
       ...names.map((n) => new Option(n, n)),
     );
+    const note = this.session.gait_note();
     $<HTMLButtonElement>('generate').disabled = !this.session.humanoid;
-    $('motion-note').textContent = this.session.humanoid ? '' : 'no gait for this rig (not humanoid): key it by hand';
+    $<HTMLButtonElement>('generate').title = note;
+    $('motion-note').textContent = note ? `${note}: key it by hand` : '';
   }
 
   renderMeasurements(): void {

@@ -1,5 +1,7 @@
-// The viewport: draws the actor the core rigged and posed. Each part is a rigid chunk, so a pose
-// is one matrix per part (from the core); joints, bones, loops and frames ride on their parts.
+// The viewport: draws the actor the core rigged and posed. A pose is one matrix per part (from the
+// core), then one skin matrix per joint; joints, bones, loops and frames ride on their parts. A
+// part cut at inferred joints (a whole leg) is smooth-skinned: its vertices blend the skin
+// matrices of up to four joints by the core's weights (linear blend skinning), so the knee bends.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import type { Report, Session } from './core';
@@ -16,7 +18,16 @@ export interface Toggles {
 const BACKGROUND = 0x2b3038;
 const PALETTE = [0xc8a27a, 0x7aa6c8, 0x9cc87a, 0xc87aa0, 0xc8c07a, 0x8a7ac8, 0x7ac8b8, 0xc8877a];
 
+/** A smooth-skinned part: its bind positions, 4 joints and 4 weights per vertex, and its mesh. */
+interface Smooth {
+  part: number;
+  bind: Float32Array;
+  weights: Float32Array;
+  geometry: THREE.BufferGeometry;
+}
+
 interface Actor {
+  smooth: Smooth[];
   groups: THREE.Group[];
   ghosts: [THREE.Group[], THREE.Group[]];
   meshes: THREE.Mesh[];
@@ -109,10 +120,14 @@ export class View {
     const meshes: THREE.Mesh[] = [];
     const geometries: THREE.BufferGeometry[] = [];
     const accessory: boolean[] = [];
+    const smooth: Smooth[] = [];
     const box = new THREE.Box3();
     for (let i = 0; i < n; i++) {
       const g = new THREE.BufferGeometry();
-      g.setAttribute('position', new THREE.BufferAttribute(s.part_positions(i), 3));
+      const bind = s.part_positions(i);
+      g.setAttribute('position', new THREE.BufferAttribute(bind.slice(), 3));
+      const weights = s.part_weights(i);
+      if (weights.length) smooth.push({ part: i, bind, weights, geometry: g });
       g.setIndex(new THREE.BufferAttribute(s.part_triangles(i), 1));
       g.computeVertexNormals();
       g.computeBoundingBox();
@@ -191,8 +206,10 @@ export class View {
       });
     });
     // Onion skins: the same geometry, faint, at neighbouring frames.
+    // (smooth parts' ghosts are rigid copies: the live mesh deforms in place).
     const ghost = (color: number) =>
-      geometries.map((g) => {
+      geometries.map((g0, i) => {
+        const g = smooth.some((x) => x.part === i) ? g0.clone() : g0;
         const group = new THREE.Group();
         group.matrixAutoUpdate = false;
         group.add(new THREE.Mesh(g, new THREE.MeshBasicMaterial({ color, transparent: true, opacity: 0.18, depthWrite: false })));
@@ -200,15 +217,44 @@ export class View {
         this.root.add(group);
         return group;
       });
-    this.actor = { groups, ghosts: [ghost(0x60a0ff), ghost(0xff8060)], meshes, joints, jointPart, overlays, accessory, size };
+    this.actor = { smooth, groups, ghosts: [ghost(0x60a0ff), ghost(0xff8060)], meshes, joints, jointPart, overlays, accessory, size };
     this.selected = -1;
     this.applyToggles();
     this.frameAll();
   }
 
-  /** Poses the actor: 16 floats (column-major) per part. */
+  /** Poses the actor: 16 floats (column-major) per part, then 16 per joint (skin matrices). */
   setMatrices(m: Float32Array): void {
     this.place(this.actor?.groups ?? [], m);
+    if (this.actor) this.skin(this.actor, m);
+  }
+
+  /** Deforms the smooth parts: each vertex by its weighted joints' skin matrices, expressed in its
+   * part's own placement (the group draws it there, with the overlays riding on it). */
+  private skin(a: Actor, m: Float32Array): void {
+    const parts = a.groups.length;
+    const joint = (j: number) => new THREE.Matrix4().fromArray(m, (parts + j) * 16);
+    const cache = new Map<number, THREE.Matrix4>();
+    const at = (j: number) => cache.get(j) ?? cache.set(j, joint(j)).get(j)!;
+    const v = new THREE.Vector3();
+    const sum = new THREE.Vector3();
+    for (const sp of a.smooth) {
+      const back = new THREE.Matrix4().fromArray(m, sp.part * 16).invert();
+      const pos = sp.geometry.getAttribute('position') as THREE.BufferAttribute;
+      for (let k = 0; k < pos.count; k++) {
+        sum.set(0, 0, 0);
+        for (let c = 0; c < 4; c++) {
+          const w = sp.weights[k * 8 + 4 + c];
+          if (w <= 0) continue;
+          v.fromArray(sp.bind, k * 3).applyMatrix4(at(sp.weights[k * 8 + c]));
+          sum.addScaledVector(v, w);
+        }
+        sum.applyMatrix4(back);
+        pos.setXYZ(k, sum.x, sum.y, sum.z);
+      }
+      pos.needsUpdate = true;
+      sp.geometry.computeBoundingSphere();
+    }
   }
 
   /** Ghosts before / after (null hides them). */

@@ -224,4 +224,57 @@ describe('studio', () => {
       await shot(page, `06-${rel.split('/').pop()}`);
     }
   });
+
+  it('rigs a whole-limb character with inferred knees, and its smooth leg bends without a crack', async () => {
+    const file = asset('corpus/kenney_platformer_character.glb');
+    if (!file) return;
+    await page.setInputFiles('[data-testid="model-input"]', file);
+    await ready(page);
+    await expect.poll(() => page.textContent('#file-name')).toBe('kenney_platformer_character.glb');
+    expect(Number(await text('joint-count'))).toBe(await cliJoints(file));
+    const summary = await page.textContent('#rig-summary');
+    expect(summary).toContain('8 inferred');
+    expect(summary).toContain('biped, 2 legs');
+    expect(await page.getAttribute('[data-testid="joint-knee_l"]', 'class')).toContain('inferred');
+    expect(await page.isDisabled('[data-testid="generate"]')).toBe(false);
+    await selectJoint('knee_l');
+    await setValue('bend', 90);
+    // Every blended vertex of a leg piece lies where a vertex of the piece beside it lies: the
+    // two copies of a cut vertex move together (world positions, as drawn).
+    const worst = await page.evaluate(() => {
+      const a = (window as any).studio.view.actor;
+      const world = (sp: any) => {
+        const g = a.groups[sp.part];
+        g.updateMatrixWorld(true);
+        const pos = sp.geometry.getAttribute('position');
+        const out: number[][] = [];
+        for (let k = 0; k < pos.count; k++) {
+          const e = g.matrixWorld.elements;
+          const [x, y, z] = [pos.getX(k), pos.getY(k), pos.getZ(k)];
+          out.push([e[0] * x + e[4] * y + e[8] * z + e[12], e[1] * x + e[5] * y + e[9] * z + e[13], e[2] * x + e[6] * y + e[10] * z + e[14]]);
+        }
+        return out;
+      };
+      const pieces = a.smooth.map((sp: any) => ({ sp, w: world(sp) }));
+      let worst = 0;
+      let checked = 0;
+      for (const p of pieces) {
+        p.w.forEach((v: number[], k: number) => {
+          if (p.sp.weights[k * 8 + 5] < 0.45) return; // only vertices on a cut (half and half)
+          let best = Infinity;
+          for (const q of pieces) {
+            if (q === p) continue;
+            for (const u of q.w) best = Math.min(best, Math.hypot(u[0] - v[0], u[1] - v[1], u[2] - v[2]));
+          }
+          worst = Math.max(worst, best);
+          checked++;
+        });
+      }
+      return { worst, checked, smooth: a.smooth.length };
+    });
+    expect(worst.smooth).toBe(12);
+    expect(worst.checked).toBeGreaterThan(20);
+    expect(worst.worst).toBeLessThan(1e-5);
+    await shot(page, '07-kenney-knee-90');
+  });
 });

@@ -38,9 +38,11 @@ mod stage;
 pub use stage::Stage;
 
 /// Per part, the column-major matrix that takes its bind-pose vertices to the pose.
+/// 16 floats (column-major) per part, then 16 per joint: the rigid placement of each part and
+/// each joint's skin matrix (bind → posed), which smooth-skinned parts blend by their weights.
 pub(crate) fn part_matrices(rig: &Rig, body: &Body, pose: &Pose) -> Vec<f32> {
     let t = body.fk(pose);
-    let mut out = Vec::with_capacity(rig.parts.len() * 16);
+    let mut out = Vec::with_capacity((rig.parts.len() + t.len()) * 16);
     for p in &rig.parts {
         let m = match p.joint {
             Some(j) => {
@@ -48,6 +50,10 @@ pub(crate) fn part_matrices(rig: &Rig, body: &Body, pose: &Pose) -> Vec<f32> {
             }
             None => glam::Mat4::IDENTITY,
         };
+        out.extend_from_slice(&m.to_cols_array());
+    }
+    for (j, x) in t.iter().enumerate() {
+        let m = glam::Mat4::from_rotation_translation(x.rot, x.pos) * glam::Mat4::from_translation(-body.bind[j]);
         out.extend_from_slice(&m.to_cols_array());
     }
     out
@@ -191,6 +197,19 @@ impl Session {
     #[wasm_bindgen(getter)]
     pub fn humanoid(&self) -> bool {
         self.human.is_some()
+    }
+
+    /// Why the gaits cannot move this rig ("" when they can): the core's reason, as the CLI says it.
+    pub fn gait_note(&self) -> String {
+        Humanoid::new(&self.rig).err().map(|e| e.to_string()).unwrap_or_default()
+    }
+
+    /// A part's skin weights: per vertex 4 joint indices then 4 weights (8 floats), or nothing
+    /// for a rigid part (it follows its part matrix).
+    pub fn part_weights(&self, i: usize) -> Vec<f32> {
+        actorkit::rig::skin::part_weights(&self.rig, i)
+            .map(|w| w.iter().flat_map(|x| x.joints.map(|j| j as f32).into_iter().chain(x.weights)).collect())
+            .unwrap_or_default()
     }
 
     /// Re-rigs: `{"root": part name?, "height": metres?, "limits": profile JSON?, "metric": bool?}`
@@ -544,7 +563,7 @@ mod tests {
         let mut t = Session::new().unwrap();
         t.load_project(&proj).unwrap();
         assert_eq!(t.clips(), s.clips());
-        assert_eq!(s.play_matrices(c, 15.0).unwrap().len(), s.part_count() * 16);
+        assert_eq!(s.play_matrices(c, 15.0).unwrap().len(), (s.part_count() + s.rig.skeleton.joints.len()) * 16);
     }
 
     #[test]

@@ -319,7 +319,8 @@ mod tests {
         assert_eq!(sched["actors"].as_array().unwrap().len(), 2);
         let csv = s.report(0.05).unwrap();
         assert!(csv.starts_with("t,actor,x,y,z,heading_deg,speed_mps,action\n"));
-        assert_eq!(s.matrices(0, 1.0).unwrap().len(), s.part_count(0).unwrap() * 16);
+        let joints = s.cast.members[0].rig.skeleton.joints.len();
+        assert_eq!(s.matrices(0, 1.0).unwrap().len(), (s.part_count(0).unwrap() + joints) * 16);
         let v: Value = serde_json::from_str(&s.sight(0, "B", 3.0).unwrap()).unwrap();
         assert!(v["distance_m"].as_f64().unwrap() > 0.0);
     }

@@ -129,3 +129,14 @@ fn a_gltf_that_requires_an_unreadable_extension_gets_one_line_naming_it() {
     assert_eq!(e.lines().count(), 1, "{e}");
     assert!(e.contains("requires extension KHR_draco_mesh_compression, which actorkit cannot read"), "{e}");
 }
+
+#[test]
+fn a_glb_whose_header_length_is_shorter_than_the_header_is_refused_not_a_panic() {
+    // Found by fuzzing: the glTF reader subtracted the header size from a length of 3.
+    let mut glb = mannequin_glb();
+    glb[8..12].copy_from_slice(&3u32.to_le_bytes());
+    let e = import(Format::Gltf, &glb, &|_| None).unwrap_err().to_string();
+    assert!(e.contains("length of 3 bytes, shorter than the header itself") && e.contains("byte offset 8"), "{e}");
+    let e = import(Format::Gltf, b"glTF\x02\x00", &|_| None).unwrap_err().to_string();
+    assert!(e.contains("needs 12 bytes"), "{e}");
+}

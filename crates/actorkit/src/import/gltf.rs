@@ -24,6 +24,25 @@ fn json_chunk(bytes: &[u8]) -> Option<&[u8]> {
     bytes.get(20..20usize.checked_add(len)?)
 }
 
+/// The GLB header's own length must cover the header and fit the file (the glTF reader
+/// subtracts without checking).
+fn check_glb_header(bytes: &[u8]) -> Result<()> {
+    let length = bytes.get(8..12).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize);
+    match length {
+        None => Err(Error::format(FMT, format!("the GLB header needs 12 bytes; the file has {}", bytes.len())).at(0)),
+        Some(n) if n < 12 => Err(Error::format(
+            FMT,
+            format!("the GLB header gives a length of {n} bytes, shorter than the header itself"),
+        )
+        .at(8)),
+        Some(n) if n > bytes.len() => {
+            Err(Error::format(FMT, format!("the GLB header gives a length of {n} bytes; the file has {}", bytes.len()))
+                .at(8))
+        }
+        Some(_) => Ok(()),
+    }
+}
+
 /// One clear error for a file that requires an extension actorkit cannot read (a Draco- or
 /// meshopt-compressed mesh), instead of one error per accessor it leaves without data.
 fn needs_no_unknown_extension(bytes: &[u8]) -> Result<()> {
@@ -60,6 +79,9 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<(Vec<RawObject>, Vec<S
     let looks_json = bytes.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'{');
     if !looks_binary && !looks_json {
         return Err(Error::format(FMT, "not a glTF file: it neither starts with \"glTF\" (GLB) nor is JSON").at(0));
+    }
+    if looks_binary {
+        check_glb_header(bytes)?;
     }
     needs_no_unknown_extension(bytes)?;
     let g = ::gltf::Gltf::from_slice(bytes).map_err(|e| Error::format(FMT, first_lines(&e.to_string())))?;

@@ -39,15 +39,16 @@ pub fn sample_surface(positions: &[Vec3], triangles: &[[u32; 3]], spacing: f32, 
         a.distance(b).max(b.distance(c)).max(c.distance(a))
     };
     let mut s = spacing.max(1e-9);
-    let count = |s: f32| triangles.iter().map(|t| ((longest(t) / s).ceil().max(1.0) as usize).pow(2)).sum::<usize>();
+    // Counted in f64: a corrupted coordinate must not overflow the count.
+    let count = |s: f32| triangles.iter().map(|t| ((longest(t) / s) as f64).ceil().max(1.0).powi(2)).sum::<f64>();
+    let limit = max_samples.max(triangles.len());
     let mut guard = 0;
-    while count(s) > max_samples.max(triangles.len()) && guard < 60 {
+    while count(s) > limit as f64 && guard < 60 {
         s *= 1.25;
         guard += 1;
     }
-    let limit = max_samples.max(triangles.len());
-    let one_each = count(s) > limit;
-    let mut out = Vec::with_capacity(limit.min(count(s)));
+    let one_each = !(count(s) <= limit as f64);
+    let mut out = Vec::with_capacity(if one_each { triangles.len() } else { count(s) as usize });
     for t in triangles {
         let [a, b, c] = t.map(|i| positions[i as usize]);
         let k = if one_each { 1 } else { (longest(t) / s).ceil().max(1.0) as usize };
@@ -161,6 +162,9 @@ mod tests {
         assert!(sample_surface(&p, &[], 0.1, 500).is_empty());
         far[0] = Vec3::splat(f32::MAX);
         assert!(sample_surface(&far, &t, 0.1, 500).len() <= 500);
+        // Found by fuzzing (3DS): a corner at 1e38 made the count overflow; one sample a triangle.
+        far[0] = Vec3::new(3e38, -3e38, 3e38);
+        assert!(sample_surface(&far, &t, 1e-3, 500).len() <= 500);
     }
 
     #[test]
