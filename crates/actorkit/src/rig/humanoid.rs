@@ -347,7 +347,9 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
         }
     };
 
-    out.names[root] = "chest".into();
+    // A humanoid's root is its chest; another biped's (a bird's body, a pelvis chosen as root)
+    // keeps its part's name.
+    out.names[root] = if out.humanoid { "chest".into() } else { slug(&nodes[root].part_name) };
     for (k, &s) in spine.iter().enumerate() {
         out.kinds[s] = JointKind::Waist;
         out.names[s] = if k == 0 { "waist".into() } else { format!("waist_{}", k + 1) };
