@@ -1,0 +1,135 @@
+//! Known answers for the motion stages on the default mannequin: the two-bone leg solver, the
+//! foot lock, the bake's root travel from a planted foot, and a blend.
+
+use actorkit::clip::{Clip, Key};
+use actorkit::motion::bake::{bake, lock_feet};
+use actorkit::motion::body::{set_foot, solve_leg, Humanoid};
+use actorkit::motion::edit;
+use actorkit::pose::Pose;
+use glam::Vec3;
+
+fn mannequin() -> Humanoid {
+    let model =
+        actorkit::import::import(actorkit::import::Format::Tds, &actorkit::mannequin::tds_bytes(), &|_| None).unwrap();
+    Humanoid::new(&actorkit::rig::rig(&model, &Default::default()).unwrap()).unwrap()
+}
+
+fn ankle_at(h: &Humanoid, pose: &Pose, k: usize) -> Vec3 {
+    h.body.fk(pose)[h.legs[k].ankle.unwrap()].pos
+}
+
+#[test]
+fn the_leg_solver_reaches_a_target_with_the_knee_the_law_of_cosines_gives() {
+    let h = mannequin();
+    let leg = h.legs[0].clone();
+    let rest = h.body.rest_pose();
+    let hip = h.body.fk(&rest)[leg.hip].pos;
+    let (l1, l2) = (leg.thigh, leg.shank);
+    // Straight below the hip at 90 % of the leg's reach, then 30 cm ahead of that.
+    for target in [hip - Vec3::Y * 0.9 * (l1 + l2), hip + Vec3::new(0.0, -0.75, 0.3)] {
+        let mut pose = rest.clone();
+        solve_leg(&h, &mut pose, &leg, target);
+        let got = ankle_at(&h, &pose, 0);
+        assert!(got.distance(target) < 1e-3, "ankle at {got}, target {target}");
+        let d = target.distance(hip);
+        let want = std::f32::consts::PI - ((l1 * l1 + l2 * l2 - d * d) / (2.0 * l1 * l2)).acos();
+        let bend = pose.angles[leg.knee].bend;
+        assert!((bend - want).abs() < 0.5f32.to_radians(), "knee {}° want {}°", bend.to_degrees(), want.to_degrees());
+        // The knee bends forward of the hip-ankle line (a person's, not a bird's).
+        let knee = h.body.fk(&pose)[leg.knee].pos;
+        let line = (target - hip).normalize();
+        let off = (knee - hip) - line * (knee - hip).dot(line);
+        assert!(off.z > 0.0, "knee ahead of the line: {off}");
+    }
+    // Out of reach: the leg straightens toward the target.
+    let mut pose = rest.clone();
+    solve_leg(&h, &mut pose, &leg, hip - Vec3::Y * 3.0 * (l1 + l2));
+    assert!(pose.angles[leg.knee].bend.to_degrees() < 2.0, "{}", pose.angles[leg.knee].bend.to_degrees());
+}
+
+#[test]
+fn the_foot_lock_holds_planted_feet_where_they_landed_while_the_body_moves_on() {
+    let h = mannequin();
+    // Knees a little bent (the hips 4 cm lower), feet where they stand.
+    let mut stand = h.body.rest_pose();
+    let feet = [0, 1].map(|k| ankle_at(&h, &stand, k));
+    stand.root.y -= 0.04;
+    for k in 0..2 {
+        solve_leg(&h, &mut stand, &h.legs[k].clone(), feet[k]);
+    }
+    let start = h.soles(&stand);
+    // The body drifts forward 3 mm a frame with the legs as they were: the feet would slide 3 cm.
+    let mut poses: Vec<Pose> = (0..11)
+        .map(|f| {
+            let mut p = stand.clone();
+            p.root.z += 0.003 * f as f32;
+            p
+        })
+        .collect();
+    let contact = vec![[true, true]; poses.len()];
+    lock_feet(&h, &mut poses, &contact);
+    for p in &poses {
+        let now = h.soles(p);
+        for k in 0..2 {
+            for i in 0..2 {
+                let d = Vec3::new(now[k][i].x - start[k][i].x, 0.0, now[k][i].z - start[k][i].z).length();
+                assert!(d < 1e-3, "foot {k} point {i} slid {d} m");
+            }
+        }
+    }
+    assert!((poses[10].root.z - stand.root.z - 0.03).abs() < 1e-6, "the body still moved on");
+}
+
+#[test]
+fn the_bake_moves_the_root_by_what_the_planted_foot_moves_back() {
+    let h = mannequin();
+    let leg = h.legs[0].clone();
+    // Two keys, left foot down throughout: the left thigh swings back 20°, carrying the body
+    // forward over the planted foot.
+    let mut a = h.body.rest_pose();
+    let mut b = a.clone();
+    a.angles[leg.hip].bend += 10f32.to_radians();
+    b.angles[leg.hip].bend -= 10f32.to_radians();
+    // The foot flat in both keys, so heel and toe stay down together.
+    set_foot(&h, &mut a, &leg, Vec3::Z);
+    set_foot(&h, &mut b, &leg, Vec3::Z);
+    let mut clip = Clip::new("step", 30.0);
+    clip.planted = true;
+    clip.keys = vec![
+        Key { frame: 0, pose: a.clone(), contact: [true, false] },
+        Key { frame: 10, pose: b.clone(), contact: [true, false] },
+    ];
+    let baked = bake(&h.body, Some(&h), &clip);
+    // With the root held still, the left heel moves back by this much between the keys.
+    let heel = |p: &Pose| h.soles(p)[0][0];
+    let back = heel(&b) - heel(&a);
+    let moved = baked.poses[10].root - baked.poses[0].root;
+    assert!(back.z < -0.05, "the heel moves back {back}");
+    let sole = h.soles(&b)[0];
+    assert!((sole[0].y - sole[1].y).abs() < 1e-3, "a flat foot: {sole:?}");
+    assert!((moved.z + back.z).abs() < 2e-3, "root moved {moved}, the heel moved back {back}");
+    assert!(moved.x.abs() < 2e-3);
+}
+
+#[test]
+fn a_blend_of_two_key_poses_is_their_weighted_mean_per_axis() {
+    let h = mannequin();
+    let knee = h.legs[0].knee;
+    let clip = |deg: f32| {
+        let mut p = h.body.rest_pose();
+        p.angles[knee].bend = deg.to_radians();
+        let mut c = Clip::new("c", 30.0);
+        c.keys = vec![
+            Key { frame: 0, pose: p.clone(), contact: [false, false] },
+            Key { frame: 20, pose: p, contact: [false, false] },
+        ];
+        c
+    };
+    let (a, b) = (clip(20.0), clip(60.0));
+    let mixed = edit::blend(&h.body, &[(&a, 0.25), (&b, 0.75)]).unwrap();
+    for f in [0.0, 10.0, 20.0] {
+        let bend = mixed.sample(&h.body, f).angles[knee].bend.to_degrees();
+        assert!((bend - 50.0).abs() < 1e-3, "frame {f}: {bend}°");
+    }
+    assert!(edit::blend(&h.body, &[(&a, 0.5), (&b, 0.6)]).unwrap_err().to_string().contains("add up to 100 %"));
+}
