@@ -3,7 +3,7 @@
 //! plan with gaits the walk's worst slip and limit violations — or why it has none.
 
 use actorkit::import::{import, Format};
-use actorkit::motion::{bake, body::Humanoid, gait, measure};
+use actorkit::motion::{bake, gait, humanoid::Humanoid, measure};
 use actorkit::rig::{rig, FoundBy, RigOptions, Role};
 use std::path::{Path, PathBuf};
 use std::time::Instant;

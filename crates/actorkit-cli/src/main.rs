@@ -188,7 +188,7 @@ fn run(cli: Cli) -> Result<(), String> {
             let at = |e: actorkit::Error| format!("{}: {e}", model.display());
             // Motions in metres: a model in millimetres walks at a person's pace, not a giant's.
             let rig = actorkit::rig::rig_owned(m, &RigOptions { metric: true, ..Default::default() }).map_err(at)?;
-            let h = actorkit::motion::body::Humanoid::new(&rig).map_err(at)?;
+            let h = actorkit::motion::humanoid::Humanoid::new(&rig).map_err(at)?;
             let req = actorkit::motion::spec::Request {
                 spec: motion,
                 options: actorkit::motion::gait::Options { fps, seconds, key_every: 2 },

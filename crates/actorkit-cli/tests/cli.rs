@@ -64,7 +64,7 @@ fn rig_writes_a_glb_and_a_summary() {
     assert!(std::fs::read(&out).unwrap().starts_with(b"glTF"));
 }
 
-/// A 3DS file with one triangle, laid out as `tds::write` lays it (offsets used below).
+/// A 3DS file with one triangle, laid out as `export::tds::write` lays it (offsets used below).
 fn triangle_3ds() -> Vec<u8> {
     let o = RawObject {
         name: "t".into(),
@@ -72,7 +72,7 @@ fn triangle_3ds() -> Vec<u8> {
         triangles: vec![[0, 1, 2]],
         ..Default::default()
     };
-    actorkit::import::tds::write(&[o]).unwrap()
+    actorkit::export::tds::write(&[o]).unwrap()
 }
 
 const POINTS_LEN: usize = 58; // u32 length of chunk 0x4110
@@ -180,7 +180,7 @@ fn obj_errors_name_line_and_byte() {
 fn empty_models() {
     expect_failure("empty.obj", b"# nothing here\nv 0 0 0\n", &["holds no triangles"]);
     let o = RawObject { name: "e".into(), ..Default::default() };
-    expect_failure("empty.3ds", &actorkit::import::tds::write(&[o]).unwrap(), &["holds no triangles"]);
+    expect_failure("empty.3ds", &actorkit::export::tds::write(&[o]).unwrap(), &["holds no triangles"]);
 }
 
 #[test]

@@ -72,7 +72,7 @@ fn main() {
 }
 
 fn bodies() {
-    use actorkit::motion::body::Humanoid;
+    use actorkit::motion::humanoid::Humanoid;
     use actorkit::scene::animate::{animate, Gaits};
     let m = actorkit::import::import(actorkit::import::Format::Tds, &actorkit::mannequin::tds_bytes(), &|_| None)
         .expect("mannequin imports");

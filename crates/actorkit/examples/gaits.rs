@@ -1,7 +1,7 @@
 //! Prints the measurements of each synthesised gait on a model: `cargo run --release --example
 //! gaits -- [MODEL]` (the default mannequin without one).
 use actorkit::import::{import, Format};
-use actorkit::motion::{bake::bake, body::Humanoid, gait, measure};
+use actorkit::motion::{bake::bake, gait, humanoid::Humanoid, measure};
 
 fn main() {
     let model = match std::env::args().nth(1) {

@@ -248,5 +248,5 @@ pub fn parts() -> Vec<RawObject> {
 
 /// The mannequin as 3DS bytes (what `actorkit mannequin` writes).
 pub fn tds_bytes() -> Vec<u8> {
-    crate::import::tds::write(&parts()).expect("the mannequin fits in 3DS")
+    crate::export::tds::write(&parts()).expect("the mannequin fits in 3DS")
 }

@@ -2,7 +2,7 @@
 //! model, and a walk wherever the gaits apply (`make corpus` prints the same as a table).
 
 mod common;
-use actorkit::motion::{bake, body::Humanoid, gait, measure};
+use actorkit::motion::{bake, gait, humanoid::Humanoid, measure};
 use actorkit::rig::{BodyPlan, FoundBy};
 use common::*;
 

@@ -3,7 +3,7 @@
 
 use actorkit::geom::box_mesh;
 use actorkit::model::{Model, Part};
-use actorkit::motion::{bake, body::Humanoid, gait, measure};
+use actorkit::motion::{bake, gait, humanoid::Humanoid, measure};
 use actorkit::rig::anatomy::JointKind;
 use actorkit::rig::{rig, FoundBy, Rig};
 use glam::Vec3;

@@ -3,8 +3,8 @@
 
 use actorkit::clip::{Clip, Key};
 use actorkit::motion::bake::{bake, lock_feet};
-use actorkit::motion::body::{set_foot, solve_leg, Humanoid};
 use actorkit::motion::edit;
+use actorkit::motion::humanoid::{set_foot, solve_leg, Humanoid};
 use actorkit::pose::Pose;
 use glam::Vec3;
 

@@ -104,7 +104,7 @@ fn robot_joints_are_near_the_files_bones() {
 #[test]
 fn robot_gaits_stay_in_limits_and_keep_their_long_feet_still() {
     use actorkit::motion::bake::bake;
-    use actorkit::motion::body::Humanoid;
+    use actorkit::motion::humanoid::Humanoid;
     use actorkit::motion::measure::{measure, track, violations};
     use actorkit::motion::spec::{make, Request};
     let Some((r, _)) = rigged() else { return };
@@ -132,9 +132,9 @@ fn robot_gaits_stay_in_limits_and_keep_their_long_feet_still() {
 
 #[test]
 fn a_robot_transition_is_five_to_ten_frames_and_no_faster_than_its_clips() {
-    use actorkit::motion::body::Humanoid;
     use actorkit::motion::edit;
     use actorkit::motion::gait::{synthesize, Gait, Options};
+    use actorkit::motion::humanoid::Humanoid;
     let Some((r, _)) = rigged() else { return };
     let h = Humanoid::new(&r).expect("a humanoid");
     let o = Options { seconds: 6.0, ..Default::default() };

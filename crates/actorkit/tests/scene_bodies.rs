@@ -1,7 +1,7 @@
 //! Bodies along scene schedules: exact ground track, planted feet, joints in limits.
 
 use actorkit::import::{import, Format};
-use actorkit::motion::body::Humanoid;
+use actorkit::motion::humanoid::Humanoid;
 use actorkit::motion::measure::{measure, track, violations};
 use actorkit::scene::animate::{animate, Gaits};
 use actorkit::scene::format::parse;

@@ -152,7 +152,7 @@ impl Doc {
     fn actor(&mut self, rig: &Rig, prefix: &str) -> Placed {
         let joints = &rig.skeleton.joints;
         let base = self.nodes.len();
-        let soles = crate::motion::body::Humanoid::new(rig).ok().map(|h| h.legs.clone());
+        let soles = crate::motion::humanoid::Humanoid::new(rig).ok().map(|h| h.legs.clone());
         for (i, j) in joints.iter().enumerate() {
             let t = match j.parent {
                 Some(p) => j.position - joints[p].position,

@@ -13,32 +13,32 @@ use std::collections::HashMap;
 
 const FMT: &str = "3DS";
 
-const MAIN: u16 = 0x4D4D;
-const PROJECT: u16 = 0xC23D;
-const EDITOR: u16 = 0x3D3D;
-const MASTER_SCALE: u16 = 0x0100;
-const OBJECT: u16 = 0x4000;
-const TRIMESH: u16 = 0x4100;
-const POINTS: u16 = 0x4110;
-const FACES: u16 = 0x4120;
-const FACE_MATERIAL: u16 = 0x4130;
-const UVS: u16 = 0x4140;
-const LOCAL_AXES: u16 = 0x4160;
-const LIGHT: u16 = 0x4600;
-const CAMERA: u16 = 0x4700;
-const MATERIAL: u16 = 0xAFFF;
-const MAT_NAME: u16 = 0xA000;
-const MAT_DIFFUSE: u16 = 0xA020;
-const COLOR_F: u16 = 0x0010;
-const COLOR_24: u16 = 0x0011;
-const COLOR_LIN_24: u16 = 0x0012;
-const COLOR_LIN_F: u16 = 0x0013;
-const KEYFRAMER: u16 = 0xB000;
-const NODE_FIRST: u16 = 0xB001;
-const NODE_LAST: u16 = 0xB007;
-const NODE_HEADER: u16 = 0xB010;
-const NODE_INSTANCE: u16 = 0xB011;
-const NODE_ID: u16 = 0xB030;
+pub(crate) const MAIN: u16 = 0x4D4D;
+pub(crate) const PROJECT: u16 = 0xC23D;
+pub(crate) const EDITOR: u16 = 0x3D3D;
+pub(crate) const MASTER_SCALE: u16 = 0x0100;
+pub(crate) const OBJECT: u16 = 0x4000;
+pub(crate) const TRIMESH: u16 = 0x4100;
+pub(crate) const POINTS: u16 = 0x4110;
+pub(crate) const FACES: u16 = 0x4120;
+pub(crate) const FACE_MATERIAL: u16 = 0x4130;
+pub(crate) const UVS: u16 = 0x4140;
+pub(crate) const LOCAL_AXES: u16 = 0x4160;
+pub(crate) const LIGHT: u16 = 0x4600;
+pub(crate) const CAMERA: u16 = 0x4700;
+pub(crate) const MATERIAL: u16 = 0xAFFF;
+pub(crate) const MAT_NAME: u16 = 0xA000;
+pub(crate) const MAT_DIFFUSE: u16 = 0xA020;
+pub(crate) const COLOR_F: u16 = 0x0010;
+pub(crate) const COLOR_24: u16 = 0x0011;
+pub(crate) const COLOR_LIN_24: u16 = 0x0012;
+pub(crate) const COLOR_LIN_F: u16 = 0x0013;
+pub(crate) const KEYFRAMER: u16 = 0xB000;
+pub(crate) const NODE_FIRST: u16 = 0xB001;
+pub(crate) const NODE_LAST: u16 = 0xB007;
+pub(crate) const NODE_HEADER: u16 = 0xB010;
+pub(crate) const NODE_INSTANCE: u16 = 0xB011;
+pub(crate) const NODE_ID: u16 = 0xB030;
 
 /// What the 3DS file holds, before tidying.
 #[derive(Debug, Default)]
@@ -359,75 +359,4 @@ fn apply_hierarchy(objects: &mut [RawObject], nodes: &[Node]) {
     for o in objects {
         o.parent_hint = hints.get(&o.name).cloned();
     }
-}
-
-/// Writes objects as a minimal 3DS file (Y up → Z up): used for the generated default actor.
-/// Each object gets its own material so viewers show the chunks apart.
-pub fn write(objects: &[RawObject]) -> Result<Vec<u8>> {
-    fn chunk(id: u16, body: &[u8]) -> Vec<u8> {
-        let mut out = Vec::with_capacity(body.len() + 6);
-        out.extend_from_slice(&id.to_le_bytes());
-        out.extend_from_slice(&((body.len() + 6) as u32).to_le_bytes());
-        out.extend_from_slice(body);
-        out
-    }
-    fn cstr(s: &str) -> Vec<u8> {
-        let mut v = s.as_bytes().to_vec();
-        v.push(0);
-        v
-    }
-    let mut editor = Vec::new();
-    editor.extend(chunk(0x3D3E, &3u32.to_le_bytes()));
-    for o in objects {
-        if o.positions.len() > u16::MAX as usize || o.triangles.len() > u16::MAX as usize {
-            return Err(Error::Input(format!(
-                "object \"{}\" is too large for 3DS (65535 vertices/faces at most)",
-                o.name
-            )));
-        }
-        if let Some(c) = o.color {
-            let mut col = Vec::new();
-            col.extend(chunk(COLOR_24, &c.map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8)));
-            let mut mat = chunk(MAT_NAME, &cstr(&format!("{}-mat", o.name)));
-            mat.extend(chunk(MAT_DIFFUSE, &col));
-            editor.extend(chunk(MATERIAL, &mat));
-        }
-    }
-    editor.extend(chunk(MASTER_SCALE, &1.0f32.to_le_bytes()));
-    for o in objects {
-        let mut pts = (o.positions.len() as u16).to_le_bytes().to_vec();
-        for p in &o.positions {
-            for v in [p.x, -p.z, p.y] {
-                pts.extend_from_slice(&v.to_le_bytes());
-            }
-        }
-        let mut faces = (o.triangles.len() as u16).to_le_bytes().to_vec();
-        for t in &o.triangles {
-            for &i in t {
-                faces.extend_from_slice(&(i as u16).to_le_bytes());
-            }
-            faces.extend_from_slice(&7u16.to_le_bytes()); // all three edges visible
-        }
-        if o.color.is_some() {
-            let mut group = cstr(&format!("{}-mat", o.name));
-            group.extend_from_slice(&(o.triangles.len() as u16).to_le_bytes());
-            for i in 0..o.triangles.len() {
-                group.extend_from_slice(&(i as u16).to_le_bytes());
-            }
-            faces.extend(chunk(FACE_MATERIAL, &group));
-        }
-        let mut axes = Vec::new();
-        for v in [1.0f32, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0] {
-            axes.extend_from_slice(&v.to_le_bytes());
-        }
-        let mut mesh = chunk(POINTS, &pts);
-        mesh.extend(chunk(LOCAL_AXES, &axes));
-        mesh.extend(chunk(FACES, &faces));
-        let mut obj = cstr(&o.name);
-        obj.extend(chunk(TRIMESH, &mesh));
-        editor.extend(chunk(OBJECT, &obj));
-    }
-    let mut main = chunk(0x0002, &3u32.to_le_bytes());
-    main.extend(chunk(EDITOR, &editor));
-    Ok(chunk(MAIN, &main))
 }

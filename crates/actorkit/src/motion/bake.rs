@@ -6,7 +6,7 @@
 //! the keys' travel and follows a ballistic arc. A second planted foot is held where it is by the leg
 //! solver (foot locking), so edits that change the legs never make a foot slide.
 
-use super::body::{clear_foot, set_foot, solve_leg_turned, Humanoid};
+use super::humanoid::{clear_foot, set_foot, solve_leg_turned, Humanoid};
 use super::locomotion::{stance_height, swing_clearance};
 use crate::clip::Clip;
 use crate::pose::{Body, Pose};

@@ -3,7 +3,7 @@
 //! in an actorkit glb, or given by a rig for a BVH). Legs are found by the rig report's names
 //! (hip_l, knee_l, ankle_l, …).
 
-use super::measure::{measure, Report, Track};
+use super::measure::{measure, Report, Trace};
 use crate::error::{Error, Result};
 use crate::import::bvh::Bvh;
 use crate::pose::{Body, Parts};
@@ -251,7 +251,7 @@ pub struct Checked {
 
 pub fn check(m: &Motion, body: Option<&Body>) -> Result<Checked> {
     let find = |n: &str| m.names.iter().position(|x| x == n);
-    let mut track = Track { fps: m.fps, ..Default::default() };
+    let mut track = Trace { fps: m.fps, ..Default::default() };
     track.root = m.world.iter().map(|w| w[0]).collect();
     for (k, s) in ["l", "r"].iter().enumerate() {
         let (hip, knee, ankle) = (find(&format!("hip_{s}")), find(&format!("knee_{s}")), find(&format!("ankle_{s}")));

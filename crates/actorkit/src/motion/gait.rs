@@ -8,7 +8,7 @@
 //! targets into hip and knee angles. Arms counter-swing. The root's travel is then re-derived from
 //! the planted feet when the clip is baked, so edits keep the feet still.
 
-use super::body::{clear_foot, set_foot, solve_leg, Humanoid, Leg};
+use super::humanoid::{clear_foot, set_foot, solve_leg, Humanoid, Leg};
 use crate::clip::{Clip, Interp, Key};
 use crate::pose::Pose;
 use crate::rig::anatomy::Angles;

@@ -12,7 +12,7 @@ use glam::Vec3;
 
 /// World positions per frame of what the measurements need, for each leg (0 left, 1 right).
 #[derive(Debug, Clone, Default)]
-pub struct Track {
+pub struct Trace {
     pub fps: f32,
     pub root: Vec<Vec3>,
     pub hip: [Vec<Vec3>; 2],
@@ -55,7 +55,7 @@ impl Report {
 
 /// The legs' length from the first frame (hip → knee → ankle → the lowest sole point), which
 /// scales the stance threshold; 0 when the track has no legs.
-fn leg_of(t: &Track) -> f32 {
+fn leg_of(t: &Trace) -> f32 {
     let (Some(h), Some(k), Some(a), Some(s)) =
         (t.hip[0].first(), t.knee[0].first(), t.ankle[0].first(), t.sole[0].first())
     else {
@@ -66,7 +66,7 @@ fn leg_of(t: &Track) -> f32 {
 }
 
 /// The ground under a motion: the tenth percentile of each frame's lowest sole point.
-fn ground_of(t: &Track) -> f32 {
+fn ground_of(t: &Trace) -> f32 {
     let frames = t.root.len();
     let mut lows: Vec<f32> = (0..frames)
         .map(|f| t.sole.iter().flat_map(|foot| foot.get(f)).flatten().map(|p| p.y).fold(f32::INFINITY, f32::min))
@@ -79,7 +79,7 @@ fn ground_of(t: &Track) -> f32 {
     lows[lows.len() / 10]
 }
 
-pub fn measure(t: &Track) -> Report {
+pub fn measure(t: &Trace) -> Report {
     let frames = t.root.len();
     let mut r = Report::default();
     let ground = ground_of(t);
@@ -145,8 +145,8 @@ pub fn measure(t: &Track) -> Report {
 }
 
 /// The track of a baked motion on a humanoid.
-pub fn track(h: &super::body::Humanoid, baked: &super::bake::Baked) -> Track {
-    let mut t = Track { fps: baked.fps, ..Default::default() };
+pub fn track(h: &super::humanoid::Humanoid, baked: &super::bake::Baked) -> Trace {
+    let mut t = Trace { fps: baked.fps, ..Default::default() };
     for p in &baked.poses {
         let x = h.body.fk(p);
         t.root.push(x[0].pos);

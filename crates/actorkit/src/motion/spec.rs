@@ -2,9 +2,9 @@
 //! transitions (`walk,run,walk`), or a blend (`walk:60+run:40`); then amplitude factors,
 //! in-between count and interpolation applied.
 
-use super::body::Humanoid;
 use super::edit::{self, Clamp, Transition};
 use super::gait::{self, Gait};
+use super::humanoid::Humanoid;
 use crate::clip::{Clip, Interp};
 use crate::{Error, Result};
 

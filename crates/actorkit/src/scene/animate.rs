@@ -11,8 +11,8 @@
 use super::format::Action;
 use super::schedule::Schedule;
 use crate::motion::bake::{bake, Baked, FootLock};
-use crate::motion::body::{set_foot, solve_leg_turned, Humanoid};
 use crate::motion::gait::{self, Gait, Options};
+use crate::motion::humanoid::{set_foot, solve_leg_turned, Humanoid};
 use crate::motion::locomotion::{froude_scale, RUN_STRIDE_ABOVE};
 use crate::pose::Pose;
 use crate::Result;

@@ -10,7 +10,7 @@ use super::format::Scene;
 use super::schedule::{schedule, Schedule};
 use super::sight::{blocks, look, Figure, Sight};
 use crate::motion::bake::Baked;
-use crate::motion::body::Humanoid;
+use crate::motion::humanoid::Humanoid;
 use crate::rig::{rig_owned, Rig, RigOptions};
 use crate::{Error, Model, Result};
 use glam::Vec3;
