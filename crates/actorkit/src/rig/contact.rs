@@ -30,10 +30,18 @@ impl<'a> Surface<'a> {
 
 /// Samples a triangle surface at about `spacing`: each triangle is cut into k² similar pieces
 /// (k from its longest edge) and each piece contributes its centroid, so every sample covers the
-/// same share of its triangle. The spacing grows when the count would pass `max_samples`; if it
-/// still would (a corrupted vertex far away), every triangle gives one sample. So the samples
-/// never number more than `max_samples` or the triangle count, whatever the coordinates say.
+/// same share of its triangle. The spacing grows when the count would pass `max_samples`; a part
+/// with more triangles than that gives the centroids of `max_samples` triangles spread evenly
+/// through its list (meshes list neighbours together), as does one whose coordinates would
+/// still give too many (a corrupted vertex far away). So a part never has more than
+/// `max_samples` samples, whatever its size or its numbers: time O(triangles), memory O(budget).
 pub fn sample_surface(positions: &[Vec3], triangles: &[[u32; 3]], spacing: f32, max_samples: usize) -> Vec<Vec3> {
+    let budget = max_samples.max(1);
+    if triangles.len() > budget {
+        let centroid = |t: &[u32; 3]| t.map(|i| positions[i as usize]).iter().sum::<Vec3>() / 3.0;
+        let n = triangles.len();
+        return (0..budget).map(|k| centroid(&triangles[(k * n + n / 2) / budget])).collect();
+    }
     let longest = |t: &[u32; 3]| {
         let [a, b, c] = t.map(|i| positions[i as usize]);
         a.distance(b).max(b.distance(c)).max(c.distance(a))
@@ -41,7 +49,7 @@ pub fn sample_surface(positions: &[Vec3], triangles: &[[u32; 3]], spacing: f32, 
     let mut s = spacing.max(1e-9);
     // Counted in f64: a corrupted coordinate must not overflow the count.
     let count = |s: f32| triangles.iter().map(|t| ((longest(t) / s) as f64).ceil().max(1.0).powi(2)).sum::<f64>();
-    let limit = max_samples.max(triangles.len());
+    let limit = budget.max(triangles.len());
     let mut guard = 0;
     while count(s) > limit as f64 && guard < 60 {
         s *= 1.25;

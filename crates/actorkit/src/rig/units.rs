@@ -42,7 +42,7 @@ pub fn guess(height: f32, plan: BodyPlan, humanoid: bool) -> Unit {
     if fits(&METRE) || !(height > 0.0 && height.is_finite()) {
         return METRE;
     }
-    let off = |u: &Unit| (height * u.metres / typical).ln().abs();
+    let off = |u: &Unit| libm::logf(height * u.metres / typical).abs();
     UNITS.iter().filter(|u| fits(u)).min_by(|a, b| off(a).total_cmp(&off(b))).copied().unwrap_or(METRE)
 }
 
