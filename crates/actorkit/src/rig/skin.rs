@@ -12,7 +12,7 @@ use glam::Vec3;
 
 /// Half-width of the blend band around an inferred joint, as a share of the shorter of the two
 /// bones that meet there (wide enough for a smooth knee, narrow enough that bands never meet).
-const BAND: f32 = 0.3;
+const BAND: f32 = 0.4;
 
 /// Up to four (joint, weight) pairs per vertex; unused slots have weight 0. Weights sum to 1.
 #[derive(Debug, Clone, Copy, PartialEq)]
