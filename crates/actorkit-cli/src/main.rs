@@ -146,130 +146,11 @@ fn main() -> ExitCode {
 
 fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
-        Command::Rig { model, out, json, root, height, limits } => {
-            let profile = match &limits {
-                Some(p) => {
-                    let text = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
-                    Some(Profile::from_json(&text).map_err(|e| format!("{}: {e}", p.display()))?)
-                }
-                None => None,
-            };
-            let m = load_model(&model)?;
-            let rig = actorkit::rig::rig_owned(m, &RigOptions { root, height, profile, metric: false })
-                .map_err(|e| format!("{}: {e}", model.display()))?;
-            if let Some(out) = &out {
-                write_atomic(out, &actorkit::export::gltf::write_glb(&rig))?;
-            }
-            let text = if json {
-                serde_json::to_string_pretty(&report(&rig)).expect("report serialises") + "\n"
-            } else {
-                summary(&model, &rig, out.as_deref())
-            };
-            // A closed pipe (`| head`) is not an error worth a message.
-            let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
-            Ok(())
-        }
+        Command::Rig { model, out, json, root, height, limits } => rig_command(model, out, json, root, height, limits),
         Command::Animate { model, motion, out, seconds, fps, interp, amplitude, inbetweens, json } => {
-            let interp = actorkit::clip::Interp::parse(&interp)
-                .ok_or_else(|| format!("--interp \"{interp}\": use linear, slerp or cubic"))?;
-            let mut amps = Vec::new();
-            for a in &amplitude {
-                let (name, t) =
-                    a.split_once('=').ok_or_else(|| format!("--amplitude \"{a}\": write NAME=t, e.g. knee=1.5"))?;
-                let t: f32 = t.parse().map_err(|_| format!("--amplitude \"{a}\": \"{t}\" is not a number"))?;
-                amps.push((name.to_string(), t));
-            }
-            let kind = match out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
-                Some("glb") => "glb",
-                Some("bvh") => "bvh",
-                _ => return Err(format!("{}: --out must end in .glb or .bvh", out.display())),
-            };
-            let m = load_model(&model)?;
-            let at = |e: actorkit::Error| format!("{}: {e}", model.display());
-            // Motions in metres: a model in millimetres walks at a person's pace, not a giant's.
-            let rig = actorkit::rig::rig_owned(m, &RigOptions { metric: true, ..Default::default() }).map_err(at)?;
-            let h = actorkit::motion::humanoid::Humanoid::new(&rig).map_err(at)?;
-            let req = actorkit::motion::spec::Request {
-                spec: motion,
-                options: actorkit::motion::gait::Options { fps, seconds, key_every: 2 },
-                interp,
-                amplitude: amps,
-                inbetweens,
-            };
-            let made = actorkit::motion::spec::make(&h, &req).map_err(at)?;
-            let baked = actorkit::motion::bake::bake(&h.body, Some(&h), &made.clip);
-            let report = actorkit::motion::measure::measure(&actorkit::motion::measure::track(&h, &baked));
-            let violations = actorkit::motion::measure::violations(&h.body, &baked.poses);
-            let bytes = match kind {
-                "glb" => actorkit::export::gltf::write_glb_animated(&rig, std::slice::from_ref(&baked)),
-                _ => actorkit::export::bvh::write(&rig, &baked).into_bytes(),
-            };
-            write_atomic(&out, &bytes)?;
-            let v = serde_json::json!({
-                "clip": baked.name,
-                "frames": baked.frames(),
-                "fps": baked.fps,
-                "seconds": (baked.frames().saturating_sub(1)) as f32 / baked.fps,
-                "keys": made.clip.keys.len(),
-                "interp": made.clip.interp.as_str(),
-                "transitions": made.transitions.iter().map(|t| serde_json::json!({"at": t.at, "target": t.target, "frames": t.frames})).collect::<Vec<_>>(),
-                "clamps": made.clamps.iter().map(|c| serde_json::json!({"frame": c.frame, "joint": c.joint, "axis": c.axis.as_str(), "by_deg": c.by_deg})).collect::<Vec<_>>(),
-                "measurements": report.to_json(Some(violations)),
-                "out": out.display().to_string(),
-            });
-            let text = if json {
-                serde_json::to_string_pretty(&v).unwrap() + "\n"
-            } else {
-                format!(
-                    "{}: {} frames at {} fps ({} keys), {} transitions, {} clamps\n{}wrote {}\n",
-                    baked.name,
-                    baked.frames(),
-                    baked.fps,
-                    made.clip.keys.len(),
-                    made.transitions.len(),
-                    made.clamps.len(),
-                    measurement_text(&report, Some(violations)),
-                    out.display()
-                )
-            };
-            let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
-            Ok(())
+            animate_command(model, motion, out, seconds, fps, interp, amplitude, inbetweens, json)
         }
-        Command::Check { file, rig, actor, json } => {
-            let name = file.display().to_string();
-            let bytes = std::fs::read(&file).map_err(|e| format!("{name}: {e}"))?;
-            let ext = file.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
-            let motion = match ext.as_deref() {
-                Some("bvh") => actorkit::motion::check::from_bvh(
-                    &actorkit::import::bvh::read(&bytes).map_err(|e| format!("{name}: {e}"))?,
-                ),
-                Some("glb") => actorkit::motion::check::from_glb_actor(&bytes, actor.as_deref())
-                    .map_err(|e| format!("{name}: {e}"))?,
-                _ => return Err(format!("{name}: check reads .bvh or .glb files")),
-            };
-            let body = match &rig {
-                Some(r) => {
-                    let m = load_model(r)?;
-                    let rg = actorkit::rig::rig_owned(m, &RigOptions::default())
-                        .map_err(|e| format!("{}: {e}", r.display()))?;
-                    Some(actorkit::pose::Body::new(&rg))
-                }
-                None => None,
-            };
-            let c = actorkit::motion::check::check(&motion, body.as_ref()).map_err(|e| format!("{name}: {e}"))?;
-            let text = if json {
-                serde_json::to_string_pretty(&serde_json::json!({"file": name, "frames": c.frames, "fps": c.fps, "measurements": c.report.to_json(c.violations)})).unwrap() + "\n"
-            } else {
-                format!(
-                    "{name}: {} frames at {:.1} fps\n{}",
-                    c.frames,
-                    c.fps,
-                    measurement_text(&c.report, c.violations)
-                )
-            };
-            let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
-            Ok(())
-        }
+        Command::Check { file, rig, actor, json } => check_command(file, rig, actor, json),
         Command::Scene { command } => match command {
             SceneCommand::Check { scene, json } => {
                 let (st, _) = load_scene(&scene)?;
@@ -282,54 +163,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 Ok(())
             }
             SceneCommand::Play { scene, fps, report, report_step, los, out } => {
-                if !(report_step.is_finite() && report_step >= 0.001) {
-                    return Err(format!("--report-step must be at least 0.001 seconds, not {report_step}"));
-                }
-                if let Some(f) = fps {
-                    if !(f.is_finite() && f > 0.0) {
-                        return Err(format!("--fps must be positive, not {f}"));
-                    }
-                }
-                let (st, mut cast) = load_scene(&scene)?;
-                let at = |e: actorkit::Error| format!("{}: {e}", scene.display());
-                if let Some(out) = &out {
-                    if out.extension().and_then(|e| e.to_str()) != Some("glb") {
-                        return Err(format!("{}: --out must end in .glb", out.display()));
-                    }
-                    let glb = st.glb(&mut cast, fps.unwrap_or(st.scene.fps)).map_err(at)?;
-                    write_atomic(out, &glb)?;
-                    println!("{}: {} actors; wrote {}", scene.display(), st.schedules.len(), out.display());
-                    if report.is_none() {
-                        return Ok(());
-                    }
-                }
-                let csv = st.report(report_step);
-                // Sight lines first, so a bad --los leaves no report behind.
-                let sight = if los.is_empty() {
-                    None
-                } else {
-                    let report = report.as_ref().ok_or("--los writes beside the report: give --report FILE.csv too")?;
-                    Some((report.with_extension("los.csv"), st.sight_csv(&cast, &los, report_step).map_err(at)?))
-                };
-                match &report {
-                    Some(path) => {
-                        if let Some((p, text)) = &sight {
-                            write_atomic(p, text.as_bytes())?;
-                        }
-                        write_atomic(path, csv.as_bytes())?;
-                        println!(
-                            "{}: {} actors, {:.2} s; wrote {}",
-                            scene.display(),
-                            st.schedules.len(),
-                            st.end(),
-                            path.display()
-                        );
-                    }
-                    None => {
-                        let _ = std::io::Write::write_all(&mut std::io::stdout(), csv.as_bytes());
-                    }
-                }
-                Ok(())
+                scene_play_command(scene, fps, report, report_step, los, out)
             }
         },
         Command::Studio { dir, port, host } => serve::run(&dir, &host, port),
@@ -339,6 +173,202 @@ fn run(cli: Cli) -> Result<(), String> {
             Ok(())
         }
     }
+}
+
+/// `actorkit rig`: the rig report or summary, and the rigged glb.
+fn rig_command(
+    model: PathBuf,
+    out: Option<PathBuf>,
+    json: bool,
+    root: Option<String>,
+    height: Option<f32>,
+    limits: Option<PathBuf>,
+) -> Result<(), String> {
+    let profile = match &limits {
+        Some(p) => {
+            let text = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
+            Some(Profile::from_json(&text).map_err(|e| format!("{}: {e}", p.display()))?)
+        }
+        None => None,
+    };
+    let m = load_model(&model)?;
+    let rig = actorkit::rig::rig_owned(m, &RigOptions { root, height, profile, metric: false })
+        .map_err(|e| format!("{}: {e}", model.display()))?;
+    if let Some(out) = &out {
+        write_atomic(out, &actorkit::export::gltf::write_glb(&rig))?;
+    }
+    let text = if json {
+        serde_json::to_string_pretty(&report(&rig)).expect("report serialises") + "\n"
+    } else {
+        summary(&model, &rig, out.as_deref())
+    };
+    // A closed pipe (`| head`) is not an error worth a message.
+    let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
+    Ok(())
+}
+
+/// `actorkit animate`: a motion made for the rig (rigged in metres), baked, measured, written.
+#[allow(clippy::too_many_arguments)]
+fn animate_command(
+    model: PathBuf,
+    motion: String,
+    out: PathBuf,
+    seconds: f32,
+    fps: f32,
+    interp: String,
+    amplitude: Vec<String>,
+    inbetweens: Option<u32>,
+    json: bool,
+) -> Result<(), String> {
+    let interp = actorkit::clip::Interp::parse(&interp)
+        .ok_or_else(|| format!("--interp \"{interp}\": use linear, slerp or cubic"))?;
+    let mut amps = Vec::new();
+    for a in &amplitude {
+        let (name, t) = a.split_once('=').ok_or_else(|| format!("--amplitude \"{a}\": write NAME=t, e.g. knee=1.5"))?;
+        let t: f32 = t.parse().map_err(|_| format!("--amplitude \"{a}\": \"{t}\" is not a number"))?;
+        amps.push((name.to_string(), t));
+    }
+    let kind = match out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        Some("glb") => "glb",
+        Some("bvh") => "bvh",
+        _ => return Err(format!("{}: --out must end in .glb or .bvh", out.display())),
+    };
+    let m = load_model(&model)?;
+    let at = |e: actorkit::Error| format!("{}: {e}", model.display());
+    // Motions in metres: a model in millimetres walks at a person's pace, not a giant's.
+    let rig = actorkit::rig::rig_owned(m, &RigOptions { metric: true, ..Default::default() }).map_err(at)?;
+    let h = actorkit::motion::humanoid::Humanoid::new(&rig).map_err(at)?;
+    let req = actorkit::motion::spec::Request {
+        spec: motion,
+        options: actorkit::motion::gait::Options { fps, seconds, key_every: 2 },
+        interp,
+        amplitude: amps,
+        inbetweens,
+    };
+    let made = actorkit::motion::spec::make(&h, &req).map_err(at)?;
+    let baked = actorkit::motion::bake::bake(&h.body, Some(&h), &made.clip);
+    let report = actorkit::motion::measure::measure(&actorkit::motion::measure::track(&h, &baked));
+    let violations = actorkit::motion::measure::violations(&h.body, &baked.poses);
+    let bytes = match kind {
+        "glb" => actorkit::export::gltf::write_glb_animated(&rig, std::slice::from_ref(&baked)),
+        _ => actorkit::export::bvh::write(&rig, &baked).into_bytes(),
+    };
+    write_atomic(&out, &bytes)?;
+    let v = serde_json::json!({
+        "clip": baked.name,
+        "frames": baked.frames(),
+        "fps": baked.fps,
+        "seconds": (baked.frames().saturating_sub(1)) as f32 / baked.fps,
+        "keys": made.clip.keys.len(),
+        "interp": made.clip.interp.as_str(),
+        "transitions": made.transitions.iter().map(|t| serde_json::json!({"at": t.at, "target": t.target, "frames": t.frames})).collect::<Vec<_>>(),
+        "clamps": made.clamps.iter().map(|c| serde_json::json!({"frame": c.frame, "joint": c.joint, "axis": c.axis.as_str(), "by_deg": c.by_deg})).collect::<Vec<_>>(),
+        "measurements": report.to_json(Some(violations)),
+        "out": out.display().to_string(),
+    });
+    let text = if json {
+        serde_json::to_string_pretty(&v).unwrap() + "\n"
+    } else {
+        format!(
+            "{}: {} frames at {} fps ({} keys), {} transitions, {} clamps\n{}wrote {}\n",
+            baked.name,
+            baked.frames(),
+            baked.fps,
+            made.clip.keys.len(),
+            made.transitions.len(),
+            made.clamps.len(),
+            measurement_text(&report, Some(violations)),
+            out.display()
+        )
+    };
+    let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
+    Ok(())
+}
+
+/// `actorkit check`: the measurements of a BVH or glb motion file.
+fn check_command(file: PathBuf, rig: Option<PathBuf>, actor: Option<String>, json: bool) -> Result<(), String> {
+    let name = file.display().to_string();
+    let bytes = std::fs::read(&file).map_err(|e| format!("{name}: {e}"))?;
+    let ext = file.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let motion = match ext.as_deref() {
+        Some("bvh") => {
+            actorkit::motion::check::from_bvh(&actorkit::import::bvh::read(&bytes).map_err(|e| format!("{name}: {e}"))?)
+        }
+        Some("glb") => {
+            actorkit::motion::check::from_glb_actor(&bytes, actor.as_deref()).map_err(|e| format!("{name}: {e}"))?
+        }
+        _ => return Err(format!("{name}: check reads .bvh or .glb files")),
+    };
+    let body = match &rig {
+        Some(r) => {
+            let m = load_model(r)?;
+            let rg =
+                actorkit::rig::rig_owned(m, &RigOptions::default()).map_err(|e| format!("{}: {e}", r.display()))?;
+            Some(actorkit::pose::Body::new(&rg))
+        }
+        None => None,
+    };
+    let c = actorkit::motion::check::check(&motion, body.as_ref()).map_err(|e| format!("{name}: {e}"))?;
+    let text = if json {
+        serde_json::to_string_pretty(&serde_json::json!({"file": name, "frames": c.frames, "fps": c.fps, "measurements": c.report.to_json(c.violations)})).unwrap() + "\n"
+    } else {
+        format!("{name}: {} frames at {:.1} fps\n{}", c.frames, c.fps, measurement_text(&c.report, c.violations))
+    };
+    let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
+    Ok(())
+}
+
+/// `actorkit scene play`: the scene glb, the time–position report and its sight lines.
+fn scene_play_command(
+    scene: PathBuf,
+    fps: Option<f32>,
+    report: Option<PathBuf>,
+    report_step: f32,
+    los: Vec<String>,
+    out: Option<PathBuf>,
+) -> Result<(), String> {
+    if !(report_step.is_finite() && report_step >= 0.001) {
+        return Err(format!("--report-step must be at least 0.001 seconds, not {report_step}"));
+    }
+    if let Some(f) = fps {
+        if !(f.is_finite() && f > 0.0) {
+            return Err(format!("--fps must be positive, not {f}"));
+        }
+    }
+    let (st, mut cast) = load_scene(&scene)?;
+    let at = |e: actorkit::Error| format!("{}: {e}", scene.display());
+    if let Some(out) = &out {
+        if out.extension().and_then(|e| e.to_str()) != Some("glb") {
+            return Err(format!("{}: --out must end in .glb", out.display()));
+        }
+        let glb = st.glb(&mut cast, fps.unwrap_or(st.scene.fps)).map_err(at)?;
+        write_atomic(out, &glb)?;
+        println!("{}: {} actors; wrote {}", scene.display(), st.schedules.len(), out.display());
+        if report.is_none() {
+            return Ok(());
+        }
+    }
+    let csv = st.report(report_step);
+    // Sight lines first, so a bad --los leaves no report behind.
+    let sight = if los.is_empty() {
+        None
+    } else {
+        let report = report.as_ref().ok_or("--los writes beside the report: give --report FILE.csv too")?;
+        Some((report.with_extension("los.csv"), st.sight_csv(&cast, &los, report_step).map_err(at)?))
+    };
+    match &report {
+        Some(path) => {
+            if let Some((p, text)) = &sight {
+                write_atomic(p, text.as_bytes())?;
+            }
+            write_atomic(path, csv.as_bytes())?;
+            println!("{}: {} actors, {:.2} s; wrote {}", scene.display(), st.schedules.len(), st.end(), path.display());
+        }
+        None => {
+            let _ = std::io::Write::write_all(&mut std::io::stdout(), csv.as_bytes());
+        }
+    }
+    Ok(())
 }
 
 /// Reads a scene file and stages it: each actor's model rigged (paths relative to the scene file)
