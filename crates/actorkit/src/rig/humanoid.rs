@@ -242,7 +242,40 @@ pub fn find_legs(nodes: &[Node], root: usize, height: f32) -> Found {
     found
 }
 
-/// Names the tree. `root` is node 0's index in `nodes`; `height` the actor's height.
+/// The limbs off the trunk, by role: the waist pieces, each leg's chain, the lateral limbs that
+/// are arms (rods) or wings (plates), and the head (the highest other child rising above the root).
+struct Limbs {
+    spine: Vec<usize>,
+    legs: Vec<Vec<usize>>,
+    arms: Vec<usize>,
+    wings: Vec<usize>,
+    head: Option<usize>,
+}
+
+fn limbs(nodes: &[Node], root: usize, height: f32, found: Found) -> Limbs {
+    let starts: Vec<usize> = found.legs.iter().map(|l| l[0]).collect();
+    let root_kids: Vec<usize> =
+        children(nodes, root).into_iter().filter(|c| !found.spine.contains(c) && !starts.contains(c)).collect();
+    let lateral = |i: usize| {
+        (nodes[i].joint.x - nodes[root].joint.x).abs().max((nodes[i].centre.x - nodes[root].joint.x).abs())
+            > TUNING.lateral * height
+    };
+    let head = root_kids
+        .iter()
+        .copied()
+        .filter(|&c| !lateral(c) && nodes[c].centre.y > nodes[root].joint.y)
+        .max_by(|a, b| nodes[*a].centre.y.total_cmp(&nodes[*b].centre.y));
+    Limbs {
+        arms: root_kids.iter().copied().filter(|&c| lateral(c) && !nodes[c].flat).collect(),
+        wings: root_kids.iter().copied().filter(|&c| lateral(c) && nodes[c].flat).collect(),
+        legs: starts.iter().map(|&l| chain(nodes, l)).collect(),
+        spine: found.spine,
+        head,
+    }
+}
+
+/// Names the tree (`root` is node 0's index in `nodes`; `height` the actor's height), in phases:
+/// legs and body plan, limbs by role, biped or humanoid, facing, then the names and kinds.
 pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
     let n = nodes.len();
     let found = find_legs(nodes, root, height);
@@ -256,144 +289,111 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
         facing: None,
     };
     out.kinds[root] = JointKind::Root;
+    let l = limbs(nodes, root, height, found);
+    let opposite =
+        |a: usize, b: usize| (nodes[a].joint.x - nodes[root].joint.x) * (nodes[b].joint.x - nodes[root].joint.x) < 0.0;
+    let biped = l.legs.len() == 2 && opposite(l.legs[0][0], l.legs[1][0]);
+    out.humanoid = biped && l.arms.len() == 2 && opposite(l.arms[0], l.arms[1]) && l.wings.is_empty();
+    if !biped {
+        if l.legs.len() == 2 {
+            // Two legs side by side along x: the actor faces ±X; the rig turns it and names again.
+            out.facing = feet_facing(nodes, &l.legs);
+        }
+        name_rest(nodes, &mut out);
+        return out;
+    }
+    let arm_chains: Vec<Vec<usize>> =
+        if out.humanoid { l.arms.iter().map(|&a| chain(nodes, a)).collect() } else { Vec::new() };
+    out.facing = facing(nodes, &l, &arm_chains);
+    name_biped(nodes, root, height, &l, &arm_chains, &mut out);
+    name_rest(nodes, &mut out);
+    out
+}
+
+/// Facing: feet point forward; else the face (accessories ahead of the head); else names on both
+/// limbs of a pair ("upper le01" is no "Le").
+fn facing(nodes: &[Node], l: &Limbs, arm_chains: &[Vec<usize>]) -> Option<(Vec3, String)> {
+    if let Some(f) = feet_facing(nodes, &l.legs) {
+        return Some(f);
+    }
+    if let Some(acc) = l.head.and_then(|h| nodes[h].accessories.map(|a| (a, h))) {
+        if let Some(f) = snap(acc.0 - nodes[acc.1].centre) {
+            return Some((f, "face".to_string()));
+        }
+    }
     let name_side = |ids: &[usize]| -> Option<Side> {
-        let (mut l, mut r) = (0, 0);
+        let (mut left, mut right) = (0, 0);
         for &i in ids {
             match side_from_name(&nodes[i].part_name) {
-                Some(Side::Left) => l += 1,
-                Some(Side::Right) => r += 1,
+                Some(Side::Left) => left += 1,
+                Some(Side::Right) => right += 1,
                 _ => {}
             }
         }
-        match l.cmp(&r) {
+        match left.cmp(&right) {
             std::cmp::Ordering::Greater => Some(Side::Left),
             std::cmp::Ordering::Less => Some(Side::Right),
             _ => None,
         }
     };
-
-    let spine = found.spine;
-    let legs: Vec<usize> = found.legs.iter().map(|l| l[0]).collect();
-    let root_kids: Vec<usize> =
-        children(nodes, root).into_iter().filter(|c| !spine.contains(c) && !legs.contains(c)).collect();
-    let lateral = |i: usize| {
-        (nodes[i].joint.x - nodes[root].joint.x).abs().max((nodes[i].centre.x - nodes[root].joint.x).abs())
-            > TUNING.lateral * height
-    };
-    // Lateral limbs: arms, or wings (plates).
-    let arms: Vec<usize> = root_kids.iter().copied().filter(|&c| lateral(c) && !nodes[c].flat).collect();
-    let wings: Vec<usize> = root_kids.iter().copied().filter(|&c| lateral(c) && nodes[c].flat).collect();
-    let head = root_kids
-        .iter()
-        .copied()
-        .filter(|&c| !lateral(c) && nodes[c].centre.y > nodes[root].joint.y)
-        .max_by(|a, b| nodes[*a].centre.y.total_cmp(&nodes[*b].centre.y));
-
-    let opposite =
-        |a: usize, b: usize| (nodes[a].joint.x - nodes[root].joint.x) * (nodes[b].joint.x - nodes[root].joint.x) < 0.0;
-    let biped = legs.len() == 2 && opposite(legs[0], legs[1]);
-    out.humanoid = biped && arms.len() == 2 && opposite(arms[0], arms[1]) && wings.is_empty();
-    let leg_chains: Vec<Vec<usize>> = legs.iter().map(|&l| chain(nodes, l)).collect();
-    if legs.len() == 2 && !biped {
-        // Two legs side by side along x: the actor faces ±X; the rig turns it and names again.
-        out.facing = feet_facing(nodes, &leg_chains);
-    }
-
-    if !biped {
-        for i in 0..n {
-            out.names[i] = slug(&nodes[i].part_name);
-            out.sides[i] = side_from_name(&nodes[i].part_name).unwrap_or(Side::Center);
+    for pair in [arm_chains, &l.legs[..]] {
+        if pair.len() < 2 {
+            continue;
         }
-        unique(&mut out.names);
-        return out;
-    }
-
-    let arm_chains: Vec<Vec<usize>> =
-        if out.humanoid { arms.iter().map(|&a| chain(nodes, a)).collect() } else { Vec::new() };
-
-    // Facing: feet point forward; else the face (accessories ahead of the head); else names.
-    let mut facing = feet_facing(nodes, &leg_chains);
-    if facing.is_none() {
-        if let Some(h) = head {
-            if let Some(acc) = nodes[h].accessories {
-                facing = snap(acc - nodes[h].centre).map(|f| (f, "face".to_string()));
-            }
-        }
-    }
-    if facing.is_none() {
-        // Names count only when both limbs of a pair name opposite sides ("upper le01" is no "Le").
-        for pair in [&arm_chains, &leg_chains] {
-            if pair.len() < 2 {
-                continue;
-            }
-            if let (Some(a), Some(b)) = (name_side(&pair[0]), name_side(&pair[1])) {
-                if a != b {
-                    let left = (nodes[pair[0][0]].joint - nodes[pair[1][0]].joint) * a.sign();
-                    facing = snap(left.cross(Vec3::Y)).map(|f| (f, "part names".to_string()));
-                    break;
+        if let (Some(a), Some(b)) = (name_side(&pair[0]), name_side(&pair[1])) {
+            if a != b {
+                let left = (nodes[pair[0][0]].joint - nodes[pair[1][0]].joint) * a.sign();
+                if let Some(f) = snap(left.cross(Vec3::Y)) {
+                    return Some((f, "part names".to_string()));
                 }
             }
         }
     }
-    out.facing = facing;
+    None
+}
 
-    // Sides: by position (left = +X when facing +Z); names only as a check, since the rig turns the
-    // model to face +Z before naming.
-    let side_of = |c: &[usize]| {
-        if nodes[c[0]].joint.x > nodes[root].joint.x {
-            Side::Left
-        } else {
-            Side::Right
-        }
-    };
-
+/// A biped's names and kinds: chest (a humanoid's root), waist, arms, legs, wings, head. Sides by
+/// position (left = +X when facing +Z): the rig turns the model to face +Z before naming.
+fn name_biped(nodes: &[Node], root: usize, height: f32, l: &Limbs, arm_chains: &[Vec<usize>], out: &mut Naming) {
+    let side_of = |c: &[usize]| if nodes[c[0]].joint.x > nodes[root].joint.x { Side::Left } else { Side::Right };
     // A humanoid's root is its chest; another biped's (a bird's body, a pelvis chosen as root)
     // keeps its part's name.
     out.names[root] = if out.humanoid { "chest".into() } else { slug(&nodes[root].part_name) };
-    for (k, &s) in spine.iter().enumerate() {
+    for (k, &s) in l.spine.iter().enumerate() {
         out.kinds[s] = JointKind::Waist;
         out.names[s] = if k == 0 { "waist".into() } else { format!("waist_{}", k + 1) };
     }
-    for c in &arm_chains {
-        let side = side_of(c);
-        let kinds = limb_kinds(
-            nodes,
-            c,
-            TUNING.arm_long_link * height,
-            [JointKind::Shoulder, JointKind::Elbow, JointKind::Wrist],
-            false,
-        );
-        name_limb(c, &kinds, "arm", side, &mut out);
+    for c in arm_chains {
+        let arm = [JointKind::Shoulder, JointKind::Elbow, JointKind::Wrist];
+        let kinds = limb_kinds(nodes, c, TUNING.arm_long_link * height, arm, false);
+        name_limb(c, &kinds, "arm", side_of(c), out);
     }
-    for c in &leg_chains {
-        let side = side_of(c);
-        let kinds = limb_kinds(
-            nodes,
-            c,
-            TUNING.leg_long_link * height,
-            [JointKind::Hip, JointKind::Knee, JointKind::Ankle],
-            true,
-        );
-        name_limb(c, &kinds, "leg", side, &mut out);
+    for c in &l.legs {
+        let leg = [JointKind::Hip, JointKind::Knee, JointKind::Ankle];
+        let kinds = limb_kinds(nodes, c, TUNING.leg_long_link * height, leg, true);
+        name_limb(c, &kinds, "leg", side_of(c), out);
     }
-    for &w in &wings {
+    for &w in &l.wings {
         let c = chain(nodes, w);
-        name_limb(&c, &vec![JointKind::Generic; c.len()], "wing", side_of(&c), &mut out);
+        name_limb(&c, &vec![JointKind::Generic; c.len()], "wing", side_of(&c), out);
     }
-    if let Some(h) = head {
+    if let Some(h) = l.head {
         let c = chain(nodes, h);
         let mut kinds = vec![JointKind::Generic; c.len()];
         kinds[0] = JointKind::Neck;
-        name_limb(&c, &kinds, "head", Side::Center, &mut out);
+        name_limb(&c, &kinds, "head", Side::Center, out);
     }
-    for i in 0..n {
+}
+
+/// Every joint not named yet: its part's name, its side from name words; then all made unique.
+fn name_rest(nodes: &[Node], out: &mut Naming) {
+    for (i, node) in nodes.iter().enumerate() {
         if out.names[i].is_empty() {
-            out.names[i] = slug(&nodes[i].part_name);
-            out.sides[i] = side_from_name(&nodes[i].part_name).unwrap_or(Side::Center);
+            out.names[i] = slug(&node.part_name);
+            out.sides[i] = side_from_name(&node.part_name).unwrap_or(Side::Center);
         }
     }
     unique(&mut out.names);
-    out
 }
 
 /// Feet point forward: each leg's foot is its chain's lowest part beyond the knee, its toes ahead
