@@ -185,31 +185,72 @@ fn duration(pt: &super::format::PathPoint, length: f32, prev_time: f32, fps: f32
 /// Schedules an actor (scene entry `index`) whose legs are `leg_length` long.
 pub fn schedule(actor: &Actor, index: usize, fps: f32, leg_length: f32) -> Result<Schedule> {
     let Some(path) = actor.path.as_ref() else {
-        // Recorded input: replay it through the live controller from its start.
-        let input = actor.input.as_deref().unwrap_or(&[]);
-        let heading = actor.heading.unwrap_or(0.0);
-        let start = actor.start.map(Vec2::from).unwrap_or(Vec2::ZERO);
-        let states = super::live::run(input, start, heading, leg_length, index, None)?;
-        let path = Path::new(&[start], &[0.0]);
-        return Ok(Schedule {
-            actor: actor.name.clone(),
-            path,
-            segments: vec![],
-            start_heading: heading,
-            warnings: vec![],
-            live: Some(states),
-        });
+        return recorded(actor, index, leg_length);
     };
-    let field = |k: usize, f: &str| format!("scene: actors[{index}].path[{k}]{f}");
+    let at = Place { index };
     let pts: Vec<Vec2> = path.iter().map(|p| Vec2::new(p.at[0], p.at[1])).collect();
-    // In-place entries repeat the point; moving ones must go somewhere.
+    let actions = entry_actions(path, &pts, &at)?;
+    let corners = Corners::of(&pts, &actions);
+    let build = |radius: &[f32]| Path::new(&corners.verts, radius);
+    // Two passes: time the segments on sharp corners, round each corner for the speeds found,
+    // and time them again on the rounded path.
+    let mut geo = build(&vec![0f32; corners.verts.len()]);
+    let first = time_segments(path, &actions, &geo, &corners, fps, &at)?;
+    geo = build(&corners.radii(&first, leg_length));
+    let mut segments = time_segments(path, &actions, &geo, &corners, fps, &at)?;
+    let mut warnings = gaits_for_speeds(&mut segments, leg_length, &at)?;
+    warnings.extend(corner_warnings(&segments, &geo, &corners, index));
+    let start_heading = actor.heading.unwrap_or_else(|| heading_of(geo.at(0.0).1));
+    let end = segments.last().map(|s| s.end).unwrap_or(0.0);
+    let most = crate::clip::MAX_FRAMES as f32 / 30.0;
+    if end > most {
+        return Err(Error::Input(format!(
+            "scene: actors[{index}].path: the schedule lasts {end:.0} s; the most is {most:.0} s (an hour)"
+        )));
+    }
+    Ok(Schedule { actor: actor.name.clone(), path: geo, segments, start_heading, warnings, live: None })
+}
+
+/// Where in the scene file an error is: `scene: actors[i].path[k]…`.
+struct Place {
+    index: usize,
+}
+
+impl Place {
+    fn field(&self, k: usize, f: &str) -> String {
+        format!("scene: actors[{}].path[{k}]{f}", self.index)
+    }
+}
+
+/// Recorded input: the live controller replays it from its start once; the schedule reads its states.
+fn recorded(actor: &Actor, index: usize, leg_length: f32) -> Result<Schedule> {
+    let input = actor.input.as_deref().unwrap_or(&[]);
+    let heading = actor.heading.unwrap_or(0.0);
+    let start = actor.start.map(Vec2::from).unwrap_or(Vec2::ZERO);
+    let states = super::live::run(input, start, heading, leg_length, index, None)?;
+    Ok(Schedule {
+        actor: actor.name.clone(),
+        path: Path::new(&[start], &[0.0]),
+        segments: vec![],
+        start_heading: heading,
+        warnings: vec![],
+        live: Some(states),
+    })
+}
+
+/// The action of every entry after the first (index k − 1 for entry k), checked: in-place
+/// entries repeat the point and take no speed; moving ones must go somewhere.
+fn entry_actions(path: &[super::format::PathPoint], pts: &[Vec2], at: &Place) -> Result<Vec<Action>> {
+    let mut actions = Vec::with_capacity(path.len().saturating_sub(1));
     for k in 1..path.len() {
-        let action = path[k].action.expect("validated");
+        let action = path[k].action.ok_or_else(|| {
+            Error::Input(format!("{}: every point after the first needs an action", at.field(k, ".action")))
+        })?;
         let moved = pts[k].distance(pts[k - 1]);
         if action.in_place() && moved > 0.01 {
             return Err(Error::Input(format!(
                 "{}: {} stays in place, so \"at\" must repeat the previous point ({:.2} m away)",
-                field(k, ".at"),
+                at.field(k, ".at"),
                 action.as_str(),
                 moved
             )));
@@ -217,92 +258,63 @@ pub fn schedule(actor: &Actor, index: usize, fps: f32, leg_length: f32) -> Resul
         if action.in_place() && path[k].speed.is_some() {
             return Err(Error::Input(format!(
                 "{}: {} stays in place: give frames or arrive, not speed",
-                field(k, ".speed"),
+                at.field(k, ".speed"),
                 action.as_str()
             )));
         }
         if !action.in_place() && moved < 0.01 {
             return Err(Error::Input(format!(
                 "{}: a {} needs somewhere to go; use mark-time or stand to stay",
-                field(k, ".at"),
+                at.field(k, ".at"),
                 action.as_str()
             )));
         }
+        actions.push(action);
     }
-    // The geometric path: distinct points, a corner radius at each that suits the gaits around it.
-    let mut vertex_of_entry = vec![0usize; path.len()];
-    let mut verts: Vec<Vec2> = vec![pts[0]];
-    let mut actions_at: Vec<Vec<Action>> = vec![vec![]];
-    for k in 1..path.len() {
-        let a = path[k].action.expect("validated");
-        if !a.in_place() {
-            actions_at.last_mut().unwrap().push(a);
-            verts.push(pts[k]);
-            actions_at.push(vec![a]);
+    Ok(actions)
+}
+
+/// The geometric path's corners: its distinct points, the vertex each entry ends at, and the
+/// actions into and out of each vertex (their turn rates decide its radius).
+struct Corners {
+    verts: Vec<Vec2>,
+    vertex_of_entry: Vec<usize>,
+    actions_at: Vec<Vec<Action>>,
+}
+
+impl Corners {
+    fn of(pts: &[Vec2], actions: &[Action]) -> Corners {
+        let mut c = Corners { verts: vec![pts[0]], vertex_of_entry: vec![0; pts.len()], actions_at: vec![vec![]] };
+        for k in 1..pts.len() {
+            let a = actions[k - 1];
+            if !a.in_place() {
+                c.actions_at.last_mut().unwrap().push(a);
+                c.verts.push(pts[k]);
+                c.actions_at.push(vec![a]);
+            }
+            c.vertex_of_entry[k] = c.verts.len() - 1;
         }
-        vertex_of_entry[k] = verts.len() - 1;
+        c
     }
-    let (walk, run) = speed_ranges(leg_length);
-    let build = |radius: &[f32]| Path::new(&verts, radius);
-    let mut radius = vec![0f32; verts.len()];
-    let mut geo = build(&radius);
-    let mut segments = Vec::new();
-    let mut warnings = Vec::new();
-    for pass in 0..2 {
-        segments.clear();
-        let mut t = 0.0f32;
-        for k in 1..path.len() {
-            let action = path[k].action.expect("validated");
-            let (s0, s1) = (geo.vertex_at[vertex_of_entry[k - 1]], geo.vertex_at[vertex_of_entry[k]]);
-            let len = s1 - s0;
-            let dt = duration(&path[k], len, t, fps).map_err(|e| Error::Input(format!("{}: {e}", field(k, ""))))?;
-            // Every point is reached on a whole frame: its scheduled frame.
-            let dt = ((t + dt) * fps).round().max((t * fps).round() + 1.0) / fps - t;
-            let speed = if action.in_place() { 0.0 } else { len / dt };
-            // From rest (the start, or a hold before) it sets off; before a hold or the end it stops.
-            let rest = |j: usize| j == 0 || j >= path.len() || path[j].action.expect("validated").in_place();
-            let ramp = if action.in_place() { [false, false] } else { [rest(k - 1), rest(k + 1)] };
-            let (peak, accel) = if action.in_place() {
-                (0.0, 0.0)
-            } else {
-                profile(len, dt, ramp.iter().filter(|r| **r).count() as u32)
-            };
-            segments.push(Segment {
-                entry: k,
-                action,
-                start: t,
-                end: t + dt,
-                s0,
-                s1,
-                speed,
-                gait: action.as_str().into(),
-                ramp,
-                peak,
-                accel,
-            });
-            t += dt;
-        }
-        if pass == 1 {
-            break;
-        }
-        // Corners: the radius that keeps the turn rate within the gait's, at the speeds found.
-        for (v, acts) in actions_at.iter().enumerate() {
+
+    /// Each corner's radius: the one that keeps the turn within the gait's rate at the speeds of
+    /// `segments`; 0 where the actor stops there (it turns on the spot).
+    fn radii(&self, segments: &[Segment], leg_length: f32) -> Vec<f32> {
+        let mut radius = vec![0f32; self.verts.len()];
+        let verts = &self.verts;
+        for (v, acts) in self.actions_at.iter().enumerate() {
             if v == 0 || v + 1 >= verts.len() {
                 continue;
             }
-            let v_in = segments
-                .iter()
-                .filter(|s| !s.action.in_place() && vertex_of_entry[s.entry] == v)
-                .map(|s| s.peak)
-                .fold(0.0, f32::max);
-            let v_out = segments
-                .iter()
-                .filter(|s| !s.action.in_place() && vertex_of_entry[s.entry] == v + 1)
-                .map(|s| s.peak)
-                .fold(0.0, f32::max);
-            // Where the actor stops (marks time or stands at the point) it turns on the spot.
-            if segments.iter().any(|s| s.action.in_place() && vertex_of_entry[s.entry] == v) {
-                radius[v] = 0.0;
+            let peak_into = |w: usize| {
+                segments
+                    .iter()
+                    .filter(|s| !s.action.in_place() && self.vertex_of_entry[s.entry] == w)
+                    .map(|s| s.peak)
+                    .fold(0.0, f32::max)
+            };
+            let (v_in, v_out) = (peak_into(v), peak_into(v + 1));
+            if segments.iter().any(|s| s.action.in_place() && self.vertex_of_entry[s.entry] == v) {
                 continue;
             }
             let rate = acts.iter().map(|&a| max_turn_rate(a)).fold(f32::INFINITY, f32::min);
@@ -312,40 +324,81 @@ pub fn schedule(actor: &Actor, index: usize, fps: f32, leg_length: f32) -> Resul
             // Turning at `rate` while moving at v needs curvature v / rate at most.
             radius[v] = super::path::corner_for(phi, 0.9 * rate / v_in.max(v_out).max(1e-3)).max(0.1 * leg_length);
         }
-        geo = build(&radius);
+        radius
     }
-    // Speeds each gait can make.
-    for s in &mut segments {
-        let entry = s.entry;
-        let (lo_w, hi_w, lo_r, hi_r) = (walk[0], walk[1], run[0], run[1]);
-        let possible =
-            format!("walking goes {lo_w:.1}–{hi_w:.1} m/s and running {lo_r:.1}–{hi_r:.1} m/s for this actor");
+}
+
+/// The segments along `geo`: each entry's duration rounded so its point is reached on a whole
+/// frame, its speed, and its start and stop ramps (from rest: the start or a hold before it;
+/// to rest: a hold after it or the end).
+fn time_segments(
+    path: &[super::format::PathPoint],
+    actions: &[Action],
+    geo: &Path,
+    corners: &Corners,
+    fps: f32,
+    at: &Place,
+) -> Result<Vec<Segment>> {
+    let mut segments = Vec::with_capacity(actions.len());
+    let mut t = 0.0f32;
+    for k in 1..path.len() {
+        let action = actions[k - 1];
+        let (s0, s1) = (geo.vertex_at[corners.vertex_of_entry[k - 1]], geo.vertex_at[corners.vertex_of_entry[k]]);
+        let len = s1 - s0;
+        let dt = duration(&path[k], len, t, fps).map_err(|e| Error::Input(format!("{}: {e}", at.field(k, ""))))?;
+        let dt = ((t + dt) * fps).round().max((t * fps).round() + 1.0) / fps - t;
+        let speed = if action.in_place() { 0.0 } else { len / dt };
+        let rest = |j: usize| j == 0 || j >= path.len() || actions[j - 1].in_place();
+        let ramp = if action.in_place() { [false, false] } else { [rest(k - 1), rest(k + 1)] };
+        let (peak, accel) =
+            if action.in_place() { (0.0, 0.0) } else { profile(len, dt, ramp.iter().filter(|r| **r).count() as u32) };
+        segments.push(Segment {
+            entry: k,
+            action,
+            start: t,
+            end: t + dt,
+            s0,
+            s1,
+            speed,
+            gait: action.as_str().into(),
+            ramp,
+            peak,
+            accel,
+        });
+        t += dt;
+    }
+    Ok(segments)
+}
+
+/// Checks each segment's speed against what its gait can make for this leg length (an error
+/// naming the speeds possible), and names the blend of a speed between walking and running.
+fn gaits_for_speeds(segments: &mut [Segment], leg_length: f32, at: &Place) -> Result<Vec<String>> {
+    let (walk, run) = speed_ranges(leg_length);
+    let (lo_w, hi_w, lo_r, hi_r) = (walk[0], walk[1], run[0], run[1]);
+    let possible = format!("walking goes {lo_w:.1}–{hi_w:.1} m/s and running {lo_r:.1}–{hi_r:.1} m/s for this actor");
+    let mut warnings = Vec::new();
+    for s in segments {
+        let here = at.field(s.entry, "");
+        let fail = |why: String| Err(Error::Input(format!("{here}: {why}; {possible}")));
         match s.action {
             Action::Walk | Action::Run if s.speed > hi_r => {
-                return Err(Error::Input(format!(
-                    "{}: {:.2} m/s is faster than this actor can run; {possible}",
-                    field(entry, ""),
-                    s.speed
-                )));
+                return fail(format!("{:.2} m/s is faster than this actor can run", s.speed));
             }
             Action::Walk if s.speed > lo_r => {
                 return Err(Error::Input(format!(
-                    "{}: a walk at {:.2} m/s is not possible; {possible} (use run)",
-                    field(entry, ""),
+                    "{here}: a walk at {:.2} m/s is not possible; {possible} (use run)",
                     s.speed
                 )));
             }
             Action::Run if s.speed < hi_w => {
                 return Err(Error::Input(format!(
-                    "{}: a run at {:.2} m/s is too slow; {possible} (use walk)",
-                    field(entry, ""),
+                    "{here}: a run at {:.2} m/s is too slow; {possible} (use walk)",
                     s.speed
                 )));
             }
             Action::Walk if s.speed < lo_w => {
                 return Err(Error::Input(format!(
-                    "{}: a walk at {:.2} m/s is too slow; {possible} (mark time or stand to wait)",
-                    field(entry, ""),
+                    "{here}: a walk at {:.2} m/s is too slow; {possible} (mark time or stand to wait)",
                     s.speed
                 )));
             }
@@ -353,8 +406,7 @@ pub fn schedule(actor: &Actor, index: usize, fps: f32, leg_length: f32) -> Resul
                 let run_share = ((s.speed - hi_w) / (lo_r - hi_w) * 100.0).round();
                 s.gait = format!("walk:{}+run:{}", 100.0 - run_share, run_share);
                 warnings.push(format!(
-                    "{}: {:.2} m/s lies between walking and running: blends walk {}% + run {}%",
-                    field(entry, ""),
+                    "{here}: {:.2} m/s lies between walking and running: blends walk {}% + run {}%",
                     s.speed,
                     100.0 - run_share,
                     run_share
@@ -363,12 +415,21 @@ pub fn schedule(actor: &Actor, index: usize, fps: f32, leg_length: f32) -> Resul
             _ => {}
         }
     }
-    // Report corners the gait cannot turn smoothly (the radius was capped by short segments):
-    // each corner's curvature at the faster of the speeds into and out of it.
+    Ok(warnings)
+}
+
+/// Corners the gait cannot turn smoothly (the radius was capped by short segments): each corner's
+/// curvature at the faster of the speeds into and out of it.
+fn corner_warnings(segments: &[Segment], geo: &Path, corners: &Corners, index: usize) -> Vec<String> {
+    let verts = &corners.verts;
+    let mut warnings = Vec::new();
     for v in 1..verts.len().saturating_sub(1) {
         let speed = segments
             .iter()
-            .filter(|s| !s.action.in_place() && (vertex_of_entry[s.entry] == v || vertex_of_entry[s.entry] == v + 1))
+            .filter(|s| {
+                let w = corners.vertex_of_entry[s.entry];
+                !s.action.in_place() && (w == v || w == v + 1)
+            })
             .map(|s| s.peak)
             .fold(0.0, f32::max);
         let rate = geo.corner_curvature[v] * speed;
@@ -381,16 +442,7 @@ pub fn schedule(actor: &Actor, index: usize, fps: f32, leg_length: f32) -> Resul
             ));
         }
     }
-    let first_dir = geo.at(0.0).1;
-    let start_heading = actor.heading.unwrap_or_else(|| heading_of(first_dir));
-    let end = segments.last().map(|s| s.end).unwrap_or(0.0);
-    let most = crate::clip::MAX_FRAMES as f32 / 30.0;
-    if end > most {
-        return Err(Error::Input(format!(
-            "scene: actors[{index}].path: the schedule lasts {end:.0} s; the most is {most:.0} s (an hour)"
-        )));
-    }
-    Ok(Schedule { actor: actor.name.clone(), path: geo, segments, start_heading, warnings, live: None })
+    warnings
 }
 
 #[cfg(test)]
