@@ -6,8 +6,8 @@ use super::{err, part_matrices, Out, MANNEQUIN};
 use actorkit::motion::bake::Baked;
 use actorkit::pose::{Body, Pose};
 use actorkit::scene::animate::Stepper;
-use actorkit::scene::format::{self, Actor, Command};
-use actorkit::scene::schedule::schedule;
+use actorkit::scene::format::{self, Command};
+use actorkit::scene::schedule::from_states;
 use actorkit::scene::stage::{self, Cast};
 use actorkit::scene::{live, props};
 use actorkit::{import, Model};
@@ -258,9 +258,8 @@ impl Stage {
         // last call's body if all that came since are commands at or after its last frame (what
         // they change is later), else afresh.
         let fps = st.scene.fps;
-        let rec = Actor { path: None, input: Some(input.clone()), start: Some([start[0], start[1]]), ..a.clone() };
-        let mut sched = schedule(&rec, actor, fps, leg).map_err(err)?;
-        sched.live = Some(states);
+        // The controller ran once, above; the schedule reads its states.
+        let sched = from_states(&a.name, glam_vec2(start[0], start[1]), a.heading.unwrap_or(0.0), states);
         let frames = (sched.end() * fps).ceil() as usize + 1;
         let goes_on = self.live_body.as_ref().is_some_and(|b| {
             let last = b.stepper.frames().saturating_sub(1) as f32 / fps;

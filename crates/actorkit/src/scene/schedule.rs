@@ -228,14 +228,20 @@ fn recorded(actor: &Actor, index: usize, leg_length: f32) -> Result<Schedule> {
     let heading = actor.heading.unwrap_or(0.0);
     let start = actor.start.map(Vec2::from).unwrap_or(Vec2::ZERO);
     let states = super::live::run(input, start, heading, leg_length, index, None)?;
-    Ok(Schedule {
-        actor: actor.name.clone(),
+    Ok(from_states(&actor.name, start, heading, states))
+}
+
+/// The schedule of an actor driven by live control, from the controller's states at every
+/// `live::STEP_HZ` step (what the studio's live mode has already run).
+pub fn from_states(actor: &str, start: Vec2, heading: f32, states: Vec<State>) -> Schedule {
+    Schedule {
+        actor: actor.into(),
         path: Path::new(&[start], &[0.0]),
         segments: vec![],
         start_heading: heading,
         warnings: vec![],
         live: Some(states),
-    })
+    }
 }
 
 /// The action of every entry after the first (index k − 1 for entry k), checked: in-place
