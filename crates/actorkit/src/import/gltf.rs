@@ -86,8 +86,19 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<(Vec<RawObject>, Vec<S
     needs_no_unknown_extension(bytes)?;
     let g = ::gltf::Gltf::from_slice(bytes).map_err(|e| Error::format(FMT, first_lines(&e.to_string())))?;
     let doc = &g.document;
+    let buffers = load_buffers(&g, companion)?;
+    check_views_and_accessors(doc, &buffers)?;
+    let nodes = scene_nodes(doc)?;
     let mut notes = Vec::new();
+    let (mut objects, anchors) = mesh_objects(doc, &buffers, &nodes, &mut notes)?;
+    parent_hints(&mut objects, &anchors, &nodes.parent);
+    Ok((objects, notes))
+}
 
+/// Every buffer's bytes: the GLB chunk, a base64 data URI, or a companion file; each at least as
+/// long as the file says.
+fn load_buffers(g: &::gltf::Gltf, companion: Companion) -> Result<Vec<Vec<u8>>> {
+    let doc = &g.document;
     let mut buffers: Vec<Vec<u8>> = Vec::new();
     for b in doc.buffers() {
         let data = match b.source() {
@@ -117,6 +128,11 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<(Vec<RawObject>, Vec<S
         }
         buffers.push(data);
     }
+    Ok(buffers)
+}
+
+/// Every buffer view inside its buffer and every accessor inside its view, before any is read.
+fn check_views_and_accessors(doc: &::gltf::Document, buffers: &[Vec<u8>]) -> Result<()> {
     for v in doc.views() {
         let end = v.offset().checked_add(v.length());
         if end.is_none_or(|e| e > buffers[v.buffer().index()].len()) {
@@ -136,8 +152,17 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<(Vec<RawObject>, Vec<S
             }
         }
     }
+    Ok(())
+}
 
-    // World matrices and parents of every node reachable from the scene.
+/// World matrices and parents of the nodes the scene reaches.
+struct Nodes {
+    world: Vec<Option<Mat4>>,
+    parent: Vec<Option<usize>>,
+}
+
+/// Walks the scene's node tree (a cycle is an error, not a hang).
+fn scene_nodes(doc: &::gltf::Document) -> Result<Nodes> {
     let n = doc.nodes().len();
     let mut world: Vec<Option<Mat4>> = vec![None; n];
     let mut parent: Vec<Option<usize>> = vec![None; n];
@@ -162,6 +187,18 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<(Vec<RawObject>, Vec<S
             stack.push((c, m));
         }
     }
+    Ok(Nodes { world, parent })
+}
+
+/// One object per triangle primitive of every mesh node the scene reaches, posed (skinned
+/// primitives by their skin at the file's rest pose), with the node that moves it (its anchor).
+fn mesh_objects(
+    doc: &::gltf::Document,
+    buffers: &[Vec<u8>],
+    nodes: &Nodes,
+    notes: &mut Vec<String>,
+) -> Result<(Vec<RawObject>, Vec<usize>)> {
+    let (world, parent) = (&nodes.world, &nodes.parent);
     let joints: HashSet<usize> = doc.skins().flat_map(|s| s.joints().map(|j| j.index()).collect::<Vec<_>>()).collect();
     let node_name = |i: usize| {
         doc.nodes().nth(i).and_then(|nd| nd.name().map(str::to_string)).unwrap_or_else(|| format!("node{i}"))
@@ -170,7 +207,6 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<(Vec<RawObject>, Vec<S
 
     let mut objects = Vec::new();
     let mut anchors: Vec<usize> = Vec::new();
-    let mut mesh_nodes: Vec<usize> = Vec::new();
     for node in doc.nodes() {
         let (Some(mesh), Some(m)) = (node.mesh(), world[node.index()]) else {
             continue;
@@ -203,47 +239,7 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<(Vec<RawObject>, Vec<S
             let skin = node.skin();
             let (positions, anchor) = match (skin, reader.read_joints(0), reader.read_weights(0)) {
                 (Some(skin), Some(js), Some(ws)) => {
-                    let jnodes: Vec<usize> = skin.joints().map(|j| j.index()).collect();
-                    let ibm: Vec<Mat4> = match skin
-                        .reader(|b| buffers.get(b.index()).map(|d| d.as_slice()))
-                        .read_inverse_bind_matrices()
-                    {
-                        Some(it) => it.map(|c| Mat4::from_cols_array_2d(&c)).collect(),
-                        None => vec![Mat4::IDENTITY; jnodes.len()],
-                    };
-                    let skinning: Vec<Mat4> = jnodes
-                        .iter()
-                        .zip(ibm.iter().chain(std::iter::repeat(&Mat4::IDENTITY)))
-                        .map(|(&j, b)| world[j].unwrap_or(Mat4::IDENTITY) * *b)
-                        .collect();
-                    let js: Vec<[u16; 4]> = js.into_u16().collect();
-                    let ws: Vec<[f32; 4]> = ws.into_f32().collect();
-                    let mut weight_of = vec![0f32; jnodes.len()];
-                    let mut out = Vec::with_capacity(local.len());
-                    for (i, p) in local.iter().enumerate() {
-                        let (j, w) =
-                            (js.get(i).copied().unwrap_or([0; 4]), ws.get(i).copied().unwrap_or([1.0, 0.0, 0.0, 0.0]));
-                        let mut acc = Vec4::ZERO;
-                        for c in 0..4 {
-                            let Some(mat) = skinning.get(j[c] as usize) else {
-                                return Err(Error::format(
-                                    FMT,
-                                    format!("vertex {i} names joint {} but the skin has {}", j[c], jnodes.len()),
-                                )
-                                .in_part(&name));
-                            };
-                            acc += *mat * p.extend(1.0) * w[c];
-                            weight_of[j[c] as usize] += w[c];
-                        }
-                        out.push(acc.truncate());
-                    }
-                    let best = weight_of
-                        .iter()
-                        .enumerate()
-                        .max_by(|a, b| a.1.total_cmp(b.1))
-                        .map(|(i, _)| jnodes[i])
-                        .unwrap_or(node.index());
-                    (out, best)
+                    skinned(&skin, buffers, world, &local, js, ws, node.index(), &name)?
                 }
                 _ => {
                     let mut anchor = parent[node.index()];
@@ -272,10 +268,61 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<(Vec<RawObject>, Vec<S
                 anchor_hint: Some((node_name(anchor), origin(anchor))),
             });
             anchors.push(anchor);
-            mesh_nodes.push(node.index());
         }
     }
-    // Parent hint: the object anchored at the nearest strict ancestor of this object's anchor.
+    Ok((objects, anchors))
+}
+
+/// A skinned primitive's vertices at the file's rest pose, and the joint that weighs most on it.
+#[allow(clippy::too_many_arguments)]
+fn skinned(
+    skin: &::gltf::Skin,
+    buffers: &[Vec<u8>],
+    world: &[Option<Mat4>],
+    local: &[Vec3],
+    js: ::gltf::mesh::util::ReadJoints,
+    ws: ::gltf::mesh::util::ReadWeights,
+    node: usize,
+    name: &str,
+) -> Result<(Vec<Vec3>, usize)> {
+    let jnodes: Vec<usize> = skin.joints().map(|j| j.index()).collect();
+    let ibm: Vec<Mat4> =
+        match skin.reader(|b| buffers.get(b.index()).map(|d| d.as_slice())).read_inverse_bind_matrices() {
+            Some(it) => it.map(|c| Mat4::from_cols_array_2d(&c)).collect(),
+            None => vec![Mat4::IDENTITY; jnodes.len()],
+        };
+    let skinning: Vec<Mat4> = jnodes
+        .iter()
+        .zip(ibm.iter().chain(std::iter::repeat(&Mat4::IDENTITY)))
+        .map(|(&j, b)| world[j].unwrap_or(Mat4::IDENTITY) * *b)
+        .collect();
+    let js: Vec<[u16; 4]> = js.into_u16().collect();
+    let ws: Vec<[f32; 4]> = ws.into_f32().collect();
+    let mut weight_of = vec![0f32; jnodes.len()];
+    let mut out = Vec::with_capacity(local.len());
+    for (i, p) in local.iter().enumerate() {
+        let (j, w) = (js.get(i).copied().unwrap_or([0; 4]), ws.get(i).copied().unwrap_or([1.0, 0.0, 0.0, 0.0]));
+        let mut acc = Vec4::ZERO;
+        for c in 0..4 {
+            let Some(mat) = skinning.get(j[c] as usize) else {
+                return Err(Error::format(
+                    FMT,
+                    format!("vertex {i} names joint {} but the skin has {}", j[c], jnodes.len()),
+                )
+                .in_part(name));
+            };
+            acc += *mat * p.extend(1.0) * w[c];
+            weight_of[j[c] as usize] += w[c];
+        }
+        out.push(acc.truncate());
+    }
+    let best = weight_of.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).map(|(i, _)| jnodes[i]).unwrap_or(node);
+    Ok((out, best))
+}
+
+/// Parent hint: the object anchored at the nearest strict ancestor of each object's anchor.
+fn parent_hints(objects: &mut [RawObject], anchors: &[usize], parent: &[Option<usize>]) {
+    let n = parent.len();
     let mut by_anchor: HashMap<usize, usize> = HashMap::new();
     for (i, &a) in anchors.iter().enumerate() {
         by_anchor.entry(a).or_insert(i);
@@ -297,7 +344,6 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<(Vec<RawObject>, Vec<S
             cur = parent[c];
         }
     }
-    Ok((objects, notes))
 }
 
 /// Standard base64 (RFC 4648) with optional padding; `None` on any other byte.
