@@ -3,6 +3,7 @@
 pub mod bake;
 pub mod check;
 pub mod edit;
+mod footsteps;
 pub mod gait;
 pub mod humanoid;
 pub mod locomotion;
