@@ -435,6 +435,15 @@ class App {
       `${r.joints.length} joints${inferred ? ` (${inferred} inferred inside whole-limb chunks)` : ''} · height ${r.height.toFixed(2)} m · ` +
       `${r.body_plan}, ${r.legs.length} legs${r.humanoid ? ' · humanoid' : ''} · faces ${r.facing}`;
     $('rig-summary').dataset.plan = r.body_plan;
+    // A height implausible for the body plan: say so, and offer the unit it is likely in.
+    const u = r.unit_guess;
+    const odd = u.unit !== 'm';
+    $('unit-note').hidden = !odd;
+    if (odd) {
+      $('unit-note-text').textContent = `${r.height.toFixed(2)} units is implausible as metres for a ${r.body_plan}; the file is likely in ${u.unit} (${u.height_m.toFixed(2)} m tall).`;
+      $('unit-fix').textContent = `Read as ${u.unit}`;
+      $('unit-fix').title = 'Re-rig the model in metres, as if its numbers were ' + u.unit + ' (undoable)';
+    }
     const tree = $('joint-tree');
     tree.replaceChildren();
     const children = (parent: string | null) => r.joints.map((j, i) => [j, i] as const).filter(([j]) => j.parent === parent);
@@ -871,9 +880,12 @@ function wire(): void {
       app.toast(`${f.name}: ${msg(err)}`);
     }
   };
+  click('unit-fix', () => rerig({ root: $<HTMLSelectElement>('rig-root').value || null, height: null, limits, metric: true }));
   click('rerig', () => {
     const height = Number($<HTMLInputElement>('rig-height').value) || null;
-    const opts = { root: $<HTMLSelectElement>('rig-root').value || null, height, limits };
+    rerig({ root: $<HTMLSelectElement>('rig-root').value || null, height, limits });
+  });
+  function rerig(opts: object): void {
     let dropped: string[] = [];
     if (app.edit(() => (dropped = JSON.parse(app.session.rerig(JSON.stringify(opts)))))) {
       app.afterRigChange();
@@ -882,7 +894,7 @@ function wire(): void {
       app.changed();
       app.toast(dropped.length ? `${dropped.join('; ')} (Undo brings them back)` : 're-rigged', !dropped.length);
     }
-  });
+  }
   const toggle = (id: string, key: keyof View['toggles']) =>
     ($<HTMLInputElement>(id).onchange = (e) => {
       app.view.toggles[key] = (e.target as HTMLInputElement).checked;

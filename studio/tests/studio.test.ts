@@ -277,4 +277,21 @@ describe('studio', () => {
     expect(worst.worst).toBeLessThan(1e-5);
     await shot(page, '07-kenney-knee-90');
   });
+
+  it('says when a model is in another unit and reads it in metres with one click', async () => {
+    const file = asset('3ds/knight.3ds');
+    if (!file) return;
+    await page.setInputFiles('[data-testid="model-input"]', file);
+    await ready(page);
+    await expect.poll(() => page.textContent('#file-name')).toBe('knight.3ds');
+    expect(await text('unit-note-text')).toContain('likely in mm (0.76 m tall)');
+    expect(await page.isDisabled('[data-testid="generate"]')).toBe(false);
+    await page.click('[data-testid="unit-fix"]');
+    await ready(page);
+    await expect.poll(() => page.isHidden('#unit-note')).toBe(true);
+    expect(await page.textContent('#rig-summary')).toContain('height 0.76 m');
+    // One edit: undo reads it as the file's numbers again.
+    await page.click('[data-testid="undo"]');
+    await expect.poll(() => page.isHidden('#unit-note')).toBe(false);
+  });
 });

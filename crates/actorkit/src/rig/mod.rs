@@ -165,8 +165,8 @@ pub fn rig_owned(model: Model, opts: &RigOptions) -> Result<Rig> {
     }
     let mut metres = kept;
     metres.scale(r.unit.metres);
+    // The rig is in metres now (its own unit guess says so); the warning keeps what was read.
     let mut rigged = rig_as_is(metres, opts)?;
-    rigged.unit = r.unit;
     rigged.warnings.insert(
         0,
         format!(
