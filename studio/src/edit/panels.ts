@@ -1,0 +1,238 @@
+// Edit mode's panels: the rig tree, pose sliders, clips, clock, timeline, dope sheet, history,
+// amplitude choices and measurements, each drawn from the App's state (the core's Session and
+// what the user is doing); the App calls them after every change.
+import type { App } from '../main';
+import { AXES, type ProjectFile } from '../core';
+import { $, esc } from '../dom';
+
+export function renderRig(app: App): void {
+  const r = app.report;
+  const inferred = r.joints.filter((j) => j.found_by === 'inferred').length;
+  $('rig-summary').textContent =
+    `${r.joints.length} joints${inferred ? ` (${inferred} inferred inside whole-limb chunks)` : ''} · height ${r.height.toFixed(2)} m · ` +
+    `${r.body_plan}, ${r.legs.length} legs${r.humanoid ? ' · humanoid' : ''} · faces ${r.facing}`;
+  $('rig-summary').dataset.plan = r.body_plan;
+  // A height implausible for the body plan: say so, and offer the unit it is likely in.
+  const u = r.unit_guess;
+  const odd = u.unit !== 'm';
+  $('unit-note').hidden = !odd;
+  if (odd) {
+    $('unit-note-text').textContent = `${r.height.toFixed(2)} units is implausible as metres for a ${r.body_plan}; the file is likely in ${u.unit} (${u.height_m.toFixed(2)} m tall).`;
+    $('unit-fix').textContent = `Read as ${u.unit}`;
+    $('unit-fix').title = 'Re-rig the model in metres, as if its numbers were ' + u.unit + ' (undoable)';
+  }
+  const tree = $('joint-tree');
+  tree.replaceChildren();
+  const children = (parent: string | null) => r.joints.map((j, i) => [j, i] as const).filter(([j]) => j.parent === parent);
+  const build = (ul: HTMLElement, parent: string | null) => {
+    for (const [j, i] of children(parent)) {
+      const li = document.createElement('li');
+      const span = document.createElement('span');
+      span.dataset.joint = String(i);
+      span.dataset.testid = `joint-${j.name}`;
+      span.setAttribute('data-testid', `joint-${j.name}`);
+      span.innerHTML = `${esc(j.name)} <span class="how">${esc(j.kind)} · ${esc(j.side)} · ${esc(j.found_by)}</span>`;
+      if (j.found_by === 'inferred') span.classList.add('inferred');
+      span.title = `part "${j.part}", found by ${j.found_by}`;
+      span.onclick = () => app.select(i);
+      li.appendChild(span);
+      const sub = document.createElement('ul');
+      build(sub, j.name);
+      if (sub.children.length) li.appendChild(sub);
+      ul.appendChild(li);
+    }
+  };
+  build(tree, null);
+  const warn = $('rig-warnings');
+  warn.replaceChildren(...r.warnings.map((w) => Object.assign(document.createElement('li'), { textContent: w })));
+  const root = $<HTMLSelectElement>('rig-root');
+  root.replaceChildren(new Option('automatic (chest-like part)', ''), ...r.parts.filter((p) => p.role === 'body').map((p) => new Option(p.name, p.name)));
+  root.value = (JSON.parse(app.session.project()) as ProjectFile).rig.root ?? '';
+  app.select(app.selected);
+}
+
+export function renderPose(app: App, rebuild = true): void {
+  if (!app.editPose) return;
+  const j = app.report.joints[app.selected];
+  $('joint-name').textContent = j ? `${j.name} (${j.kind})` : '';
+  const host = $('pose-axes');
+  if (!j) return void host.replaceChildren();
+  const a = app.editPose.joints[j.name] ?? [0, 0, 0];
+  if (rebuild || host.dataset.joint !== j.name) {
+    host.dataset.joint = j.name;
+    host.replaceChildren();
+    AXES.forEach((axis, k) => {
+      const lim = j.limits[axis];
+      const row = document.createElement('div');
+      row.className = lim ? 'axis' : 'axis locked';
+      const range = Object.assign(document.createElement('input'), { type: 'range', step: '0.1', disabled: !lim });
+      const num = Object.assign(document.createElement('input'), { type: 'number', step: '0.5', disabled: !lim });
+      range.setAttribute('data-testid', `slider-${axis}`);
+      num.setAttribute('data-testid', `value-${axis}`);
+      if (lim) {
+        range.min = num.min = String(lim[0]);
+        range.max = num.max = String(lim[1]);
+      }
+      range.oninput = () => app.setAngle(j, k, Number(range.value));
+      num.onchange = () => app.setAngle(j, k, Number(num.value));
+      const label = Object.assign(document.createElement('span'), { textContent: axis });
+      const limits = Object.assign(document.createElement('div'), {
+        className: 'limits',
+        textContent: lim ? `${lim[0]}° … ${lim[1]}°` : 'locked (this joint does not turn this way)',
+      });
+      row.append(label, range, num, limits);
+      host.appendChild(row);
+    });
+  }
+  host.querySelectorAll<HTMLInputElement>('input[type=range]').forEach((r, k) => (r.value = String(a[k])));
+  host.querySelectorAll<HTMLInputElement>('input[type=number]').forEach((n, k) => (n.value = String(Math.round(a[k] * 100) / 100)));
+  $('root-move').hidden = j.parent !== null;
+  ['root-x', 'root-y', 'root-z'].forEach((id, k) => ($<HTMLInputElement>(id).value = app.editPose.root[k].toFixed(3)));
+  if (!app.poseDirty) $('pose-note').textContent = app.current().keys.includes(app.frame) ? `key at frame ${app.frame}` : '';
+}
+
+export function renderClips(app: App): void {
+  const sel = $<HTMLSelectElement>('clip');
+  const cs = app.clips();
+  sel.replaceChildren(...cs.map((c, i) => new Option(`${c.name} (${c.last_frame + 1} frames)`, String(i))));
+  sel.value = String(app.clip);
+  const c = cs[app.clip];
+  $<HTMLSelectElement>('interp').value = c.interp;
+  $<HTMLInputElement>('fps').value = String(c.fps);
+  $<HTMLInputElement>('inbetweens').value = String(Math.round(app.session.inbetweens(app.clip) * 10) / 10);
+}
+
+export function renderClock(app: App): void {
+  const c = app.current();
+  $('current-frame').textContent = String(Math.floor(app.frame));
+  $('clock').textContent = (app.frame / c.fps).toFixed(2);
+  $<HTMLInputElement>('scrub').value = String(app.frame);
+  const cursor = document.querySelector<HTMLElement>('.dopesheet .cursor');
+  if (cursor) cursor.style.left = `calc(96px + (100% - 96px) * ${app.frame / app.end})`;
+}
+
+export function renderTimeline(app: App): void {
+  const c = app.current();
+  $('last-frame').textContent = String(c.last_frame);
+  $<HTMLInputElement>('frame-input').value = String(Math.round(app.frame));
+  $<HTMLInputElement>('end-frame').value = String(app.end);
+  const scrub = $<HTMLInputElement>('scrub');
+  scrub.max = String(app.end);
+  app.renderDopeSheet();
+  app.renderClock();
+}
+
+export function renderDopeSheet(app: App): void {
+  if (!app.session.clips().includes('{')) return;
+  const ds = $('dopesheet');
+  const clip = (JSON.parse(app.session.project()) as ProjectFile).clips[app.clip];
+  const x = (f: number) => `${(f / app.end) * 100}%`;
+  const rows: HTMLElement[] = [];
+  const row = (label: string, joint: number | null) => {
+    const r = document.createElement('div');
+    r.className = 'dsrow';
+    if (joint !== null) r.dataset.joint = String(joint);
+    const l = Object.assign(document.createElement('span'), { className: 'label', textContent: label });
+    if (joint !== null) l.onclick = () => app.select(joint);
+    const track = document.createElement('div');
+    track.className = 'track';
+    track.onpointerdown = (e) => {
+      if (e.target !== track) return;
+      const b = track.getBoundingClientRect();
+      app.setFrame(((e.clientX - b.left) / b.width) * app.end);
+    };
+    r.append(l, track);
+    rows.push(r);
+    return track;
+  };
+  const all = row('keys', null);
+  clip.keys.forEach((k) => all.appendChild(app.keyMark(k.frame, x(k.frame), false)));
+  app.report.joints.forEach((j, i) => {
+    const t = row(j.name, i);
+    clip.keys.forEach((k, n) => {
+      const prev = n > 0 ? clip.keys[n - 1].joints[j.name] : null;
+      const same = !!prev && prev.every((v, a) => Math.abs(v - k.joints[j.name][a]) < 1e-3);
+      t.appendChild(app.keyMark(k.frame, x(k.frame), same));
+    });
+  });
+  const cursor = document.createElement('div');
+  cursor.className = 'cursor';
+  rows[0].appendChild(cursor);
+  ds.replaceChildren(...rows);
+  app.select(app.selected);
+}
+
+export function keyMark(app: App, frame: number, left: string, same: boolean): HTMLElement {
+  const k = document.createElement('div');
+  k.className = same ? 'key same' : 'key';
+  k.style.left = left;
+  k.dataset.frame = String(frame);
+  k.title = `key at frame ${frame} (drag to move)`;
+  k.onpointerdown = (e) => {
+    e.preventDefault();
+    const track = k.parentElement!;
+    const b = track.getBoundingClientRect();
+    k.setPointerCapture(e.pointerId);
+    let to = frame;
+    k.onpointermove = (m) => {
+      to = Math.max(0, Math.round(((m.clientX - b.left) / b.width) * app.end));
+      k.style.left = `${(to / app.end) * 100}%`;
+    };
+    k.onpointerup = () => {
+      k.onpointermove = k.onpointerup = null;
+      if (to === frame) return app.setFrame(frame);
+      if (app.edit(() => app.session.move_key(app.clip, frame, to))) app.setFrame(to);
+      else app.renderDopeSheet();
+    };
+  };
+  return k;
+}
+
+export function renderHistory(app: App): void {
+  const h = app.mode === 'edit' ? app.history : app.scenes.history;
+  $<HTMLButtonElement>('undo').disabled = !h.canUndo;
+  $<HTMLButtonElement>('redo').disabled = !h.canRedo;
+}
+
+export function renderAmplitudeChoices(app: App): void {
+  const kinds = [...new Set(app.report.joints.slice(1).map((j) => j.kind))];
+  const names = app.report.joints.slice(1).map((j) => j.name).filter((n) => !kinds.includes(n));
+  $<HTMLSelectElement>('amp-what').replaceChildren(
+    new Option('all joints', 'all'),
+    ...kinds.map((k) => new Option(`every ${k}`, k)),
+    ...names.map((n) => new Option(n, n)),
+  );
+  const note = app.session.gait_note();
+  $<HTMLButtonElement>('generate').disabled = !app.session.humanoid;
+  $<HTMLButtonElement>('generate').title = note;
+  $('motion-note').textContent = note ? `${note}: key it by hand` : '';
+}
+
+export function renderMeasurements(app: App): void {
+  const t = $('measurements');
+  let m: Record<string, any>;
+  try {
+    m = JSON.parse(app.session.measure(app.clip));
+  } catch (e) {
+    t.replaceChildren();
+    return;
+  }
+  const rows: [string, string][] = [];
+  if (m.slip_cm) {
+    rows.push(['worst foot slip', `${m.slip_cm.max.toFixed(2)} cm`]);
+    rows.push(['stances', String(m.stances)]);
+    rows.push(['deepest sole below ground', `${m.sink_cm.toFixed(2)} cm`]);
+    rows.push(['knee peak L / R', `${m.knee_peak_deg.left.toFixed(1)}° / ${m.knee_peak_deg.right.toFixed(1)}°`]);
+    rows.push(['cadence', `${m.cadence_spm.toFixed(1)} steps/min`]);
+    rows.push(['speed', `${m.speed_mps.toFixed(2)} m/s`]);
+  }
+  rows.push(['limit violations', String(m.limit_violations)]);
+  t.replaceChildren(
+    ...rows.map(([k, v]) => {
+      const tr = document.createElement('tr');
+      tr.innerHTML = `<td>${esc(k)}</td><td>${esc(v)}</td>`;
+      return tr;
+    }),
+  );
+  t.dataset.measured = JSON.stringify(m);
+}
