@@ -1,11 +1,23 @@
 // The core, built for the browser (crates/actorkit-wasm): every stage runs there; this file only
 // gives its JSON answers TypeScript shapes.
-import init, { Session, Stage } from '../pkg/actorkit_wasm.js';
+import init, { Session, Stage, locomotion } from '../pkg/actorkit_wasm.js';
 
 export { Session, Stage };
 
 export async function loadCore(): Promise<void> {
   await init();
+}
+
+/** The core's locomotion numbers (crates/actorkit/src/motion/locomotion.rs), read once. */
+export interface Locomotion {
+  live_hz: number;
+  live_speeds_mps: [number, number];
+  walk_mps: [number, number];
+  run_mps: [number, number];
+}
+let numbers: Locomotion | null = null;
+export function locomotionNumbers(): Locomotion {
+  return (numbers ??= JSON.parse(locomotion()) as Locomotion);
 }
 
 export type Vec3 = [number, number, number];

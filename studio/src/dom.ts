@@ -12,3 +12,6 @@ export function msg(e: unknown): string {
 export function esc(s: string): string {
   return s.replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[c]!);
 }
+
+/** `v` rounded to `d` decimals. */
+export const round = (v: number, d = 2) => Math.round(v * 10 ** d) / 10 ** d;

@@ -8,6 +8,10 @@ import { Stage } from './core';
 import { History } from './history';
 import * as store from './store';
 import type { View } from './view';
+import * as panels from './scene/panels';
+import * as live from './scene/live';
+import { $, round } from './dom';
+import { fmt, place } from './scene/draw';
 
 export interface PathPoint {
   at: [number, number];
@@ -51,7 +55,7 @@ interface Scheduled {
     ends?: { at: [number, number]; time: number };
   }[];
 }
-interface ActorState {
+export interface ActorState {
   x: number;
   y: number;
   z: number;
@@ -60,15 +64,10 @@ interface ActorState {
   action: string;
 }
 
-const LIVE_HZ = 120;
-const ACTION_COLOR: Record<string, string> = { walk: '#5b9bd5', run: '#e07040', 'mark-time': '#c0b040', stand: '#808890', jump: '#b060c0' };
 const ACTOR_COLORS = [0xe0a030, 0x40b0e0, 0x90d060, 0xe06090, 0xb090f0];
 
 export const EMPTY_SCENE: SceneFile = { version: 1, fps: 30, ground: { size: [40, 40] }, actors: [], props: [], cameras: [], labels: [] };
 
-const $ = <T extends HTMLElement = HTMLElement>(id: string) => document.getElementById(id) as T;
-const round = (v: number, d = 2) => Math.round(v * 10 ** d) / 10 ** d;
-const fmt = (s: ActorState) => `${s.x.toFixed(3)}, ${s.y.toFixed(3)}, ${s.z.toFixed(3)}`;
 
 export class SceneMode {
   /** Made once the core has loaded ([`SceneMode.init`]). */
@@ -87,19 +86,19 @@ export class SceneMode {
   tool: 'none' | 'place-actor' | 'add-point' | 'measure' | 'label' = 'none';
   /** The actor just placed still has its automatic one-second stand as the second entry. */
   private autoHold = new Set<number>();
-  private measure: THREE.Vector3[] = [];
+  measure: THREE.Vector3[] = [];
   live: { actor: number; commands: { step: number; command: string }[]; t0: number; recording: boolean; last: ActorState | null; held: Set<string> } | null = null;
-  private groups: THREE.Group[][] = [];
-  private overlay = new THREE.Group();
-  private sightLine: THREE.Line | null = null;
+  groups: THREE.Group[][] = [];
+  overlay = new THREE.Group();
+  sightLine: THREE.Line | null = null;
   private saveTimer = 0;
-  private frameReq = 0;
+  frameReq = 0;
   /** The move gizmo of the selected prop, on a stand-in object at the prop's position. */
   private gizmo: TransformControls;
   private gizmoTarget = new THREE.Object3D();
   onToast: (text: string, info?: boolean) => void = () => {};
 
-  constructor(private readonly view: View) {
+  constructor(readonly view: View) {
     view.sceneRoot.add(this.overlay);
     this.gizmo = new TransformControls(view.camera, view.renderer.domElement);
     this.gizmo.showY = false;
@@ -291,24 +290,8 @@ export class SceneMode {
     this.view.invalidate();
   }
 
-  private renderClock(): void {
-    const fps = this.scene.fps;
-    $('scene-clock').textContent = this.t.toFixed(2);
-    $('scene-frame').textContent = String(Math.round(this.t * fps));
-    $('scene-end').textContent = String(Math.round(this.stage.end * fps));
-    const scrub = $<HTMLInputElement>('scene-scrub');
-    scrub.max = String(this.stage.end || 1);
-    scrub.value = String(this.t);
-    const cur = document.querySelector<HTMLElement>('#tracks .cursor');
-    if (cur) cur.style.left = `calc(96px + (100% - 96px) * ${this.stage.end ? this.t / this.stage.end : 0})`;
-    const s = this.selectedState();
-    const pos = $('actor-position');
-    pos.textContent = s ? fmt(s) : '–';
-    // Full precision for automation (the text rounds to millimetres).
-    pos.dataset.xyz = s ? JSON.stringify([s.x, s.y, s.z]) : '';
-    pos.dataset.heading = s ? String(s.heading_deg) : '';
-    $('actor-state').textContent = s ? `heading ${s.heading_deg.toFixed(1)}° · ${s.speed_mps.toFixed(2)} m/s · ${s.action}` : '';
-    this.applyView();
+  renderClock(): void {
+    panels.renderClock(this);
   }
 
   selectedState(): ActorState | null {
@@ -317,51 +300,20 @@ export class SceneMode {
     return JSON.parse(this.stage.state(this.actor, this.t));
   }
 
-  private renderSight(): void {
-    if (this.sightLine) this.overlay.remove(this.sightLine);
-    this.sightLine = null;
-    const from = $<HTMLSelectElement>('los-from').value;
-    const to = $<HTMLSelectElement>('los-to').value;
-    const out = $('los-state');
-    if (!from || !to || !this.scene.actors.length) {
-      out.textContent = '';
-      return;
-    }
-    const s = JSON.parse(this.stage.sight(Number(from), to, this.t));
-    const g = new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(...s.from), new THREE.Vector3(...s.to)]);
-    this.sightLine = new THREE.Line(g, new THREE.LineBasicMaterial({ color: s.visible ? 0x40ff60 : 0xff4040, depthTest: false }));
-    this.sightLine.renderOrder = 5;
-    this.overlay.add(this.sightLine);
-    out.textContent = s.visible ? `visible, ${s.distance_m.toFixed(2)} m` : `occluded by ${s.blocked_by ?? '?'}, ${s.distance_m.toFixed(2)} m`;
-    out.dataset.visible = String(s.visible);
+  renderSight(): void {
+    panels.renderSight(this);
   }
 
   /** Times where the line of sight changes, from the core's sight CSV. */
-  private renderSightChanges(): void {
-    const from = $<HTMLSelectElement>('los-from').value;
-    const to = $<HTMLSelectElement>('los-to').value;
-    const out = $('los-changes');
-    if (!from || !to || !this.scene.actors.length) return void (out.textContent = '');
-    const name = this.scene.actors[Number(from)].name;
-    const rows = this.stage.sight_csv([`${name}:${to}`], 0.05).trim().split('\n').slice(1).map((r) => r.split(','));
-    const changes: string[] = [];
-    rows.forEach((r, i) => {
-      if (i > 0 && r[3] !== rows[i - 1][3]) changes.push(`${r[3] === 'true' ? 'visible' : 'occluded'} at ${r[0]} s`);
-    });
-    out.textContent = changes.length ? changes.join(' · ') : `always ${rows[0]?.[3] === 'true' ? 'visible' : 'occluded'}`;
+  renderSightChanges(): void {
+    panels.renderSightChanges(this);
   }
 
-  private renderMeasure(): void {
-    const out = $('measure-out');
-    if (this.measure.length === 0) return void (out.textContent = this.tool === 'measure' ? 'click the first point' : '');
-    const [a, b] = this.measure;
-    if (!b) return void (out.textContent = 'click the second point');
-    const s = this.selectedState();
-    const toB = s ? Math.hypot(s.x - b.x, s.z - b.z) : NaN;
-    out.textContent = `${a.distanceTo(b).toFixed(3)} m between the points · ${this.scene.actors[this.actor]?.name ?? ''} to the second: ${toB.toFixed(3)} m now`;
+  renderMeasure(): void {
+    panels.renderMeasure(this);
   }
 
-  private applyView(): void {
+  applyView(): void {
     const v = $<HTMLSelectElement>('view-select').value;
     const cam = this.view.camera;
     if (v.startsWith('camera:')) {
@@ -393,230 +345,36 @@ export class SceneMode {
   // --- panels ---------------------------------------------------------------------------
 
   renderPanels(): void {
-    const list = $('actor-list');
-    list.replaceChildren(
-      ...this.scene.actors.map((a, i) => {
-        const li = document.createElement('li');
-        const span = Object.assign(document.createElement('span'), { textContent: `${a.name} · ${a.model}${a.input ? ' · recorded input' : ''}` });
-        span.className = i === this.actor ? 'selected' : '';
-        span.setAttribute('data-testid', `actor-${a.name}`);
-        span.onclick = () => this.selectActor(i);
-        li.appendChild(span);
-        return li;
-      }),
-    );
-    const a = this.scene.actors[this.actor];
-    $<HTMLInputElement>('actor-name').value = a?.name ?? '';
-    $<HTMLInputElement>('actor-heading').value = String(a?.heading ?? 0);
-    $('path-actor').textContent = a ? a.name : '';
-    const props = $('prop-list');
-    props.replaceChildren(
-      ...this.scene.props.map((p, i) => {
-        const li = document.createElement('li');
-        const span = Object.assign(document.createElement('span'), { textContent: `${p.name} · ${p.box ? `box ${p.box.join('×')} m` : p.file}` });
-        span.className = i === this.prop ? 'selected' : '';
-        span.onclick = () => ((this.prop = this.prop === i ? -1 : i), this.rebuild());
-        li.appendChild(span);
-        return li;
-      }),
-    );
-    this.renderPropEdit();
-    $('extras-list').replaceChildren(
-      ...this.scene.labels.map((l) => Object.assign(document.createElement('li'), { textContent: `label “${l.text}” at ${l.at.map((v) => round(v)).join(', ')}` })),
-      ...this.scene.cameras.map((c) => Object.assign(document.createElement('li'), { textContent: `camera “${c.name}”${c.actor ? ` (${c.actor}'s eyes)` : ''}` })),
-    );
-    this.renderPointTable();
-    this.renderTracks();
-    this.renderChoices();
-    this.renderSightChanges();
-    const speeds = this.scene.actors.length ? this.stage.live_speeds(this.actor) : null;
-    $('live-speeds').textContent = speeds ? `walks at ${speeds[0].toFixed(2)} m/s, runs at ${speeds[1].toFixed(2)} m/s` : '';
-    $('live-speeds').dataset.walk = speeds ? String(speeds[0]) : '';
-    $('live-speeds').dataset.run = speeds ? String(speeds[1]) : '';
+    panels.renderPanels(this);
   }
 
-  private renderPropEdit(): void {
-    const host = $('prop-edit');
-    const p = this.scene.props[this.prop];
-    if (!p) return void host.replaceChildren();
-    const field = (label: string, value: number, step: number, set: (s: SceneProp, v: number) => void) => {
-      const l = document.createElement('label');
-      const input = Object.assign(document.createElement('input'), { type: 'number', step: String(step), value: String(round(value, 3)) });
-      input.onchange = () => this.edit((s) => set(s.props[this.prop], Number(input.value)));
-      l.append(`${label} `, input);
-      return l;
-    };
-    host.replaceChildren(
-      field('x', p.position[0], 0.1, (s, v) => (s.position[0] = v)),
-      field('y', p.position[1], 0.1, (s, v) => (s.position[1] = v)),
-      field('z', p.position[2], 0.1, (s, v) => (s.position[2] = v)),
-      field('rotation °', p.rotation ?? 0, 5, (s, v) => (s.rotation = v)),
-      ...(p.box
-        ? [field('width', p.box[0], 0.1, (s, v) => (s.box![0] = Math.max(0.01, v))), field('height', p.box[1], 0.1, (s, v) => ((s.box![1] = Math.max(0.01, v)), (s.position[1] = s.box![1] / 2))), field('depth', p.box[2], 0.1, (s, v) => (s.box![2] = Math.max(0.01, v)))]
-        : [field('scale', p.scale ?? 1, 0.1, (s, v) => (s.scale = Math.max(0.001, v)))]),
-    );
+  renderPropEdit(): void {
+    panels.renderPropEdit(this);
   }
 
   /** The key-event manager: one row per path entry, with the core's schedule beside it. */
-  private renderPointTable(): void {
-    const table = $('point-table');
-    const a = this.scene.actors[this.actor];
-    const sched = this.schedule?.actors[this.actor];
-    if (!a?.path) {
-      table.innerHTML = a?.input ? `<tr><td class="muted">${a.name} replays ${a.input.length} recorded commands (ends at ${sched?.ends?.time ?? 0} s)</td></tr>` : '';
-      return;
-    }
-    const head = document.createElement('tr');
-    head.innerHTML = '<th>#</th><th>at (x, z)</th><th>action</th><th>timing</th><th>time s</th><th title="average speed of the segment">avg m/s</th><th>gait</th>';
-    const rows = a.path.map((p, k) => {
-      const tr = document.createElement('tr');
-      tr.dataset.entry = String(k);
-      tr.className = k === this.point ? 'selected' : '';
-      tr.onclick = (e) => {
-        if ((e.target as HTMLElement).tagName === 'TD') ((this.point = k), this.rebuild());
-      };
-      const s = sched?.points?.find((x) => x.entry === k);
-      const td = (content: string | HTMLElement) => {
-        const c = document.createElement('td');
-        c.append(content);
-        return c;
-      };
-      if (k === 0) {
-        tr.append(td('0'), td(`${round(p.at[0])}, ${round(p.at[1])}`), td('start'), td(''), td('0.000'), td(''), td(''));
-        return tr;
-      }
-      const action = document.createElement('select');
-      action.setAttribute('data-testid', `action-${k}`);
-      for (const o of ['walk', 'run', 'mark-time', 'stand']) action.add(new Option(o, o));
-      action.value = p.action ?? 'walk';
-      action.onchange = () => this.setAction(k, action.value as PathPoint['action']);
-      const kind = document.createElement('select');
-      kind.setAttribute('data-testid', `timing-${k}`);
-      for (const o of ['frames', 'arrive', 'speed']) kind.add(new Option(o, o));
-      kind.value = p.frames !== undefined ? 'frames' : p.arrive !== undefined ? 'arrive' : 'speed';
-      const value = Object.assign(document.createElement('input'), { type: 'number', step: 'any', value: String(p.frames ?? p.arrive ?? p.speed ?? '') });
-      value.setAttribute('data-testid', `timing-value-${k}`);
-      const setTiming = () =>
-        this.edit((sc) => {
-          const q = sc.actors[this.actor].path![k];
-          delete q.frames;
-          delete q.arrive;
-          delete q.speed;
-          const v = Number(value.value);
-          if (kind.value === 'frames') q.frames = Math.max(1, Math.round(v));
-          else if (kind.value === 'arrive') q.arrive = v;
-          else q.speed = v;
-        });
-      kind.onchange = () => {
-        // Switching kind keeps the schedule: the computed value becomes the new one.
-        if (s) value.value = String(kind.value === 'frames' ? Math.max(1, Math.round((s.time - (this.prevTime(k) ?? 0)) * this.scene.fps)) : kind.value === 'arrive' ? s.time : round(s.speed_mps, 3) || 1);
-        setTiming();
-      };
-      value.onchange = setTiming;
-      const timing = document.createElement('span');
-      timing.append(kind, value);
-      const gait = td(s?.gait ?? '');
-      tr.append(td(String(k)), td(`${round(p.at[0])}, ${round(p.at[1])}`), td(action), td(timing), td(s ? s.time.toFixed(3) : ''), td(s ? s.speed_mps.toFixed(2) : ''), gait);
-      tr.children[4].setAttribute('data-testid', `time-${k}`);
-      tr.children[5].setAttribute('data-testid', `speed-${k}`);
-      for (const w of (sched?.warnings ?? []).filter((w) => w.includes(`path[${k}]`))) {
-        tr.children[1].appendChild(Object.assign(document.createElement('div'), { className: 'warn', textContent: w.replace(/^scene: actors\[\d+\]\.path\[\d+\][.\w]*: /, '') }));
-      }
-      return tr;
-    });
-    const warn = (sched?.warnings ?? []).filter((w) => !/path\[\d+\]/.test(w)).map((w) => {
-      const tr = document.createElement('tr');
-      tr.innerHTML = `<td colspan="7" class="warn"></td>`;
-      tr.firstElementChild!.textContent = w;
-      return tr;
-    });
-    table.replaceChildren(head, ...rows, ...warn);
+  renderPointTable(): void {
+    panels.renderPointTable(this);
   }
 
-  private prevTime(k: number): number | undefined {
-    const pts = this.schedule?.actors[this.actor]?.points ?? [];
-    return pts.filter((p) => p.entry < k).pop()?.time;
+  prevTime(k: number): number | undefined {
+    return panels.prevTime(this, k);
   }
 
-  private setAction(k: number, action: PathPoint['action']): void {
-    this.edit((sc) => {
-      const path = sc.actors[this.actor].path!;
-      const q = path[k];
-      const wasInPlace = q.action === 'mark-time' || q.action === 'stand';
-      q.action = action;
-      const inPlace = action === 'mark-time' || action === 'stand';
-      if (inPlace) {
-        q.at = [...path[k - 1].at];
-        if (q.speed !== undefined) ((q.frames = 60), delete q.speed);
-      } else if (q.speed !== undefined || wasInPlace) {
-        // A segment timed by speed goes at the new gait's usual speed.
-        delete q.frames;
-        delete q.arrive;
-        q.speed = this.defaultSpeed(action!);
-      }
-    });
+  setAction(k: number, action: PathPoint['action']): void {
+    panels.setAction(this, k, action);
   }
 
   defaultSpeed(action: string): number {
-    const [walk, run] = this.scene.actors.length ? this.stage.live_speeds(this.actor) : [1.2, 3.2];
-    return round(action === 'run' ? run : walk, 2);
+    return panels.defaultSpeed(this, action);
   }
 
-  private renderTracks(): void {
-    const host = $('tracks');
-    const end = this.stage.end || 1;
-    const rows = this.scene.actors.map((a, i) => {
-      const trk = document.createElement('div');
-      trk.className = 'trk';
-      trk.append(Object.assign(document.createElement('span'), { className: 'label', textContent: a.name }));
-      const bars = document.createElement('div');
-      bars.style.cssText = 'position:absolute;left:96px;right:0;top:0;bottom:0';
-      let t0 = 0;
-      for (const p of this.schedule?.actors[i]?.points ?? []) {
-        const b = document.createElement('div');
-        b.className = 'bar';
-        b.style.left = `${(t0 / end) * 100}%`;
-        b.style.width = `${((p.time - t0) / end) * 100}%`;
-        b.style.background = ACTION_COLOR[p.action] ?? '#888';
-        b.title = `${p.action} to point ${p.entry}: ${t0.toFixed(2)}–${p.time.toFixed(2)} s, ${p.speed_mps.toFixed(2)} m/s`;
-        bars.appendChild(b);
-        t0 = p.time;
-      }
-      if (a.input) {
-        const b = Object.assign(document.createElement('div'), { className: 'bar', title: 'recorded input' });
-        b.style.cssText = `left:0;width:${((this.schedule?.actors[i]?.ends?.time ?? 0) / end) * 100}%;background:#70a070`;
-        bars.appendChild(b);
-      }
-      trk.appendChild(bars);
-      trk.onpointerdown = (e) => {
-        const r = bars.getBoundingClientRect();
-        this.t = Math.max(0, ((e.clientX - r.left) / r.width) * end);
-        this.show();
-      };
-      return trk;
-    });
-    const cursor = Object.assign(document.createElement('div'), { className: 'cursor' });
-    host.replaceChildren(...rows, cursor);
+  renderTracks(): void {
+    panels.renderTracks(this);
   }
 
-  private renderChoices(): void {
-    const keep = (sel: HTMLSelectElement, opts: [string, string][]) => {
-      const v = sel.value;
-      sel.replaceChildren(...opts.map(([label, value]) => new Option(label, value)));
-      if (opts.some((o) => o[1] === v)) sel.value = v;
-    };
-    keep($<HTMLSelectElement>('view-select'), [
-      ['free orbit', 'orbit'],
-      ...this.scene.cameras.flatMap((c, i): [string, string][] => (c.position ? [[c.name, `camera:${i}`]] : [])),
-      ...this.scene.actors.map((a, i): [string, string] => [`${a.name}'s eyes`, `eyes:${i}`]),
-    ]);
-    keep($<HTMLSelectElement>('los-from'), [['—', ''], ...this.scene.actors.map((a, i): [string, string] => [a.name, String(i)])]);
-    keep($<HTMLSelectElement>('los-to'), [
-      ['—', ''],
-      ...this.scene.actors.map((a): [string, string] => [a.name, a.name]),
-      ...this.scene.props.map((p): [string, string] => [`${p.name} (centre)`, p.position.join(',')]),
-      ...this.scene.labels.map((l): [string, string] => [`“${l.text}”`, l.at.join(',')]),
-    ]);
+  renderChoices(): void {
+    panels.renderChoices(this);
   }
 
   selectActor(i: number): void {
@@ -784,170 +542,43 @@ export class SceneMode {
   // --- live control ---------------------------------------------------------------------
 
   startLive(): void {
-    if (!this.scene.actors.length) return void (this.live = null);
-    this.live = { actor: this.actor, commands: [], t0: performance.now(), recording: false, last: null, held: new Set() };
-    $('record').textContent = 'Record';
-    cancelAnimationFrame(this.frameReq);
-    const tick = () => {
-      if (!this.live || this.mode !== 'control') return;
-      this.stepLive();
-      this.frameReq = requestAnimationFrame(tick);
-    };
-    this.frameReq = requestAnimationFrame(tick);
+    live.startLive(this);
   }
 
   stopLive(): void {
-    cancelAnimationFrame(this.frameReq);
-    this.live = null;
+    live.stopLive(this);
   }
 
-  private liveStep(): number {
-    return Math.floor(((performance.now() - this.live!.t0) / 1000) * LIVE_HZ);
+  liveStep(): number {
+    return live.liveStep(this);
   }
 
-  private stepLive(): void {
-    const l = this.live!;
-    const seconds = (performance.now() - l.t0) / 1000;
-    const r = JSON.parse(this.stage.live(l.actor, JSON.stringify(l.commands), seconds));
-    l.last = r;
-    place(this.groups[l.actor], new Float32Array(r.matrices));
-    // The others play their schedules on the same clock.
-    this.t = Math.min(seconds, this.stage.end);
-    this.scene.actors.forEach((_, a) => a !== l.actor && place(this.groups[a], this.stage.matrices(a, this.t)));
-    this.renderClock();
-    $('scene-clock').textContent = seconds.toFixed(2);
-    $('scene-frame').textContent = String(Math.round(seconds * this.scene.fps));
-    this.view.invalidate();
+  stepLive(): void {
+    live.stepLive(this);
   }
 
-  private command(c: string): void {
-    const l = this.live;
-    if (!l) return;
-    const step = this.liveStep();
-    const last = l.commands[l.commands.length - 1];
-    // Two commands in one step: the later one wins, as the controller reads them in order.
-    if (last && last.step > step) return;
-    l.commands.push({ step, command: c });
+  command(c: string): void {
+    live.command(this, c);
   }
 
   /** What the keys mean in control mode; returns whether the key was one of them. */
   key(e: KeyboardEvent, down: boolean): boolean {
-    if (this.mode !== 'control' || !this.live) return false;
-    const k = e.key.length === 1 ? e.key.toLowerCase() : e.key;
-    const held = this.live.held;
-    const was = held.has(k);
-    if (down) held.add(k);
-    else held.delete(k);
-    if (down && was && k !== 'Shift') return ['w', 'a', 'd', 's', 'ArrowUp', 'ArrowLeft', 'ArrowRight', 'ArrowDown', ' ', 'm'].includes(k);
-    const forward = held.has('w') || held.has('ArrowUp');
-    const go = () => this.command(held.has('Shift') ? 'run' : 'walk');
-    switch (k) {
-      case 'w':
-      case 'ArrowUp':
-        if (down) go();
-        else if (!forward) this.command('stop');
-        return true;
-      case 'Shift':
-        if (forward) go();
-        return true;
-      case 'a':
-      case 'ArrowLeft':
-        this.command(down ? 'turn-left' : held.has('d') || held.has('ArrowRight') ? 'turn-right' : 'straight');
-        return true;
-      case 'd':
-      case 'ArrowRight':
-        this.command(down ? 'turn-right' : held.has('a') || held.has('ArrowLeft') ? 'turn-left' : 'straight');
-        return true;
-      case 's':
-      case 'ArrowDown':
-        if (down) this.command('stop');
-        return true;
-      case ' ':
-        if (down) this.command('jump');
-        return true;
-      case 'm':
-        if (down) this.command('mark-time');
-        return true;
-      case 'Tab':
-        if (down) this.selectActor((this.actor + 1) % this.scene.actors.length);
-        return true;
-    }
-    return false;
+    return live.key(this, e, down);
   }
 
   /** Record: start afresh from the actor's live start; stop: the commands become its input. */
   toggleRecord(): void {
-    if (!this.live) return;
-    if (!this.live.recording) {
-      this.startLive();
-      this.live!.recording = true;
-      $('record').textContent = 'Stop recording';
-      $('live-note').textContent = 'recording: drive with the keys';
-      return;
-    }
-    const { actor, commands } = this.live;
-    const end = this.live.last;
-    const start = [...this.stage.live_start(actor)] as [number, number];
-    const ok = this.edit((s) => {
-      const a = s.actors[actor];
-      delete a.path;
-      a.input = commands.length ? commands : [{ step: 0, command: 'stop' }];
-      a.start = start;
-    });
-    $('record').textContent = 'Record';
-    $('live-note').textContent = ok ? `recorded ${commands.length} commands; they replay in Scene mode${end ? ` (ended at ${fmt(end)})` : ''}` : '';
-    $('live-note').dataset.end = end ? JSON.stringify([end.x, end.y, end.z]) : '';
-    this.startLive();
+    live.toggleRecord(this);
   }
 
   // --- exports --------------------------------------------------------------------------
 
   /** The view over the whole timeline as WebM with the clock burned in (real time). */
-  async recordVideo(download: (b: Blob, name: string) => void): Promise<void> {
-    const gl = this.view.renderer.domElement;
-    const c = Object.assign(document.createElement('canvas'), { width: gl.width, height: gl.height });
-    const g = c.getContext('2d')!;
-    const stream = c.captureStream(30);
-    const type = MediaRecorder.isTypeSupported('video/webm;codecs=vp9') ? 'video/webm;codecs=vp9' : 'video/webm';
-    const rec = new MediaRecorder(stream, { mimeType: type });
-    const chunks: Blob[] = [];
-    rec.ondataavailable = (e) => e.data.size && chunks.push(e.data);
-    const done = new Promise<void>((ok) => (rec.onstop = () => ok()));
-    rec.start(250);
-    document.body.dataset.busy = '1';
-    const t0 = performance.now();
-    const end = this.stage.end;
-    await new Promise<void>((finish) => {
-      const frame = () => {
-        this.t = Math.min(end, (performance.now() - t0) / 1000);
-        this.show();
-        this.view.renderer.render(this.view.scene, this.view.camera);
-        g.drawImage(gl, 0, 0);
-        const fps = this.scene.fps;
-        const text = `t = ${this.t.toFixed(2)} s   frame ${Math.round(this.t * fps)}`;
-        g.font = `${Math.round(c.height / 24)}px monospace`;
-        g.fillStyle = 'rgba(0,0,0,0.6)';
-        g.fillRect(10, 10, g.measureText(text).width + 20, c.height / 24 + 16);
-        g.fillStyle = '#ffffff';
-        g.fillText(text, 20, 10 + c.height / 24 + 2);
-        if (this.t >= end) return finish();
-        requestAnimationFrame(frame);
-      };
-      requestAnimationFrame(frame);
-    });
-    rec.stop();
-    await done;
-    delete document.body.dataset.busy;
-    download(new Blob(chunks, { type: 'video/webm' }), 'scene.webm');
+  recordVideo(download: (b: Blob, name: string) => void): Promise<void> {
+    return live.recordVideo(this, download);
   }
 }
 
-function place(groups: THREE.Group[] | undefined, m: Float32Array): void {
-  groups?.forEach((g, i) => {
-    g.matrix.fromArray(m, i * 16);
-    g.matrixWorldNeedsUpdate = true;
-  });
-}
 
 function label(text: string, at: THREE.Vector3): THREE.Sprite {
   const c = Object.assign(document.createElement('canvas'), { width: 256, height: 64 });

@@ -67,6 +67,13 @@ fn within(frame: u32) -> Out<()> {
     Ok(())
 }
 
+/// The locomotion numbers (speeds, rates, the live controller's step) as JSON: the studio takes
+/// them from the core rather than keeping copies.
+#[wasm_bindgen]
+pub fn locomotion() -> String {
+    actorkit::motion::locomotion::to_json().to_string()
+}
+
 /// The bundled default actor's file name (what a project file names when it uses it).
 pub const MANNEQUIN: &str = "mannequin.3ds";
 
