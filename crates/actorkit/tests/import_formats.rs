@@ -140,3 +140,17 @@ fn a_glb_whose_header_length_is_shorter_than_the_header_is_refused_not_a_panic()
     let e = import(Format::Gltf, b"glTF\x02\x00", &|_| None).unwrap_err().to_string();
     assert!(e.contains("needs 12 bytes"), "{e}");
 }
+
+#[test]
+fn a_gltf_with_float_indices_is_refused_not_a_panic() {
+    // Found by fuzzing: the glTF reader reaches `unreachable!()` on indices of a signed type.
+    let glb = mannequin_glb();
+    let (mut json, bin) = glb_parts(&glb);
+    let prim = &json["meshes"][0]["primitives"][0];
+    let ix = prim["indices"].as_u64().unwrap() as usize;
+    json["accessors"][ix]["componentType"] = 5122.into(); // SHORT: the size of the file's UNSIGNED_SHORT
+    json["buffers"][0]["uri"] = "mannequin.bin".into();
+    let text = serde_json::to_vec(&json).unwrap();
+    let e = import(Format::Gltf, &text, &|_| Some(bin.clone())).unwrap_err().to_string();
+    assert!(e.contains("(indices) is I16 Scalar, which glTF does not allow there"), "{e}");
+}

@@ -219,6 +219,7 @@ fn mesh_objects(
                 notes.push(format!("skipped \"{name}\": primitive mode {:?} is not triangles", prim.mode()));
                 continue;
             }
+            readable_types(prim).map_err(|e| e.in_part(&name))?;
             let reader = prim.reader(|b| buffers.get(b.index()).map(|d| d.as_slice()));
             let Some(pos) = reader.read_positions() else {
                 notes.push(format!("skipped \"{name}\": no POSITION"));
@@ -271,6 +272,42 @@ fn mesh_objects(
         }
     }
     Ok((objects, anchors))
+}
+
+/// The accessor types the glTF reader can read for what we read (it panics on others): indices
+/// unsigned integer scalars, positions float vectors of 3, joints unsigned vectors of 4, weights
+/// float or normalised unsigned vectors of 4.
+fn readable_types(prim: &::gltf::Primitive) -> Result<()> {
+    use ::gltf::accessor::{DataType as D, Dimensions as N};
+    use ::gltf::Semantic;
+    let bad = |what: &str, a: &::gltf::Accessor| {
+        Err(Error::format(
+            FMT,
+            format!(
+                "accessor {} ({what}) is {:?} {:?}, which glTF does not allow there",
+                a.index(),
+                a.data_type(),
+                a.dimensions()
+            ),
+        ))
+    };
+    if let Some(a) = prim.indices() {
+        if !matches!(a.data_type(), D::U8 | D::U16 | D::U32) || a.dimensions() != N::Scalar {
+            return bad("indices", &a);
+        }
+    }
+    for (semantic, a) in prim.attributes() {
+        let ok = match semantic {
+            Semantic::Positions => a.data_type() == D::F32 && a.dimensions() == N::Vec3,
+            Semantic::Joints(_) => matches!(a.data_type(), D::U8 | D::U16) && a.dimensions() == N::Vec4,
+            Semantic::Weights(_) => matches!(a.data_type(), D::F32 | D::U8 | D::U16) && a.dimensions() == N::Vec4,
+            _ => true,
+        };
+        if !ok {
+            return bad(&format!("{semantic:?}"), &a);
+        }
+    }
+    Ok(())
 }
 
 /// A skinned primitive's vertices at the file's rest pose, and the joint that weighs most on it.
