@@ -1,6 +1,7 @@
 //! `make corpus`: one row per model under a folder (default ../shared/assets): milliseconds to
 //! rig (median of 5 on this machine), parts, joints (inferred ones), body plan, legs, and for a
-//! plan with gaits the walk's worst slip and limit violations — or why it has none.
+//! plan with gaits the walk's worst slip and limit violations (as `animate` makes it, in
+//! metres) — or why it has none.
 
 use actorkit::import::{import, Format};
 use actorkit::motion::{bake, gait, humanoid::Humanoid, measure};
@@ -52,7 +53,9 @@ fn main() {
             let r = rigged.unwrap();
             let count = |role: Role| r.parts.iter().filter(|p| p.role == role).count();
             let inferred = r.skeleton.joints.iter().filter(|j| j.found_by == FoundBy::Inferred).count();
-            let walk = match Humanoid::new(&r) {
+            // The walk as `animate` makes it: the model read in its guessed unit, rigged in metres.
+            let metric = rig(&model, &RigOptions { metric: true, ..Default::default() }).map_err(|e| e.to_string())?;
+            let walk = match Humanoid::new(&metric) {
                 Err(e) => e.to_string().replace("no gait for this rig: ", "no gait: "),
                 Ok(h) => match gait::synthesize(&h, gait::Gait::Walk, &gait::Options::default()) {
                     Err(e) => e.to_string(),
