@@ -224,38 +224,72 @@ pub fn blend(body: &Body, parts: &[(&Clip, f32)]) -> Result<Clip> {
     if parts.iter().any(|p| !(p.1.is_finite() && p.1 >= 0.0)) || (total - 1.0).abs() > 1e-3 {
         return Err(Error::Input(format!("blend weights must be ≥ 0 and add up to 100 %, not {:.1} %", total * 100.0)));
     }
-    // Matching strikes: the common prefix of the strike sequences with the same foot order.
-    let lists: Vec<Vec<(f32, usize)>> = parts.iter().map(|p| strikes(p.0)).collect();
-    let mut n = lists.iter().map(Vec::len).min().unwrap_or(0);
-    for i in 0..n {
-        if lists.iter().any(|l| l[i].1 != lists[0][i].1) {
-            n = i;
-            break;
-        }
+    let tl = Timeline::of(parts);
+    let down = stances(parts, &tl);
+    let fps = parts[0].0.fps;
+    let mut out =
+        Clip::new(&parts.iter().map(|p| format!("{}:{:.0}", p.0.name, p.1 * 100.0)).collect::<Vec<_>>().join("+"), fps);
+    out.planted = parts.iter().any(|p| p.0.planted);
+    out.interp = parts[0].0.interp;
+    let last = tl.out_anchor.last().copied().unwrap_or(0.0).round() as u32;
+    for f in 0..=last {
+        out.keys.push(blended_key(body, parts, &tl, &down, f as f32));
     }
-    // Anchors: frame 0, the matched strikes, the clip ends.
-    let anchors: Vec<Vec<f32>> = parts
-        .iter()
-        .zip(&lists)
-        .map(|(p, l)| {
-            let mut a = vec![0.0];
-            a.extend(l[..n].iter().map(|s| s.0));
-            a.push(p.0.last_frame() as f32);
-            a
-        })
-        .collect();
-    let out_anchor: Vec<f32> =
-        (0..anchors[0].len()).map(|i| parts.iter().zip(&anchors).map(|(p, a)| p.1 * a[i]).sum::<f32>()).collect();
-    let last = out_anchor.last().copied().unwrap_or(0.0).round() as u32;
-    // Where a clip's frame lands in the blend's timeline (piecewise linear between anchors).
-    let to_out = |i: usize, f: f32| -> f32 {
-        let a = &anchors[i];
+    Ok(out)
+}
+
+/// The clips' foot strikes aligned: the n-th matched strike of every clip happens together, on
+/// the weighted mean of their frames; between anchors (frame 0, the strikes, the ends) time runs
+/// piecewise linearly.
+struct Timeline {
+    /// How many strikes match (the common prefix with the same foot order), and the first
+    /// clip's strike sequence (frame, foot).
+    n: usize,
+    lists: Vec<Vec<(f32, usize)>>,
+    /// Each clip's anchor frames, and the blend's.
+    anchors: Vec<Vec<f32>>,
+    out_anchor: Vec<f32>,
+}
+
+impl Timeline {
+    fn of(parts: &[(&Clip, f32)]) -> Timeline {
+        let lists: Vec<Vec<(f32, usize)>> = parts.iter().map(|p| strikes(p.0)).collect();
+        let mut n = lists.iter().map(Vec::len).min().unwrap_or(0);
+        for i in 0..n {
+            if lists.iter().any(|l| l[i].1 != lists[0][i].1) {
+                n = i;
+                break;
+            }
+        }
+        let anchors: Vec<Vec<f32>> = parts
+            .iter()
+            .zip(&lists)
+            .map(|(p, l)| {
+                let mut a = vec![0.0];
+                a.extend(l[..n].iter().map(|s| s.0));
+                a.push(p.0.last_frame() as f32);
+                a
+            })
+            .collect();
+        let out_anchor: Vec<f32> =
+            (0..anchors[0].len()).map(|i| parts.iter().zip(&anchors).map(|(p, a)| p.1 * a[i]).sum::<f32>()).collect();
+        Timeline { n, lists, anchors, out_anchor }
+    }
+
+    /// Where clip `i`'s frame `f` lands in the blend's timeline.
+    fn to_out(&self, i: usize, f: f32) -> f32 {
+        let (a, out_anchor) = (&self.anchors[i], &self.out_anchor);
         let seg = a.windows(2).position(|w| f <= w[1]).unwrap_or(a.len().saturating_sub(2));
         let s = if a[seg + 1] > a[seg] { (f - a[seg]) / (a[seg + 1] - a[seg]) } else { 0.0 };
         out_anchor[seg] + s * (out_anchor[seg + 1] - out_anchor[seg])
-    };
-    // Each foot is down from its strike to the weighted mean of the clips' lift-offs, so a blend
-    // of a walk (long stance) and a run (flight) gets one consistent stance length.
+    }
+}
+
+/// Each foot is down from its strike to the weighted mean of the clips' lift-offs, so a blend of
+/// a walk (long stance) and a run (flight) gets one consistent stance length.
+fn stances(parts: &[(&Clip, f32)], tl: &Timeline) -> [Vec<(f32, f32)>; 2] {
+    let (anchors, lists, out_anchor) = (&tl.anchors, &tl.lists, &tl.out_anchor);
+    let to_out = |i: usize, f: f32| tl.to_out(i, f);
     let mut down: [Vec<(f32, f32)>; 2] = [Vec::new(), Vec::new()];
     for k in 0..2 {
         let per_clip: Vec<Vec<f32>> =
@@ -288,61 +322,62 @@ pub fn blend(body: &Body, parts: &[(&Clip, f32)]) -> Result<Clip> {
             let _ = li;
         }
     }
+    down
+}
+
+/// The blend's key at frame f: every clip sampled at its aligned time, angles and root mixed by
+/// weight (fading to the heaviest clip alone past the last matched strike, where the stop steps
+/// differ), clamped; contacts from the stance intervals (the heaviest clip's in the tail).
+fn blended_key(body: &Body, parts: &[(&Clip, f32)], tl: &Timeline, down: &[Vec<(f32, f32)>; 2], f: f32) -> Key {
+    let (anchors, out_anchor, n) = (&tl.anchors, &tl.out_anchor, tl.n);
     let fps = parts[0].0.fps;
-    let mut out =
-        Clip::new(&parts.iter().map(|p| format!("{}:{:.0}", p.0.name, p.1 * 100.0)).collect::<Vec<_>>().join("+"), fps);
-    out.planted = parts.iter().any(|p| p.0.planted);
-    out.interp = parts[0].0.interp;
-    for f in 0..=last {
-        let f = f as f32;
-        let seg = out_anchor.windows(2).position(|w| f <= w[1]).unwrap_or(out_anchor.len().saturating_sub(2));
-        let (o0, o1) = (out_anchor[seg], out_anchor[seg + 1]);
-        let s = if o1 > o0 { (f - o0) / (o1 - o0) } else { 0.0 };
-        let mut angles = vec![Angles::default(); body.len()];
-        let mut root = glam::Vec3::ZERO;
-        let mut vote = [0.0f32; 2];
-        // Past the last matched strike the clips' stop steps differ: fade to the heaviest clip
-        // alone over half a second so the ending is one clip's, whole.
-        let heaviest = parts.iter().enumerate().max_by(|x, y| x.1 .1.total_cmp(&y.1 .1)).map(|x| x.0).unwrap_or(0);
-        let fade = if n == 0 { 0.0 } else { ((f - out_anchor[n]) / (0.5 * fps)).clamp(0.0, 1.0) };
-        for (i, (p, a)) in parts.iter().zip(&anchors).enumerate() {
-            let w = p.1 * (1.0 - fade) + if i == heaviest { fade } else { 0.0 };
-            let t = a[seg] + s * (a[seg + 1] - a[seg]);
-            let pose = p.0.sample(body, t);
-            let c = p.0.contact(t);
-            for j in 0..body.len() {
-                for axis in Axis::ALL {
-                    let v = angles[j].get(axis) + w * pose.angles[j].get(axis);
-                    angles[j].set(axis, v);
-                }
-            }
-            root += pose.root * w;
-            for k in 0..2 {
-                if c[k] {
-                    vote[k] += w;
-                }
+    let f = f as f32;
+    let seg = out_anchor.windows(2).position(|w| f <= w[1]).unwrap_or(out_anchor.len().saturating_sub(2));
+    let (o0, o1) = (out_anchor[seg], out_anchor[seg + 1]);
+    let s = if o1 > o0 { (f - o0) / (o1 - o0) } else { 0.0 };
+    let mut angles = vec![Angles::default(); body.len()];
+    let mut root = glam::Vec3::ZERO;
+    let mut vote = [0.0f32; 2];
+    // Past the last matched strike the clips' stop steps differ: fade to the heaviest clip
+    // alone over half a second so the ending is one clip's, whole.
+    let heaviest = parts.iter().enumerate().max_by(|x, y| x.1 .1.total_cmp(&y.1 .1)).map(|x| x.0).unwrap_or(0);
+    let fade = if n == 0 { 0.0 } else { ((f - out_anchor[n]) / (0.5 * fps)).clamp(0.0, 1.0) };
+    for (i, (p, a)) in parts.iter().zip(anchors).enumerate() {
+        let w = p.1 * (1.0 - fade) + if i == heaviest { fade } else { 0.0 };
+        let t = a[seg] + s * (a[seg + 1] - a[seg]);
+        let pose = p.0.sample(body, t);
+        let c = p.0.contact(t);
+        for j in 0..body.len() {
+            for axis in Axis::ALL {
+                let v = angles[j].get(axis) + w * pose.angles[j].get(axis);
+                angles[j].set(axis, v);
             }
         }
-        let pose = body.clamp(&Pose { root, angles }).0;
-        // Past the last matched strike (the stop steps, which differ) the heaviest clip decides.
-        let tail = n == 0 || f > out_anchor[n];
-        let heavy = parts.iter().enumerate().max_by(|x, y| x.1 .1.total_cmp(&y.1 .1)).map(|x| x.0).unwrap_or(0);
-        let heavy_contact = {
-            let a = &anchors[heavy];
-            parts[heavy].0.contact(a[seg] + s * (a[seg + 1] - a[seg]))
-        };
-        let planted = |k: usize| {
-            if tail {
-                heavy_contact[k]
-            } else if down[k].is_empty() {
-                vote[k] >= 0.5
-            } else {
-                down[k].iter().any(|&(a, b)| f >= a - 0.5 && f < b - 0.5)
+        root += pose.root * w;
+        for k in 0..2 {
+            if c[k] {
+                vote[k] += w;
             }
-        };
-        out.keys.push(Key { frame: f as u32, pose, contact: [planted(0), planted(1)] });
+        }
     }
-    Ok(out)
+    let pose = body.clamp(&Pose { root, angles }).0;
+    // Past the last matched strike (the stop steps, which differ) the heaviest clip decides.
+    let tail = n == 0 || f > out_anchor[n];
+    let heavy = parts.iter().enumerate().max_by(|x, y| x.1 .1.total_cmp(&y.1 .1)).map(|x| x.0).unwrap_or(0);
+    let heavy_contact = {
+        let a = &anchors[heavy];
+        parts[heavy].0.contact(a[seg] + s * (a[seg + 1] - a[seg]))
+    };
+    let planted = |k: usize| {
+        if tail {
+            heavy_contact[k]
+        } else if down[k].is_empty() {
+            vote[k] >= 0.5
+        } else {
+            down[k].iter().any(|&(a, b)| f >= a - 0.5 && f < b - 0.5)
+        }
+    };
+    Key { frame: f as u32, pose, contact: [planted(0), planted(1)] }
 }
 
 /// The most a joint turns in one frame anywhere in a clip, per joint (radians).
