@@ -11,6 +11,11 @@ use glam::{DVec3, Vec3};
 /// Triangles per leaf.
 const LEAF: usize = 4;
 
+/// A winding-number query evaluates at most this many triangles exactly; well-formed surfaces
+/// need far fewer (every model in ../shared/assets rigs the same with it), a degenerate soup
+/// could ask for all of them (a fuzzed cow: 1.4 s → 0.43 s).
+const EXACT_BUDGET: usize = 512;
+
 /// Room for the traversal stack: median splits keep the tree log₂(n / LEAF) + 1 deep, and a
 /// depth-first walk holds at most one pending sibling per level.
 const STACK: usize = 64;
@@ -188,17 +193,22 @@ impl<'a> TriangleTree<'a> {
         }
         let q = p.as_dvec3();
         let mut w = 0.0;
+        let mut exact = 0usize;
         let mut stack = Stack::new(0);
         while let Some(i) = stack.pop() {
             let n = &self.nodes[i];
             let d = n.centre - q;
             let r2 = d.length_squared();
-            if r2 > FAR * FAR * n.radius * n.radius && r2 > 0.0 {
+            // Past the budget of exact triangles (a degenerate soup where every cluster is
+            // near), every cluster counts as its dipole: the cost stays bounded.
+            let far = r2 > FAR * FAR * n.radius * n.radius || exact >= EXACT_BUDGET;
+            if far && r2 > 0.0 {
                 w += n.area.dot(d) / (r2 * r2.sqrt());
             } else if Self::is_leaf(n) {
                 for &t in &self.tris[n.start as usize..(n.start + n.count) as usize] {
                     let [a, b, c] = self.corners(&self.triangles[t as usize]);
                     w += solid_angle(p, a, b, c);
+                    exact += 1;
                 }
             } else {
                 stack.push(n.start as usize);
