@@ -70,17 +70,55 @@ pub fn from_glb_actor(bytes: &[u8], actor: Option<&str>) -> Result<Motion> {
     let g = ::gltf::Gltf::from_slice(bytes).map_err(|e| Error::format("glTF", e.to_string()))?;
     let doc = &g.document;
     let blob = g.blob.as_deref().ok_or_else(|| Error::format("glTF", "a motion glb needs its binary chunk"))?;
+    let skin = pick_skin(doc, actor)?;
+    // A scene glb prefixes every joint with its actor's name; measure by the plain names.
+    let prefix = skin.name().and_then(|n| n.strip_suffix("skeleton")).unwrap_or("").to_string();
+    let joints: Vec<::gltf::Node> = skin.joints().collect();
+    let parent = skin_parents(&joints)?;
+    let rest: Vec<(Vec3, Quat)> = joints
+        .iter()
+        .map(|j| {
+            let (t, r, _) = j.transform().decomposed();
+            (Vec3::from_array(t), Quat::from_array(r))
+        })
+        .collect();
+    let anim = doc.animations().next().ok_or_else(|| Error::format("glTF", "the file has no animation"))?;
+    let tracks = read_tracks(&anim, &joints, blob)?;
+    let times = &tracks.times;
+    let fps =
+        if times.len() > 1 { (times.len() - 1) as f32 / (times[times.len() - 1] - times[0]).max(1e-6) } else { 30.0 };
+    let mut m = Motion {
+        names: joints
+            .iter()
+            .map(|j| {
+                let n = j.name().unwrap_or("");
+                n.strip_prefix(prefix.as_str()).unwrap_or(n).to_string()
+            })
+            .collect(),
+        parent: parent.clone(),
+        fps,
+        ..Default::default()
+    };
+    let bind_w = bind_pose(&mut m, &joints, &rest);
+    m.body = anatomy(&joints, &m.names, &parent, &m.bind);
+    sample_frames(&mut m, &tracks, &rest, &bind_w);
+    Ok(m)
+}
+
+/// The skin of `actor` (`<actor>_skeleton`, as a scene glb names them), or the first skin.
+fn pick_skin<'a>(doc: &'a ::gltf::Document, actor: Option<&str>) -> Result<::gltf::Skin<'a>> {
     let skin = match actor {
         None => doc.skins().next(),
         Some(a) => doc.skins().find(|s| s.name().and_then(|n| n.strip_suffix("_skeleton")) == Some(a)),
     };
-    let skin = skin.ok_or_else(|| match actor {
+    skin.ok_or_else(|| match actor {
         None => Error::format("glTF", "the file has no skin (no skeleton to measure)"),
         Some(a) => Error::format("glTF", format!("no actor \"{a}\" (no skin named {a}_skeleton)")),
-    })?;
-    // A scene glb prefixes every joint with its actor's name; measure by the plain names.
-    let prefix = skin.name().and_then(|n| n.strip_suffix("skeleton")).unwrap_or("").to_string();
-    let joints: Vec<::gltf::Node> = skin.joints().collect();
+    })
+}
+
+/// Each joint's parent among the skin's joints; the joints must come parents first.
+fn skin_parents(joints: &[::gltf::Node]) -> Result<Vec<Option<usize>>> {
     let index_of = |node: usize| joints.iter().position(|j| j.index() == node);
     let n = joints.len();
     let mut parent = vec![None; n];
@@ -94,14 +132,19 @@ pub fn from_glb_actor(bytes: &[u8], actor: Option<&str>) -> Result<Motion> {
     if (0..n).any(|k| parent[k].is_some_and(|p| p >= k)) {
         return Err(Error::format("glTF", "skin joints are not listed parents first"));
     }
-    let rest: Vec<(Vec3, Quat)> = joints
-        .iter()
-        .map(|j| {
-            let (t, r, _) = j.transform().decomposed();
-            (Vec3::from_array(t), Quat::from_array(r))
-        })
-        .collect();
-    let anim = doc.animations().next().ok_or_else(|| Error::format("glTF", "the file has no animation"))?;
+    Ok(parent)
+}
+
+/// The animation's keys per joint: its times (the longest input), translations and rotations.
+struct Tracks {
+    times: Vec<f32>,
+    translation: Vec<Option<(Vec<f32>, Vec<Vec3>)>>,
+    rotation: Vec<Option<(Vec<f32>, Vec<Quat>)>>,
+}
+
+fn read_tracks(anim: &::gltf::Animation, joints: &[::gltf::Node], blob: &[u8]) -> Result<Tracks> {
+    let index_of = |node: usize| joints.iter().position(|j| j.index() == node);
+    let n = joints.len();
     let get = |b: ::gltf::Buffer| if matches!(b.source(), ::gltf::buffer::Source::Bin) { Some(blob) } else { None };
     let mut times: Vec<f32> = Vec::new();
     let mut tracks_t: Vec<Option<(Vec<f32>, Vec<Vec3>)>> = vec![None; n];
@@ -124,27 +167,13 @@ pub fn from_glb_actor(bytes: &[u8], actor: Option<&str>) -> Result<Motion> {
             _ => {}
         }
     }
-    let fps =
-        if times.len() > 1 { (times.len() - 1) as f32 / (times[times.len() - 1] - times[0]).max(1e-6) } else { 30.0 };
-    let sample_at = |ts: &[f32], t: f32| -> (usize, usize, f32) {
-        let b = ts.partition_point(|&x| x <= t).min(ts.len() - 1);
-        let a = b.saturating_sub(1);
-        let s = if ts[b] > ts[a] { ((t - ts[a]) / (ts[b] - ts[a])).clamp(0.0, 1.0) } else { 0.0 };
-        (a, b, s)
-    };
-    let mut m = Motion {
-        names: joints
-            .iter()
-            .map(|j| {
-                let n = j.name().unwrap_or("");
-                n.strip_prefix(prefix.as_str()).unwrap_or(n).to_string()
-            })
-            .collect(),
-        parent: parent.clone(),
-        fps,
-        ..Default::default()
-    };
-    // Bind: the nodes' own transforms.
+    Ok(Tracks { times, translation: tracks_t, rotation: tracks_r })
+}
+
+/// The bind pose from the nodes' own transforms: joint positions, leaf ends and the soles the
+/// extras carry. Returns each joint's bind world matrix.
+fn bind_pose(m: &mut Motion, joints: &[::gltf::Node], rest: &[(Vec3, Quat)]) -> Vec<Mat4> {
+    let (n, parent) = (joints.len(), m.parent.clone());
     let mut bind_w: Vec<Mat4> = Vec::with_capacity(n);
     for k in 0..n {
         let local = Mat4::from_rotation_translation(rest[k].1, rest[k].0);
@@ -171,8 +200,20 @@ pub fn from_glb_actor(bytes: &[u8], actor: Option<&str>) -> Result<Motion> {
             });
         m.sole.push(sole);
     }
-    m.body = anatomy(&joints, &m.names, &parent, &m.bind);
-    for &t in &times {
+    bind_w
+}
+
+/// Every key time's world positions, rotations from the bind pose and local rotations from rest.
+fn sample_frames(m: &mut Motion, tracks: &Tracks, rest: &[(Vec3, Quat)], bind_w: &[Mat4]) {
+    let (n, parent) = (rest.len(), m.parent.clone());
+    let (times, tracks_t, tracks_r) = (&tracks.times, &tracks.translation, &tracks.rotation);
+    let sample_at = |ts: &[f32], t: f32| -> (usize, usize, f32) {
+        let b = ts.partition_point(|&x| x <= t).min(ts.len() - 1);
+        let a = b.saturating_sub(1);
+        let s = if ts[b] > ts[a] { ((t - ts[a]) / (ts[b] - ts[a])).clamp(0.0, 1.0) } else { 0.0 };
+        (a, b, s)
+    };
+    for &t in times {
         let mut world: Vec<Mat4> = Vec::with_capacity(n);
         let mut locals = Vec::with_capacity(n);
         for k in 0..n {
@@ -201,7 +242,6 @@ pub fn from_glb_actor(bytes: &[u8], actor: Option<&str>) -> Result<Motion> {
         m.rot.push((0..n).map(|k| Quat::from_mat4(&(world[k] * bind_w[k].inverse())).normalize()).collect());
         m.local.push(locals);
     }
-    Ok(m)
 }
 
 /// The anatomy an actorkit glb carries in its joints' extras.
