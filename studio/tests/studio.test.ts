@@ -44,6 +44,13 @@ async function setValue(axis: string, v: number): Promise<void> {
   await page.press(`[data-testid="value-${axis}"]`, 'Enter');
 }
 
+/** Opens a model file through the picker and waits until the studio shows it. */
+async function openModel(file: string): Promise<void> {
+  await page.setInputFiles('[data-testid="model-input"]', file);
+  await ready(page);
+  await expect.poll(() => page.textContent('#file-name')).toBe(file.split('/').pop());
+}
+
 const keyFrames = () => page.$$eval('.dsrow:first-child .key', (ks) => ks.map((k) => Number((k as HTMLElement).dataset.frame)));
 
 async function validate(bytes: Buffer): Promise<void> {
@@ -217,9 +224,7 @@ describe('studio', () => {
     for (const rel of ['3ds/knight.prj', 'gltf/RobotExpressive.glb']) {
       const file = asset(rel);
       if (!file) continue;
-      await page.setInputFiles('[data-testid="model-input"]', file);
-      await ready(page);
-      await expect.poll(() => page.textContent('#file-name')).toBe(rel.split('/').pop());
+      await openModel(file);
       expect(Number(await text('joint-count'))).toBe(await cliJoints(file));
       await shot(page, `06-${rel.split('/').pop()}`);
     }
@@ -228,9 +233,7 @@ describe('studio', () => {
   it('rigs a whole-limb character with inferred knees, and its smooth leg bends without a crack', async () => {
     const file = asset('corpus/kenney_platformer_character.glb');
     if (!file) return;
-    await page.setInputFiles('[data-testid="model-input"]', file);
-    await ready(page);
-    await expect.poll(() => page.textContent('#file-name')).toBe('kenney_platformer_character.glb');
+    await openModel(file);
     expect(Number(await text('joint-count'))).toBe(await cliJoints(file));
     const summary = await page.textContent('#rig-summary');
     expect(summary).toContain('8 inferred');
@@ -281,9 +284,7 @@ describe('studio', () => {
   it('says when a model is in another unit and reads it in metres with one click', async () => {
     const file = asset('3ds/knight.3ds');
     if (!file) return;
-    await page.setInputFiles('[data-testid="model-input"]', file);
-    await ready(page);
-    await expect.poll(() => page.textContent('#file-name')).toBe('knight.3ds');
+    await openModel(file);
     expect(await text('unit-note-text')).toContain('likely in mm (0.76 m tall)');
     expect(await page.isDisabled('[data-testid="generate"]')).toBe(false);
     await page.click('[data-testid="unit-fix"]');

@@ -66,6 +66,30 @@ for (const motion of ['walk', 'run', 'walk,run,walk', 'walk:60+run:40', 'jump'])
   });
 }
 
+/** An asset from ../shared/assets is there; missing, it fails under CI and skips elsewhere. */
+function present(file, t) {
+  if (existsSync(file)) return true;
+  if (process.env.CI === 'true') assert.fail(`asset ${file} is missing under CI`);
+  t.skip(`asset ${file} is missing; see shared/assets/README.md`);
+  return false;
+}
+
+/** A model's walk as a glb that passes the validator, with no limit violation and no foot
+ * slipping a centimetre; returns the report and the glb as three.js reads it. */
+async function cleanWalk(out, model) {
+  const { bytes, report } = animate('walk', out, model);
+  await validate(bytes);
+  assert.equal(report.measurements.limit_violations, 0);
+  assert.ok(report.measurements.slip_cm.max <= 1.0, `slip ${report.measurements.slip_cm.max} cm`);
+  return { report, gltf: await loadGlb(bytes) };
+}
+
+/** A glb's bytes as three.js GLTFLoader reads them. */
+function loadGlb(bytes) {
+  const ab = bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength);
+  return new Promise((ok, fail) => new GLTFLoader().parse(ab, '', ok, fail));
+}
+
 test('BVH reads in three.js BVHLoader with the rig joint names', () => {
   const { bytes, report } = animate('walk', 'walk.bvh');
   const result = new BVHLoader().parse(bytes.toString('utf8'));
@@ -79,17 +103,8 @@ test('BVH reads in three.js BVHLoader with the rig joint names', () => {
 });
 
 test('RobotExpressive rigged from geometry walks: valid glb, three.js plays it, BVHLoader reads it', async (t) => {
-  if (!existsSync(robot)) {
-    if (process.env.CI === 'true') assert.fail(`asset ${robot} is missing under CI`);
-    t.skip(`asset ${robot} is missing; see shared/assets/README.md`);
-    return;
-  }
-  const { bytes, report } = animate('walk', 'robot_walk.glb', robot);
-  await validate(bytes);
-  assert.equal(report.measurements.limit_violations, 0);
-  assert.ok(report.measurements.slip_cm.max <= 1.0, `slip ${report.measurements.slip_cm.max} cm`);
-  const ab = bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength);
-  const gltf = await new Promise((ok, fail) => new GLTFLoader().parse(ab, '', ok, fail));
+  if (!present(robot, t)) return;
+  const { report, gltf } = await cleanWalk('robot_walk.glb', robot);
   assert.equal(gltf.animations.length, 1);
   const mixer = new AnimationMixer(gltf.scene);
   const action = mixer.clipAction(gltf.animations[0]);
@@ -115,17 +130,8 @@ test('RobotExpressive rigged from geometry walks: valid glb, three.js plays it, 
 
 test('a character with whole-limb chunks walks with smooth knees: valid glb, two joints blend at the knee', async (t) => {
   const model = resolve(root, '../shared/assets/corpus/kenney_platformer_character.glb');
-  if (!existsSync(model)) {
-    if (process.env.CI === 'true') assert.fail(`asset ${model} is missing under CI`);
-    t.skip(`asset ${model} is missing; see shared/assets/README.md`);
-    return;
-  }
-  const { bytes, report } = animate('walk', 'kenney_walk.glb', model);
-  await validate(bytes);
-  assert.equal(report.measurements.limit_violations, 0);
-  assert.ok(report.measurements.slip_cm.max <= 1.0, `slip ${report.measurements.slip_cm.max} cm`);
-  const ab = bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength);
-  const gltf = await new Promise((ok, fail) => new GLTFLoader().parse(ab, '', ok, fail));
+  if (!present(model, t)) return;
+  const { report, gltf } = await cleanWalk('kenney_walk.glb', model);
   let blended = 0;
   let knee;
   gltf.scene.traverse((o) => {

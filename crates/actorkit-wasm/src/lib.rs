@@ -85,6 +85,8 @@ pub struct Session {
     rig: Rig,
     body: Body,
     human: Option<Humanoid>,
+    /// Why the gaits cannot move this rig ("" when they can), as `Humanoid::new` said it.
+    no_gait: String,
     clips: Vec<Clip>,
     /// Each clip as played (planted clips bake their root travel from the feet), made on demand.
     baked: Vec<Option<Baked>>,
@@ -94,8 +96,11 @@ impl Session {
     fn from_model(file: &str, model: Model, opts: RigOptions) -> Out<Session> {
         let rig = rig(&model, &opts).map_err(|e| err(format!("{file}: {e}")))?;
         let body = Body::new(&rig);
-        let human = Humanoid::new(&rig).ok();
-        Ok(Session { file: file.into(), model, opts, rig, body, human, clips: Vec::new(), baked: Vec::new() })
+        let (human, no_gait) = match Humanoid::new(&rig) {
+            Ok(h) => (Some(h), String::new()),
+            Err(e) => (None, e.to_string()),
+        };
+        Ok(Session { file: file.into(), model, opts, rig, body, human, no_gait, clips: Vec::new(), baked: Vec::new() })
     }
 
     fn clip(&self, i: usize) -> Out<&Clip> {
@@ -208,7 +213,7 @@ impl Session {
 
     /// Why the gaits cannot move this rig ("" when they can): the core's reason, as the CLI says it.
     pub fn gait_note(&self) -> String {
-        Humanoid::new(&self.rig).err().map(|e| e.to_string()).unwrap_or_default()
+        self.no_gait.clone()
     }
 
     /// A part's skin weights: per vertex 4 joint indices then 4 weights (8 floats), or nothing
@@ -452,9 +457,7 @@ impl Session {
     /// Appends it as a new clip; returns `{index, transitions, clamps}`.
     pub fn generate(&mut self, request_json: &str) -> Out<String> {
         let v = parse(request_json, "motion request")?;
-        let h = self.human.as_ref().ok_or_else(|| {
-            err(Humanoid::new(&self.rig).err().map(|e| e.to_string()).unwrap_or_else(|| "no gait for this rig".into()))
-        })?;
+        let h = self.human.as_ref().ok_or_else(|| err(self.no_gait.clone()))?;
         let num = |k: &str, d: f64| v.get(k).and_then(Value::as_f64).unwrap_or(d) as f32;
         let interp = v.get("interp").and_then(Value::as_str).unwrap_or("linear");
         let req = spec::Request {

@@ -11,8 +11,6 @@ use glam::{DVec3, Vec3};
 /// A part's surface for contact queries.
 #[derive(Debug, Clone)]
 pub struct Surface<'a> {
-    pub positions: &'a [Vec3],
-    pub triangles: &'a [[u32; 3]],
     pub bounds: Aabb,
     /// Evenly spread points, each standing for the same area.
     pub samples: Vec<Vec3>,
@@ -24,7 +22,7 @@ impl<'a> Surface<'a> {
     pub fn new(positions: &'a [Vec3], triangles: &'a [[u32; 3]], spacing: f32, max_samples: usize) -> Self {
         let bounds = Aabb::of(positions.iter().copied());
         let samples = sample_surface(positions, triangles, spacing, max_samples);
-        Surface { positions, triangles, bounds, samples, tree: TriangleTree::new(positions, triangles) }
+        Surface { bounds, samples, tree: TriangleTree::new(positions, triangles) }
     }
 }
 
