@@ -122,7 +122,7 @@ impl Session {
                     name: c.name.clone(),
                     fps: c.fps,
                     poses: vec![self.body.rest_pose()],
-                    contact: vec![[false; 2]],
+                    contact: vec![actorkit::clip::Feet::NONE],
                 }
             } else {
                 bake(&self.body, self.human.as_ref(), c)
@@ -352,7 +352,7 @@ impl Session {
             return Err(err(format!("{fps} is not a frame rate (1 to 1000)")));
         }
         let mut c = Clip::new(name, fps);
-        c.keys.push(Key { frame: 0, pose: self.rest(), contact: [false; 2] });
+        c.keys.push(Key { frame: 0, pose: self.rest(), contact: actorkit::clip::Feet::NONE });
         self.clips.push(c);
         self.baked.push(None);
         Ok(self.clips.len() - 1)

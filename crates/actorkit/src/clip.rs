@@ -51,13 +51,67 @@ impl Interp {
     }
 }
 
+/// Which feet are planted: one bit per foot — a biped's 0 = left, 1 = right; a many-legged
+/// body's in the order of its legs. At most [`Feet::MAX`] feet.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub struct Feet(pub u32);
+
+impl Feet {
+    pub const MAX: usize = 32;
+    pub const NONE: Feet = Feet(0);
+    /// All of the first `n` feet.
+    pub fn all(n: usize) -> Feet {
+        Feet(if n >= Feet::MAX { u32::MAX } else { (1u32 << n) - 1 })
+    }
+    pub fn has(self, k: usize) -> bool {
+        k < Feet::MAX && self.0 & (1 << k) != 0
+    }
+    pub fn with(self, k: usize, down: bool) -> Feet {
+        if k >= Feet::MAX {
+            return self;
+        }
+        Feet(if down { self.0 | 1 << k } else { self.0 & !(1 << k) })
+    }
+    pub fn and(self, other: Feet) -> Feet {
+        Feet(self.0 & other.0)
+    }
+    pub fn count(self) -> usize {
+        self.0.count_ones() as usize
+    }
+    /// A biped's two feet.
+    pub fn pair(self) -> [bool; 2] {
+        [self.has(0), self.has(1)]
+    }
+    /// The first `n` feet as booleans.
+    pub fn to_vec(self, n: usize) -> Vec<bool> {
+        (0..n).map(|k| self.has(k)).collect()
+    }
+}
+
+impl<const N: usize> From<[bool; N]> for Feet {
+    fn from(down: [bool; N]) -> Feet {
+        down.iter().enumerate().fold(Feet::NONE, |f, (k, &d)| f.with(k, d))
+    }
+}
+
+impl std::ops::Index<usize> for Feet {
+    type Output = bool;
+    fn index(&self, k: usize) -> &bool {
+        if self.has(k) {
+            &true
+        } else {
+            &false
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct Key {
     pub frame: u32,
     pub pose: Pose,
-    /// Which feet are planted at this key: [left, right]. Generated gaits set it; a frame between
-    /// two keys is planted when both keys say so.
-    pub contact: [bool; 2],
+    /// Which feet are planted at this key. Generated gaits set it; a frame between two keys is
+    /// planted when both keys say so.
+    pub contact: Feet,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -106,13 +160,12 @@ impl Clip {
     }
 
     /// Whether each foot is planted at frame `f` (both surrounding keys planted).
-    pub fn contact(&self, f: f32) -> [bool; 2] {
+    pub fn contact(&self, f: f32) -> Feet {
         if self.keys.is_empty() {
-            return [false, false];
+            return Feet::NONE;
         }
         let (a, b, _) = self.segment(f);
-        let (ca, cb) = (self.keys[a].contact, self.keys[b].contact);
-        [ca[0] && cb[0], ca[1] && cb[1]]
+        self.keys[a].contact.and(self.keys[b].contact)
     }
 
     /// The pose at frame `f` (fractional frames allowed), clamped into the limits.
@@ -212,8 +265,8 @@ mod tests {
         let mut p1 = p0.clone();
         p1.angles[knee].bend = 70f32.to_radians();
         p1.root += Vec3::new(0.0, 0.0, 1.2);
-        c.keys.push(Key { frame: 10, pose: p0, contact: [false; 2] });
-        c.keys.push(Key { frame: 40, pose: p1, contact: [false; 2] });
+        c.keys.push(Key { frame: 10, pose: p0, contact: Feet::NONE });
+        c.keys.push(Key { frame: 40, pose: p1, contact: Feet::NONE });
         c
     }
 

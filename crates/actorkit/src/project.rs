@@ -5,7 +5,7 @@
 //! neutral), keyed by joint name, so a file stays readable and survives a re-rig that keeps names.
 //! See docs/project.md.
 
-use crate::clip::{Clip, Interp, Key};
+use crate::clip::{Clip, Feet, Interp, Key};
 use crate::pose::{Body, Pose};
 use crate::rig::anatomy::{Angles, Profile};
 use crate::rig::RigOptions;
@@ -83,13 +83,16 @@ pub fn pose_from_json(body: &Body, v: &Value, at: &str) -> Result<Pose> {
 }
 
 pub fn clip_to_json(body: &Body, clip: &Clip) -> Value {
+    // One boolean per foot: a biped's [left, right], else as many as the clip plants.
+    let used = clip.keys.iter().map(|k| Feet::MAX - k.contact.0.leading_zeros() as usize).max().unwrap_or(0);
+    let feet = used.max(2);
     let keys: Vec<Value> = clip
         .keys
         .iter()
         .map(|k| {
             let mut o = pose_to_json(body, &k.pose);
             o["frame"] = json!(k.frame);
-            o["contact"] = json!(k.contact);
+            o["contact"] = json!(k.contact.to_vec(feet));
             o
         })
         .collect();
@@ -100,6 +103,12 @@ pub fn clip_to_json(body: &Body, clip: &Clip) -> Value {
         "planted": clip.planted,
         "keys": keys,
     })
+}
+
+/// `[true, false, ...]` → the feet planted.
+fn feet_from_json(v: &Value) -> Option<Feet> {
+    let list = v.as_array().filter(|l| l.len() <= Feet::MAX)?;
+    list.iter().enumerate().try_fold(Feet::NONE, |f, (k, d)| Some(f.with(k, d.as_bool()?)))
 }
 
 pub fn clip_from_json(body: &Body, v: &Value, at: &str) -> Result<Clip> {
@@ -123,11 +132,13 @@ pub fn clip_from_json(body: &Body, v: &Value, at: &str) -> Result<Clip> {
                 || bad(&format!("{kat}.frame: expected a frame number up to {}", crate::clip::MAX_FRAMES)),
             )? as u32;
         let contact = match k.get("contact") {
-            None => [false, false],
-            Some(c) => match (c.get(0).and_then(Value::as_bool), c.get(1).and_then(Value::as_bool)) {
-                (Some(l), Some(r)) => [l, r],
-                _ => return Err(bad(&format!("{kat}.contact: expected [left, right] booleans"))),
-            },
+            None => Feet::NONE,
+            Some(c) => feet_from_json(c).ok_or_else(|| {
+                bad(&format!(
+                    "{kat}.contact: expected one boolean per foot ([left, right] for a biped), at most {}",
+                    Feet::MAX
+                ))
+            })?,
         };
         let pose = pose_from_json(body, k, &kat)?;
         if clip.keys.last().is_some_and(|last| last.frame >= frame) {
@@ -219,8 +230,8 @@ mod tests {
         let mut c = Clip::new("mine", 30.0);
         let mut p = b.rest_pose();
         p.angles[1].bend = 0.3;
-        c.keys.push(Key { frame: 0, pose: b.rest_pose(), contact: [true, false] });
-        c.keys.push(Key { frame: 12, pose: p, contact: [false, false] });
+        c.keys.push(Key { frame: 0, pose: b.rest_pose(), contact: [true, false].into() });
+        c.keys.push(Key { frame: 12, pose: p, contact: Feet::NONE });
         let proj = Project { model: "mannequin.3ds".into(), rig: RigOptions::default(), clips: vec![c.clone()] };
         let v = to_json(&b, &proj);
         let (model, _) = header(&v).unwrap();
@@ -229,7 +240,7 @@ mod tests {
         assert_eq!(back[0].keys.len(), 2);
         assert_eq!(back[0].keys[1].frame, 12);
         assert!((back[0].keys[1].pose.angles[1].bend - 0.3).abs() < 1e-5);
-        assert_eq!(back[0].keys[0].contact, [true, false]);
+        assert_eq!(back[0].keys[0].contact, Feet::from([true, false]));
     }
 
     #[test]

@@ -70,16 +70,38 @@ fn robot_arm_is_a_chain_from_its_base() {
 
 fn check_spider(file: &str) {
     let Some(r) = rig_asset(file) else { return };
-    let legs: Vec<_> = r.parts.iter().filter(|p| p.object.starts_with("Bein")).collect();
+    // A whole leg standing on the ground is cut at its knee: the first piece hangs from the body.
+    let leg_parts: Vec<_> = r.parts.iter().filter(|p| p.object.starts_with("Bein")).collect();
+    let on_body = |p: &&actorkit::rig::PartInfo| {
+        let j = &r.skeleton.joints[p.joint.unwrap()];
+        !r.parts[r.skeleton.joints[j.parent.unwrap()].part].object.starts_with("Bein")
+    };
+    let legs: Vec<_> = leg_parts.iter().copied().filter(on_body).collect();
     assert_eq!(legs.len(), 8, "{file}");
+    assert_eq!(leg_parts.len(), 8 + r.legs.len(), "{file}: one knee piece per standing leg");
     for leg in &legs {
         assert_eq!(leg.role, Role::Body, "{file}: {}", leg.name);
         let j = &r.skeleton.joints[leg.joint.unwrap()];
         // A leg hangs from the body (cephalothorax or sternum) where it meets it.
         let parent = &r.parts[r.skeleton.joints[j.parent.unwrap()].part].object;
         assert!(parent.starts_with("OK") || parent.starts_with("Brust"), "{file}: {} hangs from {parent}", leg.name);
-        let want = if leg.object.contains("Li") { Side::Left } else { Side::Right };
-        assert_eq!(j.side, want, "{file}: {}", leg.name);
+        // Sides: the legs named Li on one side, Re on the other. A standing leg's side is its
+        // place on the body turned to face +Z (the model names them as seen from the front),
+        // another's (the 3DS file lies on its side) comes from its name.
+        let standing = r.legs.iter().any(|l| l[0] == leg.joint.unwrap());
+        let named = if leg.object.contains("Li") { Side::Left } else { Side::Right };
+        let want = match (standing, named) {
+            (false, s) => s,
+            (true, Side::Left) => Side::Right,
+            (true, _) => Side::Left,
+        };
+        if r.body_plan == actorkit::rig::BodyPlan::Octopod || !standing {
+            assert_eq!(j.side, want, "{file}: {}", leg.name);
+        }
+        if standing {
+            let root = r.skeleton.joints[0].position;
+            assert_eq!(j.side == Side::Left, j.position.x > root.x, "{file}: {} left is +X", leg.name);
+        }
         // The joint is on the leg's surface near the body, not at its far end.
         let body = r.parts[r.skeleton.joints[0].part].centre;
         assert!(j.position.distance(body) < leg.centre.distance(body) + 1.0, "{file}: {}", leg.name);
@@ -112,5 +134,7 @@ fn ant_has_eight_limbs_on_one_body() {
     assert_eq!(r.parts[r.skeleton.joints[0].part].name, "mesh01");
     let limbs: Vec<_> = r.skeleton.joints.iter().filter(|j| j.parent == Some(0)).collect();
     assert_eq!(limbs.len(), 8);
-    assert_eq!(r.skeleton.joints.len(), 9);
+    // The six legs, each cut at an inferred knee, and the two antennae.
+    assert_eq!(r.skeleton.joints.len(), 9 + 6);
+    assert_eq!(r.skeleton.joints.iter().filter(|j| j.found_by == actorkit::rig::FoundBy::Inferred).count(), 6);
 }

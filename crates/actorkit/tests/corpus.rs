@@ -30,11 +30,17 @@ fn every_model_has_its_body_plan_and_legs_down_to_the_ground() {
     for (file, plan, legs, humanoid) in PLANS {
         let Some(r) = rig_asset(file) else { return };
         assert_eq!((r.body_plan, r.legs.len(), r.humanoid), (plan, legs, humanoid), "{file}");
-        // Each leg runs from the body down: its last joint is its lowest.
+        // Each leg runs from the body down: what its last joint moves reaches below its first
+        // (a spider's knee arches above its hip, its foot does not).
         for leg in &r.legs {
             let y = |j: usize| r.skeleton.joints[j].position.y;
             assert!(leg.windows(2).all(|w| r.skeleton.joints[w[1]].parent == Some(w[0])), "{file}: {leg:?} is a chain");
-            assert!(y(*leg.last().unwrap()) <= y(leg[0]) + 1e-3 * r.height, "{file}: leg {leg:?} ends lowest");
+            let last = *leg.last().unwrap();
+            let low = (0..r.parts.len())
+                .filter(|&i| r.parts[i].joint == Some(last))
+                .flat_map(|i| r.model.parts[i].positions.iter().map(|p| p.y))
+                .fold(f32::INFINITY, f32::min);
+            assert!(low < y(leg[0]), "{file}: leg {leg:?} ends lowest");
         }
     }
 }

@@ -1,7 +1,7 @@
 //! Key-frame motion on the default mannequin: gait targets, edits, limits, slip, exports.
 
 mod common;
-use actorkit::clip::Interp;
+use actorkit::clip::{Feet, Interp};
 use actorkit::import::{import, Format};
 use actorkit::motion::bake::{bake, Baked};
 use actorkit::motion::edit;
@@ -119,12 +119,12 @@ fn random_edits_never_leave_the_limits() {
                 p.angles[j].bend = (rnd() - 0.5) * 12.0;
                 p.angles[j].askew = (rnd() - 0.5) * 12.0;
                 p.angles[j].roll = (rnd() - 0.5) * 12.0;
-                clip = edit::set_key(&h.body, &clip, f, &p, [false, false]).0;
+                clip = edit::set_key(&h.body, &clip, f, &p, Feet::NONE).0;
             }
             1 => clip = edit::amplitude(&h.body, &clip, &[j], rnd() * 4.0).unwrap().0,
             2 => {
                 let m = edit::mirror_pose(&h.body, &clip.sample(&h.body, 3.0));
-                clip = edit::set_key(&h.body, &clip, 3, &m, [true, true]).0;
+                clip = edit::set_key(&h.body, &clip, 3, &m, Feet::all(2)).0;
             }
             _ => clip.interp = [Interp::Linear, Interp::Slerp, Interp::Cubic][(rnd() * 3.0) as usize % 3],
         }

@@ -1,7 +1,7 @@
 //! Known answers for the motion stages on the default mannequin: the two-bone leg solver, the
 //! foot lock, the bake's root travel from a planted foot, and a blend.
 
-use actorkit::clip::{Clip, Key};
+use actorkit::clip::{Clip, Feet, Key};
 use actorkit::motion::bake::{bake, lock_feet};
 use actorkit::motion::edit;
 use actorkit::motion::humanoid::{set_foot, solve_leg, Humanoid};
@@ -66,7 +66,7 @@ fn the_foot_lock_holds_planted_feet_where_they_landed_while_the_body_moves_on() 
             p
         })
         .collect();
-    let contact = vec![[true, true]; poses.len()];
+    let contact = vec![Feet::all(2); poses.len()];
     lock_feet(&h, &mut poses, &contact);
     for p in &poses {
         let now = h.soles(p);
@@ -96,8 +96,8 @@ fn the_bake_moves_the_root_by_what_the_planted_foot_moves_back() {
     let mut clip = Clip::new("step", 30.0);
     clip.planted = true;
     clip.keys = vec![
-        Key { frame: 0, pose: a.clone(), contact: [true, false] },
-        Key { frame: 10, pose: b.clone(), contact: [true, false] },
+        Key { frame: 0, pose: a.clone(), contact: Feet::from([true, false]) },
+        Key { frame: 10, pose: b.clone(), contact: Feet::from([true, false]) },
     ];
     let baked = bake(&h.body, Some(&h), &clip);
     // With the root held still, the left heel moves back by this much between the keys.
@@ -120,8 +120,8 @@ fn a_blend_of_two_key_poses_is_their_weighted_mean_per_axis() {
         p.angles[knee].bend = deg.to_radians();
         let mut c = Clip::new("c", 30.0);
         c.keys = vec![
-            Key { frame: 0, pose: p.clone(), contact: [false, false] },
-            Key { frame: 20, pose: p, contact: [false, false] },
+            Key { frame: 0, pose: p.clone(), contact: Feet::NONE },
+            Key { frame: 20, pose: p, contact: Feet::NONE },
         ];
         c
     };

@@ -8,7 +8,7 @@
 
 use super::humanoid::{clear_foot, set_foot, solve_leg_turned, Humanoid};
 use super::locomotion::{stance_height, swing_clearance};
-use crate::clip::Clip;
+use crate::clip::{Clip, Feet};
 use crate::pose::{Body, Pose};
 use glam::Vec3;
 
@@ -18,7 +18,7 @@ pub struct Baked {
     pub name: String,
     pub fps: f32,
     pub poses: Vec<Pose>,
-    pub contact: Vec<[bool; 2]>,
+    pub contact: Vec<Feet>,
 }
 
 impl Baked {
@@ -33,7 +33,7 @@ const G: f32 = 9.81;
 pub fn bake(body: &Body, h: Option<&Humanoid>, clip: &Clip) -> Baked {
     let last = clip.last_frame() as usize;
     let mut poses: Vec<Pose> = (0..=last).map(|f| clip.sample(body, f as f32)).collect();
-    let contact: Vec<[bool; 2]> = (0..=last).map(|f| clip.contact(f as f32)).collect();
+    let contact: Vec<Feet> = (0..=last).map(|f| clip.contact(f as f32)).collect();
     let name = clip.name.clone();
     let Some(h) = h.filter(|_| clip.planted) else {
         return Baked { name, fps: clip.fps, poses, contact };
@@ -124,10 +124,10 @@ pub fn bake(body: &Body, h: Option<&Humanoid>, clip: &Clip) -> Baked {
 
 /// Holds feet still (see [`bake`]): a planted foot — by `contact` or within 2 cm of the ground —
 /// stays where it came down while it stays down; a swinging foot that skims the ground is lifted.
-pub fn lock_feet(h: &Humanoid, poses: &mut [Pose], contact: &[[bool; 2]]) {
+pub fn lock_feet(h: &Humanoid, poses: &mut [Pose], contact: &[Feet]) {
     let mut lock = FootLock::default();
     for (pose, c) in poses.iter_mut().zip(contact) {
-        lock.hold(h, pose, *c);
+        lock.hold(h, pose, c.pair());
     }
 }
 

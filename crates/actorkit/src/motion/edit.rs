@@ -4,7 +4,7 @@
 //! strikes, and generated transitions from any frame of one clip to the most similar pose of
 //! another (paper §3).
 
-use crate::clip::{Clip, Key};
+use crate::clip::{Clip, Feet, Key};
 use crate::pose::{Body, Pose};
 use crate::rig::anatomy::{Angles, Axis, JointKind, Side};
 use crate::{Error, Result};
@@ -36,7 +36,7 @@ fn clamp_pose(body: &Body, frame: u32, pose: &Pose, out: &mut Vec<Clamp>) -> Pos
 }
 
 /// Sets (or replaces) the key at `frame`, clamped into the limits.
-pub fn set_key(body: &Body, clip: &Clip, frame: u32, pose: &Pose, contact: [bool; 2]) -> (Clip, Vec<Clamp>) {
+pub fn set_key(body: &Body, clip: &Clip, frame: u32, pose: &Pose, contact: Feet) -> (Clip, Vec<Clamp>) {
     let mut clamps = Vec::new();
     let pose = clamp_pose(body, frame, pose, &mut clamps);
     let mut c = clip.clone();
@@ -377,7 +377,7 @@ fn blended_key(body: &Body, parts: &[(&Clip, f32)], tl: &Timeline, down: &[Vec<(
             down[k].iter().any(|&(a, b)| f >= a - 0.5 && f < b - 0.5)
         }
     };
-    Key { frame: f as u32, pose, contact: [planted(0), planted(1)] }
+    Key { frame: f as u32, pose, contact: [planted(0), planted(1)].into() }
 }
 
 /// The most a joint turns in one frame anywhere in a clip, per joint (radians).
@@ -443,7 +443,7 @@ pub fn transition_within(
     let mut best: Option<(u32, f32, f32)> = None;
     for f in window {
         let c = b.contact(f as f32);
-        if stance != [false, false] && stance != [true, true] && c != stance {
+        if stance != Feet::NONE && stance != Feet::all(2) && c != stance {
             continue;
         }
         let (w, t) = need(&b.sample(body, f as f32));
@@ -469,7 +469,7 @@ pub fn transition_within(
             root: from.root.lerp(to.root, s),
             angles: from.angles.iter().zip(&to.angles).map(|(x, y)| x.lerp(*y, s)).collect(),
         };
-        let contact = [stance[0] && to_contact[0], stance[1] && to_contact[1]];
+        let contact = stance.and(to_contact);
         out.keys.push(Key { frame: at + i, pose, contact: if i == 0 { stance } else { contact } });
     }
     let shift = at + frames + 1;

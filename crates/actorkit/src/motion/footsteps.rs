@@ -393,7 +393,7 @@ impl<'a> Plan<'a> {
         for (k, &f) in frames.iter().enumerate() {
             let (pose, contact, knee) = self.key_pose(f as f32 / self.o.fps, heights[k].0, lift_h);
             peak = peak.max(knee);
-            clip.keys.push(Key { frame: f, pose, contact });
+            clip.keys.push(Key { frame: f, pose, contact: contact.into() });
         }
         (clip, peak)
     }

@@ -9,7 +9,7 @@
 //! the planted feet when the clip is baked, so edits keep the feet still.
 
 use super::humanoid::{set_foot, solve_leg, Humanoid, Leg};
-use crate::clip::{Clip, Key};
+use crate::clip::{Clip, Feet, Key};
 use crate::pose::Pose;
 use crate::rig::anatomy::Angles;
 use crate::{Error, Result};
@@ -192,7 +192,7 @@ fn stand(h: &Humanoid, o: &Options) -> Clip {
     let mut c = Clip::new("stand", o.fps);
     c.planted = true;
     for f in [0, last] {
-        c.keys.push(Key { frame: f, pose: pose.clone(), contact: [true, true] });
+        c.keys.push(Key { frame: f, pose: pose.clone(), contact: Feet::all(2) });
     }
     c
 }
@@ -264,7 +264,7 @@ fn jump(h: &Humanoid, o: &Options) -> Result<Clip> {
             set_foot(h, &mut pose, &leg, dir);
         }
         let pose = h.body.clamp(&pose).0;
-        clip.keys.push(Key { frame: f, pose, contact: [!in_air, !in_air] });
+        clip.keys.push(Key { frame: f, pose, contact: [!in_air, !in_air].into() });
     }
     Ok(clip)
 }

@@ -3,9 +3,11 @@
 pub mod bake;
 pub mod check;
 pub mod edit;
+pub mod footfalls;
 mod footsteps;
 pub mod gait;
 pub mod humanoid;
+pub mod legged;
 pub mod locomotion;
 pub mod measure;
 pub mod spec;

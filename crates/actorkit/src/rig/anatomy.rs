@@ -178,11 +178,26 @@ pub struct Profile {
 }
 
 const HUMAN: &str = include_str!("../../data/limits-gb10000.json");
+const QUADRUPED: &str = include_str!("../../data/limits-quadruped.json");
+const INSECT: &str = include_str!("../../data/limits-insect.json");
+const SPIDER: &str = include_str!("../../data/limits-spider.json");
 
 impl Profile {
     /// The human table of GB 10000-88 (via the paper).
     pub fn human() -> Profile {
         Profile::from_json(HUMAN).expect("the bundled limit table is valid")
+    }
+    /// The bundled table for a body plan: human for bipeds (and bodies without legs), dog-like
+    /// for quadrupeds, insect for six legs (and other counts), spider for eight.
+    pub fn for_plan(plan: crate::rig::BodyPlan) -> Profile {
+        use crate::rig::BodyPlan::*;
+        let text = match plan {
+            Biped | None => HUMAN,
+            Quadruped => QUADRUPED,
+            Hexapod | Multiped => INSECT,
+            Octopod => SPIDER,
+        };
+        Profile::from_json(text).expect("the bundled limit tables are valid")
     }
     pub fn from_json(text: &str) -> crate::Result<Profile> {
         let p: Profile = serde_json::from_str(text).map_err(|e| crate::Error::Input(format!("limit profile: {e}")))?;

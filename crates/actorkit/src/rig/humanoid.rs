@@ -136,11 +136,11 @@ pub fn slug(name: &str) -> String {
     }
 }
 
-fn children(nodes: &[Node], i: usize) -> Vec<usize> {
+pub(super) fn children(nodes: &[Node], i: usize) -> Vec<usize> {
     (0..nodes.len()).filter(|&j| nodes[j].parent == Some(i)).collect()
 }
 
-fn subtree(nodes: &[Node], i: usize) -> Vec<usize> {
+pub(super) fn subtree(nodes: &[Node], i: usize) -> Vec<usize> {
     let mut out = vec![i];
     let mut k = 0;
     while k < out.len() {
@@ -298,6 +298,9 @@ pub fn name(nodes: &[Node], root: usize, height: f32) -> Naming {
         if l.legs.len() == 2 {
             // Two legs side by side along x: the actor faces ±X; the rig turns it and names again.
             out.facing = feet_facing(nodes, &l.legs);
+        } else if l.legs.len() >= 3 {
+            out.facing = super::legged::facing(nodes, root, &l.legs);
+            super::legged::name_legs(nodes, root, out.plan, &l.legs, &mut out);
         }
         name_rest(nodes, &mut out);
         return out;

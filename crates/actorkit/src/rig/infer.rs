@@ -61,8 +61,19 @@ pub(super) fn plan(model: &Model, geo: &[Geo], tree: &Tree) -> Vec<Split> {
     let children = |j: usize| -> Vec<usize> {
         (0..tree.order.len()).filter(|&k| tree.parent[part_of(k)] == Some(part_of(j))).collect()
     };
+    let many_legs = !matches!(tree.naming.plan, super::BodyPlan::Biped | super::BodyPlan::None);
     let mut out = Vec::new();
     for j in 0..tree.order.len() {
+        if many_legs {
+            // An animal's or an insect's leg: only its knee (elbow) may be missing.
+            let Some(leg) = tree.naming.legs.iter().find(|l| l[0] == j) else { continue };
+            let lower = if kinds[j] == JointKind::Shoulder { JointKind::Elbow } else { JointKind::Knee };
+            if leg.len() == 1 {
+                let cuts = animal_leg_cut(&model.parts[part_of(j)], joint_at(part_of(j)), lower);
+                out.push(Split { part: part_of(j), kind: kinds[j], cuts });
+            }
+            continue;
+        }
         let lower = match kinds[j] {
             JointKind::Hip => JointKind::Knee,
             JointKind::Shoulder => JointKind::Elbow,
@@ -130,6 +141,68 @@ fn leg_cuts(points: &[Vec3], top: Vec3) -> Vec<Cut> {
         Cut { point: knee, normal: (ankle - top).normalize_or_zero(), kind: JointKind::Knee, share: Some(share) },
         Cut { point: ankle, normal: -Vec3::Y, kind: JointKind::Ankle, share: None },
     ]
+}
+
+/// The medial line of a leg is sampled in this many slices along it.
+const MEDIAL_SLICES: usize = 16;
+
+/// About this many points sample a leg's surface for its medial line.
+const MEDIAL_SAMPLES: usize = 4000;
+
+/// A leg counts as bent when its medial line leaves the line from its joint to its foot by this
+/// share of that line's length.
+const BENT: f32 = 0.08;
+
+/// A whole leg of a many-legged body from its joint `top` to its foot (its lowest points): the knee
+/// where the leg's medial line (the area-weighted mean of each slice across it: a low-poly leg's
+/// few corners say little) bends farthest from the line top → foot, or halfway down a straight
+/// leg; the plane is across that line.
+fn animal_leg_cut(part: &Part, top: Vec3, kind: JointKind) -> Vec<Cut> {
+    let points = &part.positions;
+    let low = points.iter().map(|p| p.y).fold(f32::INFINITY, f32::min);
+    let reach = points.iter().map(|p| p.distance(top)).fold(0.0f32, f32::max);
+    let sole: Vec<Vec3> = points.iter().copied().filter(|p| p.y <= low + 0.02 * reach).collect();
+    if sole.is_empty() {
+        return Vec::new();
+    }
+    let foot = crate::geom::mean(&sole);
+    let chord = foot - top;
+    let length = chord.length();
+    let Some(axis) = chord.try_normalize() else { return Vec::new() };
+    // The surface sampled evenly: each triangle on a lattice as fine as its share of the area.
+    let area = |[a, b, c]: [Vec3; 3]| 0.5 * (b - a).cross(c - a).length();
+    let tris: Vec<[Vec3; 3]> = part.triangles.iter().map(|t| t.map(|i| points[i as usize])).collect();
+    let total: f32 = tris.iter().map(|&t| area(t)).sum::<f32>().max(f32::MIN_POSITIVE);
+    let mut sums = [(Vec3::ZERO, 0.0f32); MEDIAL_SLICES];
+    for &t in &tris {
+        let share = area(t) / total;
+        let k = (share * MEDIAL_SAMPLES as f32).sqrt().ceil().clamp(1.0, 64.0) as usize;
+        let w = area(t) / (k * k) as f32;
+        for (i, j) in (0..k).flat_map(|i| (0..k - i).map(move |j| (i, j))) {
+            for (u, v) in [(i as f32 + 1.0 / 3.0, j as f32 + 1.0 / 3.0), (i as f32 + 2.0 / 3.0, j as f32 + 2.0 / 3.0)] {
+                if u + v > k as f32 {
+                    continue;
+                }
+                let (u, v) = (u / k as f32, v / k as f32);
+                let p = t[0] + (t[1] - t[0]) * u + (t[2] - t[0]) * v;
+                let along = ((p - top).dot(axis) / length).clamp(0.0, 0.9999);
+                let s = &mut sums[(along * MEDIAL_SLICES as f32) as usize];
+                *s = (s.0 + p * w, s.1 + w);
+            }
+        }
+    }
+    let off_line = |p: Vec3| {
+        let d = p - top;
+        (d - axis * d.dot(axis)).length()
+    };
+    let bend = sums
+        .iter()
+        .filter(|s| s.1 > 0.0)
+        .map(|s| s.0 / s.1)
+        .max_by(|a, b| off_line(*a).total_cmp(&off_line(*b)))
+        .filter(|&m| off_line(m) > BENT * length);
+    let knee = bend.unwrap_or(top + chord * 0.5);
+    vec![Cut { point: knee, normal: axis, kind, share: None }]
 }
 
 /// A whole arm from its shoulder joint `top` out along its long axis: elbow and wrist by ratio.

@@ -17,6 +17,7 @@ pub mod boundary;
 pub mod contact;
 pub mod humanoid;
 mod infer;
+mod legged;
 mod links;
 mod parts;
 pub mod report;
@@ -41,7 +42,8 @@ pub struct RigOptions {
     pub root: Option<String>,
     /// Rescale the model so that the actor is this tall (metres).
     pub height: Option<f32>,
-    /// Limit profile; the human table of GB 10000-88 when absent.
+    /// Limit profile; when absent, the bundled table for the body plan (`Profile::for_plan`: the
+    /// human table of GB 10000-88 for bipeds).
     pub profile: Option<Profile>,
     /// Rig in metres: a model whose height says it is in another unit (`units::guess`) is
     /// scaled to metres first, so motions get real speeds and times. Ignored with `height`.
@@ -179,7 +181,6 @@ pub fn rig_owned(model: Model, opts: &RigOptions) -> Result<Rig> {
 
 /// [`rig_owned`] in the file's own units.
 fn rig_as_is(mut model: Model, opts: &RigOptions) -> Result<Rig> {
-    let profile = opts.profile.clone().unwrap_or_else(Profile::human);
     if model.parts.is_empty() {
         return Err(Error::Input("the model has no parts".into()));
     }
@@ -228,6 +229,7 @@ fn rig_as_is(mut model: Model, opts: &RigOptions) -> Result<Rig> {
             facing = format!("+Z (from the {cue})");
         }
     }
+    let profile = opts.profile.clone().unwrap_or_else(|| Profile::for_plan(tree.naming.plan));
     Ok(finish(Built { model, geo, scenery, tree, height }, profile, facing))
 }
 

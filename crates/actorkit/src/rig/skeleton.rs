@@ -114,6 +114,7 @@ fn joints(b: &Built, bones: &Bones, profile: &Profile, warnings: &mut Vec<String
     let order = &b.tree.order;
     let mut joints: Vec<Joint> = Vec::with_capacity(order.len());
     let mut world: Vec<Quat> = Vec::with_capacity(order.len());
+    let hinges = leg_hinges(b, bones);
     for (j, &p) in order.iter().enumerate() {
         let kind = naming.kinds[j];
         let side = naming.sides[j];
@@ -122,6 +123,8 @@ fn joints(b: &Built, bones: &Bones, profile: &Profile, warnings: &mut Vec<String
         let local = up.inverse() * bones.dirs[j];
         let (frame, mut rest) = if j == 0 {
             (Frame::neutral(JointKind::Root, Side::Center, Vec3::Y), Angles::default())
+        } else if let Some(hinge) = hinges[j].filter(|_| kind != JointKind::Generic) {
+            (standing_frame(kind, side, local, up.inverse() * hinge), Angles::default())
         } else if matches!(kind, JointKind::Generic | JointKind::Root) {
             (Frame::neutral(kind, side, local), Angles::default())
         } else {
@@ -129,7 +132,7 @@ fn joints(b: &Built, bones: &Bones, profile: &Profile, warnings: &mut Vec<String
             let r = f.angles_to(f.bone(kind, side), local);
             (f, r)
         };
-        if matches!(kind, JointKind::Shoulder | JointKind::Hip) {
+        if matches!(kind, JointKind::Shoulder | JointKind::Hip) && hinges[j].is_none() {
             if let Some(r) = roll_for_hinge(b, bones, j, up * frame.rotation(rest), frame.roll) {
                 rest.roll = r;
             }
@@ -156,6 +159,48 @@ fn joints(b: &Built, bones: &Bones, profile: &Profile, warnings: &mut Vec<String
         });
     }
     joints
+}
+
+/// The hinge of every joint on the leg of a body with more than two legs (world; None elsewhere):
+/// the normal of the plane its upper and lower bones span, the way that folds the lower bone
+/// further; a straight leg folds with its knee up and forward (a quadruped's foreleg: back).
+/// Their limits are measured from the standing pose as modelled (see [`standing_frame`]).
+fn leg_hinges(b: &Built, bones: &Bones) -> Vec<Option<Vec3>> {
+    let naming = &b.tree.naming;
+    let mut out = vec![None; bones.dirs.len()];
+    if matches!(naming.plan, super::BodyPlan::Biped | super::BodyPlan::None) {
+        return out;
+    }
+    for leg in &naming.legs {
+        let find = |kinds: [JointKind; 2]| leg.iter().copied().find(|&j| kinds.contains(&naming.kinds[j]));
+        let Some(u) = find([JointKind::Hip, JointKind::Shoulder]) else { continue };
+        let a = bones.dirs[u];
+        let lower = find([JointKind::Knee, JointKind::Elbow]).map(|w| bones.dirs[w]).unwrap_or(a);
+        let bent = a.cross(lower);
+        let hinge = if bent.length() > crate::geom::sin(TUNING.hinge_roll_min_deg.to_radians()) {
+            bent.normalize()
+        } else {
+            let back = if naming.kinds[u] == JointKind::Shoulder { -1.0 } else { 1.0 };
+            let want = Vec3::Y + Vec3::Z * back;
+            let pole = (want - a * want.dot(a)).try_normalize().unwrap_or(Vec3::Z);
+            pole.cross(a).normalize()
+        };
+        for &j in leg {
+            out[j] = Some(hinge);
+        }
+    }
+    out
+}
+
+/// The frame of a leg joint of a many-legged body, neutral in the standing pose as modelled: bend
+/// about the leg's `hinge` (the way that folds the knee), askew out of the leg's plane, roll
+/// about the bone (`bone`, in the parent's neutral frame).
+fn standing_frame(kind: JointKind, side: Side, bone: Vec3, hinge: Vec3) -> Frame {
+    let d = bone.try_normalize().unwrap_or(Vec3::NEG_Y);
+    let bend = (hinge - d * hinge.dot(d)).try_normalize().unwrap_or_else(|| d.any_orthonormal_vector());
+    // `Frame::bone` mirrors a limb's roll axis by its side; undo that so the bone is `d`.
+    let roll = d * side.sign();
+    Frame { bend, askew: roll.cross(bend), roll, bend_first: matches!(kind, JointKind::Knee | JointKind::Elbow) }
 }
 
 /// A hinge (elbow, knee) bends in one plane only, so the bone above it must be rolled to put a

@@ -51,7 +51,7 @@ impl Cycle {
                 p
             })
             .collect();
-        let contact = b.contact[a..z].to_vec();
+        let contact: Vec<[bool; 2]> = b.contact[a..z].iter().map(|c| c.pair()).collect();
         let down = contact.iter().take_while(|c| c[0]).count();
         let mid_stance = down as f32 * 0.5 / contact.len().max(1) as f32;
         Ok(Cycle { poses, contact, stride: travel.length(), fps: b.fps, mid_stance })
@@ -180,7 +180,7 @@ pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
     for _ in 0..n {
         let (pose, c) = stepper.next(h, g, sched);
         poses.push(pose);
-        contact.push(c);
+        contact.push(crate::clip::Feet::from(c));
     }
     Baked { name: sched.actor.clone(), fps, poses, contact }
 }

@@ -1,0 +1,286 @@
+//! Gaits of bodies with more than two legs, from one footfall planner: every leg steps on one
+//! clock with its own phase (when it sets down, as a share of the stride) and the gait's duty
+//! factor (the share of the stride it is down). Each stance plants the foot where the body will
+//! be at its middle — the bind-pose stance carried along — so a planted foot never moves; a swing
+//! carries it to the next foothold on an arc. Speeds and strides scale with the leg by dynamic
+//! similarity: v = √(Fr·g·leg) and stride = 2.3·Fr^0.3 leg lengths (Alexander 1976).
+//!
+//! Footfall patterns (Alexander & Jayes 1983 for the quadruped's; Wilson 1966 for the insect's):
+//! - quadruped walk: lateral sequence LH → LF → RH → RF, duty 0.65; trot: diagonal pairs, duty
+//!   0.45; gallop (transverse): LH, RH, LF, RF with a flight phase, duty 0.3;
+//! - six or eight legs: alternating tripod / tetrapod (L1 R2 L3 [R4] against R1 L2 R3 [L4]), duty
+//!   0.55; wave: a ripple from the back leg forward on each side, the sides half a stride apart,
+//!   duty 0.75;
+//! - every plan: stand, mark time (the walking pattern in place) and jump.
+
+use super::gait::{smooth, Options};
+use super::legged::{solve, Legged};
+use super::locomotion::ACCEL;
+use crate::clip::{Clip, Feet, Key};
+use crate::pose::Pose;
+use crate::rig::anatomy::Side;
+use crate::rig::BodyPlan;
+use crate::{Error, Result};
+use glam::Vec3;
+
+const G: f32 = 9.81;
+
+/// A stepping gait: its footfall pattern and numbers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pattern {
+    pub name: &'static str,
+    pub footfalls: Footfalls,
+    /// Share of a stride each foot is down.
+    pub duty: f32,
+    /// Froude number v²/(g·leg) it cruises at (0 in place).
+    pub froude: f32,
+    /// Swing lift, in leg lengths.
+    pub lift: f32,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Footfalls {
+    LateralWalk,
+    Trot,
+    Gallop,
+    /// Alternating tripod (six legs) or tetrapod (eight).
+    Alternating,
+    Wave,
+}
+
+const WALK: Pattern = Pattern { name: "walk", footfalls: Footfalls::LateralWalk, duty: 0.65, froude: 0.25, lift: 0.12 };
+const TROT: Pattern = Pattern { name: "trot", footfalls: Footfalls::Trot, duty: 0.45, froude: 1.0, lift: 0.16 };
+const GALLOP: Pattern = Pattern { name: "gallop", footfalls: Footfalls::Gallop, duty: 0.3, froude: 3.0, lift: 0.2 };
+const TRIPOD: Pattern =
+    Pattern { name: "tripod", footfalls: Footfalls::Alternating, duty: 0.55, froude: 0.1, lift: 0.25 };
+const TETRAPOD: Pattern = Pattern { name: "tetrapod", ..TRIPOD };
+const WAVE: Pattern = Pattern { name: "wave", footfalls: Footfalls::Wave, duty: 0.75, froude: 0.03, lift: 0.2 };
+
+/// The stepping gaits a body plan offers; the first is its walk.
+pub fn patterns(plan: BodyPlan) -> Vec<Pattern> {
+    match plan {
+        BodyPlan::Quadruped => vec![WALK, TROT, GALLOP],
+        BodyPlan::Hexapod => vec![Pattern { name: "walk", ..TRIPOD }, TRIPOD, WAVE],
+        BodyPlan::Octopod => vec![Pattern { name: "walk", ..TETRAPOD }, TETRAPOD, WAVE],
+        BodyPlan::Multiped => vec![Pattern { name: "walk", ..WAVE }, WAVE],
+        BodyPlan::Biped | BodyPlan::None => Vec::new(),
+    }
+}
+
+/// Every motion a body plan offers, by name.
+pub fn motions(plan: BodyPlan) -> Vec<&'static str> {
+    let mut out: Vec<&str> = patterns(plan).iter().map(|p| p.name).collect();
+    if !out.is_empty() {
+        out.extend(["mark-time", "jump", "stand"]);
+    }
+    out
+}
+
+/// When leg `k` sets down, as a share of the stride.
+fn phase(g: &Legged, k: usize, f: Footfalls) -> f32 {
+    let leg = &g.legs[k];
+    let right = leg.side == Side::Right;
+    let rows = g.legs.iter().filter(|l| l.side == leg.side).count().max(1);
+    let hind = leg.row + 1 == rows;
+    match f {
+        Footfalls::LateralWalk => 0.5 * f32::from(u8::from(right)) + if hind { 0.0 } else { 0.25 },
+        Footfalls::Trot => {
+            if right != hind {
+                0.5
+            } else {
+                0.0
+            }
+        }
+        Footfalls::Gallop => (if hind { 0.0 } else { 0.5 }) + if right { 0.1 } else { 0.0 },
+        Footfalls::Alternating => 0.5 * ((leg.row + usize::from(right)) % 2) as f32,
+        Footfalls::Wave => ((rows - 1 - leg.row) as f32 / rows as f32 + if right { 0.5 } else { 0.0 }).fract(),
+    }
+}
+
+/// A pattern's cruising speed (m/s) and stride (m) for legs `leg` long.
+pub fn speed_and_stride(p: &Pattern, leg: f32) -> (f32, f32) {
+    ((p.froude * G * leg).sqrt(), leg * 2.3 * libm::powf(p.froude.max(1e-6), 0.3))
+}
+
+/// The clip of motion `name` for a many-legged body; an unknown name is an error listing the
+/// motions it offers.
+pub fn synthesize(g: &Legged, name: &str, o: &Options) -> Result<Clip> {
+    if !(o.fps.is_finite() && o.fps > 0.0 && o.seconds.is_finite() && o.seconds > 0.0) {
+        return Err(Error::Input("a gait needs a positive frame rate and length".into()));
+    }
+    crate::clip::check_length(o.seconds, o.fps)?;
+    let walk = patterns(g.plan).first().copied();
+    let found = patterns(g.plan).into_iter().find(|p| p.name == name);
+    let plan = match (name, found, walk) {
+        (_, Some(p), _) => Plan::stepping(g, p, o, false),
+        ("mark-time", _, Some(w)) => Plan::stepping(g, Pattern { name: "mark-time", ..w }, o, true),
+        ("jump", _, Some(_)) => Plan::jump(g, o),
+        ("stand", _, Some(_)) => Plan::stand(g, o),
+        _ => {
+            return Err(Error::Input(format!(
+                "a {} cannot {name}: its motions are {}",
+                g.plan.as_str(),
+                motions(g.plan).join(", ")
+            )))
+        }
+    };
+    Ok(plan.clip(g, name, o))
+}
+
+/// Where the body and every foot are at each frame, and which feet are down.
+struct Plan {
+    body: Vec<Vec3>,
+    feet: Vec<Vec<Vec3>>,
+    down: Vec<Feet>,
+}
+
+impl Plan {
+    /// Stepping: the body speeds up at [`ACCEL`], cruises, and slows to a stop a stride before
+    /// the end; the legs step on one clock (in place for mark time), and after the stop each foot
+    /// sets down where it stands.
+    fn stepping(g: &Legged, p: Pattern, o: &Options, in_place: bool) -> Plan {
+        let (v, stride) = speed_and_stride(&p, g.leg_length);
+        let period = if in_place { speed_and_stride(&WALK, g.leg_length).1 / v.max(1e-6) } else { stride / v };
+        let n = (o.seconds * o.fps).round() as usize + 1;
+        let dt = 1.0 / o.fps;
+        let stop = (o.seconds - period).max(0.0);
+        // Setting off and stopping take a stride at least (a small animal's ACCEL is instant).
+        let accel = ACCEL.min(v / period);
+        let speed = |t: f32| if in_place { 0.0 } else { v.min(accel * t).min(accel * (stop - t)).max(0.0) };
+        // The body's travel, integrated finely so footholds at any time are exact.
+        let sub = 8;
+        let mut travel = vec![0.0f32; (n - 1) * sub + 1];
+        for i in 1..travel.len() {
+            let t = (i as f32 - 0.5) * dt / sub as f32;
+            travel[i] = travel[i - 1] + speed(t) * dt / sub as f32;
+        }
+        let at = |t: f32| {
+            let x = (t / dt * sub as f32).clamp(0.0, (travel.len() - 1) as f32);
+            let i = (x.floor() as usize).min(travel.len() - 2);
+            travel[i] + (travel[i + 1] - travel[i]) * (x - i as f32)
+        };
+        let drop = body_drop(g, p.duty * stride * 0.5);
+        let stance = g.stance();
+        let lift = p.lift * g.leg_length;
+        let mut plan = Plan { body: Vec::new(), feet: Vec::new(), down: Vec::new() };
+        for f in 0..n {
+            let t = f as f32 * dt;
+            plan.body.push(Vec3::new(0.0, -drop, at(t)));
+            let mut feet = Vec::with_capacity(g.legs.len());
+            let mut down = Feet::NONE;
+            for (k, s) in stance.iter().enumerate() {
+                let ph = phase(g, k, p.footfalls);
+                // Stride number and share of it since this leg last set down.
+                let u = t / period - ph;
+                let (i, w) = (u.floor(), u - u.floor());
+                let hold = |i: f32| {
+                    // A stance before the first lift-off stands where the body started.
+                    let set = ((i + ph) * period).max(0.0);
+                    let mid = if set <= 0.0 { 0.0 } else { set + 0.5 * p.duty * period };
+                    Vec3::new(s.x, g.ground, s.z + at(mid))
+                };
+                let swinging = w >= p.duty;
+                let (from, to) = (hold(i), hold(i + 1.0));
+                let moves = in_place || from.distance(to) > 1e-4 * g.leg_length;
+                if !swinging || !moves {
+                    feet.push(if swinging { to } else { from });
+                    down = down.with(k, true);
+                } else {
+                    let s = (w - p.duty) / (1.0 - p.duty);
+                    let e = smooth(s);
+                    let mut q = from.lerp(to, e);
+                    // A leg already swinging as the body sets off starts from the ground.
+                    q.y += lift * (std::f32::consts::PI * s).sin() * smooth(t / period);
+                    feet.push(q);
+                }
+            }
+            plan.feet.push(feet);
+            plan.down.push(down);
+        }
+        plan
+    }
+
+    fn stand(g: &Legged, o: &Options) -> Plan {
+        let n = (o.seconds * o.fps).round() as usize + 1;
+        let feet: Vec<Vec3> = g.stance().iter().map(|s| Vec3::new(s.x, g.ground, s.z)).collect();
+        Plan { body: vec![Vec3::ZERO; n], feet: vec![feet; n], down: vec![Feet::all(g.legs.len()); n] }
+    }
+
+    /// A standing jump: crouch, spring up, a flight as high as a fifth of the leg, land, recover.
+    fn jump(g: &Legged, o: &Options) -> Plan {
+        let mut plan = Plan::stand(g, o);
+        let leg = g.leg_length;
+        let rise = 0.2 * leg;
+        let flight = 2.0 * (2.0 * rise / G).sqrt();
+        let crouch = 0.15 * leg;
+        let (t_crouch, t_push, t_land, t_recover) = (0.35, 0.12, 0.15, 0.35);
+        let start = ((o.seconds - (t_crouch + t_push + flight + t_land + t_recover)) * 0.5).max(0.0);
+        for (f, body) in plan.body.iter_mut().enumerate() {
+            let t = f as f32 / o.fps - start;
+            let mut y = 0.0;
+            let mut air = false;
+            let mut lift = 0.0;
+            if t <= 0.0 {
+            } else if t < t_crouch {
+                y = -crouch * smooth(t / t_crouch);
+            } else if t < t_crouch + t_push {
+                y = -crouch * (1.0 - smooth((t - t_crouch) / t_push));
+            } else if t < t_crouch + t_push + flight {
+                let s = t - t_crouch - t_push;
+                let v0 = G * flight * 0.5;
+                y = v0 * s - 0.5 * G * s * s;
+                air = true;
+                lift = y;
+            } else if t < t_crouch + t_push + flight + t_land {
+                y = -crouch * smooth((t - t_crouch - t_push - flight) / t_land);
+            } else {
+                let s = (t - t_crouch - t_push - flight - t_land) / t_recover;
+                y = -crouch * (1.0 - smooth(s));
+            }
+            body.y = y;
+            if air {
+                plan.down[f] = Feet::NONE;
+                for p in plan.feet[f].iter_mut() {
+                    p.y += lift;
+                }
+            }
+        }
+        plan
+    }
+
+    /// Keys, one per frame: the body placed, each foot solved onto its place.
+    fn clip(&self, g: &Legged, name: &str, o: &Options) -> Clip {
+        let b = &g.body;
+        let mut clip = Clip::new(name, o.fps);
+        clip.planted = true;
+        let rest = b.rest_pose();
+        for (f, body) in self.body.iter().enumerate() {
+            let mut pose = Pose { root: rest.root + *body, angles: rest.angles.clone() };
+            for (k, &target) in self.feet[f].iter().enumerate() {
+                for _ in 0..2 {
+                    solve(g, &mut pose, k, target);
+                }
+            }
+            let pose = b.clamp(&pose).0;
+            clip.keys.push(Key { frame: f as u32, pose, contact: self.down[f] });
+        }
+        clip
+    }
+}
+
+/// How far the body must sit lower than it stands so that every leg still reaches a foot
+/// `reach` ahead or behind its standing place (a straight leg reaches no further as it is).
+fn body_drop(g: &Legged, reach: f32) -> f32 {
+    let b = &g.body;
+    g.legs
+        .iter()
+        .map(|l| {
+            let hip = b.bind[l.upper];
+            let length = 0.97 * (hip.distance(b.bind[l.lower]) + b.bind[l.lower].distance(l.foot));
+            let flat = Vec3::new(l.foot.x - hip.x, 0.0, (l.foot.z - hip.z).abs() + reach).length();
+            let height = hip.y - g.ground;
+            let can = (length * length - flat * flat).max(0.0).sqrt();
+            (height - can).max(0.0)
+        })
+        .fold(0.0, f32::max)
+}
