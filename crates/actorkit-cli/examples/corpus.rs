@@ -5,7 +5,7 @@
 
 use actorkit::import::{import, Format};
 use actorkit::motion::{bake, gait, humanoid::Humanoid, measure};
-use actorkit::rig::{rig, FoundBy, RigOptions, Role};
+use actorkit::rig::{rig, BodyPlan, FoundBy, RigOptions, Role};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -22,6 +22,28 @@ fn models(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
+/// Every stepping gait of a many-legged rig: `walk 0.71/0` (worst slip in cm / limit violations).
+fn legged_gaits(r: &actorkit::rig::Rig) -> String {
+    use actorkit::motion::{footfalls, legged, measure_legs};
+    let g = match legged::Legged::new(r) {
+        Ok(g) => g,
+        Err(e) => return e.to_string().replace("no gait for this rig: ", "no gait: "),
+    };
+    let mut out = Vec::new();
+    for p in footfalls::patterns(g.plan) {
+        let row = match footfalls::synthesize(&g, p.name, &gait::Options::default()) {
+            Err(e) => e.to_string(),
+            Ok(clip) => {
+                let b = legged::bake(&g, &clip);
+                let m = measure_legs::measure(&g, &b.poses, b.fps);
+                format!("{} {:.2}/{}", p.name, m.max_slip_cm, measure::violations(&g.body, &b.poses))
+            }
+        };
+        out.push(row);
+    }
+    out.join(", ")
+}
+
 fn main() {
     let dir = PathBuf::from(std::env::args().nth(1).unwrap_or_else(|| "../shared/assets".into()));
     let mut files = Vec::new();
@@ -32,7 +54,13 @@ fn main() {
     }
     println!(
         "{:<44} {:>8} {:>11} {:>10} {:<10} {:>4}  {}",
-        "model", "rig ms", "parts b/a", "joints(i)", "plan", "legs", "walk: worst slip, violations"
+        "model",
+        "rig ms",
+        "parts b/a",
+        "joints(i)",
+        "plan",
+        "legs",
+        "walk: worst slip, violations (many legs: each gait, cm/violations)"
     );
     for path in files {
         let name = path.strip_prefix(&dir).unwrap_or(&path).display().to_string();
@@ -55,16 +83,21 @@ fn main() {
             let inferred = r.skeleton.joints.iter().filter(|j| j.found_by == FoundBy::Inferred).count();
             // The walk as `animate` makes it: the model read in its guessed unit, rigged in metres.
             let metric = rig(&model, &RigOptions { metric: true, ..Default::default() }).map_err(|e| e.to_string())?;
-            let walk = match Humanoid::new(&metric) {
-                Err(e) => e.to_string().replace("no gait for this rig: ", "no gait: "),
-                Ok(h) => match gait::synthesize(&h, gait::Gait::Walk, &gait::Options::default()) {
-                    Err(e) => e.to_string(),
-                    Ok(clip) => {
-                        let b = bake::bake(&h.body, Some(&h), &clip);
-                        let m = measure::measure(&measure::track(&h, &b));
-                        format!("{:.2} cm, {}", m.max_slip_cm, measure::violations(&h.body, &b.poses))
-                    }
-                },
+            let legged = !matches!(metric.body_plan, BodyPlan::Biped | BodyPlan::None);
+            let walk = if legged {
+                legged_gaits(&metric)
+            } else {
+                match Humanoid::new(&metric) {
+                    Err(e) => e.to_string().replace("no gait for this rig: ", "no gait: "),
+                    Ok(h) => match gait::synthesize(&h, gait::Gait::Walk, &gait::Options::default()) {
+                        Err(e) => e.to_string(),
+                        Ok(clip) => {
+                            let b = bake::bake(&h.body, Some(&h), &clip);
+                            let m = measure::measure(&measure::track(&h, &b));
+                            format!("{:.2} cm, {}", m.max_slip_cm, measure::violations(&h.body, &b.poses))
+                        }
+                    },
+                }
             };
             Ok(format!(
                 "{:>8.1} {:>11} {:>10} {:<10} {:>4}  {}",

@@ -249,6 +249,16 @@ impl Clip {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn feet_hold_any_number_of_feet_and_index_like_an_array() {
+        let f = Feet::from([true, false, true]);
+        assert_eq!((f[0], f[1], f[2], f[3]), (true, false, true, false));
+        assert_eq!((f.count(), f.to_vec(4)), (2, vec![true, false, true, false]));
+        assert_eq!(f.and(Feet::all(2)), Feet::from([true, false]));
+        assert_eq!(Feet::all(32).count(), 32);
+        assert_eq!(Feet::NONE.with(40, true), Feet::NONE, "past the last foot: nothing");
+    }
+
     use super::*;
     use crate::import::{import, Format};
 

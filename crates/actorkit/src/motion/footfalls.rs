@@ -97,9 +97,18 @@ fn phase(g: &Legged, k: usize, f: Footfalls) -> f32 {
     }
 }
 
-/// A pattern's cruising speed (m/s) and stride (m) for legs `leg` long.
+/// How far (leg lengths, each way) a planted foot sweeps under its hip at most: a leg of two
+/// segments reaches less than an animal's of three, so a longer stride is made up by cadence.
+const SWEEP: f32 = 0.28;
+
+/// The share of a swing at either end in which the foot only rises or sets down.
+const LIFT_FIRST: f32 = 0.12;
+
+/// A pattern's cruising speed (m/s) and stride (m) for legs `leg` long: Alexander's stride,
+/// shortened to what the planted feet can sweep.
 pub fn speed_and_stride(p: &Pattern, leg: f32) -> (f32, f32) {
-    ((p.froude * G * leg).sqrt(), leg * 2.3 * libm::powf(p.froude.max(1e-6), 0.3))
+    let stride = leg * 2.3 * libm::powf(p.froude.max(1e-6), 0.3);
+    ((p.froude * G * leg).sqrt(), stride.min(2.0 * SWEEP * leg / p.duty))
 }
 
 /// The clip of motion `name` for a many-legged body; an unknown name is an error listing the
@@ -177,7 +186,9 @@ impl Plan {
                     // A stance before the first lift-off stands where the body started.
                     let set = ((i + ph) * period).max(0.0);
                     let mid = if set <= 0.0 { 0.0 } else { set + 0.5 * p.duty * period };
-                    Vec3::new(s.x, g.ground, s.z + at(mid))
+                    // On the ground, every foot (a model's feet need not all touch it).
+                    let p = g.body.bind[0] + *s + Vec3::Z * at(mid);
+                    Vec3::new(p.x, g.ground, p.z)
                 };
                 let swinging = w >= p.duty;
                 let (from, to) = (hold(i), hold(i + 1.0));
@@ -186,11 +197,12 @@ impl Plan {
                     feet.push(if swinging { to } else { from });
                     down = down.with(k, true);
                 } else {
-                    let s = (w - p.duty) / (1.0 - p.duty);
-                    let e = smooth(s);
-                    let mut q = from.lerp(to, e);
-                    // A leg already swinging as the body sets off starts from the ground.
-                    q.y += lift * (std::f32::consts::PI * s).sin() * smooth(t / period);
+                    // A swing under way as the body sets off starts from the ground at t = 0.
+                    let (lift_off, land) = ((i + ph + p.duty) * period, (i + 1.0 + ph) * period);
+                    let s = (t - lift_off.max(0.0)) / (land - lift_off.max(0.0)).max(1e-6);
+                    // Up first and down last: the foot leaves and meets the ground vertically.
+                    let mut q = from.lerp(to, smooth((s - LIFT_FIRST) / (1.0 - 2.0 * LIFT_FIRST)));
+                    q.y += lift * crate::geom::sin(std::f32::consts::PI * s);
                     feet.push(q);
                 }
             }
@@ -202,7 +214,11 @@ impl Plan {
 
     fn stand(g: &Legged, o: &Options) -> Plan {
         let n = (o.seconds * o.fps).round() as usize + 1;
-        let feet: Vec<Vec3> = g.stance().iter().map(|s| Vec3::new(s.x, g.ground, s.z)).collect();
+        let on_ground = |s: &Vec3| {
+            let p = g.body.bind[0] + *s;
+            Vec3::new(p.x, g.ground, p.z)
+        };
+        let feet: Vec<Vec3> = g.stance().iter().map(on_ground).collect();
         Plan { body: vec![Vec3::ZERO; n], feet: vec![feet; n], down: vec![Feet::all(g.legs.len()); n] }
     }
 

@@ -74,10 +74,9 @@ impl Legged {
             }
             let sole: Vec<Vec3> = pts.iter().copied().filter(|p| p.y <= low + 0.005 * rig.height).collect();
             let foot = crate::geom::mean(&sole);
-            let (a, c) = (body.bind[lower] - body.bind[upper], foot - body.bind[lower]);
-            let hinge = body.rest_world[upper] * body.frames[upper].bend;
-            let hinge =
-                if a.cross(c).length() > 1e-6 * a.length() * c.length() { a.cross(c).normalize() } else { hinge };
+            // The knee's bend axis (its frame lives in the hip's neutral frame): the knee folds
+            // about it alone, so the leg's plane is normal to it.
+            let hinge = (body.rest_world[upper] * body.frames[lower].bend).normalize();
             legs.push(LegChain { upper, lower, foot_joint, foot, side: body.sides[upper], row: 0, hinge });
         }
         // Rows front to back on each side.
@@ -192,7 +191,7 @@ pub fn bake(g: &Legged, clip: &Clip) -> super::bake::Baked {
     for (p, r) in poses.iter_mut().zip(&root) {
         p.root = *r;
     }
-    // Foot locking: a planted foot stays where it came down (on the ground).
+    // Foot locking: a planted foot stays where it came down.
     let mut anchor: Vec<Option<Vec3>> = vec![None; g.legs.len()];
     let tol = HOLD_TOLERANCE * g.leg_length;
     for (pose, c) in poses.iter_mut().zip(&contact) {
@@ -202,7 +201,7 @@ pub fn bake(g: &Legged, clip: &Clip) -> super::bake::Baked {
                 anchor[k] = None;
                 continue;
             }
-            let at = *anchor[k].get_or_insert(Vec3::new(feet[k].x, g.ground, feet[k].z));
+            let at = *anchor[k].get_or_insert(feet[k]);
             if feet[k].distance(at) > tol {
                 for _ in 0..3 {
                     solve(g, pose, k, at);

@@ -10,4 +10,5 @@ pub mod humanoid;
 pub mod legged;
 pub mod locomotion;
 pub mod measure;
+pub mod measure_legs;
 pub mod spec;

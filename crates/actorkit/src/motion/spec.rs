@@ -3,9 +3,12 @@
 //! in-between count and interpolation applied.
 
 use super::edit::{self, Clamp, Transition};
+use super::footfalls;
 use super::gait::{self, Gait};
 use super::humanoid::Humanoid;
+use super::legged::Legged;
 use crate::clip::{Clip, Interp};
+use crate::pose::Body;
 use crate::{Error, Result};
 
 #[derive(Debug, Clone)]
@@ -30,8 +33,18 @@ fn gait_of(name: &str) -> Result<Gait> {
         .ok_or_else(|| Error::Input(format!("unknown motion \"{name}\": use walk, run, jump, mark-time or stand")))
 }
 
+/// A humanoid's motion.
 pub fn make(h: &Humanoid, r: &Request) -> Result<Made> {
-    let body = &h.body;
+    make_with(&h.body, r, &|name| gait::synthesize(h, gait_of(name)?, &r.options))
+}
+
+/// A many-legged body's motion (its gaits by name: `walk,trot,gallop`).
+pub fn make_legged(g: &Legged, r: &Request) -> Result<Made> {
+    make_with(&g.body, r, &|name| footfalls::synthesize(g, name.trim(), &r.options))
+}
+
+/// The motion of a request, each named motion made by `synthesize`.
+fn make_with(body: &Body, r: &Request, synthesize: &dyn Fn(&str) -> Result<Clip>) -> Result<Made> {
     let spec = r.spec.trim();
     let mut transitions = Vec::new();
     let mut clip = if spec.contains('+') {
@@ -45,15 +58,15 @@ pub fn make(h: &Humanoid, r: &Request) -> Result<Made> {
                 .trim_end_matches('%')
                 .parse()
                 .map_err(|_| Error::Input(format!("blend weight \"{w}\" is not a number")))?;
-            parts.push((gait::synthesize(h, gait_of(name)?, &r.options)?, w / 100.0));
+            parts.push((synthesize(name)?, w / 100.0));
         }
         let refs: Vec<(&Clip, f32)> = parts.iter().map(|(c, w)| (c, *w)).collect();
         edit::blend(body, &refs)?
     } else {
         let names: Vec<&str> = spec.split(',').collect();
-        let mut clip = gait::synthesize(h, gait_of(names[0])?, &r.options)?;
+        let mut clip = synthesize(names[0])?;
         for name in &names[1..] {
-            let next = gait::synthesize(h, gait_of(name)?, &r.options)?;
+            let next = synthesize(name)?;
             // Leave the current motion two thirds in, enter the next in its middle half.
             let at = (clip.last_frame() as f32 * if transitions.is_empty() { 0.66 } else { 0.85 }) as u32;
             let at = at.max(clip.last_frame().saturating_sub(next.last_frame()) / 2);

@@ -163,7 +163,8 @@ fn joints(b: &Built, bones: &Bones, profile: &Profile, warnings: &mut Vec<String
 
 /// The hinge of every joint on the leg of a body with more than two legs (world; None elsewhere):
 /// the normal of the plane its upper and lower bones span, the way that folds the lower bone
-/// further; a straight leg folds with its knee up and forward (a quadruped's foreleg: back).
+/// further; a straight leg, and any quadruped's, folds with its knee up and forward (a
+/// quadruped's foreleg: back).
 /// Their limits are measured from the standing pose as modelled (see [`standing_frame`]).
 fn leg_hinges(b: &Built, bones: &Bones) -> Vec<Option<Vec3>> {
     let naming = &b.tree.naming;
@@ -176,8 +177,11 @@ fn leg_hinges(b: &Built, bones: &Bones) -> Vec<Option<Vec3>> {
         let Some(u) = find([JointKind::Hip, JointKind::Shoulder]) else { continue };
         let a = bones.dirs[u];
         let lower = find([JointKind::Knee, JointKind::Elbow]).map(|w| bones.dirs[w]).unwrap_or(a);
+        // A quadruped's legs fold fore and aft whatever small bend the model shows; an insect's or
+        // a spider's in the plane their bend makes.
         let bent = a.cross(lower);
-        let hinge = if bent.length() > crate::geom::sin(TUNING.hinge_roll_min_deg.to_radians()) {
+        let sprawled = naming.plan != super::BodyPlan::Quadruped;
+        let hinge = if sprawled && bent.length() > crate::geom::sin(TUNING.leg_bent_deg.to_radians()) {
             bent.normalize()
         } else {
             let back = if naming.kinds[u] == JointKind::Shoulder { -1.0 } else { 1.0 };

@@ -77,6 +77,9 @@ pub struct Tuning {
     // Step 6: anatomy.
     /// A child bone bent less than this (degrees) says nothing about its hinge's roll.
     pub hinge_roll_min_deg: f32,
+    /// An insect's or spider's leg folds in the plane of its modelled bend when it is bent more
+    /// than this (degrees); straighter, it folds with the knee up.
+    pub leg_bent_deg: f32,
     /// A rest angle further than this (degrees) outside its limits is warned about.
     pub rest_warning_deg: f32,
 }
@@ -112,5 +115,6 @@ pub const TUNING: Tuning = Tuning {
     plate_breadth: 0.7,
     plate_thinness: 0.45,
     hinge_roll_min_deg: 15.0,
+    leg_bent_deg: 15.0,
     rest_warning_deg: 0.5,
 };
