@@ -1,0 +1,47 @@
+//! `make bench`: the time to synthesise and bake each gait of every many-legged model in
+//! ../shared/assets (rigged in metres, as `animate` does; a 4 s clip at 30 frames/s; one core,
+//! median of 5), skipped with a note where the assets are missing.
+
+use actorkit::import::{import, Format};
+use actorkit::motion::{footfalls, gait, legged};
+use actorkit::rig::{rig, RigOptions};
+use std::hint::black_box;
+use std::path::PathBuf;
+use std::time::Instant;
+
+const MODELS: [&str; 5] = [
+    "3ds/ant.3ds",
+    "obj/spider.obj",
+    "corpus/kenney_cubepet_dog.glb",
+    "corpus/kenney_cubepet_elephant.glb",
+    "corpus/cow_viewpoint.obj",
+];
+
+fn main() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets");
+    println!("many-legged gaits: synthesis + bake of a 4 s clip at 30 fps (1 core, median of 5)");
+    for rel in MODELS {
+        let Ok(bytes) = std::fs::read(dir.join(rel)) else {
+            println!("  {rel}: missing, skipped (see shared/assets/README.md)");
+            continue;
+        };
+        let folder = dir.join(rel).parent().unwrap().to_path_buf();
+        let companion = move |n: &str| std::fs::read(folder.join(n)).ok();
+        let model = import(Format::from_file_name(rel).unwrap(), &bytes, &companion).expect("imports");
+        let r = rig(&model, &RigOptions { metric: true, ..Default::default() }).expect("rigs");
+        let g = legged::Legged::new(&r).expect("legs");
+        let mut row = Vec::new();
+        for name in footfalls::motions(g.plan) {
+            let mut ms = Vec::new();
+            for _ in 0..5 {
+                let t = Instant::now();
+                let clip = footfalls::synthesize(&g, name, &gait::Options::default()).expect("gait");
+                black_box(legged::bake(&g, &clip));
+                ms.push(t.elapsed().as_secs_f64() * 1e3);
+            }
+            ms.sort_by(f64::total_cmp);
+            row.push(format!("{name} {:.1}", ms[2]));
+        }
+        println!("  {rel:<38} ms: {}", row.join(", "));
+    }
+}
