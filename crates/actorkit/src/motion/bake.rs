@@ -29,6 +29,17 @@ impl Baked {
 
 const G: f32 = 9.81;
 
+/// `of` each pose with its root moved to the origin: where the feet are relative to the root.
+pub(super) fn at_origin<T>(poses: &[Pose], of: impl Fn(&Pose) -> T) -> Vec<T> {
+    (poses.iter())
+        .map(|p| {
+            let mut q = p.clone();
+            q.root = Vec3::ZERO;
+            of(&q)
+        })
+        .collect()
+}
+
 /// Bakes a clip. `h` is needed for planted clips (gaits); without it the keys' root is used.
 pub fn bake(body: &Body, h: Option<&Humanoid>, clip: &Clip) -> Baked {
     let last = clip.last_frame() as usize;
@@ -39,14 +50,7 @@ pub fn bake(body: &Body, h: Option<&Humanoid>, clip: &Clip) -> Baked {
         return Baked { name, fps: clip.fps, poses, contact };
     };
     // Sole points with the root at the origin: where the feet are relative to the root.
-    let rel: Vec<[[Vec3; 2]; 2]> = poses
-        .iter()
-        .map(|p| {
-            let mut q = p.clone();
-            q.root = Vec3::ZERO;
-            h.soles(&q)
-        })
-        .collect();
+    let rel = at_origin(&poses, |q| h.soles(q));
     let mut planted_for = [0usize; 2];
     let mut root = vec![poses[0].root; last + 1];
     for f in 1..=last {

@@ -3,7 +3,7 @@
 
 use crate::pose::{Body, Pose};
 use crate::rig::anatomy::{Angles, JointKind, Side};
-use crate::rig::{Rig, Role};
+use crate::rig::Rig;
 use crate::{Error, Result};
 use glam::{Quat, Vec3};
 
@@ -99,13 +99,7 @@ impl Humanoid {
             let ankle = find(&body, JointKind::Ankle, side);
             let sole_joint = ankle.unwrap_or(knee);
             // The sole: the lowest points of the parts the sole joint moves (accessories included).
-            let pts: Vec<Vec3> = rig
-                .parts
-                .iter()
-                .enumerate()
-                .filter(|(_, p)| p.role != Role::Scenery && p.joint == Some(sole_joint))
-                .flat_map(|(i, _)| rig.model.parts[i].positions.iter().copied())
-                .collect();
+            let pts = rig.points_moved_by(sole_joint);
             if pts.is_empty() {
                 return Err(no_gait("a foot has no geometry"));
             }

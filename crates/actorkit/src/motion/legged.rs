@@ -6,7 +6,7 @@
 use crate::clip::{Clip, Feet};
 use crate::pose::{Body, Pose, Transform};
 use crate::rig::anatomy::{JointKind, Side};
-use crate::rig::{BodyPlan, Rig, Role};
+use crate::rig::{BodyPlan, Rig};
 use crate::{Error, Result};
 use glam::{Mat3, Quat, Vec3};
 
@@ -61,13 +61,7 @@ impl Legged {
             let lower = find([JointKind::Knee, JointKind::Elbow])
                 .ok_or_else(|| no_gait(format!("leg \"{name}\" has no knee (one rigid piece)")))?;
             let foot_joint = *leg.last().expect("a leg has joints");
-            let pts: Vec<Vec3> = rig
-                .parts
-                .iter()
-                .enumerate()
-                .filter(|(_, p)| p.role != Role::Scenery && p.joint == Some(foot_joint))
-                .flat_map(|(i, _)| rig.model.parts[i].positions.iter().copied())
-                .collect();
+            let pts = rig.points_moved_by(foot_joint);
             let low = pts.iter().map(|p| p.y).fold(f32::INFINITY, f32::min);
             if !low.is_finite() {
                 return Err(no_gait(format!("leg \"{name}\" has no foot geometry")));
@@ -169,14 +163,7 @@ pub fn bake(g: &Legged, clip: &Clip) -> super::bake::Baked {
         return super::bake::Baked { name, fps: clip.fps, poses, contact };
     }
     // Root travel: the mean horizontal drift of the feet planted in both frames, undone.
-    let rel: Vec<Vec<Vec3>> = poses
-        .iter()
-        .map(|p| {
-            let mut q = p.clone();
-            q.root = Vec3::ZERO;
-            g.feet(&q)
-        })
-        .collect();
+    let rel = super::bake::at_origin(&poses, |q| g.feet(q));
     let mut root = vec![poses[0].root; last + 1];
     for f in 1..=last {
         let both: Vec<usize> = (0..g.legs.len()).filter(|&k| contact[f - 1][k] && contact[f][k]).collect();

@@ -149,6 +149,16 @@ pub struct Rig {
     pub profile: String,
 }
 
+impl Rig {
+    /// The vertices of every part joint `j` moves (its accessories included; not scenery).
+    pub fn points_moved_by(&self, j: usize) -> Vec<Vec3> {
+        (self.parts.iter().enumerate())
+            .filter(|(_, p)| p.role != Role::Scenery && p.joint == Some(j))
+            .flat_map(|(i, _)| self.model.parts[i].positions.iter().copied())
+            .collect()
+    }
+}
+
 /// Rigs a model. Fails only on input it cannot use (no body, an unknown `--root` name, a bad
 /// height); everything else it notices becomes a warning in the rig.
 pub fn rig(model: &Model, opts: &RigOptions) -> Result<Rig> {
