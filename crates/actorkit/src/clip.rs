@@ -168,6 +168,12 @@ impl Clip {
         self.keys[a].contact.and(self.keys[b].contact)
     }
 
+    /// Which feet are planted at whole frame `f`: as its key says where it has one, else as
+    /// [`Clip::contact`].
+    pub fn contact_at(&self, f: u32) -> Feet {
+        self.key_at(f).map(|k| self.keys[k].contact).unwrap_or_else(|| self.contact(f as f32))
+    }
+
     /// The pose at frame `f` (fractional frames allowed), clamped into the limits.
     pub fn sample(&self, body: &Body, f: f32) -> Pose {
         assert!(!self.keys.is_empty(), "a clip to sample has keys");

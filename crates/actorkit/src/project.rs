@@ -84,8 +84,7 @@ pub fn pose_from_json(body: &Body, v: &Value, at: &str) -> Result<Pose> {
 
 pub fn clip_to_json(body: &Body, clip: &Clip) -> Value {
     // One boolean per foot: a biped's [left, right], else as many as the clip plants.
-    let used = clip.keys.iter().map(|k| Feet::MAX - k.contact.0.leading_zeros() as usize).max().unwrap_or(0);
-    let feet = used.max(2);
+    let feet = crate::motion::edit::feet_used(clip);
     let keys: Vec<Value> = clip
         .keys
         .iter()

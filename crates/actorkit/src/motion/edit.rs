@@ -337,7 +337,9 @@ fn blended_key(body: &Body, parts: &[(&Clip, f32)], tl: &Timeline, down: &[Vec<(
     let s = if o1 > o0 { (f - o0) / (o1 - o0) } else { 0.0 };
     let mut angles = vec![Angles::default(); body.len()];
     let mut root = glam::Vec3::ZERO;
-    let mut vote = [0.0f32; 2];
+    // A many-legged body's feet are down where the weighted clips mostly have them down.
+    let feet = parts.iter().map(|p| feet_used(p.0)).max().unwrap_or(2);
+    let mut vote = vec![0.0f32; feet];
     // Past the last matched strike the clips' stop steps differ: fade to the heaviest clip
     // alone over half a second so the ending is one clip's, whole.
     let heaviest = parts.iter().enumerate().max_by(|x, y| x.1 .1.total_cmp(&y.1 .1)).map(|x| x.0).unwrap_or(0);
@@ -354,9 +356,9 @@ fn blended_key(body: &Body, parts: &[(&Clip, f32)], tl: &Timeline, down: &[Vec<(
             }
         }
         root += pose.root * w;
-        for k in 0..2 {
+        for (k, v) in vote.iter_mut().enumerate() {
             if c[k] {
-                vote[k] += w;
+                *v += w;
             }
         }
     }
@@ -371,13 +373,19 @@ fn blended_key(body: &Body, parts: &[(&Clip, f32)], tl: &Timeline, down: &[Vec<(
     let planted = |k: usize| {
         if tail {
             heavy_contact[k]
-        } else if down[k].is_empty() {
+        } else if feet > 2 || down[k].is_empty() {
             vote[k] >= 0.5
         } else {
             down[k].iter().any(|&(a, b)| f >= a - 0.5 && f < b - 0.5)
         }
     };
-    Key { frame: f as u32, pose, contact: [planted(0), planted(1)].into() }
+    let contact = (0..feet).fold(Feet::NONE, |c, k| c.with(k, planted(k)));
+    Key { frame: f as u32, pose, contact }
+}
+
+/// How many feet a clip's keys plant (at least a biped's two).
+pub fn feet_used(clip: &Clip) -> usize {
+    clip.keys.iter().map(|k| Feet::MAX - k.contact.0.leading_zeros() as usize).max().unwrap_or(0).max(2)
 }
 
 /// The most a joint turns in one frame anywhere in a clip, per joint (radians).
@@ -443,7 +451,8 @@ pub fn transition_within(
     let mut best: Option<(u32, f32, f32)> = None;
     for f in window {
         let c = b.contact(f as f32);
-        if stance != Feet::NONE && stance != Feet::all(2) && c != stance {
+        // One foot down: the same one. More feet (a many-legged body): at least one in common.
+        if stance.count() == 1 && c != stance || stance.count() > 2 && c.and(stance) == Feet::NONE {
             continue;
         }
         let (w, t) = need(&b.sample(body, f as f32));

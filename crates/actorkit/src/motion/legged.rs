@@ -8,7 +8,7 @@ use crate::pose::{Body, Pose, Transform};
 use crate::rig::anatomy::{JointKind, Side};
 use crate::rig::{BodyPlan, Rig};
 use crate::{Error, Result};
-use glam::{Mat3, Quat, Vec3};
+use glam::{Quat, Vec3};
 
 #[derive(Debug, Clone)]
 pub struct LegChain {
@@ -98,47 +98,55 @@ impl Legged {
     }
 }
 
-/// Puts leg `k`'s foot on `target` (world): the leg turns into the plane through the hip and the
-/// target nearest its present one and folds its knee the way it folds; joints below the knee
-/// keep their angles. Out of reach, the leg straightens toward the target.
+/// Puts leg `k`'s foot on `target` (world): first the knee turns about its own axis until the
+/// foot is as far from the hip as the target (the nearer of the two ways), then the whole leg
+/// swings about the hip by the shortest arc onto the target, so the leg's plane moves no more
+/// than it must. Joints below the knee keep their angles. Out of reach, the leg folds or
+/// straightens as far as it goes and points at the target.
 pub fn solve(g: &Legged, pose: &mut Pose, k: usize, target: Vec3) {
     let (b, leg) = (&g.body, &g.legs[k]);
     let t = b.fk(pose);
     let (hip, knee) = (t[leg.upper].pos, t[leg.lower].pos);
     let foot = b.place(&t, leg.foot_joint, leg.foot);
-    // The thigh in the hip's rest-relative frame, the shank (knee → foot) in the knee's.
-    let thigh = t[leg.upper].rot.inverse() * (knee - hip);
-    let shank = t[leg.lower].rot.inverse() * (foot - knee);
-    let (l1, l2) = (thigh.length(), shank.length());
-    if l1 < 1e-9 || l2 < 1e-9 {
-        return;
-    }
-    let hinge_now = t[leg.upper].rot * leg.hinge;
-    let reach = target - hip;
-    let Some(d) = reach.try_normalize() else { return };
-    let hinge = (hinge_now - d * hinge_now.dot(d)).try_normalize().unwrap_or(hinge_now);
-    let dist = reach.length().clamp((l1 - l2).abs() + 1e-6, (l1 + l2) * 0.9999);
-    let cos_a = ((l1 * l1 + dist * dist - l2 * l2) / (2.0 * l1 * dist)).clamp(-1.0, 1.0);
-    let sin_a = (1.0 - cos_a * cos_a).max(0.0).sqrt();
-    // The knee goes the way folding moves it: along the line to the target crossed with the hinge.
-    let pole = d.cross(hinge);
-    let new_knee = hip + (d * cos_a + pole * sin_a) * l1;
-    let hip_rot = turn_onto(thigh, leg.hinge, new_knee - hip, hinge);
-    let end = hip + d * dist;
-    let knee_rot = turn_onto(shank, leg.hinge, end - new_knee, hinge);
-    set_world_rotation(b, pose, &t, leg.upper, hip_rot);
-    let t = b.fk(pose);
-    set_world_rotation(b, pose, &t, leg.lower, knee_rot);
-}
-
-/// The rotation that carries direction `a` onto `a2` and, about it, `h` onto `h2`.
-fn turn_onto(a: Vec3, h: Vec3, a2: Vec3, h2: Vec3) -> Quat {
-    let frame = |a: Vec3, h: Vec3| {
-        let x = a.normalize_or_zero();
-        let y = (h - x * h.dot(x)).try_normalize().unwrap_or_else(|| x.any_orthonormal_vector());
-        Mat3::from_cols(x, y, x.cross(y))
+    let axis = (t[leg.upper].rot * leg.hinge).normalize();
+    let (thigh, shank) = (knee - hip, foot - knee);
+    // |thigh + R(axis, Δ)·shank| = |target − hip|: a·cos Δ + b·sin Δ = c.
+    let along = axis * shank.dot(axis);
+    let (across, turned) = (shank - along, axis.cross(shank - along));
+    let want = (target - hip).length();
+    let c = 0.5 * (want * want - thigh.length_squared() - shank.length_squared()) - thigh.dot(along);
+    let (a, s) = (thigh.dot(across), thigh.dot(turned));
+    let r = (a * a + s * s).sqrt();
+    let delta = if r > 1e-12 {
+        let phi = crate::geom::atan2(s, a);
+        let spread = crate::geom::acos((c / r).clamp(-1.0, 1.0));
+        let wrap = |x: f32| (x + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU) - std::f32::consts::PI;
+        // Of the two ways, the one the knee's limits allow (a straight knee folds forward, not
+        // through itself), then the nearer.
+        let [lo, hi] = b.limits[leg.lower].range(crate::rig::anatomy::Axis::Bend);
+        let now = pose.angles[leg.lower].bend;
+        let cost = |d: f32| {
+            let v = now + d;
+            ((lo - v).max(v - hi).max(0.0), d.abs())
+        };
+        let (d1, d2) = (wrap(phi + spread), wrap(phi - spread));
+        if cost(d1).partial_cmp(&cost(d2)) != Some(std::cmp::Ordering::Greater) {
+            d1
+        } else {
+            d2
+        }
+    } else {
+        0.0
     };
-    Quat::from_mat3(&(frame(a2, h2) * frame(a, h).transpose())).normalize()
+    let bend = Quat::from_axis_angle(axis, delta);
+    set_world_rotation(b, pose, &t, leg.lower, bend * t[leg.lower].rot);
+    let reached = hip + thigh + bend * shank;
+    let swing = Quat::from_rotation_arc(
+        (reached - hip).normalize_or(Vec3::NEG_Y),
+        (target - hip).normalize_or((reached - hip).normalize_or(Vec3::NEG_Y)),
+    );
+    // The knee's local rotation is kept; the hip turns the leg as a whole.
+    set_world_rotation(b, pose, &t, leg.upper, swing * t[leg.upper].rot);
 }
 
 /// Sets joint `j`'s angles so that its world rotation (relative to the bind pose) is `world`.
@@ -157,7 +165,7 @@ pub fn bake(g: &Legged, clip: &Clip) -> super::bake::Baked {
     let b = &g.body;
     let last = clip.last_frame() as usize;
     let mut poses: Vec<Pose> = (0..=last).map(|f| clip.sample(b, f as f32)).collect();
-    let contact: Vec<Feet> = (0..=last).map(|f| clip.contact(f as f32)).collect();
+    let contact: Vec<Feet> = (0..=last).map(|f| clip.contact_at(f as u32)).collect();
     let name = clip.name.clone();
     if !clip.planted {
         return super::bake::Baked { name, fps: clip.fps, poses, contact };
@@ -167,10 +175,11 @@ pub fn bake(g: &Legged, clip: &Clip) -> super::bake::Baked {
     let mut root = vec![poses[0].root; last + 1];
     for f in 1..=last {
         let both: Vec<usize> = (0..g.legs.len()).filter(|&k| contact[f - 1][k] && contact[f][k]).collect();
-        let d = if both.is_empty() {
-            poses[f].root - poses[f - 1].root
-        } else {
-            both.iter().map(|&k| rel[f - 1][k] - rel[f][k]).sum::<Vec3>() / both.len() as f32
+        // No foot down (a gallop's flight, a transition between footfalls): the body coasts.
+        let d = match (both.is_empty(), f) {
+            (false, _) => both.iter().map(|&k| rel[f - 1][k] - rel[f][k]).sum::<Vec3>() / both.len() as f32,
+            (true, 1) => poses[1].root - poses[0].root,
+            (true, _) => root[f - 1] - root[f - 2],
         };
         root[f] = root[f - 1] + Vec3::new(d.x, 0.0, d.z);
         root[f].y = poses[f].root.y;
@@ -178,17 +187,23 @@ pub fn bake(g: &Legged, clip: &Clip) -> super::bake::Baked {
     for (p, r) in poses.iter_mut().zip(&root) {
         p.root = *r;
     }
-    // Foot locking: a planted foot stays where it came down.
+    // Foot locking: a planted foot stays on the ground where it came down; a swinging one is
+    // kept clear of it (an edit that shrinks the steps would drag it).
     let mut anchor: Vec<Option<Vec3>> = vec![None; g.legs.len()];
     let tol = HOLD_TOLERANCE * g.leg_length;
+    let clear = g.ground + super::locomotion::swing_clearance(g.leg_length);
     for (pose, c) in poses.iter_mut().zip(&contact) {
         let feet = g.feet(pose);
         for k in 0..g.legs.len() {
             if !c[k] {
                 anchor[k] = None;
+                if feet[k].y < clear {
+                    solve(g, pose, k, Vec3::new(feet[k].x, clear, feet[k].z));
+                    *pose = b.clamp(pose).0;
+                }
                 continue;
             }
-            let at = *anchor[k].get_or_insert(feet[k]);
+            let at = *anchor[k].get_or_insert(Vec3::new(feet[k].x, g.ground, feet[k].z));
             if feet[k].distance(at) > tol {
                 for _ in 0..3 {
                     solve(g, pose, k, at);
@@ -201,16 +216,4 @@ pub fn bake(g: &Legged, clip: &Clip) -> super::bake::Baked {
         }
     }
     super::bake::Baked { name, fps: clip.fps, poses, contact }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn turn_onto_carries_both_directions() {
-        let q = turn_onto(Vec3::X, Vec3::Z, Vec3::Y, -Vec3::X);
-        assert!((q * Vec3::X).distance(Vec3::Y) < 1e-6);
-        assert!((q * Vec3::Z).distance(-Vec3::X) < 1e-6);
-    }
 }
