@@ -87,15 +87,11 @@ fn the_dog_walks_trots_and_gallops() {
     assert_eq!(r.profile, "quadruped (dog-like)");
     let (lf, rf, lh, rh) =
         (leg(&g, Side::Left, 0), leg(&g, Side::Right, 0), leg(&g, Side::Left, 1), leg(&g, Side::Right, 1));
-    // Known shortfall: a walk and trot of these short two-piece legs slip up to 1.3 cm (the issue
-    // asks for 1 cm); the gallop holds its feet within it.
-    for (name, duty, slip) in [("walk", 0.65, 1.3), ("trot", 0.45, 1.3), ("gallop", 0.3, 1.0)] {
+    for (name, duty) in [("walk", 0.65), ("trot", 0.45), ("gallop", 0.3)] {
         let (m, violations) = gait_of(&g, name);
-        assert!(m.max_slip_cm <= slip, "{name}: slip {} cm", m.max_slip_cm);
+        assert!(m.max_slip_cm <= 1.0, "{name}: slip {} cm", m.max_slip_cm);
         assert_eq!(violations, 0, "{name}");
-        // Duty read from the feet's heights runs a little over the plan's (a foot counts as down
-        // until it is clear of the stance height).
-        assert!(m.duty.iter().all(|d| (d - duty).abs() <= 0.08), "{name}: duty {:?}", m.duty);
+        assert!(m.duty.iter().all(|d| (d - duty).abs() <= 0.05), "{name}: duty {:?}", m.duty);
         match name {
             // Lateral sequence: LH, LF a quarter later, RH half, RF three quarters.
             "walk" => {
@@ -109,6 +105,37 @@ fn the_dog_walks_trots_and_gallops() {
                 assert!((apart(&m, lf, rf) - 0.5).abs() < 0.05, "{:?}", m.phase);
             }
             _ => assert!(m.speed_mps > 2.0, "a gallop at {} m/s", m.speed_mps),
+        }
+    }
+}
+
+#[test]
+fn edits_keep_the_feet_planted() {
+    // Amplitude 0.5 and 2, in-betweens, a sequence with generated transitions and a blend.
+    let Some(r) = rig_metric("corpus/kenney_cubepet_dog.glb") else { return };
+    let g = legged::Legged::new(&r).unwrap();
+    for (spec, amplitude, inbetweens) in [
+        ("walk", vec![("all".to_string(), 0.5)], None),
+        ("trot", vec![("all".to_string(), 2.0)], None),
+        ("walk", Vec::new(), Some(3)),
+        ("walk,trot,gallop", Vec::new(), None),
+        ("walk:50+trot:50", Vec::new(), None),
+    ] {
+        let req = actorkit::motion::spec::Request {
+            spec: spec.into(),
+            options: gait::Options::default(),
+            interp: actorkit::clip::Interp::Linear,
+            amplitude,
+            inbetweens,
+        };
+        let made = actorkit::motion::spec::make_legged(&g, &req).unwrap();
+        let b = legged::bake(&g, &made.clip);
+        let m = measure_legs::measure(&g, &b.poses, b.fps);
+        assert!(m.max_slip_cm <= 1.0, "{spec}: slip {} cm", m.max_slip_cm);
+        assert!(m.sink_cm <= 0.1, "{spec}: sinks {} cm", m.sink_cm);
+        assert_eq!(measure::violations(&g.body, &b.poses), 0, "{spec}");
+        if spec.contains(',') {
+            assert_eq!(made.transitions.len(), 2);
         }
     }
 }

@@ -138,78 +138,36 @@ pub fn synthesize(g: &Legged, name: &str, o: &Options) -> Result<Clip> {
 
 /// Where the body and every foot are at each frame, and which feet are down.
 struct Plan {
+    /// The root's offset from its bind position, and its heading (rad, about +Y).
     body: Vec<Vec3>,
+    heading: Vec<f32>,
     feet: Vec<Vec<Vec3>>,
     down: Vec<Feet>,
 }
 
 impl Plan {
-    /// Stepping: the body speeds up at [`ACCEL`], cruises, and slows to a stop a stride before
-    /// the end; the legs step on one clock (in place for mark time), and after the stop each foot
-    /// sets down where it stands.
+    /// Stepping in a straight line: the body speeds up at [`ACCEL`], cruises, and slows to a stop
+    /// a stride before the end (in place for mark time); then each foot sets down where it stands.
     fn stepping(g: &Legged, p: Pattern, o: &Options, in_place: bool) -> Plan {
         let (v, stride) = speed_and_stride(&p, g.leg_length);
         let period = if in_place { speed_and_stride(&WALK, g.leg_length).1 / v.max(1e-6) } else { stride / v };
         let n = (o.seconds * o.fps).round() as usize + 1;
-        let dt = 1.0 / o.fps;
         let stop = (o.seconds - period).max(0.0);
         // Setting off and stopping take a stride at least (a small animal's ACCEL is instant).
         let accel = ACCEL.min(v / period);
         let speed = |t: f32| if in_place { 0.0 } else { v.min(accel * t).min(accel * (stop - t)).max(0.0) };
-        // The body's travel, integrated finely so footholds at any time are exact.
-        let sub = 8;
-        let mut travel = vec![0.0f32; (n - 1) * sub + 1];
-        for i in 1..travel.len() {
-            let t = (i as f32 - 0.5) * dt / sub as f32;
-            travel[i] = travel[i - 1] + speed(t) * dt / sub as f32;
-        }
-        let at = |t: f32| {
-            let x = (t / dt * sub as f32).clamp(0.0, (travel.len() - 1) as f32);
-            let i = (x.floor() as usize).min(travel.len() - 2);
-            travel[i] + (travel[i + 1] - travel[i]) * (x - i as f32)
-        };
-        let drop = body_drop(g, p.duty * stride * 0.5);
-        let stance = g.stance();
-        let lift = p.lift * g.leg_length;
-        let mut plan = Plan { body: Vec::new(), feet: Vec::new(), down: Vec::new() };
-        for f in 0..n {
-            let t = f as f32 * dt;
-            plan.body.push(Vec3::new(0.0, -drop, at(t)));
-            let mut feet = Vec::with_capacity(g.legs.len());
-            let mut down = Feet::NONE;
-            for (k, s) in stance.iter().enumerate() {
-                let ph = phase(g, k, p.footfalls);
-                // Stride number and share of it since this leg last set down.
-                let u = t / period - ph;
-                let (i, w) = (u.floor(), u - u.floor());
-                let hold = |i: f32| {
-                    // A stance before the first lift-off stands where the body started.
-                    let set = ((i + ph) * period).max(0.0);
-                    let mid = if set <= 0.0 { 0.0 } else { set + 0.5 * p.duty * period };
-                    // On the ground, every foot (a model's feet need not all touch it).
-                    let p = g.body.bind[0] + *s + Vec3::Z * at(mid);
-                    Vec3::new(p.x, g.ground, p.z)
-                };
-                let swinging = w >= p.duty;
-                let (from, to) = (hold(i), hold(i + 1.0));
-                let moves = in_place || from.distance(to) > 1e-4 * g.leg_length;
-                if !swinging || !moves {
-                    feet.push(if swinging { to } else { from });
-                    down = down.with(k, true);
-                } else {
-                    // A swing under way as the body sets off starts from the ground at t = 0.
-                    let (lift_off, land) = ((i + ph + p.duty) * period, (i + 1.0 + ph) * period);
-                    let s = (t - lift_off.max(0.0)) / (land - lift_off.max(0.0)).max(1e-6);
-                    // Up first and down last: the foot leaves and meets the ground vertically.
-                    let mut q = from.lerp(to, smooth((s - LIFT_FIRST) / (1.0 - 2.0 * LIFT_FIRST)));
-                    q.y += lift * crate::geom::sin(std::f32::consts::PI * s);
-                    feet.push(q);
-                }
+        let mut course = Course::new(o.fps, n);
+        let start = glam::Vec2::new(g.body.bind[0].x, g.body.bind[0].z);
+        let dt = course.dt();
+        let mut travel = 0.0;
+        for j in 0..course.samples() {
+            let t = j as f32 * dt;
+            if j > 0 {
+                travel += speed(t - 0.5 * dt) * dt;
             }
-            plan.feet.push(feet);
-            plan.down.push(down);
+            course.push(start + glam::Vec2::Y * travel, 0.0, t / period, p, true, in_place);
         }
-        plan
+        course.plan(g)
     }
 
     fn stand(g: &Legged, o: &Options) -> Plan {
@@ -219,7 +177,12 @@ impl Plan {
             Vec3::new(p.x, g.ground, p.z)
         };
         let feet: Vec<Vec3> = g.stance().iter().map(on_ground).collect();
-        Plan { body: vec![Vec3::ZERO; n], feet: vec![feet; n], down: vec![Feet::all(g.legs.len()); n] }
+        Plan {
+            body: vec![Vec3::ZERO; n],
+            heading: vec![0.0; n],
+            feet: vec![feet; n],
+            down: vec![Feet::all(g.legs.len()); n],
+        }
     }
 
     /// A standing jump: crouch, spring up, a flight as high as a fifth of the leg, land, recover.
@@ -272,6 +235,7 @@ impl Plan {
         let rest = b.rest_pose();
         for (f, body) in self.body.iter().enumerate() {
             let mut pose = Pose { root: rest.root + *body, angles: rest.angles.clone() };
+            pose.angles[0] = b.angles_of_local(0, glam::Quat::from_rotation_y(self.heading[f]));
             for (k, &target) in self.feet[f].iter().enumerate() {
                 for _ in 0..2 {
                     solve(g, &mut pose, k, target);
@@ -281,6 +245,142 @@ impl Plan {
             clip.keys.push(Key { frame: f as u32, pose, contact: self.down[f] });
         }
         clip
+    }
+}
+
+/// Where a many-legged body goes and how its legs step, sampled [`SUB`] times a frame: the
+/// root's ground position and heading, the stepping clock (strides so far), the footfall pattern
+/// in force, whether feet may lift (not while standing) and whether they step in place.
+#[derive(Debug, Clone, Default)]
+pub struct Course {
+    pub fps: f32,
+    pub frames: usize,
+    pub pos: Vec<glam::Vec2>,
+    pub heading: Vec<f32>,
+    pub clock: Vec<f32>,
+    pub pattern: Vec<Pattern>,
+    pub stepping: Vec<bool>,
+    pub in_place: Vec<bool>,
+}
+
+/// Samples of a [`Course`] per frame: footholds are placed where the body will be, finer than a frame.
+pub const SUB: usize = 8;
+
+/// What one leg is doing while the course is walked.
+#[derive(Debug, Clone, Copy)]
+enum Step {
+    /// Down at `at` since stride `stride` of its clock.
+    Stance { at: Vec3, stride: f32 },
+    /// From `from` to `to`, between two times (s), landing for stride `stride`.
+    Swing { from: Vec3, to: Vec3, lift_off: f32, land: f32, stride: f32 },
+}
+
+impl Course {
+    pub fn new(fps: f32, frames: usize) -> Course {
+        Course { fps, frames, ..Default::default() }
+    }
+    pub fn samples(&self) -> usize {
+        (self.frames.max(1) - 1) * SUB + 1
+    }
+    pub fn dt(&self) -> f32 {
+        1.0 / (self.fps * SUB as f32)
+    }
+    pub fn push(&mut self, pos: glam::Vec2, heading: f32, clock: f32, p: Pattern, stepping: bool, in_place: bool) {
+        self.pos.push(pos);
+        self.heading.push(heading);
+        self.clock.push(clock);
+        self.pattern.push(p);
+        self.stepping.push(stepping);
+        self.in_place.push(in_place);
+    }
+
+    /// Leg `k`'s stride count at sample `j`: the clock less the leg's phase in the pattern then.
+    fn stride(&self, g: &Legged, k: usize, j: usize) -> f32 {
+        self.clock[j] - phase(g, k, self.pattern[j].footfalls)
+    }
+
+    /// Where leg `k` stands with the root at sample `j`: its standing place turned with the body, on the ground.
+    fn place(&self, g: &Legged, k: usize, j: usize) -> Vec3 {
+        let s = g.stance()[k];
+        let turned = glam::Quat::from_rotation_y(self.heading[j]) * Vec3::new(s.x, 0.0, s.z);
+        Vec3::new(self.pos[j].x + turned.x, g.ground, self.pos[j].y + turned.z)
+    }
+
+    /// The first sample from `j` on where leg `k`'s stride count reaches `u` (the last if none).
+    fn when(&self, g: &Legged, k: usize, j: usize, u: f32) -> usize {
+        (j..self.samples()).find(|&i| self.stride(g, k, i) >= u).unwrap_or(self.samples() - 1)
+    }
+
+    /// Walks the course: each leg stands until its clock says lift, swings to where the body will
+    /// be at the middle of its next stance, and sets down; the body rides as low as its legs need.
+    fn plan(&self, g: &Legged) -> Plan {
+        let n = self.samples();
+        let dt = self.dt();
+        let drop = self
+            .pattern
+            .iter()
+            .map(|p| body_drop(g, p.duty * speed_and_stride(p, g.leg_length).1 * 0.5))
+            .fold(0.0, f32::max);
+        let mut steps: Vec<Step> = (0..g.legs.len())
+            .map(|k| Step::Stance { at: self.place(g, k, 0), stride: self.stride(g, k, 0).floor() })
+            .collect();
+        let mut plan = Plan { body: Vec::new(), feet: Vec::new(), down: Vec::new(), heading: Vec::new() };
+        for j in 0..n {
+            let t = j as f32 * dt;
+            for (k, step) in steps.iter_mut().enumerate() {
+                let u = self.stride(g, k, j);
+                let p = self.pattern[j];
+                if let Step::Stance { at, stride } = *step {
+                    let due = u.floor() > stride || u - stride >= p.duty;
+                    if self.stepping[j] && due && u.floor() <= stride + 1.0 {
+                        // Lift: land when the clock turns to the next stride, where the body will
+                        // be halfway through that stance.
+                        let next = stride + 1.0;
+                        let land = self.when(g, k, j, next);
+                        let mid = self.when(g, k, land, next + 0.5 * p.duty);
+                        let to = if self.in_place[j] { at } else { self.place(g, k, mid) };
+                        if self.in_place[j] || to.distance(at) > 1e-4 * g.leg_length {
+                            *step = Step::Swing { from: at, to, lift_off: t, land: land as f32 * dt, stride: next };
+                        } else {
+                            *step = Step::Stance { at, stride: next };
+                        }
+                    } else if u.floor() > stride + 1.0 {
+                        *step = Step::Stance { at, stride: u.floor() };
+                    }
+                }
+                if let Step::Swing { to, land, stride, .. } = *step {
+                    if t >= land {
+                        *step = Step::Stance { at: to, stride };
+                    }
+                }
+            }
+            if j % SUB != 0 {
+                continue;
+            }
+            let mut feet = Vec::with_capacity(g.legs.len());
+            let mut down = Feet::NONE;
+            for (k, step) in steps.iter().enumerate() {
+                match *step {
+                    Step::Stance { at, .. } => {
+                        feet.push(at);
+                        down = down.with(k, true);
+                    }
+                    Step::Swing { from, to, lift_off, land, .. } => {
+                        let s = ((t - lift_off) / (land - lift_off).max(1e-6)).clamp(0.0, 1.0);
+                        // Up first and down last: the foot leaves and meets the ground vertically.
+                        let mut q = from.lerp(to, smooth((s - LIFT_FIRST) / (1.0 - 2.0 * LIFT_FIRST)));
+                        q.y += self.pattern[j].lift * g.leg_length * crate::geom::sin(std::f32::consts::PI * s);
+                        feet.push(q);
+                    }
+                }
+            }
+            let root = Vec3::new(self.pos[j].x, g.body.bind[0].y - drop, self.pos[j].y);
+            plan.body.push(root - g.body.bind[0]);
+            plan.heading.push(self.heading[j]);
+            plan.feet.push(feet);
+            plan.down.push(down);
+        }
+        plan
     }
 }
 

@@ -4,7 +4,7 @@
 //! As for a biped (`measure`): a foot is down while it is within the stance height of the ground
 //! (the lowest foot of the motion's first frame); its slip is the horizontal path it travels while
 //! down. Steady: the middle half of the frames (setting off and stopping left out). Phase: when a
-//! foot sets down, as a share of the stride, after the first leg does.
+//! foot sets down, as a share of the stride, after the first leg does (averaged over the strides).
 
 use super::legged::Legged;
 use super::locomotion::stance_height;
@@ -102,9 +102,18 @@ pub fn measure_feet(feet: &[Vec<Vec3>], roots: &[Vec3], fps: f32, leg: f32) -> L
     let period =
         if first.len() >= 2 { (first[first.len() - 1] - first[0]) as f32 / (first.len() - 1) as f32 } else { 0.0 };
     r.stride_hz = if period > 0.0 { fps / period } else { 0.0 };
+    // The circular mean over every set-down in the window: one frame is a large share of a short
+    // stride, and averaging takes that rounding out.
+    let tau = std::f32::consts::TAU;
     r.phase = (0..n)
-        .map(|k| match (first.first(), set_downs[k].first()) {
-            (Some(&f0), Some(&fk)) if period > 0.0 => ((fk as f32 - f0 as f32) / period).rem_euclid(1.0),
+        .map(|k| match first.first() {
+            Some(&f0) if period > 0.0 && !set_downs[k].is_empty() => {
+                let (c, s) = set_downs[k].iter().fold((0.0, 0.0), |(c, s), &fk| {
+                    let a = tau * (fk as f32 - f0 as f32) / period;
+                    (c + crate::geom::cos(a), s + crate::geom::sin(a))
+                });
+                (crate::geom::atan2(s, c) / tau).rem_euclid(1.0)
+            }
             _ => 0.0,
         })
         .collect();
