@@ -95,7 +95,7 @@ impl Stage {
         let st = stage::stage(sc, &mut self.cast, &mut |name| Stage::load(files, name)).map_err(err)?;
         let fps = st.scene.fps;
         self.bodies = st.bodies(&mut self.cast, fps).map_err(err)?;
-        self.bodies_of = self.cast.members.iter().map(|m| m.human.body.clone()).collect();
+        self.bodies_of = self.cast.members.iter().map(|m| m.body().clone()).collect();
         self.prop_meshes =
             st.scene.props.iter().zip(&st.props).flat_map(|(p, m)| props::meshes(p, m.as_ref())).collect();
         let out = st.schedule_json().to_string();
@@ -222,13 +222,13 @@ impl Stage {
     /// Walk and run speed of an actor's live controller (m/s).
     pub fn live_speeds(&self, actor: usize) -> Out<Vec<f32>> {
         let m = self.member_of(actor)?;
-        Ok(live::speeds(self.cast.members[m].human.leg_length).to_vec())
+        Ok(live::speeds(self.cast.members[m].leg_length()).to_vec())
     }
 
     /// The speeds a path segment can have for an actor: `{walk: [lo, hi], run: [lo, hi]}` (m/s).
     pub fn speed_ranges(&self, actor: usize) -> Out<String> {
         let m = self.member_of(actor)?;
-        let (w, r) = actorkit::scene::schedule::speed_ranges(self.cast.members[m].human.leg_length);
+        let (w, r) = actorkit::scene::schedule::speed_ranges(self.cast.members[m].leg_length());
         Ok(json!({"walk": w, "run": r}).to_string())
     }
 
@@ -242,7 +242,7 @@ impl Stage {
         let st = self.staged()?;
         let a = &st.scene.actors[actor];
         let input: Vec<Command> = serde_json::from_str(input_json).map_err(|e| err(format!("live input: {e}")))?;
-        let leg = self.cast.members[m].human.leg_length;
+        let leg = self.cast.members[m].leg_length();
         let start = self.live_start(actor)?;
         let states = live::run(
             &input,

@@ -36,6 +36,8 @@ pub struct Pattern {
     pub froude: f32,
     /// Swing lift, in leg lengths.
     pub lift: f32,
+    /// The Froude numbers it covers on a path (Alexander & Jayes 1983 for the quadruped's).
+    pub froude_band: [f32; 2],
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -48,13 +50,41 @@ pub enum Footfalls {
     Wave,
 }
 
-const WALK: Pattern = Pattern { name: "walk", footfalls: Footfalls::LateralWalk, duty: 0.65, froude: 0.25, lift: 0.12 };
-const TROT: Pattern = Pattern { name: "trot", footfalls: Footfalls::Trot, duty: 0.45, froude: 1.0, lift: 0.16 };
-const GALLOP: Pattern = Pattern { name: "gallop", footfalls: Footfalls::Gallop, duty: 0.3, froude: 3.0, lift: 0.2 };
-const TRIPOD: Pattern =
-    Pattern { name: "tripod", footfalls: Footfalls::Alternating, duty: 0.55, froude: 0.1, lift: 0.25 };
+const WALK: Pattern = Pattern {
+    name: "walk",
+    footfalls: Footfalls::LateralWalk,
+    duty: 0.65,
+    froude: 0.25,
+    lift: 0.12,
+    froude_band: [0.01, 0.5],
+};
+const TROT: Pattern =
+    Pattern { name: "trot", footfalls: Footfalls::Trot, duty: 0.45, froude: 1.0, lift: 0.16, froude_band: [0.4, 2.5] };
+const GALLOP: Pattern = Pattern {
+    name: "gallop",
+    footfalls: Footfalls::Gallop,
+    duty: 0.3,
+    froude: 3.0,
+    lift: 0.2,
+    froude_band: [2.0, 9.0],
+};
+const TRIPOD: Pattern = Pattern {
+    name: "tripod",
+    footfalls: Footfalls::Alternating,
+    duty: 0.55,
+    froude: 0.1,
+    lift: 0.25,
+    froude_band: [0.005, 0.5],
+};
 const TETRAPOD: Pattern = Pattern { name: "tetrapod", ..TRIPOD };
-const WAVE: Pattern = Pattern { name: "wave", footfalls: Footfalls::Wave, duty: 0.75, froude: 0.03, lift: 0.2 };
+const WAVE: Pattern = Pattern {
+    name: "wave",
+    footfalls: Footfalls::Wave,
+    duty: 0.75,
+    froude: 0.03,
+    lift: 0.2,
+    froude_band: [0.001, 0.15],
+};
 
 /// The stepping gaits a body plan offers; the first is its walk.
 pub fn patterns(plan: BodyPlan) -> Vec<Pattern> {
@@ -74,6 +104,16 @@ pub fn motions(plan: BodyPlan) -> Vec<&'static str> {
         out.extend(["mark-time", "jump", "stand"]);
     }
     out
+}
+
+/// The pattern a plan steps with for a motion name (`walk`, `trot`...), if it has one.
+pub fn pattern(plan: BodyPlan, name: &str) -> Option<Pattern> {
+    patterns(plan).into_iter().find(|p| p.name == name)
+}
+
+/// The speeds (m/s) a pattern covers on a path for legs `leg` long.
+pub fn speed_band(p: &Pattern, leg: f32) -> [f32; 2] {
+    p.froude_band.map(|fr| (fr * G * leg).sqrt())
 }
 
 /// When leg `k` sets down, as a share of the stride.
@@ -327,17 +367,26 @@ impl Course {
         let mut plan = Plan { body: Vec::new(), feet: Vec::new(), down: Vec::new(), heading: Vec::new() };
         for j in 0..n {
             let t = j as f32 * dt;
-            for (k, step) in steps.iter_mut().enumerate() {
+            for k in 0..steps.len() {
+                let swinging = steps.iter().filter(|s| matches!(s, Step::Swing { .. })).count();
+                let step = &mut steps[k];
                 let u = self.stride(g, k, j);
                 let p = self.pattern[j];
                 if let Step::Stance { at, stride } = *step {
-                    let due = u.floor() > stride || u - stride >= p.duty;
-                    if self.stepping[j] && due && u.floor() <= stride + 1.0 {
-                        // Lift: land when the clock turns to the next stride, where the body will
-                        // be halfway through that stance.
-                        let next = stride + 1.0;
-                        let land = self.when(g, k, j, next);
-                        let mid = self.when(g, k, land, next + 0.5 * p.duty);
+                    // Due by the clock, or left behind (setting off, turning on the spot): a foot
+                    // further than a sweep from its place lifts now.
+                    // (Never more than half the feet at once: the body stays carried.)
+                    let behind = at.distance(self.place(g, k, j)) > SWEEP * g.leg_length && 2 * swinging < g.legs.len();
+                    let by_clock = u.floor() > stride || u - stride >= p.duty;
+                    if self.stepping[j] && (by_clock || behind) && u.floor() <= stride + 1.0 {
+                        // Lift: land when the clock turns to the next stride (or, stepping early,
+                        // after a swing's time), where the body will be halfway through that stance.
+                        // A swing lasts a swing's time at most: a change of gait shifts the phases.
+                        let short = self.when(g, k, j, u + 1.0 - p.duty);
+                        let land = if by_clock { self.when(g, k, j, stride + 1.0).min(short) } else { short };
+                        let u_land = self.stride(g, k, land);
+                        let next = u_land.floor() + if u_land.fract() >= p.duty { 1.0 } else { 0.0 };
+                        let mid = self.when(g, k, land, self.stride(g, k, land) + 0.5 * p.duty);
                         let to = if self.in_place[j] { at } else { self.place(g, k, mid) };
                         if self.in_place[j] || to.distance(at) > 1e-4 * g.leg_length {
                             *step = Step::Swing { from: at, to, lift_off: t, land: land as f32 * dt, stride: next };
@@ -382,6 +431,12 @@ impl Course {
         }
         plan
     }
+}
+
+/// The clip of a course (a scene's path, say): `name` for the clip, keys every frame.
+pub fn along(g: &Legged, course: &Course, name: &str) -> Clip {
+    let o = Options { fps: course.fps, ..Options::default() };
+    course.plan(g).clip(g, name, &o)
 }
 
 /// How far the body must sit lower than it stands so that every leg still reaches a foot

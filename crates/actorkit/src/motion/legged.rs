@@ -155,6 +155,9 @@ fn set_world_rotation(b: &Body, pose: &mut Pose, t: &[Transform], j: usize, worl
     pose.angles[j] = b.angles_of_local(j, (up.inverse() * world).normalize());
 }
 
+/// A step of the keys' root longer than this (legs, in one frame) is a splice, not travel.
+const SPLICE: f32 = 0.25;
+
 /// How far (m, per metre of leg) a held foot may drift before the bake puts it back.
 const HOLD_TOLERANCE: f32 = 1e-4;
 
@@ -175,11 +178,20 @@ pub fn bake(g: &Legged, clip: &Clip) -> super::bake::Baked {
     let mut root = vec![poses[0].root; last + 1];
     for f in 1..=last {
         let both: Vec<usize> = (0..g.legs.len()).filter(|&k| contact[f - 1][k] && contact[f][k]).collect();
-        // No foot down (a gallop's flight, a transition between footfalls): the body coasts.
+        // No foot down (a gallop's flight): the keys' travel — unless the keys jump (two clips
+        // spliced by a transition), where the body coasts on.
+        let keys = poses[f].root - poses[f - 1].root;
         let d = match (both.is_empty(), f) {
             (false, _) => both.iter().map(|&k| rel[f - 1][k] - rel[f][k]).sum::<Vec3>() / both.len() as f32,
-            (true, 1) => poses[1].root - poses[0].root,
-            (true, _) => root[f - 1] - root[f - 2],
+            (true, 1) => keys,
+            (true, _) => {
+                let coast = root[f - 1] - root[f - 2];
+                if keys.length() > 3.0 * coast.length() + SPLICE * g.leg_length {
+                    coast
+                } else {
+                    keys
+                }
+            }
         };
         root[f] = root[f - 1] + Vec3::new(d.x, 0.0, d.z);
         root[f].y = poses[f].root.y;

@@ -251,7 +251,8 @@ impl Stepper {
         let st = sched.state(t);
         let now = match st.action {
             Action::Walk if st.speed <= self.run_above => Use::Walk,
-            Action::Walk | Action::Run => Use::Run,
+            // (A biped's schedule has no many-legged gaits; were one given, it would run.)
+            Action::Walk | Action::Run | Action::Trot | Action::Gallop | Action::Wave => Use::Run,
             Action::MarkTime => Use::Mark,
             Action::Jump => Use::Jump,
             // Turning on the spot steps round: marking time, the planted feet held and turned.

@@ -79,6 +79,10 @@ pub struct PathPoint {
 pub enum Action {
     Walk,
     Run,
+    /// A many-legged body's gaits (a quadruped's trot and gallop; an insect's wave).
+    Trot,
+    Gallop,
+    Wave,
     MarkTime,
     Stand,
     /// Jumping on the spot (a live `jump` command, or an in-place path entry).
@@ -90,6 +94,9 @@ impl Action {
         match self {
             Action::Walk => "walk",
             Action::Run => "run",
+            Action::Trot => "trot",
+            Action::Gallop => "gallop",
+            Action::Wave => "wave",
             Action::MarkTime => "mark-time",
             Action::Stand => "stand",
             Action::Jump => "jump",

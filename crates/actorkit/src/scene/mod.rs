@@ -3,6 +3,7 @@
 
 pub mod animate;
 pub mod format;
+pub mod legged;
 pub mod live;
 pub mod path;
 pub mod props;

@@ -9,6 +9,7 @@ use super::format::{Action, Actor};
 use super::path::Path;
 pub use super::state::{heading_of, State};
 use crate::motion::locomotion::{self, ACCEL, CRUISE_OVER_AVERAGE, LIVE_HZ, PATH_TURN_DEG_S};
+use crate::rig::BodyPlan;
 use crate::{Error, Result};
 use glam::Vec2;
 
@@ -182,9 +183,21 @@ fn duration(pt: &super::format::PathPoint, length: f32, prev_time: f32, fps: f32
     Ok(length / v)
 }
 
-/// Schedules an actor (scene entry `index`) whose legs are `leg_length` long.
+/// Schedules a biped (scene entry `index`) whose legs are `leg_length` long.
 pub fn schedule(actor: &Actor, index: usize, fps: f32, leg_length: f32) -> Result<Schedule> {
+    schedule_for(actor, index, fps, leg_length, BodyPlan::Biped)
+}
+
+/// Schedules an actor of body plan `plan`: a biped walks and runs, a many-legged body takes its
+/// own gaits (`footfalls::patterns`), each within its speeds.
+pub fn schedule_for(actor: &Actor, index: usize, fps: f32, leg_length: f32, plan: BodyPlan) -> Result<Schedule> {
     let Some(path) = actor.path.as_ref() else {
+        if plan != BodyPlan::Biped {
+            return Err(Error::Input(format!(
+                "scene: actors[{index}]: recorded input drives bipeds only; give this {} path points",
+                plan.as_str()
+            )));
+        }
         return recorded(actor, index, leg_length);
     };
     let at = Place { index };
@@ -198,7 +211,12 @@ pub fn schedule(actor: &Actor, index: usize, fps: f32, leg_length: f32) -> Resul
     let first = time_segments(path, &actions, &geo, &corners, fps, &at)?;
     geo = build(&corners.radii(&first, leg_length));
     let mut segments = time_segments(path, &actions, &geo, &corners, fps, &at)?;
-    let mut warnings = gaits_for_speeds(&mut segments, leg_length, &at)?;
+    let mut warnings = if plan == BodyPlan::Biped {
+        gaits_for_speeds(&mut segments, leg_length, &at)?
+    } else {
+        legged_gaits_for_speeds(&mut segments, plan, leg_length, &at)?;
+        Vec::new()
+    };
     warnings.extend(corner_warnings(&segments, &geo, &corners, index));
     let start_heading = actor.heading.unwrap_or_else(|| heading_of(geo.at(0.0).1));
     let end = segments.last().map(|s| s.end).unwrap_or(0.0);
@@ -378,6 +396,42 @@ fn time_segments(
 
 /// Checks each segment's speed against what its gait can make for this leg length (an error
 /// naming the speeds possible), and names the blend of a speed between walking and running.
+/// A many-legged body's segments: each action one of its gaits, at a speed that gait covers.
+fn legged_gaits_for_speeds(segments: &mut [Segment], plan: BodyPlan, leg: f32, at: &Place) -> Result<()> {
+    use crate::motion::footfalls;
+    let possible = footfalls::patterns(plan)
+        .iter()
+        .map(|p| {
+            let [lo, hi] = footfalls::speed_band(p, leg);
+            format!("{} {lo:.2}–{hi:.2} m/s", p.name)
+        })
+        .collect::<Vec<_>>()
+        .join(", ");
+    for s in segments {
+        let here = at.field(s.entry, ".action");
+        if s.action.in_place() {
+            continue;
+        }
+        let Some(p) = footfalls::pattern(plan, s.action.as_str()) else {
+            return Err(Error::Input(format!(
+                "{here}: a {} cannot {}: its motions are {}",
+                plan.as_str(),
+                s.action.as_str(),
+                footfalls::motions(plan).join(", ")
+            )));
+        };
+        let [lo, hi] = footfalls::speed_band(&p, leg);
+        if s.speed < lo || s.speed > hi {
+            return Err(Error::Input(format!(
+                "{here}: a {} at {:.2} m/s is outside its speeds; for this actor: {possible}",
+                p.name, s.speed
+            )));
+        }
+        s.gait = p.name.to_string();
+    }
+    Ok(())
+}
+
 fn gaits_for_speeds(segments: &mut [Segment], leg_length: f32, at: &Place) -> Result<Vec<String>> {
     let (walk, run) = speed_ranges(leg_length);
     let (lo_w, hi_w, lo_r, hi_r) = (walk[0], walk[1], run[0], run[1]);
@@ -387,6 +441,12 @@ fn gaits_for_speeds(segments: &mut [Segment], leg_length: f32, at: &Place) -> Re
         let here = at.field(s.entry, "");
         let fail = |why: String| Err(Error::Input(format!("{here}: {why}; {possible}")));
         match s.action {
+            Action::Trot | Action::Gallop | Action::Wave => {
+                return Err(Error::Input(format!(
+                    "{here}: a biped cannot {}: use walk or run (or mark-time, stand)",
+                    s.action.as_str()
+                )));
+            }
             Action::Walk | Action::Run if s.speed > hi_r => {
                 return fail(format!("{:.2} m/s is faster than this actor can run", s.speed));
             }

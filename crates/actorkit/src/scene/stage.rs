@@ -7,11 +7,13 @@
 
 use super::animate::{animate, Gaits};
 use super::format::Scene;
-use super::schedule::{schedule, Schedule};
+use super::schedule::{schedule_for, Schedule};
 use super::sight::{blocks, look, Figure, Sight};
 use crate::motion::bake::Baked;
 use crate::motion::humanoid::Humanoid;
-use crate::rig::{rig_owned, Rig, RigOptions};
+use crate::motion::legged::Legged;
+use crate::pose::Body;
+use crate::rig::{rig_owned, BodyPlan, Rig, RigOptions};
 use crate::{Error, Model, Result};
 use glam::Vec3;
 use serde_json::{json, Value};
@@ -19,13 +21,33 @@ use serde_json::{json, Value};
 /// Eyes at 0.934 of the actor's height (GB 10000-88: eye height 1568 of 1678 mm).
 pub const EYE: f32 = 0.934;
 
-/// One rigged model at one height, with its gaits once they are needed.
+/// One rigged model at one height and how it moves.
 pub struct Member {
     pub model: String,
     pub height: Option<f32>,
     pub rig: Rig,
-    pub human: Humanoid,
-    gaits: Option<Gaits>,
+    pub mover: Mover,
+}
+
+/// A biped's legs (its gaits made once they are needed), or a body with more legs.
+pub enum Mover {
+    Biped { human: Box<Humanoid>, gaits: Option<Box<Gaits>> },
+    Legged(Box<Legged>),
+}
+
+impl Member {
+    pub fn body(&self) -> &Body {
+        match &self.mover {
+            Mover::Biped { human, .. } => &human.body,
+            Mover::Legged(g) => &g.body,
+        }
+    }
+    pub fn leg_length(&self) -> f32 {
+        match &self.mover {
+            Mover::Biped { human, .. } => human.leg_length,
+            Mover::Legged(g) => g.leg_length,
+        }
+    }
 }
 
 /// Rigged models by (file, height), kept across stagings.
@@ -53,24 +75,38 @@ impl Cast {
         // Scenes are in metres: a model in another unit is read in it and rigged in metres.
         let rig =
             rig_owned(m, &RigOptions { height, metric: true, ..Default::default() }).map_err(|e| e.to_string())?;
-        let human = Humanoid::new(&rig).map_err(|e| e.to_string())?;
-        self.members.push(Member { model: model.into(), height, rig, human, gaits: None });
+        let mover = if matches!(rig.body_plan, BodyPlan::Biped | BodyPlan::None) {
+            Mover::Biped { human: Box::new(Humanoid::new(&rig).map_err(|e| e.to_string())?), gaits: None }
+        } else {
+            Mover::Legged(Box::new(Legged::new(&rig).map_err(|e| e.to_string())?))
+        };
+        self.members.push(Member { model: model.into(), height, rig, mover });
         Ok(self.members.len() - 1)
     }
 
-    /// Member `i`'s body along a schedule at `fps` (its gaits made the first time).
+    /// Member `i`'s body along a schedule at `fps` (a biped's gaits made the first time).
     pub fn animate(&mut self, i: usize, sched: &Schedule, fps: f32) -> Result<Baked> {
+        if let Mover::Legged(g) = &self.members[i].mover {
+            return Ok(super::legged::animate(g, sched, fps));
+        }
         let (human, gaits) = self.gaits(i)?;
         Ok(animate(human, gaits, sched, fps))
     }
 
-    /// A member's body and its gaits (made the first time they are needed).
+    /// A biped member's body and its gaits (made the first time they are needed); a
+    /// many-legged one is an error (live control drives bipeds only).
     pub fn gaits(&mut self, i: usize) -> Result<(&Humanoid, &Gaits)> {
-        let m = &mut self.members[i];
-        if m.gaits.is_none() {
-            m.gaits = Some(Gaits::new(&m.human)?);
+        match &mut self.members[i].mover {
+            Mover::Legged(_) => {
+                Err(Error::Input("live control drives bipeds only; give this many-legged actor path points".into()))
+            }
+            Mover::Biped { human, gaits } => {
+                if gaits.is_none() {
+                    *gaits = Some(Box::new(Gaits::new(human)?));
+                }
+                Ok((human, gaits.as_deref().expect("made above")))
+            }
         }
-        Ok((&m.human, m.gaits.as_ref().expect("made above")))
     }
 }
 
@@ -94,7 +130,8 @@ pub fn stage(
     for (i, a) in scene.actors.iter().enumerate() {
         let at = |e: String| Error::Input(format!("scene: actors[{i}].model: {e}"));
         let m = cast.member(&a.model, a.height, load).map_err(at)?;
-        schedules.push(schedule(a, i, scene.fps, cast.members[m].human.leg_length)?);
+        let member = &cast.members[m];
+        schedules.push(schedule_for(a, i, scene.fps, member.leg_length(), member.rig.body_plan)?);
         members.push(m);
     }
     let mut props = Vec::new();

@@ -1,0 +1,75 @@
+//! Many-legged actors in a scene: the dog, the spider and the ant of ../shared/assets on path
+//! points, each gait within its speeds, the feet held, passing every point on its frame.
+
+mod common;
+use actorkit::import::{import, Format};
+use actorkit::motion::{legged::Legged, measure, measure_legs};
+use actorkit::scene::stage::{stage, Cast, Mover};
+use common::*;
+
+const SCENE: &str = r#"{
+  "version": 1, "fps": 30,
+  "actors": [
+    { "name": "dog", "model": "corpus/kenney_cubepet_dog.glb",
+      "path": [
+        { "at": [0, 0] },
+        { "at": [0, 3], "action": "walk", "speed": 0.7 },
+        { "at": [3, 6], "action": "trot", "speed": 1.5 },
+        { "at": [3, 6], "action": "stand", "frames": 20 },
+        { "at": [8, 6], "action": "gallop", "speed": 2.8 },
+        { "at": [8, 6], "action": "mark-time", "frames": 30 }
+      ] },
+    { "name": "spider", "model": "obj/spider.obj",
+      "path": [ { "at": [2, 0] }, { "at": [2, 1], "action": "walk", "speed": 0.15 },
+                { "at": [2.5, 1.5], "action": "wave", "speed": 0.08 } ] },
+    { "name": "ant", "model": "3ds/ant.3ds",
+      "path": [ { "at": [-1, 0] }, { "at": [-1, 0.5], "action": "walk", "speed": 0.1 } ] }
+  ]
+}"#;
+
+fn load(rel: &str) -> Result<actorkit::Model, String> {
+    let bytes = asset(rel).ok_or("missing")?;
+    let dir = assets_dir().join(rel).parent().unwrap().to_path_buf();
+    let companion = move |name: &str| std::fs::read(dir.join(name)).ok();
+    import(Format::from_file_name(rel).unwrap(), &bytes, &companion).map_err(|e| e.to_string())
+}
+
+#[test]
+fn animals_and_insects_follow_their_paths_without_sliding() {
+    if asset("corpus/kenney_cubepet_dog.glb").is_none() {
+        return;
+    }
+    let scene = actorkit::scene::format::parse(SCENE).unwrap();
+    let mut cast = Cast::default();
+    let st = stage(scene, &mut cast, &mut |m: &str| load(m)).unwrap();
+    assert_eq!(
+        st.schedules[0].segments.iter().map(|s| s.gait.as_str()).collect::<Vec<_>>(),
+        ["walk", "trot", "stand", "gallop", "mark-time"]
+    );
+    let bodies = st.bodies(&mut cast, 30.0).unwrap();
+    for (i, b) in bodies.iter().enumerate() {
+        let m = &cast.members[st.members[i]];
+        let Mover::Legged(g) = &m.mover else { panic!("{} is many-legged", b.name) };
+        let g: &Legged = g;
+        let r = measure_legs::measure(g, &b.poses, b.fps);
+        assert!(r.max_slip_cm <= 1.0, "{}: slip {} cm", b.name, r.max_slip_cm);
+        assert!(r.sink_cm <= 0.1, "{}: sinks {} cm", b.name, r.sink_cm);
+        assert_eq!(measure::violations(&g.body, &b.poses), 0, "{}", b.name);
+        // It passes each path point on its frame (the root over the point, within a tenth of a leg).
+        let path = st.scene.actors[i].path.as_ref().unwrap();
+        for seg in &st.schedules[i].segments {
+            let f = ((seg.end * b.fps).round() as usize).min(b.frames() - 1);
+            let at = path[seg.entry].at;
+            let root = b.poses[f].root;
+            let off = glam::Vec2::new(root.x - at[0], root.z - at[1]).length();
+            assert!(off < 0.1 * g.leg_length + 0.01, "{} at point {}: {off} m off", b.name, seg.entry);
+        }
+    }
+    // A motion or speed the body does not have is an error naming what it can do.
+    let bad = SCENE.replace(r#""action": "trot", "speed": 1.5"#, r#""action": "run", "speed": 1.5"#);
+    let e = stage(actorkit::scene::format::parse(&bad).unwrap(), &mut cast, &mut |m: &str| load(m)).err().unwrap();
+    assert!(e.to_string().contains("a quadruped cannot run: its motions are walk, trot, gallop"), "{e}");
+    let fast = SCENE.replace(r#""action": "trot", "speed": 1.5"#, r#""action": "trot", "speed": 5.5"#);
+    let e = stage(actorkit::scene::format::parse(&fast).unwrap(), &mut cast, &mut |m: &str| load(m)).err().unwrap();
+    assert!(e.to_string().contains("outside its speeds") && e.to_string().contains("gallop 2.32–4.92 m/s"), "{e}");
+}
