@@ -73,3 +73,34 @@ fn animals_and_insects_follow_their_paths_without_sliding() {
     let e = stage(actorkit::scene::format::parse(&fast).unwrap(), &mut cast, &mut |m: &str| load(m)).err().unwrap();
     assert!(e.to_string().contains("outside its speeds") && e.to_string().contains("gallop 2.32–4.92 m/s"), "{e}");
 }
+
+#[test]
+fn recorded_live_input_drives_a_dog_the_gait_following_the_speed() {
+    if asset("corpus/kenney_cubepet_dog.glb").is_none() {
+        return;
+    }
+    let text = r#"{"version": 1, "actors": [{"name": "D", "model": "corpus/kenney_cubepet_dog.glb", "input": [
+        {"step": 0, "command": "walk"}, {"step": 240, "command": "turn-left"}, {"step": 360, "command": "straight"},
+        {"step": 480, "command": "run"}, {"step": 840, "command": "stop"}]}]}"#;
+    let mut cast = Cast::default();
+    let st = stage(actorkit::scene::format::parse(text).unwrap(), &mut cast, &mut |m: &str| load(m)).unwrap();
+    let b = &st.bodies(&mut cast, 30.0).unwrap()[0];
+    let Mover::Legged(g) = &cast.members[0].mover else { panic!("a dog is many-legged") };
+    let r = measure_legs::measure(g, &b.poses, b.fps);
+    assert!(r.max_slip_cm <= 1.0, "slip {} cm {:?}", r.max_slip_cm, r.slip_cm);
+    assert_eq!(measure::violations(&g.body, &b.poses), 0);
+    let s = &st.schedules[0];
+    // Live walking and running speeds: a walk, then the trot the running speed calls for.
+    let walk = s.state(3.0);
+    let run = s.state(6.0);
+    let gait = |st: actorkit::scene::state::State| {
+        actorkit::scene::legged::gait_for(g, st.action, st.speed).map(|p| p.name).unwrap_or("none")
+    };
+    assert_eq!((gait(walk), gait(run)), ("walk", "trot"), "{} and {} m/s", walk.speed, run.speed);
+    // The body stays on the controller's track.
+    for f in (0..b.frames()).step_by(5) {
+        let st = s.state(f as f32 / 30.0);
+        let p = b.poses[f].root;
+        assert!(((p.x - st.pos.x).powi(2) + (p.z - st.pos.y).powi(2)).sqrt() < 0.05, "frame {f}");
+    }
+}

@@ -9,6 +9,21 @@ use crate::motion::bake::Baked;
 use crate::motion::footfalls::{self, Course, SUB};
 use crate::motion::legged::{self, Legged};
 
+/// The gait a state asks for: by name (`trot`), else — live control's walk and run — the one whose
+/// speeds hold the speed, or lie nearest it.
+pub fn gait_for(g: &Legged, action: Action, speed: f32) -> Option<footfalls::Pattern> {
+    if let Some(p) = footfalls::pattern(g.plan, action.as_str()) {
+        if action != Action::Walk || speed <= footfalls::speed_band(&p, g.leg_length)[1] {
+            return Some(p);
+        }
+    }
+    let off = |p: &footfalls::Pattern| {
+        let [lo, hi] = footfalls::speed_band(p, g.leg_length);
+        (lo - speed).max(speed - hi).max(0.0)
+    };
+    footfalls::patterns(g.plan).into_iter().min_by(|a, b| off(a).total_cmp(&off(b)))
+}
+
 /// How far ahead (s) a standing body looks for a turn to step round.
 const TURN_LOOK: f32 = 0.2;
 
@@ -27,7 +42,7 @@ pub fn animate(g: &Legged, sched: &Schedule, fps: f32) -> Baked {
     for j in 0..course.samples() {
         let t = j as f32 * dt;
         let st = sched.state(t);
-        let p = footfalls::pattern(g.plan, st.action.as_str()).unwrap_or(walk);
+        let p = gait_for(g, st.action, st.speed).unwrap_or(walk);
         // Turning on the spot steps round; standing still holds every foot down.
         let turning = (sched.state(t + TURN_LOOK).heading_deg - st.heading_deg).abs() > 1.0;
         let (stepping, in_place) = match st.action {

@@ -192,12 +192,8 @@ pub fn schedule(actor: &Actor, index: usize, fps: f32, leg_length: f32) -> Resul
 /// own gaits (`footfalls::patterns`), each within its speeds.
 pub fn schedule_for(actor: &Actor, index: usize, fps: f32, leg_length: f32, plan: BodyPlan) -> Result<Schedule> {
     let Some(path) = actor.path.as_ref() else {
-        if plan != BodyPlan::Biped {
-            return Err(Error::Input(format!(
-                "scene: actors[{index}]: recorded input drives bipeds only; give this {} path points",
-                plan.as_str()
-            )));
-        }
+        // Live input: walking and running speeds; a many-legged body takes the gait the speed
+        // calls for as it goes.
         return recorded(actor, index, leg_length);
     };
     let at = Place { index };
