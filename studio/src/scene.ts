@@ -15,7 +15,7 @@ import { fmt, place } from './scene/draw';
 
 export interface PathPoint {
   at: [number, number];
-  action?: 'walk' | 'run' | 'mark-time' | 'stand';
+  action?: 'walk' | 'run' | 'trot' | 'gallop' | 'wave' | 'mark-time' | 'stand';
   frames?: number;
   arrive?: number;
   speed?: number;

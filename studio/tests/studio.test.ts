@@ -217,7 +217,35 @@ describe('studio', () => {
     await ready(page);
     await expect.poll(() => page.textContent('#file-name')).toBe('spider.obj');
     expect(Number(await text('joint-count'))).toBe(await cliJoints(obj));
-    expect(await page.isDisabled('[data-testid="generate"]')).toBe(true); // no gait for a spider
+    // A spider has gaits of its own: the motion menu offers them.
+    expect(await page.isDisabled('[data-testid="generate"]')).toBe(false);
+    expect(await page.$$eval('[data-testid="gait"] option', (os) => os.map((o) => (o as HTMLOptionElement).value))).toEqual([
+      'walk', 'tetrapod', 'wave', 'mark-time', 'jump', 'stand',
+    ]);
+  });
+
+  it('trots a dog: the menu offers its gaits, the feet stay planted, the glb passes the validator', async () => {
+    const file = asset('corpus/kenney_cubepet_dog.glb');
+    if (!file) return;
+    await openModel(file);
+    expect(await page.textContent('#rig-summary')).toContain('quadruped, 4 legs');
+    expect(await page.textContent('#rig-limits-name')).toBe('quadruped (dog-like)');
+    expect(await page.$$eval('[data-testid="gait"] option', (os) => os.map((o) => (o as HTMLOptionElement).value))).toEqual([
+      'walk', 'trot', 'gallop', 'mark-time', 'jump', 'stand',
+    ]);
+    await page.selectOption('[data-testid="gait"]', 'trot');
+    await page.click('[data-testid="generate"]');
+    await ready(page);
+    await expect.poll(() => page.textContent('#clip option:checked')).toContain('trot');
+    const m = JSON.parse((await page.getAttribute('#measurements', 'data-measured', { timeout: 10_000 })) ?? 'null');
+    expect(m.limit_violations).toBe(0);
+    expect(m.max_slip_cm).toBeLessThan(1);
+    expect(m.feet.length).toBe(4);
+    for (const f of m.feet) expect(Math.abs(f.duty - 0.45)).toBeLessThan(0.05);
+    await setFrame(30);
+    await shot(page, '08-dog-trot');
+    const [glb] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid="export-glb"]')]);
+    await validate(readFileSync((await glb.path())!));
   });
 
   it('imports the knight (3DS project) and RobotExpressive (glb) with the CLI’s joint counts', async () => {

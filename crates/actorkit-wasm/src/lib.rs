@@ -9,9 +9,12 @@ use actorkit::import::{self, Format};
 use actorkit::motion::bake::{bake, Baked};
 use actorkit::motion::edit::{self, Clamp};
 use actorkit::motion::humanoid::Humanoid;
+use actorkit::motion::legged::{self, Legged};
+use actorkit::motion::measure_legs;
 use actorkit::motion::{gait, measure, spec};
 use actorkit::pose::{Body, Pose};
 use actorkit::project::{self, Project};
+use actorkit::rig::BodyPlan;
 use actorkit::rig::{anatomy::Profile, boundary, rig, Rig, RigOptions};
 use actorkit::{glam, Model};
 use serde_json::{json, Value};
@@ -85,7 +88,10 @@ pub struct Session {
     rig: Rig,
     body: Body,
     human: Option<Humanoid>,
-    /// Why the gaits cannot move this rig ("" when they can), as `Humanoid::new` said it.
+    /// A body with more than two legs, for its own gaits.
+    legged: Option<Legged>,
+    /// Why the gaits cannot move this rig ("" when they can), as `Humanoid::new` or
+    /// `Legged::new` said it.
     no_gait: String,
     clips: Vec<Clip>,
     /// Each clip as played (planted clips bake their root travel from the feet), made on demand.
@@ -96,11 +102,15 @@ impl Session {
     fn from_model(file: &str, model: Model, opts: RigOptions) -> Out<Session> {
         let rig = rig(&model, &opts).map_err(|e| err(format!("{file}: {e}")))?;
         let body = Body::new(&rig);
-        let (human, no_gait) = match Humanoid::new(&rig) {
-            Ok(h) => (Some(h), String::new()),
-            Err(e) => (None, e.to_string()),
+        let many_legs = !matches!(rig.body_plan, BodyPlan::Biped | BodyPlan::None);
+        let (human, legged, no_gait) = match (many_legs, Humanoid::new(&rig), Legged::new(&rig)) {
+            (false, Ok(h), _) => (Some(h), None, String::new()),
+            (false, Err(e), _) => (None, None, e.to_string()),
+            (true, _, Ok(g)) => (None, Some(g), String::new()),
+            (true, _, Err(e)) => (None, None, e.to_string()),
         };
-        Ok(Session { file: file.into(), model, opts, rig, body, human, no_gait, clips: Vec::new(), baked: Vec::new() })
+        let (clips, baked) = (Vec::new(), Vec::new());
+        Ok(Session { file: file.into(), model, opts, rig, body, human, legged, no_gait, clips, baked })
     }
 
     fn clip(&self, i: usize) -> Out<&Clip> {
@@ -124,6 +134,8 @@ impl Session {
                     poses: vec![self.body.rest_pose()],
                     contact: vec![actorkit::clip::Feet::NONE],
                 }
+            } else if let Some(g) = &self.legged {
+                legged::bake(g, c)
             } else {
                 bake(&self.body, self.human.as_ref(), c)
             });
@@ -209,6 +221,23 @@ impl Session {
     #[wasm_bindgen(getter)]
     pub fn humanoid(&self) -> bool {
         self.human.is_some()
+    }
+
+    /// Whether the gaits can move this rig (a biped's or a many-legged body's).
+    #[wasm_bindgen(getter)]
+    pub fn can_move(&self) -> bool {
+        self.human.is_some() || self.legged.is_some()
+    }
+
+    /// The motions this rig offers, as JSON: a biped's walk, run, jump, mark-time, stand; a
+    /// many-legged body's gaits (`walk, trot, gallop, ...`); none when nothing moves it.
+    pub fn motions(&self) -> String {
+        let names: Vec<&str> = match (&self.human, &self.legged) {
+            (Some(_), _) => vec!["walk", "run", "jump", "mark-time", "stand"],
+            (_, Some(g)) => actorkit::motion::footfalls::motions(g.plan),
+            _ => Vec::new(),
+        };
+        json!(names).to_string()
     }
 
     /// Why the gaits cannot move this rig ("" when they can): the core's reason, as the CLI says it.
@@ -457,7 +486,9 @@ impl Session {
     /// Appends it as a new clip; returns `{index, transitions, clamps}`.
     pub fn generate(&mut self, request_json: &str) -> Out<String> {
         let v = parse(request_json, "motion request")?;
-        let h = self.human.as_ref().ok_or_else(|| err(self.no_gait.clone()))?;
+        if self.human.is_none() && self.legged.is_none() {
+            return Err(err(self.no_gait.clone()));
+        }
         let num = |k: &str, d: f64| v.get(k).and_then(Value::as_f64).unwrap_or(d) as f32;
         let interp = v.get("interp").and_then(Value::as_str).unwrap_or("linear");
         let req = spec::Request {
@@ -478,7 +509,12 @@ impl Session {
         if !(req.options.seconds > 0.0 && req.options.seconds <= 600.0) {
             return Err(err(format!("{} s: a motion lasts more than 0 and at most 600 s", req.options.seconds)));
         }
-        let made = spec::make(h, &req).map_err(err)?;
+        let made = match (&self.human, &self.legged) {
+            (Some(h), _) => spec::make(h, &req),
+            (_, Some(g)) => spec::make_legged(g, &req),
+            _ => unreachable!("checked above"),
+        }
+        .map_err(err)?;
         self.clips.push(made.clip);
         self.baked.push(None);
         Ok(json!({
@@ -493,12 +529,16 @@ impl Session {
     /// `null` fields where the rig has no legs to measure.
     pub fn measure(&mut self, i: usize) -> Out<String> {
         let body = self.body.clone();
-        let human = self.human.clone();
+        let (human, many) = (self.human.clone(), self.legged.clone());
         let b = self.baked(i)?;
         let violations = measure::violations(&body, &b.poses);
-        Ok(match &human {
-            Some(h) => measure::measure(&measure::track(h, b)).to_json(Some(violations)),
-            None => json!({"limit_violations": violations}),
+        Ok(match (&human, &many) {
+            (Some(h), _) => measure::measure(&measure::track(h, b)).to_json(Some(violations)),
+            (_, Some(g)) => {
+                let names: Vec<String> = g.legs.iter().map(|l| g.body.names[l.upper].clone()).collect();
+                measure_legs::measure(g, &b.poses, b.fps).to_json(&names, violations)
+            }
+            _ => json!({"limit_violations": violations}),
         }
         .to_string())
     }

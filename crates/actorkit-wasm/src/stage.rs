@@ -8,7 +8,7 @@ use actorkit::pose::{Body, Pose};
 use actorkit::scene::animate::Stepper;
 use actorkit::scene::format::{self, Command};
 use actorkit::scene::schedule::from_states;
-use actorkit::scene::stage::{self, Cast};
+use actorkit::scene::stage::{self, Cast, Mover};
 use actorkit::scene::{live, props};
 use actorkit::{import, Model};
 use serde_json::json;
@@ -225,11 +225,38 @@ impl Stage {
         Ok(live::speeds(self.cast.members[m].leg_length()).to_vec())
     }
 
-    /// The speeds a path segment can have for an actor: `{walk: [lo, hi], run: [lo, hi]}` (m/s).
+    /// The speeds a path segment can have for an actor, by action: a biped's `{walk: [lo, hi],
+    /// run: [lo, hi]}`, a many-legged body's gaits (`{walk, trot, gallop}`) (m/s).
     pub fn speed_ranges(&self, actor: usize) -> Out<String> {
-        let m = self.member_of(actor)?;
-        let (w, r) = actorkit::scene::schedule::speed_ranges(self.cast.members[m].leg_length());
-        Ok(json!({"walk": w, "run": r}).to_string())
+        use actorkit::motion::footfalls;
+        let m = &self.cast.members[self.member_of(actor)?];
+        Ok(match &m.mover {
+            Mover::Legged(g) => {
+                let bands: serde_json::Map<String, serde_json::Value> = footfalls::patterns(g.plan)
+                    .iter()
+                    .map(|p| (p.name.to_string(), json!(footfalls::speed_band(p, g.leg_length))))
+                    .collect();
+                serde_json::Value::Object(bands).to_string()
+            }
+            Mover::Biped { .. } => {
+                let (w, r) = actorkit::scene::schedule::speed_ranges(m.leg_length());
+                json!({"walk": w, "run": r}).to_string()
+            }
+        })
+    }
+
+    /// The actions a path point of this actor may take: a biped's walk, run, mark-time, stand; a
+    /// many-legged body's gaits, then mark-time and stand (JSON list).
+    pub fn actions(&self, actor: usize) -> Out<String> {
+        let m = &self.cast.members[self.member_of(actor)?];
+        let mut out: Vec<&str> = match &m.mover {
+            Mover::Legged(g) => actorkit::motion::footfalls::patterns(g.plan).iter().map(|p| p.name).collect(),
+            Mover::Biped { .. } => vec!["walk", "run"],
+        };
+        // A scene's actions are the format's: an insect's tripod is its walk.
+        out.retain(|a| actorkit::scene::format::Action::parse(a).is_some());
+        out.extend(["mark-time", "stand"]);
+        Ok(json!(out).to_string())
     }
 
     // --- live control -----------------------------------------------------------------------

@@ -85,10 +85,7 @@ export function wire(app: App): void {
   };
   $<HTMLInputElement>('fps').onchange = (e) => app.edit(() => app.session.set_fps(app.clip, Number((e.target as HTMLInputElement).value)));
   click('generate', () => app.generate($<HTMLSelectElement>('gait').value));
-  const gaits = ['walk', 'run', 'mark-time', 'jump', 'stand'];
-  $<HTMLSelectElement>('blend-a').replaceChildren(...gaits.map((g) => new Option(g, g)));
-  $<HTMLSelectElement>('blend-b').replaceChildren(...gaits.map((g) => new Option(g, g)));
-  $<HTMLSelectElement>('blend-b').value = 'run';
+  // The blend menus are filled with the rig's motions when a rig loads (panels).
   const blendSpec = () => {
     const w = Number($<HTMLInputElement>('blend-w').value);
     return `${$<HTMLSelectElement>('blend-a').value}:${w}+${$<HTMLSelectElement>('blend-b').value}:${100 - w}`;

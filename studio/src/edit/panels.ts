@@ -12,6 +12,8 @@ export function renderRig(app: App): void {
     `${r.joints.length} joints${inferred ? ` (${inferred} inferred inside whole-limb chunks)` : ''} · height ${r.height.toFixed(2)} m · ` +
     `${r.body_plan}, ${r.legs.length} legs${r.humanoid ? ' · humanoid' : ''} · faces ${r.facing}`;
   $('rig-summary').dataset.plan = r.body_plan;
+  // The limit table the rig used: the body plan's bundled one unless the user gave a file.
+  $('rig-limits-name').textContent = r.limits_profile;
   // A height implausible for the body plan: say so, and offer the unit it is likely in.
   const u = r.unit_guess;
   const odd = u.unit !== 'm';
@@ -202,10 +204,28 @@ export function renderAmplitudeChoices(app: App): void {
     ...kinds.map((k) => new Option(`every ${k}`, k)),
     ...names.map((n) => new Option(n, n)),
   );
+  renderMotionChoices(app);
   const note = app.session.gait_note();
-  $<HTMLButtonElement>('generate').disabled = !app.session.humanoid;
+  $<HTMLButtonElement>('generate').disabled = !app.session.can_move;
   $<HTMLButtonElement>('generate').title = note;
   $('motion-note').textContent = note ? `${note}: key it by hand` : '';
+}
+
+/** The motion menus offer what the core says this rig can do (a dog's walk, trot, gallop). */
+function renderMotionChoices(app: App): void {
+  const motions: string[] = JSON.parse(app.session.motions());
+  const label: Record<string, string> = { walk: 'walk (start, cycle, stop)', 'mark-time': 'mark time' };
+  const gait = $<HTMLSelectElement>('gait');
+  const was = gait.value;
+  gait.replaceChildren(...motions.map((m) => new Option(label[m] ?? m, m)));
+  if (motions.includes(was)) gait.value = was;
+  const stepping = motions.filter((m) => !['jump', 'stand'].includes(m));
+  for (const [id, pick] of [['blend-a', 0], ['blend-b', 1]] as const) {
+    const s = $<HTMLSelectElement>(id);
+    s.replaceChildren(...stepping.map((m) => new Option(m, m)));
+    s.value = stepping[Math.min(pick, stepping.length - 1)] ?? '';
+  }
+  $('blend-a').dispatchEvent(new Event('input'));
 }
 
 export function renderMeasurements(app: App): void {
@@ -218,6 +238,13 @@ export function renderMeasurements(app: App): void {
     return;
   }
   const rows: [string, string][] = [];
+  if (m.feet) {
+    // A many-legged body: per foot, then the whole.
+    rows.push(['worst foot slip', `${m.max_slip_cm.toFixed(2)} cm`]);
+    for (const f of m.feet) rows.push([`${f.leg}: duty, phase`, `${f.duty.toFixed(2)}, ${f.phase.toFixed(2)}`]);
+    rows.push(['strides', `${m.stride_hz.toFixed(2)} /s`]);
+    rows.push(['speed', `${m.speed_mps.toFixed(2)} m/s`]);
+  }
   if (m.slip_cm) {
     rows.push(['worst foot slip', `${m.slip_cm.max.toFixed(2)} cm`]);
     rows.push(['stances', String(m.stances)]);

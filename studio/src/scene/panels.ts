@@ -103,7 +103,14 @@ export function renderPointTable(sm: SceneMode): void {
     }
     const action = document.createElement('select');
     action.setAttribute('data-testid', `action-${k}`);
-    for (const o of ['walk', 'run', 'mark-time', 'stand']) action.add(new Option(o, o));
+    // The actions this actor's body can take (a dog trots and gallops; a biped runs).
+    let actions = ['walk', 'run', 'mark-time', 'stand'];
+    try {
+      actions = JSON.parse(sm.stage.actions(sm.actor));
+    } catch {
+      // Not staged (a bad scene): the biped's actions.
+    }
+    for (const o of actions) action.add(new Option(o, o));
     action.value = p.action ?? 'walk';
     action.onchange = () => sm.setAction(k, action.value as PathPoint['action']);
     const kind = document.createElement('select');

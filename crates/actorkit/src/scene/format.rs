@@ -102,6 +102,10 @@ impl Action {
             Action::Jump => "jump",
         }
     }
+    /// The action a scene names (`walk`, `trot`, `mark-time`...).
+    pub fn parse(s: &str) -> Option<Action> {
+        serde_json::from_value(serde_json::Value::String(s.into())).ok()
+    }
     pub fn in_place(self) -> bool {
         matches!(self, Action::MarkTime | Action::Stand | Action::Jump)
     }
