@@ -133,7 +133,7 @@ export class SceneMode {
       return false;
     }
     if (undoable && before !== JSON.stringify(next)) this.history.push(before);
-    this.scene = next;
+    this.scene = { ...next, props: next.props ?? [], cameras: next.cameras ?? [], labels: next.labels ?? [] }; // a file may leave them out
     this.actor = Math.min(this.actor, Math.max(0, next.actors.length - 1));
     this.rebuild();
     this.autosave();

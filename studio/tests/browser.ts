@@ -1,7 +1,7 @@
 // Test harness: the real `actorkit studio` server over the built studio, and Debian Chromium
 // driven by playwright-core. Any console error or page error fails the test that caused it.
 import { spawn, type ChildProcess } from 'node:child_process';
-import { mkdirSync } from 'node:fs';
+import { existsSync, mkdirSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium, type Browser, type BrowserContext, type Page } from 'playwright-core';
@@ -11,6 +11,15 @@ export const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
 export const BIN = join(ROOT, 'target/release/actorkit');
 export const SHOTS = join(ROOT, 'test-output/studio');
 export const ASSETS = resolve(ROOT, '../shared/assets');
+
+/** An asset from ../shared/assets: required under CI, a printed skip elsewhere. */
+export function asset(rel: string): string | null {
+  const p = join(ASSETS, rel);
+  if (existsSync(p)) return p;
+  if (process.env.CI === 'true') throw new Error(`asset ${p} is missing under CI`);
+  console.log(`skipping: asset ${p} is missing (see shared/assets/README.md)`);
+  return null;
+}
 
 export interface Studio {
   url: string;

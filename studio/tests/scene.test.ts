@@ -1,12 +1,12 @@
 // Studio part 2 in headless Chromium: live control, the example reconstruction against the CLI,
 // path points placed by clicking, line of sight. Fails on any console error.
-import { mkdtempSync, readFileSync } from 'node:fs';
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { beforeEach, describe, expect, it } from 'vitest';
 import validator from 'gltf-validator';
 import type { Page } from 'playwright-core';
-import { ROOT, cli, ready, shot, useStudio } from './browser';
+import { ROOT, asset, cli, ready, shot, useStudio } from './browser';
 
 const box = useStudio();
 let page: Page;
@@ -197,5 +197,35 @@ describe('scene edits', () => {
     expect(await page.evaluate(() => JSON.stringify((window as any).studio.scenes.scene))).toBe(scene);
     expect(await page.inputValue('[data-testid="action-2"]')).toBe('run');
     await shot(page, 'scene-07-reloaded');
+  });
+});
+
+describe('a many-legged actor', () => {
+  it('trots a dog along path points: its actions on offer, each point reached on schedule', async () => {
+    const dog = asset('corpus/kenney_cubepet_dog.glb');
+    if (!dog) return;
+    const dir = mkdtempSync(join(tmpdir(), 'actorkit-dog-'));
+    const file = join(dir, 'dog.json');
+    const path = [
+      { at: [0, 0] },
+      { at: [0, 3], action: 'walk', speed: 0.7 },
+      { at: [3, 6], action: 'trot', speed: 1.5 },
+      { at: [8, 6], action: 'gallop', speed: 2.8 },
+    ];
+    const actors = [{ name: 'dog', model: 'kenney_cubepet_dog.glb', path }];
+    // (No props, cameras or labels: the format leaves them optional.)
+    writeFileSync(file, JSON.stringify({ version: 1, fps: 30, actors }));
+    await page.setInputFiles('[data-testid="model-input"]', [file, dog]);
+    await ready(page);
+    expect(await page.inputValue('[data-testid="mode"]')).toBe('scene');
+    const offered = await page.$$eval('[data-testid="action-2"] option', (os) => os.map((o) => (o as HTMLOptionElement).value));
+    expect(offered).toEqual(['walk', 'trot', 'gallop', 'mark-time', 'stand']);
+    expect(await page.inputValue('[data-testid="action-2"]')).toBe('trot');
+    for (let k = 1; k < path.length; k++) {
+      await scrubTo(Number(await page.textContent(`[data-testid="time-${k}"]`)));
+      const p = await position();
+      expect(Math.hypot(p[0] - path[k].at[0], p[2] - path[k].at[1]), `point ${k}`).toBeLessThan(0.01);
+    }
+    await shot(page, 'scene-06-dog');
   });
 });

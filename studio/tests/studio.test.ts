@@ -5,7 +5,7 @@ import { join } from 'node:path';
 import { beforeEach, describe, expect, it } from 'vitest';
 import validator from 'gltf-validator';
 import type { Page } from 'playwright-core';
-import { ASSETS, ROOT, cli, ready, shot, useStudio } from './browser';
+import { ASSETS, ROOT, asset, cli, ready, shot, useStudio } from './browser';
 
 const box = useStudio();
 let page: Page;
@@ -13,15 +13,6 @@ let page: Page;
 beforeEach(() => {
   page = box.page;
 });
-
-/** An asset from ../shared/assets: required under CI, a printed skip elsewhere. */
-function asset(rel: string): string | null {
-  const p = join(ASSETS, rel);
-  if (existsSync(p)) return p;
-  if (process.env.CI === 'true') throw new Error(`asset ${p} is missing under CI`);
-  console.log(`skipping: asset ${p} is missing (see shared/assets/README.md)`);
-  return null;
-}
 
 async function cliJoints(file: string): Promise<number> {
   return JSON.parse(await cli('rig', file, '--json')).joints.length;

@@ -7,7 +7,7 @@ import * as THREE from 'three';
 import { fmt } from './draw';
 
 /** Each action's colour on the timeline tracks. */
-const ACTION_COLOR: Record<string, string> = { walk: '#5b9bd5', run: '#e07040', 'mark-time': '#c0b040', stand: '#808890', jump: '#b060c0' };
+const ACTION_COLOR: Record<string, string> = { walk: '#5b9bd5', run: '#e07040', trot: '#d09040', gallop: '#e05050', wave: '#60b0a0', 'mark-time': '#c0b040', stand: '#808890', jump: '#b060c0' };
 
 export function renderPanels(sm: SceneMode): void {
   const list = $('actor-list');
