@@ -5,6 +5,7 @@ use actorkit::rig::{anatomy::Profile, report::report, Rig, RigOptions, Role};
 use actorkit::scene::stage::{stage, Cast, Stage};
 use clap::{Parser, Subcommand};
 
+mod animate;
 mod serve;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -148,7 +149,7 @@ fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
         Command::Rig { model, out, json, root, height, limits } => rig_command(model, out, json, root, height, limits),
         Command::Animate { model, motion, out, seconds, fps, interp, amplitude, inbetweens, json } => {
-            animate_command(model, motion, out, seconds, fps, interp, amplitude, inbetweens, json)
+            animate::animate_command(model, motion, out, seconds, fps, interp, amplitude, inbetweens, json)
         }
         Command::Check { file, rig, actor, json } => check_command(file, rig, actor, json),
         Command::Scene { command } => match command {
@@ -207,143 +208,6 @@ fn rig_command(
     Ok(())
 }
 
-/// `actorkit animate`: a motion made for the rig (rigged in metres), baked, measured, written.
-#[allow(clippy::too_many_arguments)]
-fn animate_command(
-    model: PathBuf,
-    motion: String,
-    out: PathBuf,
-    seconds: f32,
-    fps: f32,
-    interp: String,
-    amplitude: Vec<String>,
-    inbetweens: Option<u32>,
-    json: bool,
-) -> Result<(), String> {
-    let interp = actorkit::clip::Interp::parse(&interp)
-        .ok_or_else(|| format!("--interp \"{interp}\": use linear, slerp or cubic"))?;
-    let mut amps = Vec::new();
-    for a in &amplitude {
-        let (name, t) = a.split_once('=').ok_or_else(|| format!("--amplitude \"{a}\": write NAME=t, e.g. knee=1.5"))?;
-        let t: f32 = t.parse().map_err(|_| format!("--amplitude \"{a}\": \"{t}\" is not a number"))?;
-        amps.push((name.to_string(), t));
-    }
-    let kind = match out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
-        Some("glb") => "glb",
-        Some("bvh") => "bvh",
-        _ => return Err(format!("{}: --out must end in .glb or .bvh", out.display())),
-    };
-    let m = load_model(&model)?;
-    let at = |e: actorkit::Error| format!("{}: {e}", model.display());
-    // Motions in metres: a model in millimetres walks at a person's pace, not a giant's.
-    let rig = actorkit::rig::rig_owned(m, &RigOptions { metric: true, ..Default::default() }).map_err(at)?;
-    let req = actorkit::motion::spec::Request {
-        spec: motion,
-        options: actorkit::motion::gait::Options { fps, seconds, key_every: 2 },
-        interp,
-        amplitude: amps,
-        inbetweens,
-    };
-    if !matches!(rig.body_plan, actorkit::rig::BodyPlan::Biped | actorkit::rig::BodyPlan::None) {
-        return animate_legged(&rig, &req, &out, kind, json).map_err(at);
-    }
-    let h = actorkit::motion::humanoid::Humanoid::new(&rig).map_err(at)?;
-    let made = actorkit::motion::spec::make(&h, &req).map_err(at)?;
-    let baked = actorkit::motion::bake::bake(&h.body, Some(&h), &made.clip);
-    let report = actorkit::motion::measure::measure(&actorkit::motion::measure::track(&h, &baked));
-    let violations = actorkit::motion::measure::violations(&h.body, &baked.poses);
-    let bytes = match kind {
-        "glb" => actorkit::export::gltf::write_glb_animated(&rig, std::slice::from_ref(&baked)),
-        _ => actorkit::export::bvh::write(&rig, &baked).into_bytes(),
-    };
-    write_atomic(&out, &bytes)?;
-    let v = serde_json::json!({
-        "clip": baked.name,
-        "frames": baked.frames(),
-        "fps": baked.fps,
-        "seconds": (baked.frames().saturating_sub(1)) as f32 / baked.fps,
-        "keys": made.clip.keys.len(),
-        "interp": made.clip.interp.as_str(),
-        "transitions": made.transitions.iter().map(|t| serde_json::json!({"at": t.at, "target": t.target, "frames": t.frames})).collect::<Vec<_>>(),
-        "clamps": made.clamps.iter().map(|c| serde_json::json!({"frame": c.frame, "joint": c.joint, "axis": c.axis.as_str(), "by_deg": c.by_deg})).collect::<Vec<_>>(),
-        "measurements": report.to_json(Some(violations)),
-        "out": out.display().to_string(),
-    });
-    let text = if json {
-        serde_json::to_string_pretty(&v).unwrap() + "\n"
-    } else {
-        format!(
-            "{}: {} frames at {} fps ({} keys), {} transitions, {} clamps\n{}wrote {}\n",
-            baked.name,
-            baked.frames(),
-            baked.fps,
-            made.clip.keys.len(),
-            made.transitions.len(),
-            made.clamps.len(),
-            measurement_text(&report, Some(violations)),
-            out.display()
-        )
-    };
-    let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
-    Ok(())
-}
-
-/// `animate` for a body with more than two legs: its gaits, the legged bake, per-foot measurements.
-fn animate_legged(
-    rig: &actorkit::rig::Rig,
-    req: &actorkit::motion::spec::Request,
-    out: &Path,
-    kind: &str,
-    json: bool,
-) -> actorkit::Result<()> {
-    use actorkit::motion::{legged, measure_legs, spec};
-    let g = legged::Legged::new(rig)?;
-    let made = spec::make_legged(&g, req)?;
-    let baked = legged::bake(&g, &made.clip);
-    let report = measure_legs::measure(&g, &baked.poses, baked.fps);
-    let violations = actorkit::motion::measure::violations(&g.body, &baked.poses);
-    let bytes = match kind {
-        "glb" => actorkit::export::gltf::write_glb_animated(rig, std::slice::from_ref(&baked)),
-        _ => actorkit::export::bvh::write(rig, &baked).into_bytes(),
-    };
-    write_atomic(out, &bytes).map_err(actorkit::Error::Input)?;
-    let names: Vec<String> = g.legs.iter().map(|l| g.body.names[l.upper].clone()).collect();
-    let v = serde_json::json!({
-        "clip": baked.name,
-        "body_plan": rig.body_plan.as_str(),
-        "frames": baked.frames(),
-        "fps": baked.fps,
-        "seconds": (baked.frames().saturating_sub(1)) as f32 / baked.fps,
-        "keys": made.clip.keys.len(),
-        "transitions": made.transitions.len(),
-        "clamps": made.clamps.len(),
-        "measurements": report.to_json(&names, violations),
-        "out": out.display().to_string(),
-    });
-    let text = if json {
-        serde_json::to_string_pretty(&v).unwrap() + "\n"
-    } else {
-        let duty: Vec<String> = report.duty.iter().map(|d| format!("{d:.2}")).collect();
-        format!(
-            "{} ({} legs): {} frames at {} fps, {} transitions, {} clamps\nworst slip {:.2} cm, duty {}, {:.2} strides/s, {:.2} m/s, {} limit violations\nwrote {}\n",
-            baked.name,
-            g.legs.len(),
-            baked.frames(),
-            baked.fps,
-            made.transitions.len(),
-            made.clamps.len(),
-            report.max_slip_cm,
-            duty.join(" "),
-            report.stride_hz,
-            report.speed_mps,
-            violations,
-            out.display()
-        )
-    };
-    let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
-    Ok(())
-}
-
 /// `actorkit check`: the measurements of a BVH or glb motion file.
 fn check_command(file: PathBuf, rig: Option<PathBuf>, actor: Option<String>, json: bool) -> Result<(), String> {
     let name = file.display().to_string();
@@ -368,6 +232,33 @@ fn check_command(file: PathBuf, rig: Option<PathBuf>, actor: Option<String>, jso
         None => None,
     };
     let c = actorkit::motion::check::check(&motion, body.as_ref()).map_err(|e| format!("{name}: {e}"))?;
+    if let Some((legs, r)) = &c.legs {
+        let v = r.to_json(legs, c.violations.unwrap_or(0));
+        let text = if json {
+            serde_json::to_string_pretty(
+                &serde_json::json!({"file": name, "frames": c.frames, "fps": c.fps, "measurements": v}),
+            )
+            .unwrap()
+                + "\n"
+        } else {
+            let feet: Vec<String> =
+                legs.iter().zip(&r.duty).zip(&r.phase).map(|((l, d), p)| format!("{l} {d:.2}@{p:.2}")).collect();
+            format!(
+                "{name}: {} frames at {:.1} fps, {} legs\nworst slip {:.2} cm, {:.2} strides/s, {:.2} m/s, sink {:.2} cm\nduty@phase per foot: {}\n{}\n",
+                c.frames,
+                c.fps,
+                legs.len(),
+                r.max_slip_cm,
+                r.stride_hz,
+                r.speed_mps,
+                r.sink_cm,
+                feet.join(", "),
+                c.violations.map_or("limit violations: unknown (no anatomy)".into(), |v| format!("limit violations: {v}"))
+            )
+        };
+        let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
+        return Ok(());
+    }
     let text = if json {
         serde_json::to_string_pretty(&serde_json::json!({"file": name, "frames": c.frames, "fps": c.fps, "measurements": c.report.to_json(c.violations)})).unwrap() + "\n"
     } else {
@@ -498,7 +389,7 @@ fn schedule_text(
     t
 }
 
-fn measurement_text(r: &actorkit::motion::measure::Report, violations: Option<usize>) -> String {
+pub(crate) fn measurement_text(r: &actorkit::motion::measure::Report, violations: Option<usize>) -> String {
     format!(
         "foot slip: worst {:.2} cm over {} stances; deepest sole {:.2} cm below the ground\npeak knee flexion: left {:.1}°, right {:.1}°\ncadence {:.1} steps/min, speed {:.2} m/s\nlimit violations: {}\n",
         r.max_slip_cm, r.stances, r.sink_cm, r.knee_peak_deg[0], r.knee_peak_deg[1], r.cadence_spm, r.speed_mps,
@@ -507,7 +398,7 @@ fn measurement_text(r: &actorkit::motion::measure::Report, violations: Option<us
 }
 
 /// Reads a model file and the files it refers to (an OBJ's .mtl, a .gltf's buffers) beside it.
-fn load_model(path: &Path) -> Result<actorkit::Model, String> {
+pub(crate) fn load_model(path: &Path) -> Result<actorkit::Model, String> {
     let name = path.display().to_string();
     let format = Format::from_file_name(&name)
         .ok_or_else(|| format!("{name}: unknown model format (expected .3ds, .prj, .obj, .gltf or .glb)"))?;
@@ -524,7 +415,7 @@ fn load_model(path: &Path) -> Result<actorkit::Model, String> {
 }
 
 /// Writes to a temporary name beside the target, then renames: no partial output on failure.
-fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
+pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
     let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let tmp =

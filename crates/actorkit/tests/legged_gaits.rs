@@ -157,3 +157,23 @@ fn speeds_scale_with_the_leg_by_froude_number() {
     assert!((v2 / v1 - 2.0).abs() < 1e-5 && (s2 / s1 - 4.0).abs() < 1e-5);
     assert!((v2 * v2 / (9.81 * 1.0) - p.froude).abs() < 1e-5);
 }
+
+#[test]
+fn check_reads_each_gait_back_from_the_glb_foot_by_foot() {
+    // One glb per gait: `check` finds the legs by name, the feet by the sole points the file
+    // carries, and reads the footfalls the plan made.
+    let Some(r) = rig_metric("corpus/kenney_cubepet_dog.glb") else { return };
+    let g = legged::Legged::new(&r).unwrap();
+    for (name, duty) in [("walk", 0.65), ("trot", 0.45), ("gallop", 0.3)] {
+        let clip = footfalls::synthesize(&g, name, &gait::Options::default()).unwrap();
+        let b = legged::bake(&g, &clip);
+        let glb = actorkit::export::gltf::write_glb_animated(&r, std::slice::from_ref(&b));
+        let m = actorkit::motion::check::from_glb(&glb).unwrap();
+        let c = actorkit::motion::check::check(&m, None).unwrap();
+        let (legs, rep) = c.legs.expect("four legs found");
+        assert_eq!(legs.len(), 4, "{name}: {legs:?}");
+        assert!(rep.max_slip_cm <= 1.0 && rep.sink_cm <= 0.1, "{name}: {} cm, sink {}", rep.max_slip_cm, rep.sink_cm);
+        assert!(rep.duty.iter().all(|d| (d - duty).abs() <= 0.05), "{name}: {:?}", rep.duty);
+        assert_eq!(c.violations, Some(0), "{name}");
+    }
+}

@@ -152,7 +152,14 @@ impl Doc {
     fn actor(&mut self, rig: &Rig, prefix: &str) -> Placed {
         let joints = &rig.skeleton.joints;
         let base = self.nodes.len();
-        let soles = crate::motion::humanoid::Humanoid::new(rig).ok().map(|h| h.legs.clone());
+        // Sole points where the gaits put them: a biped's heel and toe, a many-legged body's foot.
+        let mut soles: Vec<(usize, [Vec3; 2])> = match crate::motion::humanoid::Humanoid::new(rig) {
+            Ok(h) => h.legs.iter().map(|l| (l.sole_joint, [l.heel, l.toe])).collect(),
+            Err(_) => Vec::new(),
+        };
+        if let Ok(g) = crate::motion::legged::Legged::new(rig) {
+            soles.extend(g.legs.iter().map(|l| (l.foot_joint, [l.foot, l.foot])));
+        }
         for (i, j) in joints.iter().enumerate() {
             let t = match j.parent {
                 Some(p) => j.position - joints[p].position,
@@ -168,10 +175,8 @@ impl Doc {
                 "rest_world": j.rest_world.to_array(),
                 "frame": {"bend": v3(j.frame.bend), "askew": v3(j.frame.askew), "roll": v3(j.frame.roll), "bend_first": j.frame.bend_first},
             });
-            if let Some(legs) = &soles {
-                if let Some(leg) = legs.iter().find(|l| l.sole_joint == i) {
-                    anatomy["sole"] = json!([v3(leg.heel), v3(leg.toe)]);
-                }
+            if let Some((_, [heel, toe])) = soles.iter().find(|s| s.0 == i) {
+                anatomy["sole"] = json!([v3(*heel), v3(*toe)]);
             }
             node["extras"] = json!({"actorkit": anatomy});
             self.nodes.push(node);

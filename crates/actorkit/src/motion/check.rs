@@ -4,6 +4,7 @@
 //! (hip_l, knee_l, ankle_l, …).
 
 use super::measure::{measure, Report, Trace};
+use super::measure_legs::LegsReport;
 use crate::error::{Error, Result};
 use crate::import::bvh::Bvh;
 use crate::pose::{Body, Parts};
@@ -283,14 +284,69 @@ fn anatomy(joints: &[::gltf::Node], names: &[String], parent: &[Option<usize>], 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Checked {
     pub report: Report,
+    /// For a body with more than two legs: per foot slip, duty and phase (then `report` is empty).
+    pub legs: Option<(Vec<String>, LegsReport)>,
     pub frames: usize,
     pub fps: f32,
     /// Frames × joints beyond a limit by more than 0.5°, when the anatomy is known.
     pub violations: Option<usize>,
 }
 
+/// A foot reaches the ground when its end is within this share of the figure's height of the
+/// lowest end (arms hang above it).
+const GROUND_SHARE: f32 = 0.1;
+
+/// The legs of a body with more than two, by the rig's names: an upper joint (`hip_*`,
+/// `shoulder_*`) whose child is its lower (`knee_*`, `elbow_*`, same side and number), the lower's
+/// end reaching the ground in the first frame. Each: (upper, lower); fewer than three: none.
+fn many_legs(m: &Motion) -> Vec<(usize, usize)> {
+    let Some(first) = m.world.first() else { return Vec::new() };
+    let end = |j: usize| {
+        let p = m.sole[j].map(|s| s[0]).or(m.end[j]);
+        p.map(|e| first[j] + m.rot[0][j] * (e - m.bind[j])).unwrap_or(first[j])
+    };
+    let mut legs = Vec::new();
+    for (u, name) in m.names.iter().enumerate() {
+        let lower = match name.split_once('_') {
+            Some(("hip", tag)) => format!("knee_{tag}"),
+            Some(("shoulder", tag)) => format!("elbow_{tag}"),
+            _ => continue,
+        };
+        if let Some(l) = (0..m.names.len()).find(|&k| m.names[k] == lower && m.parent[k] == Some(u)) {
+            legs.push((u, l));
+        }
+    }
+    let low = legs.iter().map(|&(_, l)| end(l).y).fold(f32::INFINITY, f32::min);
+    let top = first.iter().map(|p| p.y).fold(f32::NEG_INFINITY, f32::max);
+    legs.retain(|&(_, l)| end(l).y <= low + GROUND_SHARE * (top - low));
+    if legs.len() < 3 {
+        legs.clear();
+    }
+    legs
+}
+
+/// [`check`] of a many-legged body: each foot is its lower joint's sole point where the file
+/// gives one (an actorkit glb), else its end, measured frame by frame.
+fn check_many(m: &Motion, legs: &[(usize, usize)]) -> (Vec<String>, LegsReport) {
+    let at = |f: usize, j: usize| {
+        let p = m.sole[j].map(|s| s[0]).or(m.end[j]);
+        p.map(|e| m.world[f][j] + m.rot[f][j] * (e - m.bind[j])).unwrap_or(m.world[f][j])
+    };
+    let feet: Vec<Vec<Vec3>> = (0..m.world.len()).map(|f| legs.iter().map(|&(_, l)| at(f, l)).collect()).collect();
+    let roots: Vec<Vec3> = m.world.iter().map(|w| w[0]).collect();
+    let leg = legs.iter().map(|&(u, l)| m.world[0][u].y - at(0, l).y).sum::<f32>() / legs.len() as f32;
+    let names = legs.iter().map(|&(u, _)| m.names[u].clone()).collect();
+    (names, super::measure_legs::measure_feet(&feet, &roots, m.fps, leg))
+}
+
 pub fn check(m: &Motion, body: Option<&Body>) -> Result<Checked> {
     let find = |n: &str| m.names.iter().position(|x| x == n);
+    let violations = violations(m, body);
+    let legs = many_legs(m);
+    if !legs.is_empty() {
+        let many = Some(check_many(m, &legs));
+        return Ok(Checked { report: Report::default(), legs: many, frames: m.world.len(), fps: m.fps, violations });
+    }
     let mut track = Trace { fps: m.fps, ..Default::default() };
     track.root = m.world.iter().map(|w| w[0]).collect();
     for (k, s) in ["l", "r"].iter().enumerate() {
@@ -314,15 +370,19 @@ pub fn check(m: &Motion, body: Option<&Body>) -> Result<Checked> {
             track.sole[k].push(sole);
         }
     }
-    let body = body.or(m.body.as_ref());
-    let violations = body.map(|b| {
+    Ok(Checked { report: measure(&track), legs: None, frames: m.world.len(), fps: m.fps, violations })
+}
+
+/// Frames × joints beyond a limit by more than 0.5°, the joints matched by name (a file may list
+/// them in another order); None without the anatomy.
+fn violations(m: &Motion, body: Option<&Body>) -> Option<usize> {
+    let find = |n: &str| m.names.iter().position(|x| x == n);
+    body.or(m.body.as_ref()).map(|b| {
         let tol = 0.5f32.to_radians();
-        // Joints matched by name: a file may list them in another order.
         let pairs: Vec<(usize, usize)> = (1..b.len()).filter_map(|j| find(&b.names[j]).map(|k| (j, k))).collect();
         m.local
             .iter()
             .map(|l| pairs.iter().filter(|&&(j, k)| b.limits[j].excess(b.angles_of_local(j, l[k])) > tol).count())
             .sum()
-    });
-    Ok(Checked { report: measure(&track), frames: m.world.len(), fps: m.fps, violations })
+    })
 }
