@@ -181,17 +181,20 @@ const HUMAN: &str = include_str!("../../data/limits-gb10000.json");
 const QUADRUPED: &str = include_str!("../../data/limits-quadruped.json");
 const INSECT: &str = include_str!("../../data/limits-insect.json");
 const SPIDER: &str = include_str!("../../data/limits-spider.json");
+const BIRD: &str = include_str!("../../data/limits-bird.json");
 
 impl Profile {
     /// The human table of GB 10000-88 (via the paper).
     pub fn human() -> Profile {
         Profile::from_json(HUMAN).expect("the bundled limit table is valid")
     }
-    /// The bundled table for a body plan: human for bipeds (and bodies without legs), dog-like
-    /// for quadrupeds, insect for six legs (and other counts), spider for eight.
-    pub fn for_plan(plan: crate::rig::BodyPlan) -> Profile {
+    /// The bundled table for a body plan: human for humanoids (and bodies without legs), bird
+    /// for other bipeds, dog-like for quadrupeds, insect for six legs (and other counts), spider
+    /// for eight.
+    pub fn for_plan(plan: crate::rig::BodyPlan, humanoid: bool) -> Profile {
         use crate::rig::BodyPlan::*;
         let text = match plan {
+            Biped if !humanoid => BIRD,
             Biped | None => HUMAN,
             Quadruped => QUADRUPED,
             Hexapod | Multiped => INSECT,
@@ -359,6 +362,21 @@ mod tests {
         let a = Frame::neutral(JointKind::Ankle, Side::Left, Vec3::Z);
         let r = a.rotation(Angles { bend: 0.3, ..Default::default() }) * Vec3::Z;
         assert!(r.y < 0.0, "{r}");
+    }
+
+    #[test]
+    fn each_body_plan_gets_its_bundled_table() {
+        use crate::rig::BodyPlan;
+        let name = |plan, humanoid| Profile::for_plan(plan, humanoid).name;
+        assert_eq!(name(BodyPlan::Biped, true), "human (GB 10000-88)");
+        assert_eq!(name(BodyPlan::Biped, false), "bird (two legs, wings)");
+        assert_eq!(name(BodyPlan::Quadruped, false), "quadruped (dog-like)");
+        assert_eq!(name(BodyPlan::Hexapod, false), "insect (six legs)");
+        assert_eq!(name(BodyPlan::Octopod, false), "spider (eight legs)");
+        assert_eq!(name(BodyPlan::Multiped, false), "insect (six legs)");
+        // A bird's knee folds the leg up against the body; a dog's stifle bends 90° past standing.
+        assert_eq!(Profile::for_plan(BodyPlan::Biped, false).limits(JointKind::Knee).bend, Some([0.0, 170.0]));
+        assert_eq!(Profile::for_plan(BodyPlan::Quadruped, false).limits(JointKind::Knee).bend, Some([-25.0, 90.0]));
     }
 
     #[test]

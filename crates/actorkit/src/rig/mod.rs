@@ -239,7 +239,7 @@ fn rig_as_is(mut model: Model, opts: &RigOptions) -> Result<Rig> {
             facing = format!("+Z (from the {cue})");
         }
     }
-    let profile = opts.profile.clone().unwrap_or_else(|| Profile::for_plan(tree.naming.plan));
+    let profile = opts.profile.clone().unwrap_or_else(|| Profile::for_plan(tree.naming.plan, tree.naming.humanoid));
     Ok(finish(Built { model, geo, scenery, tree, height }, profile, facing))
 }
 
