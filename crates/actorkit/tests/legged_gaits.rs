@@ -177,3 +177,25 @@ fn check_reads_each_gait_back_from_the_glb_foot_by_foot() {
         assert_eq!(c.violations, Some(0), "{name}");
     }
 }
+
+#[test]
+fn the_head_and_tail_sway_with_the_stride_and_rest_standing() {
+    let Some(r) = rig_metric("corpus/kenney_cubepet_dog.glb") else { return };
+    let g = legged::Legged::new(&r).unwrap();
+    let b = &g.body;
+    let in_leg = |j: usize| g.legs.iter().any(|l| l.upper == j);
+    let chains: Vec<usize> = (1..b.len()).filter(|&j| b.parent[j] == Some(0) && !in_leg(j)).collect();
+    assert!(!chains.is_empty());
+    let swing = |name: &str| {
+        let clip = footfalls::synthesize(&g, name, &gait::Options::default()).unwrap();
+        let baked = legged::bake(&g, &clip);
+        baked
+            .poses
+            .iter()
+            .flat_map(|p| chains.iter().map(move |&j| p.angles[j].askew.abs()))
+            .fold(0.0f32, f32::max)
+            .to_degrees()
+    };
+    assert!((swing("trot") - 4.0).abs() < 0.1, "trot sways {}°", swing("trot"));
+    assert!(swing("stand") < 1e-3, "standing still sways {}°", swing("stand"));
+}

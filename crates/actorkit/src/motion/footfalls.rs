@@ -183,7 +183,12 @@ struct Plan {
     heading: Vec<f32>,
     feet: Vec<Vec<Vec3>>,
     down: Vec<Feet>,
+    /// The sway of the tail, neck and other chains off the body, −1…1 (0 standing still).
+    sway: Vec<f32>,
 }
+
+/// How far (degrees) a tail, neck or other chain off the body swings each way with the stride.
+const SWAY_DEG: f32 = 4.0;
 
 impl Plan {
     /// Stepping in a straight line: the body speeds up at [`ACCEL`], cruises, and slows to a stop
@@ -222,6 +227,7 @@ impl Plan {
             heading: vec![0.0; n],
             feet: vec![feet; n],
             down: vec![Feet::all(g.legs.len()); n],
+            sway: vec![0.0; n],
         }
     }
 
@@ -273,9 +279,24 @@ impl Plan {
         let mut clip = Clip::new(name, o.fps);
         clip.planted = true;
         let rest = b.rest_pose();
+        let in_leg = |j: usize| {
+            let mut x = Some(j);
+            while let Some(i) = x {
+                if g.legs.iter().any(|l| l.upper == i) {
+                    return true;
+                }
+                x = b.parent[i];
+            }
+            false
+        };
+        let swaying: Vec<usize> = (1..b.len()).filter(|&j| b.parent[j] == Some(0) && !in_leg(j)).collect();
         for (f, body) in self.body.iter().enumerate() {
             let mut pose = Pose { root: rest.root + *body, angles: rest.angles.clone() };
             pose.angles[0] = b.angles_of_local(0, glam::Quat::from_rotation_y(self.heading[f]));
+            // Chains off the body (not legs) sway side to side with the stride, within limits.
+            for &j in &swaying {
+                pose.angles[j].askew += (SWAY_DEG * self.sway[f]).to_radians();
+            }
             for (k, &target) in self.feet[f].iter().enumerate() {
                 for _ in 0..2 {
                     solve(g, &mut pose, k, target);
@@ -364,7 +385,8 @@ impl Course {
         let mut steps: Vec<Step> = (0..g.legs.len())
             .map(|k| Step::Stance { at: self.place(g, k, 0), stride: self.stride(g, k, 0).floor() })
             .collect();
-        let mut plan = Plan { body: Vec::new(), feet: Vec::new(), down: Vec::new(), heading: Vec::new() };
+        let mut plan =
+            Plan { body: Vec::new(), feet: Vec::new(), down: Vec::new(), heading: Vec::new(), sway: Vec::new() };
         for j in 0..n {
             let t = j as f32 * dt;
             for k in 0..steps.len() {
@@ -426,6 +448,8 @@ impl Course {
             let root = Vec3::new(self.pos[j].x, g.body.bind[0].y - drop, self.pos[j].y);
             plan.body.push(root - g.body.bind[0]);
             plan.heading.push(self.heading[j]);
+            let moving = if self.stepping[j] { 1.0 } else { 0.0 };
+            plan.sway.push(moving * crate::geom::sin(std::f32::consts::TAU * self.clock[j]));
             plan.feet.push(feet);
             plan.down.push(down);
         }
