@@ -80,6 +80,9 @@ fn a_bird_is_a_biped_whose_wings_are_not_arms() {
     let m = measure::measure(&measure::track(&h, &b));
     assert!(m.max_slip_cm <= 1.0, "slip {} cm", m.max_slip_cm);
     assert_eq!(measure::violations(&h.body, &b.poses), 0);
+    // Both feet step (its square cube feet face forward, not along a diagonal).
+    assert!(m.slip_cm[0].len() >= 4 && m.slip_cm[1].len() >= 4, "stances {:?}", m.slip_cm);
+    assert!(m.sink_cm < 0.1, "sinks {} cm", m.sink_cm);
     // A leg that rests folded the other way is refused with its reason, not walked through itself.
     let Some(f) = rig_asset("corpus/flamingo_vtk.3ds") else { return };
     let e = Humanoid::new(&f).unwrap_err().to_string();

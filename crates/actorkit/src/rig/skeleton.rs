@@ -98,13 +98,29 @@ fn bones(b: &Built) -> Bones {
             // a foot flat on the ground is neutral (90°).
             let sole: Vec<Vec3> =
                 points.iter().copied().filter(|v| v.y <= geo.bounds.min.y + 0.25 * geo.bounds.size().y).collect();
-            let a = principal_axis(if sole.len() >= 2 { &sole } else { points });
+            let a = sole_line(if sole.len() >= 2 { &sole } else { points });
             dir = if a.dot(dir) < 0.0 { -a } else { a };
         }
         out.ends.push(end);
         out.dirs.push(dir);
     }
     out
+}
+
+/// A sole whose footprint is this close to square has no line of its own.
+const SQUARE_SOLE: f32 = 1.25;
+
+/// The line of a sole: its principal axis, or — a square footprint (a cube pet's), whose axis
+/// rounding picks, often a diagonal — the way the rig faces (+Z), kept at the axis's slope.
+fn sole_line(sole: &[Vec3]) -> Vec3 {
+    let a = principal_axis(sole);
+    let b = crate::geom::Aabb::of(sole.iter().copied());
+    let (w, l) = (b.size().x, b.size().z);
+    if w.min(l) > 0.0 && w.max(l) < SQUARE_SOLE * w.min(l) {
+        let flat = Vec3::new(a.x, 0.0, a.z).length();
+        return Vec3::new(0.0, a.y, flat.copysign(a.z)).normalize_or(Vec3::Z);
+    }
+    a
 }
 
 /// The joints: anatomical frame and rest angles per kind, a ball joint above a hinge rolled into
