@@ -18,6 +18,17 @@ async function cliJoints(file: string): Promise<number> {
   return JSON.parse(await cli('rig', file, '--json')).joints.length;
 }
 
+/** Makes a motion from the Motion panel and returns its measurements, as the panel holds them. */
+async function generate(gait: string): Promise<any> {
+  await page.selectOption('[data-testid="gait"]', gait);
+  await page.click('[data-testid="generate"]');
+  await ready(page);
+  await expect.poll(() => page.textContent('#clip option:checked')).toContain(gait);
+  return JSON.parse((await page.getAttribute('#measurements', 'data-measured', { timeout: 10_000 })) ?? 'null');
+}
+
+const motionsOffered = () => page.$$eval('[data-testid="gait"] option', (os) => os.map((o) => (o as HTMLOptionElement).value));
+
 const text = (id: string) => page.textContent(`[data-testid="${id}"]`).then((t) => (t ?? '').trim());
 
 async function selectJoint(name: string): Promise<void> {
@@ -117,11 +128,7 @@ describe('studio', () => {
   });
 
   it('generates a walk and exports a glb the Khronos validator passes, and a BVH', async () => {
-    await page.selectOption('[data-testid="gait"]', 'walk');
-    await page.click('[data-testid="generate"]');
-    await ready(page);
-    await expect.poll(() => page.textContent('#clip option:checked')).toContain('walk');
-    const m = JSON.parse((await page.getAttribute('#measurements', 'data-measured', { timeout: 10_000 })) ?? 'null');
+    const m = await generate('walk');
     expect(m.limit_violations).toBe(0);
     expect(m.slip_cm.max).toBeLessThan(1);
     expect(m.speed_mps).toBeGreaterThan(0.9);
@@ -210,7 +217,7 @@ describe('studio', () => {
     expect(Number(await text('joint-count'))).toBe(await cliJoints(obj));
     // A spider has gaits of its own: the motion menu offers them.
     expect(await page.isDisabled('[data-testid="generate"]')).toBe(false);
-    expect(await page.$$eval('[data-testid="gait"] option', (os) => os.map((o) => (o as HTMLOptionElement).value))).toEqual([
+    expect(await motionsOffered()).toEqual([
       'walk', 'tetrapod', 'wave', 'mark-time', 'jump', 'stand',
     ]);
   });
@@ -221,14 +228,10 @@ describe('studio', () => {
     await openModel(file);
     expect(await page.textContent('#rig-summary')).toContain('quadruped, 4 legs');
     expect(await page.textContent('#rig-limits-name')).toBe('quadruped (dog-like)');
-    expect(await page.$$eval('[data-testid="gait"] option', (os) => os.map((o) => (o as HTMLOptionElement).value))).toEqual([
+    expect(await motionsOffered()).toEqual([
       'walk', 'trot', 'gallop', 'mark-time', 'jump', 'stand',
     ]);
-    await page.selectOption('[data-testid="gait"]', 'trot');
-    await page.click('[data-testid="generate"]');
-    await ready(page);
-    await expect.poll(() => page.textContent('#clip option:checked')).toContain('trot');
-    const m = JSON.parse((await page.getAttribute('#measurements', 'data-measured', { timeout: 10_000 })) ?? 'null');
+    const m = await generate('trot');
     expect(m.limit_violations).toBe(0);
     expect(m.max_slip_cm).toBeLessThan(1);
     expect(m.feet.length).toBe(4);
