@@ -324,6 +324,10 @@ pub struct Course {
     pub in_place: Vec<bool>,
 }
 
+/// How far ahead (s) a leg's next set-down is looked for: time spent stays bounded by the
+/// course's length whatever its clock does.
+const LOOK_AHEAD_S: f32 = 5.0;
+
 /// Samples of a [`Course`] per frame: footholds are placed where the body will be, finer than a frame.
 pub const SUB: usize = 8;
 
@@ -367,16 +371,16 @@ impl Course {
         Vec3::new(self.pos[j].x + turned.x, g.ground, self.pos[j].y + turned.z)
     }
 
-    /// The first sample from `j` on where leg `k`'s stride count reaches `u` (the last if none).
+    /// The first sample from `j` on where leg `k`'s stride count reaches `u`: looked for at most
+    /// [`LOOK_AHEAD_S`] ahead (a clock standing still never gets there), else that far.
     fn when(&self, g: &Legged, k: usize, j: usize, u: f32) -> usize {
-        (j..self.samples()).find(|&i| self.stride(g, k, i) >= u).unwrap_or(self.samples() - 1)
+        let end = (j + (LOOK_AHEAD_S * self.fps) as usize * SUB).min(self.samples() - 1);
+        (j..=end).find(|&i| self.stride(g, k, i) >= u).unwrap_or(end)
     }
 
     /// Walks the course: each leg stands until its clock says lift, swings to where the body will
     /// be at the middle of its next stance, and sets down; the body rides as low as its legs need.
     fn plan(&self, g: &Legged) -> Plan {
-        let n = self.samples();
-        let dt = self.dt();
         let drop = self
             .pattern
             .iter()
@@ -387,73 +391,84 @@ impl Course {
             .collect();
         let mut plan =
             Plan { body: Vec::new(), feet: Vec::new(), down: Vec::new(), heading: Vec::new(), sway: Vec::new() };
-        for j in 0..n {
-            let t = j as f32 * dt;
+        for j in 0..self.samples() {
             for k in 0..steps.len() {
                 let swinging = steps.iter().filter(|s| matches!(s, Step::Swing { .. })).count();
-                let step = &mut steps[k];
-                let u = self.stride(g, k, j);
-                let p = self.pattern[j];
-                if let Step::Stance { at, stride } = *step {
-                    // Due by the clock, or left behind (setting off, turning on the spot): a foot
-                    // further than a sweep from its place lifts now.
-                    // (Never more than half the feet at once: the body stays carried.)
-                    let behind = at.distance(self.place(g, k, j)) > SWEEP * g.leg_length && 2 * swinging < g.legs.len();
-                    let by_clock = u.floor() > stride || u - stride >= p.duty;
-                    if self.stepping[j] && (by_clock || behind) && u.floor() <= stride + 1.0 {
-                        // Lift: land when the clock turns to the next stride (or, stepping early,
-                        // after a swing's time), where the body will be halfway through that stance.
-                        // A swing lasts a swing's time at most: a change of gait shifts the phases.
-                        let short = self.when(g, k, j, u + 1.0 - p.duty);
-                        let land = if by_clock { self.when(g, k, j, stride + 1.0).min(short) } else { short };
-                        let u_land = self.stride(g, k, land);
-                        let next = u_land.floor() + if u_land.fract() >= p.duty { 1.0 } else { 0.0 };
-                        let mid = self.when(g, k, land, self.stride(g, k, land) + 0.5 * p.duty);
-                        let to = if self.in_place[j] { at } else { self.place(g, k, mid) };
-                        if self.in_place[j] || to.distance(at) > 1e-4 * g.leg_length {
-                            *step = Step::Swing { from: at, to, lift_off: t, land: land as f32 * dt, stride: next };
-                        } else {
-                            *step = Step::Stance { at, stride: next };
-                        }
-                    } else if u.floor() > stride + 1.0 {
-                        *step = Step::Stance { at, stride: u.floor() };
-                    }
-                }
-                if let Step::Swing { to, land, stride, .. } = *step {
-                    if t >= land {
-                        *step = Step::Stance { at: to, stride };
-                    }
-                }
+                steps[k] = self.advance(g, k, j, steps[k], swinging);
             }
-            if j % SUB != 0 {
-                continue;
+            if j % SUB == 0 {
+                let (feet, down) = self.feet_at(g, &steps, j);
+                let root = Vec3::new(self.pos[j].x, g.body.bind[0].y - drop, self.pos[j].y);
+                plan.body.push(root - g.body.bind[0]);
+                plan.heading.push(self.heading[j]);
+                let moving = if self.stepping[j] { 1.0 } else { 0.0 };
+                plan.sway.push(moving * crate::geom::sin(std::f32::consts::TAU * self.clock[j]));
+                plan.feet.push(feet);
+                plan.down.push(down);
             }
-            let mut feet = Vec::with_capacity(g.legs.len());
-            let mut down = Feet::NONE;
-            for (k, step) in steps.iter().enumerate() {
-                match *step {
-                    Step::Stance { at, .. } => {
-                        feet.push(at);
-                        down = down.with(k, true);
-                    }
-                    Step::Swing { from, to, lift_off, land, .. } => {
-                        let s = ((t - lift_off) / (land - lift_off).max(1e-6)).clamp(0.0, 1.0);
-                        // Up first and down last: the foot leaves and meets the ground vertically.
-                        let mut q = from.lerp(to, smooth((s - LIFT_FIRST) / (1.0 - 2.0 * LIFT_FIRST)));
-                        q.y += self.pattern[j].lift * g.leg_length * crate::geom::sin(std::f32::consts::PI * s);
-                        feet.push(q);
-                    }
-                }
-            }
-            let root = Vec3::new(self.pos[j].x, g.body.bind[0].y - drop, self.pos[j].y);
-            plan.body.push(root - g.body.bind[0]);
-            plan.heading.push(self.heading[j]);
-            let moving = if self.stepping[j] { 1.0 } else { 0.0 };
-            plan.sway.push(moving * crate::geom::sin(std::f32::consts::TAU * self.clock[j]));
-            plan.feet.push(feet);
-            plan.down.push(down);
         }
         plan
+    }
+
+    /// Leg `k`'s step at sample `j`, from what it was doing (`swinging` legs are off the ground).
+    fn advance(&self, g: &Legged, k: usize, j: usize, step: Step, swinging: usize) -> Step {
+        let (t, dt) = (j as f32 * self.dt(), self.dt());
+        let u = self.stride(g, k, j);
+        let p = self.pattern[j];
+        match step {
+            Step::Stance { at, stride } => {
+                // Due by the clock, or left behind (setting off, turning on the spot): a foot
+                // further than a sweep from its place lifts now — never more than half the feet
+                // at once, so the body stays carried.
+                let behind = at.distance(self.place(g, k, j)) > SWEEP * g.leg_length && 2 * swinging < g.legs.len();
+                let by_clock = u.floor() > stride || u - stride >= p.duty;
+                if self.stepping[j] && (by_clock || behind) && u.floor() <= stride + 1.0 {
+                    // Land when the clock turns to the next stride (or, stepping early, after a
+                    // swing's time; a swing never lasts longer: a change of gait shifts the
+                    // phases), where the body will be halfway through that stance.
+                    let short = self.when(g, k, j, u + 1.0 - p.duty);
+                    let land = if by_clock { self.when(g, k, j, stride + 1.0).min(short) } else { short };
+                    let u_land = self.stride(g, k, land);
+                    let next = u_land.floor() + if u_land.fract() >= p.duty { 1.0 } else { 0.0 };
+                    let mid = self.when(g, k, land, u_land + 0.5 * p.duty);
+                    let to = if self.in_place[j] { at } else { self.place(g, k, mid) };
+                    if self.in_place[j] || to.distance(at) > 1e-4 * g.leg_length {
+                        return Step::Swing { from: at, to, lift_off: t, land: land as f32 * dt, stride: next };
+                    }
+                    return Step::Stance { at, stride: next };
+                }
+                if u.floor() > stride + 1.0 {
+                    return Step::Stance { at, stride: u.floor() };
+                }
+                step
+            }
+            Step::Swing { to, land, stride, .. } if t >= land => Step::Stance { at: to, stride },
+            swing => swing,
+        }
+    }
+
+    /// Every foot at sample `j` and which are down: a stance foot where it stands, a swinging
+    /// one on its arc — up first and down last, so it leaves and meets the ground vertically.
+    fn feet_at(&self, g: &Legged, steps: &[Step], j: usize) -> (Vec<Vec3>, Feet) {
+        let t = j as f32 * self.dt();
+        let mut down = Feet::NONE;
+        let feet = steps
+            .iter()
+            .enumerate()
+            .map(|(k, step)| match *step {
+                Step::Stance { at, .. } => {
+                    down = down.with(k, true);
+                    at
+                }
+                Step::Swing { from, to, lift_off, land, .. } => {
+                    let s = ((t - lift_off) / (land - lift_off).max(1e-6)).clamp(0.0, 1.0);
+                    let mut q = from.lerp(to, smooth((s - LIFT_FIRST) / (1.0 - 2.0 * LIFT_FIRST)));
+                    q.y += self.pattern[j].lift * g.leg_length * crate::geom::sin(std::f32::consts::PI * s);
+                    q
+                }
+            })
+            .collect();
+        (feet, down)
     }
 }
 
