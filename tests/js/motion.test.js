@@ -146,3 +146,50 @@ test('a character with whole-limb chunks walks with smooth knees: valid glb, two
   assert.ok(knee >= 0, 'an inferred knee_l bone');
   assert.ok(blended > 0, 'vertices weighted on the knee and its neighbour');
 });
+
+/** A many-legged model's gait: a glb the validator passes that three.js plays, every foot of the
+ * rig moving, and the body travelling forward (a stepping gait). */
+const animals = [
+  ['corpus/kenney_cubepet_dog.glb', ['walk', 'trot', 'gallop']],
+  ['3ds/ant.3ds', ['walk', 'wave']],
+  ['obj/spider.obj', ['walk', 'wave']],
+];
+for (const [rel, gaits] of animals) {
+  for (const gait of gaits) {
+    test(`${rel} ${gait}: valid glb that three.js plays, feet planted`, async (t) => {
+      const model = resolve(root, '../shared/assets', rel);
+      if (!present(model, t)) return;
+      const { bytes, report } = animate(gait, `${rel.replace(/[^a-z]/g, '_')}_${gait}.glb`, model);
+      await validate(bytes);
+      const m = report.measurements;
+      assert.equal(m.limit_violations, 0);
+      assert.ok(m.max_slip_cm <= 1.0, `slip ${m.max_slip_cm} cm`);
+      assert.ok(m.feet.length >= 4, `${m.feet.length} feet`);
+      const gltf = await loadGlb(bytes);
+      const clip = gltf.animations[0];
+      assert.ok(Math.abs(clip.duration - report.seconds) < 1e-3, `${clip.duration} vs ${report.seconds}`);
+      const mixer = new AnimationMixer(gltf.scene);
+      const action = mixer.clipAction(clip);
+      action.setLoop(LoopOnce, 1);
+      action.clampWhenFinished = true;
+      action.play();
+      let skinned;
+      gltf.scene.traverse((o) => { if (o.isSkinnedMesh && !skinned) skinned = o; });
+      const top = skinned.skeleton.bones.find((b) => !b.parent?.isBone);
+      const knees = skinned.skeleton.bones.filter((b) => /^(knee|elbow)_/.test(b.name));
+      assert.equal(knees.length, m.feet.length, knees.map((b) => b.name).join(' '));
+      const turns = knees.map(() => new Set());
+      mixer.setTime(0);
+      gltf.scene.updateMatrixWorld(true);
+      const p0 = top.getWorldPosition(new Vector3());
+      for (let s = 0; s <= clip.duration; s += 0.05) {
+        mixer.setTime(s);
+        knees.forEach((k, i) => turns[i].add([k.quaternion.x, k.quaternion.y, k.quaternion.z].map((v) => v.toFixed(3)).join()));
+      }
+      gltf.scene.updateMatrixWorld(true);
+      const p1 = top.getWorldPosition(new Vector3());
+      assert.ok(turns.every((s) => s.size > 3), 'every knee moves');
+      assert.ok(p1.z - p0.z > 0.1, `it travels forward (+Z): ${p0.z} → ${p1.z}`);
+    });
+  }
+}
