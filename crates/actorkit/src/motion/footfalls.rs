@@ -275,38 +275,61 @@ impl Plan {
 
     /// Keys, one per frame: the body placed, each foot solved onto its place.
     fn clip(&self, g: &Legged, name: &str, o: &Options) -> Clip {
-        let b = &g.body;
         let mut clip = Clip::new(name, o.fps);
         clip.planted = true;
-        let rest = b.rest_pose();
-        let in_leg = |j: usize| {
-            let mut x = Some(j);
-            while let Some(i) = x {
-                if g.legs.iter().any(|l| l.upper == i) {
-                    return true;
-                }
-                x = b.parent[i];
-            }
-            false
-        };
-        let swaying: Vec<usize> = (1..b.len()).filter(|&j| b.parent[j] == Some(0) && !in_leg(j)).collect();
-        for (f, body) in self.body.iter().enumerate() {
-            let mut pose = Pose { root: rest.root + *body, angles: rest.angles.clone() };
-            pose.angles[0] = b.angles_of_local(0, glam::Quat::from_rotation_y(self.heading[f]));
-            // Chains off the body (not legs) sway side to side with the stride, within limits.
-            for &j in &swaying {
-                pose.angles[j].askew += (SWAY_DEG * self.sway[f]).to_radians();
-            }
-            for (k, &target) in self.feet[f].iter().enumerate() {
-                for _ in 0..2 {
-                    solve(g, &mut pose, k, target);
-                }
-            }
-            let pose = b.clamp(&pose).0;
-            clip.keys.push(Key { frame: f as u32, pose, contact: self.down[f] });
+        let swaying = swaying_chains(g);
+        for f in 0..self.body.len() {
+            let frame =
+                Frame { body: self.body[f], heading: self.heading[f], feet: self.feet[f].clone(), sway: self.sway[f] };
+            clip.keys.push(Key { frame: f as u32, pose: frame.pose(g, &swaying), contact: self.down[f] });
         }
         clip
     }
+}
+
+/// One frame of a plan: the root's offset from its bind position and heading, every foot, the sway.
+#[derive(Debug, Clone)]
+pub struct Frame {
+    pub body: Vec3,
+    pub heading: f32,
+    pub feet: Vec<Vec3>,
+    pub sway: f32,
+}
+
+impl Frame {
+    /// The pose: the body placed and turned, the chains off it swayed, each foot solved onto its
+    /// place, clamped into the limits.
+    pub fn pose(&self, g: &Legged, swaying: &[usize]) -> Pose {
+        let b = &g.body;
+        let rest = b.rest_pose();
+        let mut pose = Pose { root: rest.root + self.body, angles: rest.angles.clone() };
+        pose.angles[0] = b.angles_of_local(0, glam::Quat::from_rotation_y(self.heading));
+        for &j in swaying {
+            pose.angles[j].askew += (SWAY_DEG * self.sway).to_radians();
+        }
+        for (k, &target) in self.feet.iter().enumerate() {
+            for _ in 0..2 {
+                solve(g, &mut pose, k, target);
+            }
+        }
+        b.clamp(&pose).0
+    }
+}
+
+/// The chains off the body that sway with the stride: the root's children that are not legs.
+pub fn swaying_chains(g: &Legged) -> Vec<usize> {
+    let b = &g.body;
+    let in_leg = |j: usize| {
+        let mut x = Some(j);
+        while let Some(i) = x {
+            if g.legs.iter().any(|l| l.upper == i) {
+                return true;
+            }
+            x = b.parent[i];
+        }
+        false
+    };
+    (1..b.len()).filter(|&j| b.parent[j] == Some(0) && !in_leg(j)).collect()
 }
 
 /// Where a many-legged body goes and how its legs step, sampled [`SUB`] times a frame: the
@@ -381,31 +404,17 @@ impl Course {
     /// Walks the course: each leg stands until its clock says lift, swings to where the body will
     /// be at the middle of its next stance, and sets down; the body rides as low as its legs need.
     fn plan(&self, g: &Legged) -> Plan {
-        let drop = self
-            .pattern
-            .iter()
-            .map(|p| body_drop(g, p.duty * speed_and_stride(p, g.leg_length).1 * 0.5))
-            .fold(0.0, f32::max);
-        let mut steps: Vec<Step> = (0..g.legs.len())
-            .map(|k| Step::Stance { at: self.place(g, k, 0), stride: self.stride(g, k, 0).floor() })
-            .collect();
+        let drop = drop_for(g, &self.pattern);
+        let mut walker = Walker::new(g, self, drop);
         let mut plan =
             Plan { body: Vec::new(), feet: Vec::new(), down: Vec::new(), heading: Vec::new(), sway: Vec::new() };
-        for j in 0..self.samples() {
-            for k in 0..steps.len() {
-                let swinging = steps.iter().filter(|s| matches!(s, Step::Swing { .. })).count();
-                steps[k] = self.advance(g, k, j, steps[k], swinging);
-            }
-            if j % SUB == 0 {
-                let (feet, down) = self.feet_at(g, &steps, j);
-                let root = Vec3::new(self.pos[j].x, g.body.bind[0].y - drop, self.pos[j].y);
-                plan.body.push(root - g.body.bind[0]);
-                plan.heading.push(self.heading[j]);
-                let moving = if self.stepping[j] { 1.0 } else { 0.0 };
-                plan.sway.push(moving * crate::geom::sin(std::f32::consts::TAU * self.clock[j]));
-                plan.feet.push(feet);
-                plan.down.push(down);
-            }
+        for f in 0..self.frames {
+            let (frame, down) = walker.frame(g, self, f);
+            plan.body.push(frame.body);
+            plan.heading.push(frame.heading);
+            plan.sway.push(frame.sway);
+            plan.feet.push(frame.feet);
+            plan.down.push(down);
         }
         plan
     }
@@ -469,6 +478,50 @@ impl Course {
             })
             .collect();
         (feet, down)
+    }
+}
+
+/// How low the body must ride for the widest stance sweep among `patterns`.
+pub fn drop_for(g: &Legged, patterns: &[Pattern]) -> f32 {
+    patterns.iter().map(|p| body_drop(g, p.duty * speed_and_stride(p, g.leg_length).1 * 0.5)).fold(0.0, f32::max)
+}
+
+/// A course walked frame by frame — in one go for a clip, or as it grows under live control
+/// (the course then reaches a little past now, the controller's own prediction).
+#[derive(Debug, Clone)]
+pub struct Walker {
+    steps: Vec<Step>,
+    /// The next sample to walk.
+    sample: usize,
+    drop: f32,
+}
+
+impl Walker {
+    pub fn new(g: &Legged, course: &Course, drop: f32) -> Walker {
+        let steps = (0..g.legs.len())
+            .map(|k| Step::Stance { at: course.place(g, k, 0), stride: course.stride(g, k, 0).floor() })
+            .collect();
+        Walker { steps, sample: 0, drop }
+    }
+
+    /// Walks on to frame `f` (at or after the last one asked) and says where the body and feet
+    /// are then, and which feet are down.
+    pub fn frame(&mut self, g: &Legged, course: &Course, f: usize) -> (Frame, Feet) {
+        let j_end = (f * SUB).min(course.samples() - 1);
+        while self.sample <= j_end {
+            let j = self.sample;
+            for k in 0..self.steps.len() {
+                let swinging = self.steps.iter().filter(|s| matches!(s, Step::Swing { .. })).count();
+                self.steps[k] = course.advance(g, k, j, self.steps[k], swinging);
+            }
+            self.sample += 1;
+        }
+        let j = j_end;
+        let (feet, down) = course.feet_at(g, &self.steps, j);
+        let root = Vec3::new(course.pos[j].x, g.body.bind[0].y - self.drop, course.pos[j].y);
+        let moving = if course.stepping[j] { 1.0 } else { 0.0 };
+        let sway = moving * crate::geom::sin(std::f32::consts::TAU * course.clock[j]);
+        (Frame { body: root - g.body.bind[0], heading: course.heading[j], feet, sway }, down)
     }
 }
 
