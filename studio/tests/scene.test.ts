@@ -227,5 +227,22 @@ describe('a many-legged actor', () => {
       expect(Math.hypot(p[0] - path[k].at[0], p[2] - path[k].at[1]), `point ${k}`).toBeLessThan(0.01);
     }
     await shot(page, 'scene-06-dog');
+    // Under live keys the dog walks at its own walking speed.
+    await page.selectOption('[data-testid="mode"]', 'control');
+    await page.click('#viewport canvas', { position: { x: 5, y: 5 } });
+    const walk = Number(await page.getAttribute('#live-speeds', 'data-walk'));
+    expect(walk).toBeGreaterThan(0.3);
+    expect(walk).toBeLessThan(1.0); // a small dog's walk, by its leg length
+    const p0 = await position();
+    const t0 = Date.now();
+    await hold(['w'], 1500);
+    const held = (Date.now() - t0) / 1000;
+    await page.waitForTimeout(700);
+    const p1 = await position();
+    const walked = Math.hypot(p1[0] - p0[0], p1[2] - p0[2]);
+    expect(walked).toBeGreaterThan(0.8 * walk * held);
+    expect(walked).toBeLessThan(1.2 * walk * held);
+    await shot(page, 'scene-07-dog-live');
+    await page.selectOption('[data-testid="mode"]', 'scene');
   });
 });

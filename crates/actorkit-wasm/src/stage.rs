@@ -4,6 +4,7 @@
 
 use super::{err, part_matrices, Out, MANNEQUIN};
 use actorkit::motion::bake::Baked;
+use actorkit::motion::footfalls;
 use actorkit::pose::{Body, Pose};
 use actorkit::scene::animate::Stepper;
 use actorkit::scene::format::{self, Command};
@@ -25,7 +26,22 @@ pub struct Stage {
     prop_meshes: Vec<props::PropMesh>,
     /// The body under live control so far, so each call only steps on from the last.
     live_body: Option<LiveBody>,
+    /// The same for a many-legged body: its legs walked so far.
+    live_legs: Option<LiveLegs>,
 }
+
+/// A many-legged body under live control: whose, from where, the commands so far, its walker.
+struct LiveLegs {
+    actor: usize,
+    start: Vec<f32>,
+    input: Vec<Command>,
+    frame: usize,
+    walker: footfalls::Walker,
+}
+
+/// How far past now (s) the controller's own prediction (the commands so far, held) places the
+/// feet of a many-legged body under live control.
+const LIVE_LOOK_AHEAD_S: f32 = 1.0;
 
 /// A body under live control: whose, from where, the commands it has stepped through, and its
 /// stepping state and last pose.
@@ -76,6 +92,7 @@ impl Stage {
             bodies_of: Vec::new(),
             prop_meshes: Vec::new(),
             live_body: None,
+            live_legs: None,
         }
     }
 
@@ -281,6 +298,9 @@ impl Stage {
         )
         .map_err(err)?;
         let s = states.last().copied().ok_or_else(|| err("no live state"))?;
+        if let Mover::Legged(_) = &self.cast.members[m].mover {
+            return self.live_legged(actor, m, &input, start, seconds, s);
+        }
         // The body: the same schedule a recorded input gives, stepped on up to now — from the
         // last call's body if all that came since are commands at or after its last frame (what
         // they change is later), else afresh.
@@ -313,6 +333,62 @@ impl Stage {
         }
         body.input = input;
         let mats = part_matrices(&self.cast.members[m].rig, &self.bodies_of[m], &body.pose);
+        Ok(json!({
+            "x": s.pos.x, "y": 0.0, "z": s.pos.y, "heading_deg": s.heading_deg, "speed_mps": s.speed,
+            "action": s.action.as_str(), "matrices": mats,
+        })
+        .to_string())
+    }
+}
+
+impl Stage {
+    /// [`Stage::live`] for a many-legged body: the controller runs a second past now (its
+    /// prediction, the commands held) so the feet land where the body is going; the legs walk on
+    /// from the last call when all that came since are commands at or after it.
+    fn live_legged(
+        &mut self,
+        actor: usize,
+        m: usize,
+        input: &[Command],
+        start: Vec<f32>,
+        seconds: f32,
+        s: actorkit::scene::state::State,
+    ) -> Out<String> {
+        let st = self.staged()?;
+        let (a, fps) = (&st.scene.actors[actor], st.scene.fps);
+        let Mover::Legged(g) = &self.cast.members[m].mover else { return Err(err("not many-legged")) };
+        let heading = a.heading.unwrap_or(0.0);
+        let ahead = live::run(
+            input,
+            glam_vec2(start[0], start[1]),
+            heading,
+            g.leg_length,
+            actor,
+            Some(seconds.max(0.0) + LIVE_LOOK_AHEAD_S),
+        )
+        .map_err(err)?;
+        let sched = from_states(&a.name, glam_vec2(start[0], start[1]), heading, ahead);
+        let course = actorkit::scene::legged::course(g, &sched, fps);
+        let frame = (seconds.max(0.0) * fps).round() as usize;
+        let goes_on = self.live_legs.as_ref().is_some_and(|l| {
+            let last = l.frame as f32 / fps;
+            l.actor == actor
+                && l.start == start
+                && l.frame <= frame
+                && input.starts_with(&l.input)
+                && input[l.input.len()..].iter().all(|c| c.step as f32 / live::STEP_HZ >= last)
+        });
+        if !goes_on {
+            let drop = footfalls::drop_for(g, &footfalls::patterns(g.plan));
+            let walker = footfalls::Walker::new(g, &course, drop);
+            self.live_legs = Some(LiveLegs { actor, start, input: Vec::new(), frame: 0, walker });
+        }
+        let legs = self.live_legs.as_mut().expect("set above");
+        let (now, _) = legs.walker.frame(g, &course, frame);
+        legs.frame = frame;
+        legs.input = input.to_vec();
+        let pose = now.pose(g, &footfalls::swaying_chains(g));
+        let mats = part_matrices(&self.cast.members[m].rig, &self.bodies_of[m], &pose);
         Ok(json!({
             "x": s.pos.x, "y": 0.0, "z": s.pos.y, "heading_deg": s.heading_deg, "speed_mps": s.speed,
             "action": s.action.as_str(), "matrices": mats,

@@ -29,6 +29,12 @@ const TURN_LOOK: f32 = 0.2;
 
 /// The body's animation along a schedule at `fps`.
 pub fn animate(g: &Legged, sched: &Schedule, fps: f32) -> Baked {
+    let clip = footfalls::along(g, &course(g, sched, fps), &sched.actor);
+    legged::bake(g, &clip)
+}
+
+/// The schedule as a footfall course at `fps`, to its end.
+pub fn course(g: &Legged, sched: &Schedule, fps: f32) -> Course {
     let frames = (sched.end() * fps).ceil() as usize + 1;
     let mut course = Course::new(fps, frames);
     let patterns = footfalls::patterns(g.plan);
@@ -64,6 +70,5 @@ pub fn animate(g: &Legged, sched: &Schedule, fps: f32) -> Baked {
         course.push(pos, st.heading_deg.to_radians(), clock, p, stepping, in_place);
     }
     debug_assert_eq!(course.samples(), (frames - 1) * SUB + 1);
-    let clip = footfalls::along(g, &course, &sched.actor);
-    legged::bake(g, &clip)
+    course
 }
