@@ -1,23 +1,28 @@
 //! `actorkit animate`: a motion made for a rigged model — a biped's gaits, or a many-legged
 //! body's — baked, measured and written as glb or BVH.
 
-use crate::{load_model, measurement_text, write_atomic};
+use crate::{load_model, load_profile, measurement_text, write_atomic};
 use actorkit::rig::RigOptions;
 use std::path::{Path, PathBuf};
 
+/// What `actorkit animate` was asked (its flags).
+pub(crate) struct Args {
+    pub model: PathBuf,
+    pub motion: String,
+    pub out: PathBuf,
+    pub seconds: f32,
+    pub fps: f32,
+    pub interp: String,
+    pub amplitude: Vec<String>,
+    pub inbetweens: Option<u32>,
+    pub limits: Option<PathBuf>,
+    pub json: bool,
+}
+
 /// `actorkit animate`: a motion made for the rig (rigged in metres), baked, measured, written.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn animate_command(
-    model: PathBuf,
-    motion: String,
-    out: PathBuf,
-    seconds: f32,
-    fps: f32,
-    interp: String,
-    amplitude: Vec<String>,
-    inbetweens: Option<u32>,
-    json: bool,
-) -> Result<(), String> {
+pub(crate) fn animate_command(args: Args) -> Result<(), String> {
+    let Args { model, motion, out, seconds, fps, interp, amplitude, inbetweens, limits, json } = args;
+    let profile = load_profile(limits.as_deref())?;
     let interp = actorkit::clip::Interp::parse(&interp)
         .ok_or_else(|| format!("--interp \"{interp}\": use linear, slerp or cubic"))?;
     let mut amps = Vec::new();
@@ -34,7 +39,7 @@ pub(crate) fn animate_command(
     let m = load_model(&model)?;
     let at = |e: actorkit::Error| format!("{}: {e}", model.display());
     // Motions in metres: a model in millimetres walks at a person's pace, not a giant's.
-    let rig = actorkit::rig::rig_owned(m, &RigOptions { metric: true, ..Default::default() }).map_err(at)?;
+    let rig = actorkit::rig::rig_owned(m, &RigOptions { metric: true, profile, ..Default::default() }).map_err(at)?;
     let req = actorkit::motion::spec::Request {
         spec: motion,
         options: actorkit::motion::gait::Options { fps, seconds, key_every: 2 },
@@ -57,6 +62,7 @@ pub(crate) fn animate_command(
     write_atomic(&out, &bytes)?;
     let v = serde_json::json!({
         "clip": baked.name,
+        "limits_profile": rig.profile,
         "frames": baked.frames(),
         "fps": baked.fps,
         "seconds": (baked.frames().saturating_sub(1)) as f32 / baked.fps,
@@ -109,6 +115,7 @@ fn animate_legged(
     let v = serde_json::json!({
         "clip": baked.name,
         "body_plan": rig.body_plan.as_str(),
+        "limits_profile": rig.profile,
         "frames": baked.frames(),
         "fps": baked.fps,
         "seconds": (baked.frames().saturating_sub(1)) as f32 / baked.fps,

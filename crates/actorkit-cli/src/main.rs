@@ -64,6 +64,9 @@ enum Command {
         /// Number of in-between frames between keys (fewer = faster).
         #[arg(long)]
         inbetweens: Option<u32>,
+        /// Joint limit profile (JSON), instead of the bundled table for the body plan.
+        #[arg(long)]
+        limits: Option<PathBuf>,
         /// Print what was made as JSON.
         #[arg(long)]
         json: bool,
@@ -148,8 +151,9 @@ fn main() -> ExitCode {
 fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
         Command::Rig { model, out, json, root, height, limits } => rig_command(model, out, json, root, height, limits),
-        Command::Animate { model, motion, out, seconds, fps, interp, amplitude, inbetweens, json } => {
-            animate::animate_command(model, motion, out, seconds, fps, interp, amplitude, inbetweens, json)
+        Command::Animate { model, motion, out, seconds, fps, interp, amplitude, inbetweens, limits, json } => {
+            let a = animate::Args { model, motion, out, seconds, fps, interp, amplitude, inbetweens, limits, json };
+            animate::animate_command(a)
         }
         Command::Check { file, rig, actor, json } => check_command(file, rig, actor, json),
         Command::Scene { command } => match command {
@@ -185,13 +189,7 @@ fn rig_command(
     height: Option<f32>,
     limits: Option<PathBuf>,
 ) -> Result<(), String> {
-    let profile = match &limits {
-        Some(p) => {
-            let text = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
-            Some(Profile::from_json(&text).map_err(|e| format!("{}: {e}", p.display()))?)
-        }
-        None => None,
-    };
+    let profile = load_profile(limits.as_deref())?;
     let m = load_model(&model)?;
     let rig = actorkit::rig::rig_owned(m, &RigOptions { root, height, profile, metric: false })
         .map_err(|e| format!("{}: {e}", model.display()))?;
@@ -398,6 +396,13 @@ pub(crate) fn measurement_text(r: &actorkit::motion::measure::Report, violations
 }
 
 /// Reads a model file and the files it refers to (an OBJ's .mtl, a .gltf's buffers) beside it.
+/// A `--limits` file as a limit profile (none given: none).
+pub(crate) fn load_profile(path: Option<&Path>) -> Result<Option<Profile>, String> {
+    let Some(p) = path else { return Ok(None) };
+    let text = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
+    Ok(Some(Profile::from_json(&text).map_err(|e| format!("{}: {e}", p.display()))?))
+}
+
 pub(crate) fn load_model(path: &Path) -> Result<actorkit::Model, String> {
     let name = path.display().to_string();
     let format = Format::from_file_name(&name)

@@ -225,6 +225,30 @@ fn another_limit_profile_is_used() {
     assert_eq!(v["limits_profile"], "stiff");
     let knee = v["joints"].as_array().unwrap().iter().find(|j| j["name"] == "knee_l").unwrap();
     assert_eq!(knee["limits"]["bend"], serde_json::json!([0.0, 90.0]));
+    // animate takes --limits too: the walk is made and measured under the given table.
+    let out = dir.join("stiff.glb");
+    let o = bin()
+        .arg("animate")
+        .arg(root().join("examples/mannequin.3ds"))
+        .args(["--motion", "walk", "--json", "--limits"])
+        .arg(&p)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["limits_profile"], "stiff");
+    assert_eq!(v["measurements"]["limit_violations"], 0);
+    let o = bin()
+        .arg("animate")
+        .arg(root().join("examples/mannequin.3ds"))
+        .args(["--motion", "walk", "--limits", "/nonexistent/l.json", "--out"])
+        .arg(dir.join("no.glb"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("/nonexistent/l.json") && !dir.join("no.glb").exists());
     let _ = Path::new("");
 }
 
