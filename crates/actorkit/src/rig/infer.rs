@@ -146,6 +146,9 @@ fn leg_cuts(points: &[Vec3], top: Vec3) -> Vec<Cut> {
 /// The medial line of a leg is sampled in this many slices along it.
 const MEDIAL_SLICES: usize = 16;
 
+/// Where along a leg (share of the line from its joint to its foot) its knee may be.
+const KNEE_SPAN: [f32; 2] = [0.2, 0.8];
+
 /// About this many points sample a leg's surface for its medial line.
 const MEDIAL_SAMPLES: usize = 4000;
 
@@ -195,7 +198,9 @@ fn animal_leg_cut(part: &Part, top: Vec3, kind: JointKind) -> Vec<Cut> {
         let d = p - top;
         (d - axis * d.dot(axis)).length()
     };
-    let bend = sums
+    // A knee lies in the leg's middle stretch: a hoof or a paw bending at the very end is a foot.
+    let middle = (KNEE_SPAN[0] * MEDIAL_SLICES as f32) as usize..(KNEE_SPAN[1] * MEDIAL_SLICES as f32) as usize;
+    let bend = sums[middle]
         .iter()
         .filter(|s| s.1 > 0.0)
         .map(|s| s.0 / s.1)
