@@ -54,6 +54,9 @@ describe('live control', () => {
     expect(walked).toBeGreaterThan(0.9 * walk * held);
     expect(walked).toBeLessThan(1.1 * walk * held);
     expect(Math.abs(p1[0])).toBeLessThan(0.01); // straight ahead: +Z
+    // The counter follows the live clock past the scene's end.
+    expect(Number(await page.textContent('#scene-frame'))).toBeGreaterThan(0);
+    expect(Number(await page.textContent('#scene-frame'))).toBeLessThanOrEqual(Number(await page.textContent('#scene-end')));
     await shot(page, 'scene-01-walked');
 
     const h0 = await heading();
@@ -61,6 +64,12 @@ describe('live control', () => {
     await page.waitForTimeout(200);
     expect((await heading()) - h0).toBeGreaterThan(70); // 90°/s on the spot, to the left
     expect((await heading()) - h0).toBeLessThan(110);
+    // Shown within −180…180°, as Scene mode shows it.
+    const shown = Number((await page.textContent('#actor-state'))!.match(/heading (-?[\d.]+)°/)![1]);
+    expect(shown).toBeGreaterThan(-180);
+    expect(shown).toBeLessThanOrEqual(180);
+    const apart = (((((await heading()) - shown) % 360) + 540) % 360) - 180;
+    expect(Math.abs(apart)).toBeLessThan(0.1);
 
     const p2 = await position();
     await hold(['Shift', 'w'], 2000);

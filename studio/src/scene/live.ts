@@ -37,8 +37,13 @@ export function stepLive(sm: SceneMode): void {
   sm.t = Math.min(seconds, sm.stage.end);
   sm.scene.actors.forEach((_, a) => a !== l.actor && place(sm.groups[a], sm.stage.matrices(a, sm.t)));
   sm.renderClock();
+  // The live clock runs past the scene's end: the counter and the bar follow it.
   $('scene-clock').textContent = seconds.toFixed(2);
   $('scene-frame').textContent = String(Math.round(seconds * sm.scene.fps));
+  $('scene-end').textContent = String(Math.round(Math.max(seconds, sm.stage.end) * sm.scene.fps));
+  const scrub = $<HTMLInputElement>('scene-scrub');
+  scrub.max = String(Math.max(seconds, sm.stage.end) || 1);
+  scrub.value = String(seconds);
   sm.view.invalidate();
 }
 

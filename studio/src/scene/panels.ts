@@ -246,19 +246,22 @@ export function renderClock(sm: SceneMode): void {
   const fps = sm.scene.fps;
   $('scene-clock').textContent = sm.t.toFixed(2);
   $('scene-frame').textContent = String(Math.round(sm.t * fps));
-  $('scene-end').textContent = String(Math.round(sm.stage.end * fps));
+  const end = sm.stage.end;
+  $('scene-end').textContent = String(Math.round(end * fps));
   const scrub = $<HTMLInputElement>('scene-scrub');
-  scrub.max = String(sm.stage.end || 1);
+  scrub.max = String(end || 1);
   scrub.value = String(sm.t);
   const cur = document.querySelector<HTMLElement>('#tracks .cursor');
-  if (cur) cur.style.left = `calc(96px + (100% - 96px) * ${sm.stage.end ? sm.t / sm.stage.end : 0})`;
+  if (cur) cur.style.left = `calc(96px + (100% - 96px) * ${end ? sm.t / end : 0})`;
   const s = sm.selectedState();
   const pos = $('actor-position');
   pos.textContent = s ? fmt(s) : '–';
   // Full precision for automation (the text rounds to millimetres).
   pos.dataset.xyz = s ? JSON.stringify([s.x, s.y, s.z]) : '';
   pos.dataset.heading = s ? String(s.heading_deg) : '';
-  $('actor-state').textContent = s ? `heading ${s.heading_deg.toFixed(1)}° · ${s.speed_mps.toFixed(2)} m/s · ${s.action}` : '';
+  // Headings read the same in every mode: −180…180° (live control counts whole turns).
+  const heading = s ? ((((s.heading_deg + 180) % 360) + 360) % 360) - 180 : 0;
+  $('actor-state').textContent = s ? `heading ${heading.toFixed(1)}° · ${s.speed_mps.toFixed(2)} m/s · ${s.action}` : '';
   sm.applyView();
 }
 
