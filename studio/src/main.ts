@@ -41,6 +41,7 @@ export class App {
     this.view.onPick = (j) => j >= 0 && this.select(j);
     this.scenes = new SceneMode(this.view);
     this.scenes.onToast = (t, info) => this.toast(t, info);
+    this.scenes.onChange = () => this.renderHistory();
   }
 
   setMode(m: 'edit' | 'control' | 'scene'): void {

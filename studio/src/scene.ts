@@ -97,6 +97,7 @@ export class SceneMode {
   private gizmo: TransformControls;
   private gizmoTarget = new THREE.Object3D();
   onToast: (text: string, info?: boolean) => void = () => {};
+  onChange: () => void = () => {}; // after every change of the scene: the App redraws Undo / Redo
 
   constructor(readonly view: View) {
     view.sceneRoot.add(this.overlay);
@@ -137,6 +138,7 @@ export class SceneMode {
     this.actor = Math.min(this.actor, Math.max(0, next.actors.length - 1));
     this.rebuild();
     this.autosave();
+    this.onChange();
     return true;
   }
 

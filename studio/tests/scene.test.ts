@@ -144,6 +144,8 @@ describe('path points', () => {
     await page.selectOption('[data-testid="mode"]', 'scene');
     await page.click('#new-scene');
     await page.click('[data-testid="add-actor"]');
+    // The edit can be undone from the button as well as with Ctrl+Z.
+    expect(await page.isDisabled('[data-testid="undo"]')).toBe(false);
     const at: [number, number][] = [
       [-2, -3],
       [-2, 1],
