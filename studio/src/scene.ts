@@ -10,6 +10,7 @@ import * as store from './store';
 import type { View } from './view';
 import * as panels from './scene/panels';
 import * as live from './scene/live';
+import { nextActorName } from './scene/names';
 import { $, round } from './dom';
 import { fmt, place } from './scene/draw';
 
@@ -436,9 +437,8 @@ export class SceneMode {
     if (this.tool === 'place-actor') {
       const model = $<HTMLSelectElement>('actor-model').value || 'mannequin.3ds';
       const names = new Set(this.scene.actors.map((a) => a.name));
-      let n = this.scene.actors.length + 1;
-      while (names.has(`actor ${n}`)) n++;
-      const ok = this.edit((s) => s.actors.push({ name: `actor ${n}`, model, path: [{ at }, { at: [...at], action: 'stand', frames: 30 }] }));
+      const name = nextActorName(names);
+      const ok = this.edit((s) => s.actors.push({ name, model, path: [{ at }, { at: [...at], action: 'stand', frames: 30 }] }));
       if (ok) {
         this.actor = this.scene.actors.length - 1;
         this.autoHold.add(this.actor);

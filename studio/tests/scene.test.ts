@@ -165,6 +165,8 @@ describe('path points', () => {
     // The points land where they were clicked (to a few pixels of the view), and the actor is on
     // each placed point at its scheduled time.
     const placed: [number, number][] = await page.evaluate(() => (window as any).studio.scenes.scene.actors.at(-1).path.map((e: any) => e.at));
+    // A new scene's first actor is A, as the example's are A and B.
+    expect(await page.evaluate(() => (window as any).studio.scenes.scene.actors.map((a: any) => a.name))).toEqual(['A']);
     for (const k of [0, 1, 2]) expect(Math.hypot(placed[k][0] - at[k][0], placed[k][1] - at[k][1]), `click ${k}`).toBeLessThan(0.15);
     for (const k of [1, 2]) {
       await scrubTo(Number(await page.textContent(`[data-testid="time-${k}"]`)));
