@@ -40,13 +40,7 @@ for (const motion of ['walk', 'run', 'walk,run,walk', 'walk:60+run:40', 'jump'])
     assert.equal(gltf.animations.length, 1);
     const clip = gltf.animations[0];
     assert.ok(Math.abs(clip.duration - report.seconds) < 1e-3, `${clip.duration} vs ${report.seconds}`);
-    const mixer = new AnimationMixer(gltf.scene);
-    const action = mixer.clipAction(clip);
-    action.setLoop(LoopOnce, 1);
-    action.clampWhenFinished = true;
-    action.play();
-    let skinned;
-    gltf.scene.traverse((o) => { if (o.isSkinnedMesh && !skinned) skinned = o; });
+    const { mixer, skinned } = playOnce(gltf, clip);
     const bone = (n) => skinned.skeleton.bones.find((b) => b.name === n);
     const chest = bone('chest');
     const knee = bone('knee_l');
@@ -84,6 +78,18 @@ async function cleanWalk(out, model) {
   return { report, gltf: await loadGlb(bytes) };
 }
 
+/** Plays `clip` once on a loaded glb (held at its end) and finds its first skinned mesh. */
+function playOnce(gltf, clip) {
+  const mixer = new AnimationMixer(gltf.scene);
+  const action = mixer.clipAction(clip);
+  action.setLoop(LoopOnce, 1);
+  action.clampWhenFinished = true;
+  action.play();
+  let skinned;
+  gltf.scene.traverse((o) => { if (o.isSkinnedMesh && !skinned) skinned = o; });
+  return { mixer, skinned };
+}
+
 /** A glb's bytes as three.js GLTFLoader reads them. */
 function loadGlb(bytes) {
   const ab = bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength);
@@ -106,13 +112,7 @@ test('RobotExpressive rigged from geometry walks: valid glb, three.js plays it, 
   if (!present(robot, t)) return;
   const { report, gltf } = await cleanWalk('robot_walk.glb', robot);
   assert.equal(gltf.animations.length, 1);
-  const mixer = new AnimationMixer(gltf.scene);
-  const action = mixer.clipAction(gltf.animations[0]);
-  action.setLoop(LoopOnce, 1);
-  action.clampWhenFinished = true;
-  action.play();
-  let skinned;
-  gltf.scene.traverse((o) => { if (o.isSkinnedMesh && !skinned) skinned = o; });
+  const { mixer, skinned } = playOnce(gltf, gltf.animations[0]);
   assert.ok(skinned, 'a skinned mesh');
   const top = skinned.skeleton.bones.find((b) => !b.parent?.isBone);
   mixer.setTime(0);
@@ -168,13 +168,7 @@ for (const [rel, gaits] of animals) {
       const gltf = await loadGlb(bytes);
       const clip = gltf.animations[0];
       assert.ok(Math.abs(clip.duration - report.seconds) < 1e-3, `${clip.duration} vs ${report.seconds}`);
-      const mixer = new AnimationMixer(gltf.scene);
-      const action = mixer.clipAction(clip);
-      action.setLoop(LoopOnce, 1);
-      action.clampWhenFinished = true;
-      action.play();
-      let skinned;
-      gltf.scene.traverse((o) => { if (o.isSkinnedMesh && !skinned) skinned = o; });
+      const { mixer, skinned } = playOnce(gltf, clip);
       const top = skinned.skeleton.bones.find((b) => !b.parent?.isBone);
       const knees = skinned.skeleton.bones.filter((b) => /^(knee|elbow)_/.test(b.name));
       assert.equal(knees.length, m.feet.length, knees.map((b) => b.name).join(' '));

@@ -10,5 +10,6 @@ pub mod props;
 pub mod report;
 pub mod schedule;
 pub mod sight;
+mod speeds;
 pub mod stage;
 pub mod state;
