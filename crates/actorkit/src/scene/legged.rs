@@ -50,7 +50,8 @@ pub fn course(g: &Legged, sched: &Schedule, fps: f32) -> Course {
         let st = sched.state(t);
         let p = gait_for(g, st.action, st.speed).unwrap_or(walk);
         // Turning on the spot steps round; standing still holds every foot down.
-        let turning = (sched.state(t + TURN_LOOK).heading_deg - st.heading_deg).abs() > 1.0;
+        let turn = sched.state(t + TURN_LOOK).heading_deg - st.heading_deg;
+        let turning = ((turn + 180.0).rem_euclid(360.0) - 180.0).abs() > 1.0;
         let (stepping, in_place) = match st.action {
             Action::Stand | Action::Jump => (turning, !turning),
             Action::MarkTime => (true, !turning),
