@@ -236,6 +236,7 @@ export class App {
       ? this.session.pose_matrices(JSON.stringify(this.editPose))
       : this.session.play_matrices(this.clip, this.frame);
     this.view.setMatrices(m);
+    this.view.follow([this.editPose.root[0], this.editPose.root[2]]);
     if (this.view.toggles.onion) {
       const last = this.current().last_frame;
       const at = (f: number) => (f >= 0 && f <= last && f !== this.frame ? this.session.play_matrices(this.clip, f) : null);

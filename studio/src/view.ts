@@ -13,6 +13,8 @@ export interface Toggles {
   frames: boolean;
   accessories: boolean;
   onion: boolean;
+  /** The camera keeps the actor in view as its motion carries it away. */
+  follow: boolean;
 }
 
 const BACKGROUND = 0x2b3038;
@@ -49,7 +51,9 @@ export class View {
   readonly sceneRoot = new THREE.Group();
   private selected = -1;
   private dirty = true;
-  toggles: Toggles = { loops: false, joints: true, bones: true, frames: false, accessories: true, onion: false };
+  toggles: Toggles = { loops: false, joints: true, bones: true, frames: false, accessories: true, onion: false, follow: true };
+  /** Where the followed actor's root was last (ground x, z). */
+  private followed: [number, number] | null = null;
   /** Called when the user clicks a part or joint: the joint index (or -1 for empty space). */
   onPick: (joint: number) => void = () => {};
 
@@ -318,6 +322,20 @@ export class View {
     this.camera.far = dist * 100;
     this.camera.updateProjectionMatrix();
     this.controls.target.copy(c);
+    this.controls.update();
+    this.dirty = true;
+  }
+
+  /** Moves the camera and its target with the actor's root over the ground (x, z), so a walk
+   * stays in view; `null` forgets where it was (a new clip). */
+  follow(root: [number, number] | null): void {
+    if (!root || !this.toggles.follow) return void (this.followed = root);
+    const [x0, z0] = this.followed ?? root;
+    const d = new THREE.Vector3(root[0] - x0, 0, root[1] - z0);
+    this.followed = root;
+    if (d.lengthSq() === 0) return;
+    this.controls.target.add(d);
+    this.camera.position.add(d);
     this.controls.update();
     this.dirty = true;
   }

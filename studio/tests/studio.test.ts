@@ -132,6 +132,16 @@ describe('studio', () => {
     expect(m.limit_violations).toBe(0);
     expect(m.slip_cm.max).toBeLessThan(1);
     expect(m.speed_mps).toBeGreaterThan(0.9);
+    // The camera follows the walk: late in it the actor is still in the middle of the view.
+    await setFrame(150);
+    const ndc = await page.evaluate(() => {
+      const app = (window as any).studio;
+      const [x, y, z] = app.editPose.root;
+      const v = app.view.controls.target.clone().set(x, y, z).project(app.view.camera);
+      return [v.x, v.y];
+    });
+    expect(Math.abs(ndc[0])).toBeLessThan(0.5);
+    expect(Math.abs(ndc[1])).toBeLessThan(0.5);
     await setFrame(40);
     await shot(page, '04-walk');
     const [glb] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid="export-glb"]')]);

@@ -146,6 +146,7 @@ export function wire(app: App): void {
   toggle('show-frames', 'frames');
   toggle('show-accessories', 'accessories');
   toggle('show-onion', 'onion');
+  toggle('camera-follows', 'follow');
 
   window.addEventListener('keydown', (e) => {
     // Typing into a field keeps its keys; a number box only needs digits, signs and arrows, so
