@@ -223,7 +223,10 @@ export class App {
   // --- frames and poses -----------------------------------------------------------------
 
   setFrame(f: number): void {
-    this.frame = Math.max(0, Math.round(f));
+    const to = Math.max(0, Math.round(f));
+    // A pose not keyed is the clip's again on another frame: say so rather than drop it silently.
+    if (this.poseDirty && to !== this.frame) this.toast(`the pose at frame ${this.frame} was not keyed and is gone: press I to key a pose before moving on`, true);
+    this.frame = to;
     this.editPose = JSON.parse(this.session.pose_at(this.clip, this.frame));
     this.poseDirty = false;
     this.showPose();

@@ -93,6 +93,12 @@ describe('studio', () => {
     expect(await page.getAttribute('[data-testid="slider-bend"]', 'max')).toBe('135');
     expect(await page.isDisabled('[data-testid="slider-askew"]')).toBe(true);
     await shot(page, '02-knee-limit');
+    // Moving to another frame without keying says the pose is gone, rather than drop it silently.
+    await setFrame(0);
+    await page.click('[data-testid="current-frame-input"]');
+    await setFrame(1);
+    await expect.poll(() => page.textContent('#toast')).toContain('was not keyed');
+    await setFrame(0);
   });
 
   it('interpolates between two keys by Eq. 2, and undo / redo the second key', async () => {
