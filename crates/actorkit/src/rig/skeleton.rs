@@ -258,8 +258,14 @@ fn rest_outside_limits(name: &str, rest: Angles, limits: &super::anatomy::Limits
         Some([lo, hi]) => value < lo - tol || value > hi + tol,
         None => (value - zero).abs() > tol,
     })
-    .map(|(axis, _, value, _)| {
-        format!("joint \"{name}\": the model's rest pose has {axis} {value:.1}°, outside its limits")
+    .map(|(axis, range, value, zero)| {
+        let allowed = match range {
+            Some([lo, hi]) => format!("{lo:.0}…{hi:.0}°"),
+            None => format!("locked at {zero:.0}°"),
+        };
+        format!(
+            "joint \"{name}\": the model's rest pose has {axis} {value:.1}°, outside its limits ({allowed}): poses and motions hold it within them; a limit table that allows the model's own pose (--limits, or Limits in the studio) keeps it"
+        )
     })
     .collect()
 }
