@@ -82,6 +82,12 @@ describe('studio', () => {
     expect(drawn).toBeGreaterThan(0.03);
   });
 
+  it('says on first load what the clip and the timeline hold', async () => {
+    expect(await page.textContent('#clip option:checked')).toContain('(one pose)');
+    expect((await page.textContent('#last-frame'))?.trim()).toBe('0');
+    expect(await page.inputValue('#end-frame')).toBe('60');
+  });
+
   it('stops a knee at its limit', async () => {
     await selectJoint('knee_l');
     await setValue('bend', 200);

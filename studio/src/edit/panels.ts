@@ -96,7 +96,9 @@ export function renderPose(app: App, rebuild = true): void {
 export function renderClips(app: App): void {
   const sel = $<HTMLSelectElement>('clip');
   const cs = app.clips();
-  sel.replaceChildren(...cs.map((c, i) => new Option(`${c.name} (${c.last_frame + 1} frames)`, String(i))));
+  // A clip's length: the frames to its last key (one key: a single pose).
+  const length = (n: number) => (n === 1 ? 'one pose' : `${n} frames`);
+  sel.replaceChildren(...cs.map((c, i) => new Option(`${c.name} (${length(c.last_frame + 1)})`, String(i))));
   sel.value = String(app.clip);
   const c = cs[app.clip];
   $<HTMLSelectElement>('interp').value = c.interp;
