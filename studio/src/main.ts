@@ -396,6 +396,9 @@ export class App {
   }
 
   async newSession(): Promise<void> {
+    // Starting over loses the session: ask first when there is anything to lose.
+    const work = this.model !== null || this.clips().length > 1 || this.current().keys.length > 1;
+    if (work && !window.confirm('Start over with the default actor? The clips and the autosave are cleared (Save project first to keep them).')) return;
     document.body.dataset.busy = '1';
     window.clearTimeout(this.saveTimer); // a pending save of the old session must not outlive it
     try {

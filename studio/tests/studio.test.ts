@@ -186,6 +186,13 @@ describe('studio', () => {
     const project = JSON.parse(readFileSync(file, 'utf8'));
     expect(project.version).toBe(1);
     expect(project.model).toBe('mannequin.3ds');
+    // New asks before it clears the work; declined, nothing changes.
+    const clips = await page.$$eval('#clip option', (os) => os.length);
+    const declined = new Promise<string>((ok) => page.once('dialog', (d) => (ok(d.message()), d.dismiss())));
+    await page.click('#new');
+    expect(await declined).toContain('Start over');
+    expect(await page.$$eval('#clip option', (os) => os.length)).toBe(clips);
+    page.once('dialog', (d) => d.accept());
     await page.click('#new');
     await ready(page);
     expect(await page.$$eval('#clip option', (os) => os.length)).toBe(1);
