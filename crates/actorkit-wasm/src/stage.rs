@@ -288,6 +288,9 @@ impl Stage {
         let input: Vec<Command> = serde_json::from_str(input_json).map_err(|e| err(format!("live input: {e}")))?;
         let leg = self.cast.members[m].leg_length();
         let start = self.live_start(actor)?;
+        if let Mover::Legged(_) = &self.cast.members[m].mover {
+            return self.live_legged(actor, m, &input, start, seconds);
+        }
         let states = live::run(
             &input,
             glam_vec2(start[0], start[1]),
@@ -298,9 +301,6 @@ impl Stage {
         )
         .map_err(err)?;
         let s = states.last().copied().ok_or_else(|| err("no live state"))?;
-        if let Mover::Legged(_) = &self.cast.members[m].mover {
-            return self.live_legged(actor, m, &input, start, seconds, s);
-        }
         // The body: the same schedule a recorded input gives, stepped on up to now — from the
         // last call's body if all that came since are commands at or after its last frame (what
         // they change is later), else afresh.
@@ -342,18 +342,10 @@ impl Stage {
 }
 
 impl Stage {
-    /// [`Stage::live`] for a many-legged body: the controller runs a second past now (its
+    /// [`Stage::live`] for a many-legged body: the controller runs once, a second past now (its
     /// prediction, the commands held) so the feet land where the body is going; the legs walk on
     /// from the last call when all that came since are commands at or after it.
-    fn live_legged(
-        &mut self,
-        actor: usize,
-        m: usize,
-        input: &[Command],
-        start: Vec<f32>,
-        seconds: f32,
-        s: actorkit::scene::state::State,
-    ) -> Out<String> {
+    fn live_legged(&mut self, actor: usize, m: usize, input: &[Command], start: Vec<f32>, seconds: f32) -> Out<String> {
         let st = self.staged()?;
         let (a, fps) = (&st.scene.actors[actor], st.scene.fps);
         let Mover::Legged(g) = &self.cast.members[m].mover else { return Err(err("not many-legged")) };
@@ -367,6 +359,9 @@ impl Stage {
             Some(seconds.max(0.0) + LIVE_LOOK_AHEAD_S),
         )
         .map_err(err)?;
+        // The state now: the controller's run is the same up to here whatever comes after.
+        let now_step = ((seconds.max(0.0) * live::STEP_HZ).round() as usize).min(ahead.len().saturating_sub(1));
+        let s = *ahead.get(now_step).ok_or_else(|| err("no live state"))?;
         let sched = from_states(&a.name, glam_vec2(start[0], start[1]), heading, ahead);
         let course = actorkit::scene::legged::course(g, &sched, fps);
         let frame = (seconds.max(0.0) * fps).round() as usize;

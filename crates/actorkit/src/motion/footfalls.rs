@@ -178,13 +178,8 @@ pub fn synthesize(g: &Legged, name: &str, o: &Options) -> Result<Clip> {
 
 /// Where the body and every foot are at each frame, and which feet are down.
 struct Plan {
-    /// The root's offset from its bind position, and its heading (rad, about +Y).
-    body: Vec<Vec3>,
-    heading: Vec<f32>,
-    feet: Vec<Vec<Vec3>>,
+    frames: Vec<Frame>,
     down: Vec<Feet>,
-    /// The sway of the tail, neck and other chains off the body, −1…1 (0 standing still).
-    sway: Vec<f32>,
 }
 
 /// How far (degrees) a tail, neck or other chain off the body swings each way with the stride.
@@ -222,13 +217,8 @@ impl Plan {
             Vec3::new(p.x, g.ground, p.z)
         };
         let feet: Vec<Vec3> = g.stance().iter().map(on_ground).collect();
-        Plan {
-            body: vec![Vec3::ZERO; n],
-            heading: vec![0.0; n],
-            feet: vec![feet; n],
-            down: vec![Feet::all(g.legs.len()); n],
-            sway: vec![0.0; n],
-        }
+        let still = Frame { body: Vec3::ZERO, heading: 0.0, feet, sway: 0.0 };
+        Plan { frames: vec![still; n], down: vec![Feet::all(g.legs.len()); n] }
     }
 
     /// A standing jump: crouch, spring up, a flight as high as a fifth of the leg, land, recover.
@@ -240,7 +230,7 @@ impl Plan {
         let crouch = 0.15 * leg;
         let (t_crouch, t_push, t_land, t_recover) = (0.35, 0.12, 0.15, 0.35);
         let start = ((o.seconds - (t_crouch + t_push + flight + t_land + t_recover)) * 0.5).max(0.0);
-        for (f, body) in plan.body.iter_mut().enumerate() {
+        for (f, frame) in plan.frames.iter_mut().enumerate() {
             let t = f as f32 / o.fps - start;
             let mut y = 0.0;
             let mut air = false;
@@ -262,10 +252,10 @@ impl Plan {
                 let s = (t - t_crouch - t_push - flight - t_land) / t_recover;
                 y = -crouch * (1.0 - smooth(s));
             }
-            body.y = y;
+            frame.body.y = y;
             if air {
                 plan.down[f] = Feet::NONE;
-                for p in plan.feet[f].iter_mut() {
+                for p in frame.feet.iter_mut() {
                     p.y += lift;
                 }
             }
@@ -278,21 +268,21 @@ impl Plan {
         let mut clip = Clip::new(name, o.fps);
         clip.planted = true;
         let swaying = swaying_chains(g);
-        for f in 0..self.body.len() {
-            let frame =
-                Frame { body: self.body[f], heading: self.heading[f], feet: self.feet[f].clone(), sway: self.sway[f] };
-            clip.keys.push(Key { frame: f as u32, pose: frame.pose(g, &swaying), contact: self.down[f] });
+        for (f, (frame, &down)) in self.frames.iter().zip(&self.down).enumerate() {
+            clip.keys.push(Key { frame: f as u32, pose: frame.pose(g, &swaying), contact: down });
         }
         clip
     }
 }
 
-/// One frame of a plan: the root's offset from its bind position and heading, every foot, the sway.
+/// One frame of a plan.
 #[derive(Debug, Clone)]
 pub struct Frame {
+    /// The root's offset from its bind position, and its heading (rad, about +Y).
     pub body: Vec3,
     pub heading: f32,
     pub feet: Vec<Vec3>,
+    /// The sway of the tail, neck and other chains off the body, −1…1 (0 standing still).
     pub sway: f32,
 }
 
@@ -389,7 +379,7 @@ impl Course {
 
     /// Where leg `k` stands with the root at sample `j`: its standing place turned with the body, on the ground.
     fn place(&self, g: &Legged, k: usize, j: usize) -> Vec3 {
-        let s = g.stance()[k];
+        let s = g.stance_of(k);
         let turned = glam::Quat::from_rotation_y(self.heading[j]) * Vec3::new(s.x, 0.0, s.z);
         Vec3::new(self.pos[j].x + turned.x, g.ground, self.pos[j].y + turned.z)
     }
@@ -406,17 +396,8 @@ impl Course {
     fn plan(&self, g: &Legged) -> Plan {
         let drop = drop_for(g, &self.pattern);
         let mut walker = Walker::new(g, self, drop);
-        let mut plan =
-            Plan { body: Vec::new(), feet: Vec::new(), down: Vec::new(), heading: Vec::new(), sway: Vec::new() };
-        for f in 0..self.frames {
-            let (frame, down) = walker.frame(g, self, f);
-            plan.body.push(frame.body);
-            plan.heading.push(frame.heading);
-            plan.sway.push(frame.sway);
-            plan.feet.push(frame.feet);
-            plan.down.push(down);
-        }
-        plan
+        let (frames, down) = (0..self.frames).map(|f| walker.frame(g, self, f)).unzip();
+        Plan { frames, down }
     }
 
     /// Leg `k`'s step at sample `j`, from what it was doing (`swinging` legs are off the ground).

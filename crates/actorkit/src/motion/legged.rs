@@ -94,7 +94,12 @@ impl Legged {
 
     /// Bind-pose feet relative to the root's bind position: where each stands.
     pub fn stance(&self) -> Vec<Vec3> {
-        self.legs.iter().map(|l| l.foot - self.body.bind[0]).collect()
+        (0..self.legs.len()).map(|k| self.stance_of(k)).collect()
+    }
+
+    /// Where leg `k`'s foot stands relative to the root's bind position.
+    pub fn stance_of(&self, k: usize) -> Vec3 {
+        self.legs[k].foot - self.body.bind[0]
     }
 }
 
