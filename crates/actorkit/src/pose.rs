@@ -141,6 +141,28 @@ impl Body {
         out
     }
 
+    /// The world transform of joint `j` alone: its chain from the root, computed as [`Body::fk`]
+    /// computes it (the same numbers), without the rest of the skeleton — the leg solvers ask
+    /// for one joint many times per frame.
+    pub fn world(&self, pose: &Pose, j: usize) -> Transform {
+        let mut chain = [0usize; 32];
+        let (mut n, mut at) = (0, Some(j));
+        while let Some(k) = at {
+            if n == chain.len() {
+                return self.fk(pose)[j]; // deeper than any body: the whole skeleton
+            }
+            chain[n] = k;
+            n += 1;
+            at = self.parent[k];
+        }
+        let mut t = Transform { pos: pose.root, rot: self.local(chain[n - 1], pose.angles[chain[n - 1]]) };
+        for &k in chain[..n - 1].iter().rev() {
+            let l = self.local(k, pose.angles[k]);
+            t = Transform { pos: t.pos + t.rot * self.offset[k], rot: t.rot * l };
+        }
+        t
+    }
+
     /// The rotation that maps joint `j`'s neutral axes to world in a posed skeleton.
     pub fn neutral(&self, t: &[Transform], j: usize) -> Quat {
         t[j].rot * self.rest_world[j]

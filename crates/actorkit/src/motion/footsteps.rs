@@ -47,6 +47,9 @@ struct Plan<'a> {
     root0: Vec3,
     hip_offsets: [Vec3; 2],
     stances: [Vec<Stance>; 2],
+    /// Root travel at each step of `travel_dt` (the speed's running sum, made once: the build
+    /// asks for it at every sample of every trial lift).
+    travelled: Vec<f32>,
 }
 
 pub(super) fn stepping(h: &Humanoid, gait: Gait, o: &Options) -> Result<Clip> {
@@ -105,7 +108,9 @@ impl<'a> Plan<'a> {
             root0,
             hip_offsets: [0, 1].map(|k| h.body.bind[h.legs[k].hip] - root0),
             stances: [Vec::new(), Vec::new()],
+            travelled: Vec::new(),
         };
+        plan.travelled = plan.running_travel(end + 1.0);
         for k in 0..2 {
             let leg = &h.legs[k];
             let mut st = vec![Stance { land: f32::NEG_INFINITY, lift: 0.0, at: leg.heel }];
@@ -142,11 +147,34 @@ impl<'a> Plan<'a> {
         }
     }
 
+    /// The integration step of the root travel.
+    fn travel_dt(&self) -> f32 {
+        1.0 / (self.o.fps * 8.0)
+    }
+
+    /// The speed's running sum at every integration step up to `until`.
+    fn running_travel(&self, until: f32) -> Vec<f32> {
+        let dt = self.travel_dt();
+        let steps = (until / dt).floor().max(0.0) as usize;
+        let mut sum = 0.0f32;
+        let mut out = Vec::with_capacity(steps + 1);
+        out.push(0.0);
+        for i in 0..steps {
+            sum += self.vel((i as f32 + 0.5) * dt) * dt;
+            out.push(sum);
+        }
+        out
+    }
+
     /// Root travel: the speed integrated finely.
     fn travel(&self, t: f32) -> f32 {
-        let dt = 1.0 / (self.o.fps * 8.0);
-        let steps = (t / dt).floor() as u32;
-        (0..steps).map(|i| self.vel((i as f32 + 0.5) * dt) * dt).sum::<f32>() + self.vel(t) * (t - steps as f32 * dt)
+        let dt = self.travel_dt();
+        let steps = (t / dt).floor().max(0.0) as usize;
+        let before = match self.travelled.get(steps) {
+            Some(&d) => d,
+            None => (0..steps).map(|i| self.vel((i as f32 + 0.5) * dt) * dt).sum::<f32>(),
+        };
+        before + self.vel(t) * (t - steps as f32 * dt)
     }
 
     fn hip_mid(&self, t: f32) -> f32 {
@@ -292,7 +320,7 @@ impl<'a> Plan<'a> {
                 let leg = h.legs[k].clone();
                 solve_leg(h, &mut pose, &leg, a);
                 let excess = h.body.limits[leg.hip].excess(pose.angles[leg.hip]);
-                let reach = h.body.fk(&pose)[leg.ankle.unwrap_or(leg.knee)].pos;
+                let reach = h.body.world(&pose, leg.ankle.unwrap_or(leg.knee)).pos;
                 excess < 1e-3 && (leg.ankle.is_none() || reach.distance(a) < 0.002 * l)
             })
         };
@@ -420,8 +448,7 @@ fn place_foot(h: &Humanoid, pose: &mut Pose, leg: &Leg, pivot: Vec3, p: f32, hee
             return;
         }
         pose.angles[ankle] = clamped;
-        let t = h.body.fk(pose);
-        let sole = t[leg.sole_joint].rot * (leg.toe - leg.heel);
+        let sole = h.body.world(pose, leg.sole_joint).rot * (leg.toe - leg.heel);
         let achieved = crate::geom::atan2(sole.y, Vec3::new(sole.x, 0.0, sole.z).length());
         if (achieved - p).abs() < 0.2f32.to_radians() {
             return;

@@ -60,10 +60,11 @@ fn find(body: &Body, kind: JointKind, side: Side) -> Option<usize> {
 impl Humanoid {
     /// Sole points (heel, toe) of each foot, world, for a pose.
     pub fn soles(&self, pose: &Pose) -> [[Vec3; 2]; 2] {
-        let t = self.body.fk(pose);
         [0, 1].map(|k| {
             let leg = &self.legs[k];
-            [self.body.place(&t, leg.sole_joint, leg.heel), self.body.place(&t, leg.sole_joint, leg.toe)]
+            let t = self.body.world(pose, leg.sole_joint);
+            let place = |p: Vec3| t.pos + t.rot * (p - self.body.bind[leg.sole_joint]);
+            [place(leg.heel), place(leg.toe)]
         })
     }
 
@@ -154,8 +155,13 @@ pub fn solve_leg_turned(h: &Humanoid, pose: &mut Pose, leg: &Leg, target: Vec3, 
     for _ in 0..8 {
         solve_leg_once(h, pose, leg, aim);
         pose.angles[leg.hip].roll = roll;
-        let t = h.body.fk(pose);
-        let got = leg.ankle.map(|a| t[a].pos).unwrap_or_else(|| h.body.place(&t, leg.sole_joint, leg.heel));
+        let got = match leg.ankle {
+            Some(a) => h.body.world(pose, a).pos,
+            None => {
+                let t = h.body.world(pose, leg.sole_joint);
+                t.pos + t.rot * (leg.heel - h.body.bind[leg.sole_joint])
+            }
+        };
         let miss = target - got;
         if miss.length() < 1e-4 * h.leg_length {
             break;
@@ -169,11 +175,11 @@ fn solve_leg_once(h: &Humanoid, pose: &mut Pose, leg: &Leg, target: Vec3) {
     // The hip's parent frame decides the leg's plane: its lateral axis is the knee's hinge.
     pose.angles[leg.hip] = Angles::default();
     pose.angles[leg.knee] = Angles::default();
-    let t = b.fk(pose);
     let parent = b.parent[leg.hip].expect("a hip has a parent");
-    let up = b.neutral(&t, parent);
+    let above = b.world(pose, parent);
+    let up = above.rot * b.rest_world[parent];
     let (lateral, forward) = (up * Vec3::X, up * Vec3::Z);
-    let hip = t[leg.hip].pos;
+    let hip = b.world(pose, leg.hip).pos;
     // Swing the leg's plane sideways about the forward axis until it holds the target (askew).
     let down = lateral.cross(forward);
     let raw = target - hip;
@@ -203,9 +209,8 @@ fn solve_leg_once(h: &Humanoid, pose: &mut Pose, leg: &Leg, target: Vec3) {
 pub fn set_foot(h: &Humanoid, pose: &mut Pose, leg: &Leg, sole_dir: Vec3) {
     let Some(ankle) = leg.ankle else { return };
     let b = &h.body;
-    let t = b.fk(pose);
     let parent = b.parent[ankle].expect("an ankle has a parent");
-    let up = b.neutral(&t, parent);
+    let up = b.world(pose, parent).rot * b.rest_world[parent];
     let local = up.inverse() * sole_dir;
     // The sole's own line (heel → toe) in the ankle's neutral frame: a foot's modelled axis need
     // not be its sole.
@@ -236,7 +241,7 @@ pub fn clear_foot(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32, clear: f
         set_foot(h, &mut p, &leg, dir);
         h.body.clamp(&p).0
     };
-    let end = leg.ankle.map(|a| h.body.fk(pose)[a].pos).unwrap_or(sole[0]);
+    let end = leg.ankle.map(|a| h.body.world(pose, a).pos).unwrap_or(sole[0]);
     let moved = |way: Vec3, m: f32| moved_from(pose, end, way * m);
     let reach = h.leg_length / 3.0;
     let forward = Vec3::new(dir.x, 0.0, dir.z).normalize_or_zero();
@@ -291,7 +296,7 @@ pub fn clear_foot(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32, clear: f
         if gap <= 0.0 {
             break;
         }
-        let end = leg.ankle.map(|a| h.body.fk(pose)[a].pos).unwrap_or_else(|| h.soles(pose)[k][0]);
+        let end = leg.ankle.map(|a| h.body.world(pose, a).pos).unwrap_or_else(|| h.soles(pose)[k][0]);
         let up = moved_from(pose, end, Vec3::Y * gap);
         if lowest(&up) <= lowest(pose) {
             break;
