@@ -92,25 +92,6 @@ export interface ModelFiles {
   files: { name: string; bytes: Uint8Array }[];
 }
 
-export function openModel(m: ModelFiles): Session {
-  const main = m.files.find((f) => f.name === m.name);
-  if (!main) throw new Error(`${m.name}: not among the files given`);
-  const rest = m.files.filter((f) => f !== main);
-  const all = new Uint8Array(rest.reduce((n, f) => n + f.bytes.length, 0));
-  let at = 0;
-  for (const f of rest) {
-    all.set(f.bytes, at);
-    at += f.bytes.length;
-  }
-  return Session.open(
-    m.name,
-    main.bytes,
-    rest.map((f) => f.name),
-    new Uint32Array(rest.map((f) => f.bytes.length)),
-    all,
-  );
-}
-
 export const MODEL_EXTENSIONS = ['.3ds', '.prj', '.obj', '.gltf', '.glb'];
 export const isModel = (name: string) => MODEL_EXTENSIONS.some((e) => name.toLowerCase().endsWith(e));
 export const isProject = (name: string) => name.toLowerCase().endsWith('.json');

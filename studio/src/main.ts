@@ -1,7 +1,9 @@
 // actorkit studio: the movement edit system (paper Fig. 6a). State lives in the core's Session;
 // this file turns clicks and keys into calls on it and shows the answers.
 import './style.css';
-import { AXES, type Angles, type ClipInfo, type JointInfo, type ModelFiles, type Pose, type ProjectFile, type Report, Session, isModel, isProject, loadCore, openModel } from './core';
+import { AXES, type Angles, type ClipInfo, type JointInfo, type ModelFiles, type Pose, type ProjectFile, type Report, Session, isModel, isProject, loadCore } from './core';
+import { Jobs } from './work/jobs';
+import * as work from './edit/work';
 import { History } from './history';
 import * as store from './store';
 import { $, esc, msg } from './dom';
@@ -29,6 +31,10 @@ export class App {
   selected = 0;
   clipboard: Pose | null = null;
   history = new History();
+  /** The worker that reads, rigs, makes motions and exports (the page only draws and edits). */
+  jobs = new Jobs();
+  /** This model's rigs made so far, as snapshot bytes by their options (see edit/work.ts). */
+  rigs = new Map<string, Uint8Array>();
   view: View;
   private saveTimer = 0;
   private measureTimer = 0;
@@ -42,6 +48,10 @@ export class App {
     this.scenes = new SceneMode(this.view);
     this.scenes.onToast = (t, info) => this.toast(t, info);
     this.scenes.onChange = () => this.renderHistory();
+    this.jobs.onProgress = (text) => {
+      $('work').hidden = text === null;
+      $('work-text').textContent = text ?? '';
+    };
   }
 
   setMode(m: 'edit' | 'control' | 'scene'): void {
@@ -69,34 +79,13 @@ export class App {
 
   // --- session --------------------------------------------------------------------------
 
+  /** Starts on the bundled mannequin; an autosaved model is rigged in the background after. */
   async boot(): Promise<void> {
     await loadCore();
     this.scenes.init();
-    let session: Session | null = null;
-    try {
-      const m = await store.loadModel();
-      if (m) {
-        session = openModel(m);
-        this.model = m;
-      }
-    } catch (e) {
-      this.toast(`autosaved model could not be reopened: ${msg(e)}`);
-    }
-    this.use(session ?? new Session());
-    try {
-      const st = await store.loadState();
-      if (st) {
-        this.session.load_project(st.project);
-        this.clip = st.clip;
-        this.end = st.end;
-        this.frame = st.frame;
-        this.afterRigChange();
-      }
-    } catch (e) {
-      this.toast(`autosaved session could not be restored: ${msg(e)}`);
-    }
+    this.use(new Session());
     this.ensureClip();
-    this.setFrame(this.frame);
+    this.setFrame(0);
     try {
       await this.scenes.restore();
       this.renderModelChoices();
@@ -107,10 +96,40 @@ export class App {
     }
   }
 
+  /** The autosaved model and session, back as they were (the model rigged in the worker). */
+  async reopen(): Promise<void> {
+    const first = this.session;
+    document.body.dataset.busy = '1';
+    try {
+      const m = await store.loadModel();
+      const st = await store.loadState();
+      const s = m ? await work.openModel(this, m) : null;
+      if (this.session !== first) return s?.free(); // the user opened something else meanwhile
+      if (s) {
+        this.model = m ?? null;
+        this.use(s);
+      }
+      if (st) {
+        await work.loadProject(this, st.project);
+        this.clip = st.clip;
+        this.end = st.end;
+        this.afterRigChange();
+        this.ensureClip();
+        this.setFrame(st.frame);
+      }
+      this.changed();
+    } catch (e) {
+      work.say(this, new Error(`the autosaved session could not be reopened: ${msg(e)}`));
+    } finally {
+      if (!this.jobs.busy) delete document.body.dataset.busy;
+    }
+  }
+
   /** Takes a new session (a model opened): fresh rig, fresh history. */
   use(s: Session): void {
     this.session?.free();
     this.session = s;
+    this.rigs.clear();
     this.clip = 0;
     this.frame = 0;
     this.selected = 0;
@@ -138,7 +157,7 @@ export class App {
 
   restore(text: string): void {
     const s = JSON.parse(text);
-    this.session.load_project(s.project);
+    if (!work.applyProject(this, s.project)) return this.toast('that step’s rig is no longer kept: it cannot be restored');
     this.clip = s.clip;
     this.end = s.end;
     this.afterRigChange();
@@ -164,7 +183,7 @@ export class App {
 
   private restoreQuietly(text: string): void {
     const s = JSON.parse(text);
-    this.session.load_project(s.project);
+    work.applyProject(this, s.project);
     this.clip = s.clip;
   }
 
@@ -345,8 +364,7 @@ export class App {
         this.toast(`${modelFile.name}: ready for new actors (Add actor)`, true);
       } else if (modelFile) {
         const m: ModelFiles = { name: modelFile.name, files: files.filter((f) => f !== projectFile) };
-        const s = openModel(m);
-        if (projectText) s.load_project(projectText);
+        const s = await work.openModel(this, m, projectText);
         this.model = m;
         this.reportText = '';
         this.use(s);
@@ -356,13 +374,15 @@ export class App {
       } else if (projectText) {
         const wants = Session.project_model(projectText);
         if (wants === this.session.file) {
-          this.edit(() => this.session.load_project(projectText));
+          const before = this.snapshot();
+          await work.loadProject(this, projectText);
+          this.history.push(before);
           this.afterRigChange();
         } else if (wants === MANNEQUIN) {
-          const s = new Session();
-          s.load_project(projectText);
           this.model = null;
-          this.use(s);
+          this.use(new Session());
+          await work.loadProject(this, projectText);
+          this.afterRigChange();
           await store.saveModel(null);
         } else {
           throw new Error(`this project is for ${wants}: open it together with that model (select both files)`);
@@ -372,9 +392,9 @@ export class App {
         this.changed();
       } else throw new Error('no model or project file among the files (3DS, PRJ, OBJ, glTF, GLB, .json)');
     } catch (e) {
-      this.toast(msg(e));
+      work.say(this, e);
     } finally {
-      delete document.body.dataset.busy;
+      if (!this.jobs.busy) delete document.body.dataset.busy;
     }
   }
 
@@ -480,21 +500,8 @@ export class App {
     panels.renderMeasurements(this);
   }
 
-  generate(spec: string): void {
-    let res: { index: number; transitions: unknown[]; clamps: unknown[] } | null = null;
-    const req = { spec, seconds: Number($<HTMLInputElement>('gait-seconds').value) || 6, fps: this.current().fps };
-    document.body.dataset.busy = '1';
-    // Let the page paint "busy" before the core works.
-    setTimeout(() => {
-      if (this.edit(() => (res = JSON.parse(this.session.generate(JSON.stringify(req)))))) {
-        this.clip = res!.index;
-        this.end = this.current().last_frame;
-        this.setFrame(0);
-        this.changed();
-        $('motion-note').textContent = `${spec}: ${this.current().keys.length} keys, ${res!.transitions.length} transitions, ${res!.clamps.length} clamps`;
-      }
-      delete document.body.dataset.busy;
-    }, 10);
+  generate(spec: string): Promise<void> {
+    return work.generate(this, spec);
   }
 }
 
@@ -512,5 +519,6 @@ app
     app.changed();
     document.body.dataset.mode = app.mode;
     document.body.dataset.ready = '1';
+    return app.reopen();
   })
   .catch((e) => app.toast(`the core did not start: ${msg(e)}`));

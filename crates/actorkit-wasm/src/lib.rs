@@ -35,6 +35,7 @@ fn clamps_json(c: &[Clamp]) -> Value {
 }
 
 mod motion;
+mod snapshot;
 mod stage;
 pub use stage::Stage;
 
@@ -99,6 +100,11 @@ pub struct Session {
 impl Session {
     fn from_model(file: &str, model: Model, opts: RigOptions) -> Out<Session> {
         let rig = rig(&model, &opts).map_err(|e| err(format!("{file}: {e}")))?;
+        Ok(Session::from_rig(file, model, opts, rig))
+    }
+
+    /// A session over a finished rig: its body and, where the gaits can move it, its legs.
+    fn from_rig(file: &str, model: Model, opts: RigOptions, rig: Rig) -> Session {
         let body = Body::new(&rig);
         let many_legs = !matches!(rig.body_plan, BodyPlan::Biped | BodyPlan::None);
         let (human, legged, no_gait) = match (many_legs, Humanoid::new(&rig), Legged::new(&rig)) {
@@ -108,7 +114,7 @@ impl Session {
             (true, _, Err(e)) => (None, None, e.to_string()),
         };
         let (clips, baked) = (Vec::new(), Vec::new());
-        Ok(Session { file: file.into(), model, opts, rig, body, human, legged, no_gait, clips, baked })
+        Session { file: file.into(), model, opts, rig, body, human, legged, no_gait, clips, baked }
     }
 
     fn clip(&self, i: usize) -> Out<&Clip> {
@@ -150,8 +156,13 @@ impl Session {
     }
 
     fn rerig_with(&mut self, opts: RigOptions) -> Out<Vec<String>> {
-        let mut next = Session::from_model(&self.file, self.model.clone(), opts)?;
-        // Clips carry over by joint name; one that names joints the new rig lacks is dropped.
+        let next = Session::from_model(&self.file, self.model.clone(), opts)?;
+        Ok(self.replace_rig(next))
+    }
+
+    /// Becomes `next` (another rig of this model), carrying the clips over by joint name; one
+    /// that names joints the new rig lacks is dropped (its message returned).
+    fn replace_rig(&mut self, mut next: Session) -> Vec<String> {
         let mut dropped = Vec::new();
         for c in &self.clips {
             match project::clip_from_json(&next.body, &project::clip_to_json(&self.body, c), "clip") {
@@ -161,7 +172,7 @@ impl Session {
         }
         next.baked = vec![None; next.clips.len()];
         *self = next;
-        Ok(dropped)
+        dropped
     }
 }
 
@@ -183,21 +194,7 @@ impl Session {
         companion_lengths: Vec<u32>,
         companion_bytes: &[u8],
     ) -> Out<Session> {
-        let format = Format::from_file_name(name)
-            .ok_or_else(|| err(format!("{name}: unknown model format (expected .3ds, .prj, .obj, .gltf or .glb)")))?;
-        let mut files = Vec::new();
-        let mut at = 0usize;
-        for (n, len) in companion_names.iter().zip(&companion_lengths) {
-            let end = at.checked_add(*len as usize).filter(|e| *e <= companion_bytes.len());
-            let end = end.ok_or_else(|| err(format!("{n}: companion length past the data given")))?;
-            files.push((n.clone(), &companion_bytes[at..end]));
-            at = end;
-        }
-        let companion = |rel: &str| -> Option<Vec<u8>> {
-            let base = rel.rsplit(['/', '\\']).next().unwrap_or(rel);
-            files.iter().find(|(n, _)| n == rel || n.eq_ignore_ascii_case(base)).map(|(_, b)| b.to_vec())
-        };
-        let model = import::import(format, bytes, &companion).map_err(|e| err(format!("{name}: {e}")))?;
+        let model = Session::read(name, bytes, &companion_names, &companion_lengths, companion_bytes)?;
         Session::from_model(name, model, RigOptions::default())
     }
 

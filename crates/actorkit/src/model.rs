@@ -2,8 +2,9 @@
 //! (metres, Y up, +Z front, +X left), plus whatever hierarchy the file itself suggested.
 
 use glam::Vec3;
+use serde::{Deserialize, Serialize};
 
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Part {
     /// Unique within the model: the file's object name, with `.N` when one object was split into pieces.
     pub name: String,
@@ -19,7 +20,7 @@ pub struct Part {
     pub anchor_hint: Option<(String, Vec3)>,
 }
 
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Model {
     pub parts: Vec<Part>,
     /// Things the importer noticed and skipped (lights, cameras, degenerate faces...).

@@ -4,6 +4,7 @@
 import type { App } from '../main';
 import { $, msg } from '../dom';
 import { wireScene } from '../scene/controls';
+import * as work from './work';
 import type { View } from '../view';
 
 export function wire(app: App): void {
@@ -22,7 +23,7 @@ export function wire(app: App): void {
   click('undo', () => app.undo());
   click('redo', () => app.redo());
   click('export-glb', () => {
-    if (app.mode === 'edit') return app.download(app.session.export_glb() as BlobPart, `${app.base()}.glb`, 'model/gltf-binary');
+    if (app.mode === 'edit') return void work.exportClips(app, 'glb');
     try {
       app.download(app.scenes.stage.glb() as BlobPart, 'scene.glb', 'model/gltf-binary');
     } catch (e) {
@@ -32,7 +33,8 @@ export function wire(app: App): void {
   $<HTMLSelectElement>('mode').onchange = (e) => app.setMode((e.target as HTMLSelectElement).value as App['mode']);
   wireScene(app);
   const sc = app.scenes;
-  click('export-bvh', () => app.download(app.session.export_bvh(app.clip), `${app.base()}-${app.current().name}.bvh`, 'text/plain'));
+  click('export-bvh', () => work.exportClips(app, 'bvh'));
+  click('work-cancel', () => app.jobs.cancel());
   click('export-project', () => app.download(JSON.stringify(JSON.parse(app.session.project()), null, 1), `${app.base()}.actorkit.json`, 'application/json'));
   click('help', () => ($('help-overlay').hidden = !$('help-overlay').hidden));
   click('help-close', () => ($('help-overlay').hidden = true));
@@ -124,16 +126,7 @@ export function wire(app: App): void {
     const height = Number($<HTMLInputElement>('rig-height').value) || null;
     rerig({ root: $<HTMLSelectElement>('rig-root').value || null, height, limits });
   });
-  function rerig(opts: object): void {
-    let dropped: string[] = [];
-    if (app.edit(() => (dropped = JSON.parse(app.session.rerig(JSON.stringify(opts)))))) {
-      app.afterRigChange();
-      app.ensureClip();
-      app.setFrame(app.frame);
-      app.changed();
-      app.toast(dropped.length ? `${dropped.join('; ')} (Undo brings them back)` : 're-rigged', !dropped.length);
-    }
-  }
+  const rerig = (opts: object) => work.rerig(app, opts);
   const toggle = (id: string, key: keyof View['toggles']) =>
     ($<HTMLInputElement>(id).onchange = (e) => {
       app.view.toggles[key] = (e.target as HTMLInputElement).checked;

@@ -231,7 +231,7 @@ impl Profile {
 }
 
 /// A joint's three axes in its parent's neutral frame (unit, mutually perpendicular).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Frame {
     pub bend: Vec3,
     pub askew: Vec3,
@@ -244,7 +244,7 @@ pub struct Frame {
 }
 
 /// Anatomical angles in radians, relative to neutral (no `bend_zero` offset).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Angles {
     pub bend: f32,
     pub askew: f32,

@@ -28,7 +28,7 @@ pub struct Node {
 }
 
 /// How many legs carry the body.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum BodyPlan {
     Biped,
     Quadruped,

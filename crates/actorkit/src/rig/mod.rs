@@ -31,12 +31,13 @@ use crate::error::{Error, Result};
 use crate::model::Model;
 use anatomy::{Angles, Frame, JointKind, Limits, Profile, Side};
 use glam::{Quat, Vec3};
+use serde::{Deserialize, Serialize};
 pub use humanoid::BodyPlan;
 use parts::{analyse, body_bounds, find_scenery};
 use skeleton::{finish, Built};
 use tree::build_tree;
 
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct RigOptions {
     /// Name of the part to use as root (matched against part and object names, case-insensitively).
     pub root: Option<String>,
@@ -50,7 +51,7 @@ pub struct RigOptions {
     pub metric: bool,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Role {
     Body,
     Accessory,
@@ -58,7 +59,7 @@ pub enum Role {
 }
 
 /// How a joint was found.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum FoundBy {
     /// Coinciding open boundary loops of the two parts (the paper's method).
     Boundary,
@@ -84,7 +85,7 @@ impl FoundBy {
     }
 }
 
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Joint {
     pub name: String,
     pub kind: JointKind,
@@ -107,7 +108,7 @@ pub struct Joint {
 }
 
 /// Joints in parent-before-child order.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct Skeleton {
     pub joints: Vec<Joint>,
 }
@@ -118,7 +119,7 @@ impl Skeleton {
     }
 }
 
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PartInfo {
     pub name: String,
     pub object: String,
@@ -130,7 +131,7 @@ pub struct PartInfo {
     pub centre: Vec3,
 }
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Rig {
     /// The model as rigged: rescaled and turned to face +Z where that was asked or needed.
     pub model: Model,
@@ -167,18 +168,25 @@ pub fn rig(model: &Model, opts: &RigOptions) -> Result<Rig> {
 
 /// [`rig`] for a model the caller hands over (no copy: the rig keeps it).
 pub fn rig_owned(model: Model, opts: &RigOptions) -> Result<Rig> {
+    rig_reporting(model, opts, &mut |_| {})
+}
+
+/// [`rig_owned`], naming each step as it starts (`loops`, `contacts`, `whole-limb joints`,
+/// `facing`, `anatomy`): a page shows them while a large model rigs.
+pub fn rig_reporting(model: Model, opts: &RigOptions, progress: &mut dyn FnMut(&str)) -> Result<Rig> {
     if !opts.metric || opts.height.is_some() {
-        return rig_as_is(model, opts);
+        return rig_as_is(model, opts, progress);
     }
     let kept = model.clone();
-    let r = rig_as_is(model, opts)?;
+    let r = rig_as_is(model, opts, progress)?;
     if r.unit.metres == 1.0 {
         return Ok(r);
     }
     let mut metres = kept;
     metres.scale(r.unit.metres);
     // The rig is in metres now (its own unit guess says so); the warning keeps what was read.
-    let mut rigged = rig_as_is(metres, opts)?;
+    progress("in metres");
+    let mut rigged = rig_as_is(metres, opts, progress)?;
     rigged.warnings.insert(
         0,
         format!(
@@ -190,10 +198,11 @@ pub fn rig_owned(model: Model, opts: &RigOptions) -> Result<Rig> {
 }
 
 /// [`rig_owned`] in the file's own units.
-fn rig_as_is(mut model: Model, opts: &RigOptions) -> Result<Rig> {
+fn rig_as_is(mut model: Model, opts: &RigOptions, progress: &mut dyn FnMut(&str)) -> Result<Rig> {
     if model.parts.is_empty() {
         return Err(Error::Input("the model has no parts".into()));
     }
+    progress("loops");
     let mut geo = analyse(&model);
     let mut scenery = find_scenery(&geo);
     if scenery.iter().all(|s| *s) {
@@ -202,10 +211,12 @@ fn rig_as_is(mut model: Model, opts: &RigOptions) -> Result<Rig> {
     let height = scale_to_height(&mut model, &mut geo, &scenery, opts.height)?;
     let mut hints = Vec::new();
     let mut contacts = links::ContactCache::default();
+    progress("contacts");
     let mut tree = build_tree(&model, &geo, &scenery, height, opts, &hints, &mut contacts)?;
     // Whole-limb chunks: cut them at the joints they lack and rig the pieces.
     let splits = infer::plan(&model, &geo, &tree);
     if !splits.is_empty() {
+        progress("whole-limb joints");
         hints = infer::apply(&mut model, &splits);
         for s in &splits {
             contacts.forget(s.part);
@@ -227,6 +238,7 @@ fn rig_as_is(mut model: Model, opts: &RigOptions) -> Result<Rig> {
         };
         let was = axis_name(f);
         if quarters != 0 {
+            progress("facing");
             model.turn_y(quarters);
             for h in hints.iter_mut().flatten() {
                 h.at = h.at.map(|p| crate::model::turned_y(p, quarters));
@@ -240,6 +252,7 @@ fn rig_as_is(mut model: Model, opts: &RigOptions) -> Result<Rig> {
         }
     }
     let profile = opts.profile.clone().unwrap_or_else(|| Profile::for_plan(tree.naming.plan, tree.naming.humanoid));
+    progress("anatomy");
     Ok(finish(Built { model, geo, scenery, tree, height }, profile, facing))
 }
 

@@ -11,6 +11,20 @@ pub struct Unit {
     pub metres: f32,
 }
 
+/// A unit travels by its name (one of [`UNITS`]).
+impl serde::Serialize for Unit {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name)
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for Unit {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Unit, D::Error> {
+        let name = String::deserialize(d)?;
+        UNITS.into_iter().find(|u| u.name == name).ok_or_else(|| serde::de::Error::custom(format!("unknown unit \"{name}\"")))
+    }
+}
+
 pub const METRE: Unit = Unit { name: "m", metres: 1.0 };
 /// The units files come in, metres first (kept whenever it is plausible).
 pub const UNITS: [Unit; 4] = [

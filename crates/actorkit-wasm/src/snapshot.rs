@@ -1,0 +1,129 @@
+//! A Session across threads: the studio's Web Worker imports and rigs (seconds for a large model),
+//! the page takes the finished rig as bytes and only draws and edits. Clips cross one by one in
+//! the project file's form (docs/project.md).
+
+use super::{err, parse, Out, Session};
+use actorkit::import;
+use actorkit::project;
+use actorkit::rig::{Rig, RigOptions};
+use actorkit::Model;
+use serde::{Deserialize, Serialize};
+use wasm_bindgen::prelude::*;
+
+/// What a Session is made of besides its clips: the model as read, the options it was rigged
+/// with and the rig. JSON (serde_json round-trips every f32 exactly), so nothing is rigged twice.
+#[derive(Serialize, Deserialize)]
+struct Snapshot {
+    file: String,
+    model: Model,
+    opts: RigOptions,
+    rig: Rig,
+}
+
+#[wasm_bindgen]
+impl Session {
+    /// [`Session::open`] that names each step as it starts (`reading`, then the rig's steps) by
+    /// calling `progress(step)`: the worker posts them to the page.
+    pub fn open_reporting(
+        name: &str,
+        bytes: &[u8],
+        companion_names: Vec<String>,
+        companion_lengths: Vec<u32>,
+        companion_bytes: &[u8],
+        progress: &js_sys::Function,
+    ) -> Out<Session> {
+        let mut say = |step: &str| {
+            // A progress display that fails must not stop the work.
+            let _ = progress.call1(&JsValue::NULL, &JsValue::from_str(step));
+        };
+        say("reading");
+        let model = Session::read(name, bytes, &companion_names, &companion_lengths, companion_bytes)?;
+        let opts = RigOptions::default();
+        let rig = actorkit::rig::rig_reporting(model.clone(), &opts, &mut say).map_err(|e| err(format!("{name}: {e}")))?;
+        Ok(Session::from_rig(name, model, opts, rig))
+    }
+
+    /// The model, rig options and rig as bytes for [`Session::restore`] (the clips stay here).
+    pub fn snapshot(&self) -> Out<Vec<u8>> {
+        let s = Snapshot { file: self.file.clone(), model: self.model.clone(), opts: self.opts.clone(), rig: self.rig.clone() };
+        serde_json::to_vec(&s).map_err(err)
+    }
+
+    /// A Session from [`Session::snapshot`] bytes, rigged already; no clips.
+    pub fn restore(bytes: &[u8]) -> Out<Session> {
+        let s: Snapshot = serde_json::from_slice(bytes).map_err(|e| err(format!("session snapshot: {e}")))?;
+        Ok(Session::from_rig(&s.file, s.model, s.opts, s.rig))
+    }
+
+    /// Takes another rig of this model (re-rigged elsewhere, as snapshot bytes), carrying the
+    /// clips over by joint name as [`Session::rerig`] does; returns the dropped ones' messages.
+    pub fn adopt(&mut self, bytes: &[u8]) -> Out<String> {
+        let next = Session::restore(bytes)?;
+        Ok(serde_json::json!(self.replace_rig(next)).to_string())
+    }
+
+    /// Replaces the clips by a project file's, on this rig (its rig options are not applied).
+    pub fn set_clips(&mut self, project_text: &str) -> Out<()> {
+        let v = parse(project_text, "project")?;
+        self.clips = project::clips(&self.body, &v).map_err(err)?;
+        self.baked = vec![None; self.clips.len()];
+        Ok(())
+    }
+
+    /// The rig options of a project file, as [`Session::rerig`] takes them (JSON); equal
+    /// options give equal text, so the studio keys the rigs it has made by it.
+    pub fn project_options(text: &str) -> Out<String> {
+        let v = parse(text, "project")?;
+        Ok(options_json(&project::header(&v).map_err(err)?.1))
+    }
+
+    /// This session's rig options, as [`Session::project_options`] gives them.
+    pub fn options(&self) -> String {
+        options_json(&self.opts)
+    }
+
+    /// Clip `i` in the project file's form.
+    pub fn clip_json(&self, i: usize) -> Out<String> {
+        Ok(project::clip_to_json(&self.body, self.clip(i)?).to_string())
+    }
+
+    /// Appends a clip given in the project file's form; returns its index.
+    pub fn add_clip_json(&mut self, text: &str) -> Out<usize> {
+        let c = project::clip_from_json(&self.body, &parse(text, "clip")?, "clip").map_err(err)?;
+        self.clips.push(c);
+        self.baked.push(None);
+        Ok(self.clips.len() - 1)
+    }
+}
+
+fn options_json(o: &RigOptions) -> String {
+    let limits = o.profile.as_ref().map(|p| serde_json::to_value(p).unwrap_or_default());
+    serde_json::json!({"root": o.root, "height": o.height, "limits": limits, "metric": o.metric}).to_string()
+}
+
+impl Session {
+    /// Reads a model file with the files it refers to (names, lengths, their bytes in a row).
+    pub(crate) fn read(
+        name: &str,
+        bytes: &[u8],
+        companion_names: &[String],
+        companion_lengths: &[u32],
+        companion_bytes: &[u8],
+    ) -> Out<Model> {
+        let format = import::Format::from_file_name(name)
+            .ok_or_else(|| err(format!("{name}: unknown model format (expected .3ds, .prj, .obj, .gltf or .glb)")))?;
+        let mut files = Vec::new();
+        let mut at = 0usize;
+        for (n, len) in companion_names.iter().zip(companion_lengths) {
+            let end = at.checked_add(*len as usize).filter(|e| *e <= companion_bytes.len());
+            let end = end.ok_or_else(|| err(format!("{n}: companion length past the data given")))?;
+            files.push((n.clone(), &companion_bytes[at..end]));
+            at = end;
+        }
+        let companion = |rel: &str| -> Option<Vec<u8>> {
+            let base = rel.rsplit(['/', '\\']).next().unwrap_or(rel);
+            files.iter().find(|(n, _)| n == rel || n.eq_ignore_ascii_case(base)).map(|(_, b)| b.to_vec())
+        };
+        import::import(format, bytes, &companion).map_err(|e| err(format!("{name}: {e}")))
+    }
+}

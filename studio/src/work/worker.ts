@@ -1,0 +1,80 @@
+// The core's slow work off the page (a Web Worker with its own copy of the core): reading and
+// rigging a model, re-rigging, making a motion, exporting. It keeps nothing between jobs: each
+// job brings the session it works on as snapshot bytes, so a cancelled worker is simply replaced.
+import init, { Session } from '../../pkg/actorkit_wasm.js';
+import type { Job, Reply } from './jobs';
+
+const ready = init();
+const post = (r: Reply, transfer: Transferable[] = []) => (self as unknown as Worker).postMessage(r, transfer);
+const message = (e: unknown) => (e instanceof Error ? e.message : String(e));
+
+/** Default rig options as the core writes them: a project with these needs no re-rig. */
+const AS_IS = JSON.stringify({ root: null, height: null, limits: null, metric: false });
+
+function open(job: Extract<Job, { job: 'open' }>, say: (step: string) => void): Session {
+  const main = job.files.find((f) => f.name === job.name);
+  if (!main) throw new Error(`${job.name}: not among the files given`);
+  const rest = job.files.filter((f) => f !== main);
+  const all = new Uint8Array(rest.reduce((n, f) => n + f.bytes.length, 0));
+  let at = 0;
+  for (const f of rest) {
+    all.set(f.bytes, at);
+    at += f.bytes.length;
+  }
+  const lengths = new Uint32Array(rest.map((f) => f.bytes.length));
+  const s = Session.open_reporting(job.name, main.bytes, rest.map((f) => f.name), lengths, all, say);
+  if (job.project) {
+    const options = Session.project_options(job.project);
+    if (options !== AS_IS) {
+      say('re-rig with the project’s options');
+      s.rerig(options);
+    }
+  }
+  return s;
+}
+
+/** Runs one job on a session of its own; the answer and the buffers it hands over. */
+function run(job: Job, say: (step: string) => void): { value: unknown; transfer: Transferable[] } {
+  const s = job.job === 'open' ? open(job, say) : Session.restore(job.snapshot);
+  try {
+    switch (job.job) {
+      case 'open':
+      case 'rerig': {
+        if (job.job === 'rerig') {
+          say('rigging');
+          s.rerig(job.options);
+        }
+        const bytes = s.snapshot();
+        return { value: bytes, transfer: [bytes.buffer] };
+      }
+      case 'generate': {
+        say('making the motion');
+        const made = JSON.parse(s.generate(job.request));
+        return { value: { clip: s.clip_json(made.index), transitions: made.transitions, clamps: made.clamps }, transfer: [] };
+      }
+      case 'glb': {
+        s.set_clips(job.project);
+        say('baking and writing');
+        const bytes = s.export_glb();
+        return { value: bytes, transfer: [bytes.buffer] };
+      }
+      case 'bvh':
+        s.set_clips(job.project);
+        say('baking and writing');
+        return { value: s.export_bvh(job.clip), transfer: [] };
+    }
+  } finally {
+    s.free();
+  }
+}
+
+self.onmessage = async (e: MessageEvent<Job & { id: number }>) => {
+  const { id } = e.data;
+  try {
+    await ready;
+    const { value, transfer } = run(e.data, (step) => post({ id, progress: step }));
+    post({ id, ok: value }, transfer);
+  } catch (err) {
+    post({ id, error: message(err) });
+  }
+};
