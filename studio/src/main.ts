@@ -48,19 +48,20 @@ export class App {
     this.scenes = new SceneMode(this.view);
     this.scenes.onToast = (t, info) => this.toast(t, info);
     this.scenes.onChange = () => this.renderHistory();
+    this.scenes.jobs = this.jobs;
     this.jobs.onProgress = (text) => {
       $('work').hidden = text === null;
       $('work-text').textContent = text ?? '';
     };
   }
 
-  setMode(m: 'edit' | 'control' | 'scene'): void {
+  async setMode(m: 'edit' | 'control' | 'scene'): Promise<void> {
     if (m !== 'edit' && !this.scenes.scene.actors.length) {
       // A scene to start from: the actor being edited, standing at the origin.
-      this.scenes.set({ ...structuredClone(EMPTY_SCENE), actors: [{ name: 'A', model: this.session.file, path: [{ at: [0, 0] }, { at: [0, 0], action: 'stand', frames: 30 }] }] }, false);
       if (this.model && this.model.name !== MANNEQUIN) this.model.files.forEach((f) => this.scenes.addFile(f.name, f.bytes));
-      this.scenes.set(this.scenes.scene, false);
+      this.scenes.set({ ...structuredClone(EMPTY_SCENE), actors: [{ name: 'A', model: this.session.file, path: [{ at: [0, 0] }, { at: [0, 0], action: 'stand', frames: 30 }] }] }, false);
     }
+    await this.scenes.staging; // the actors' models rigged in the worker first
     this.mode = m;
     document.body.dataset.mode = m;
     $<HTMLSelectElement>('mode').value = m;
@@ -90,7 +91,7 @@ export class App {
       await this.scenes.restore();
       this.renderModelChoices();
       const m = await store.loadMode();
-      if (m === 'scene' || m === 'control') this.setMode(m);
+      if (m === 'scene' || m === 'control') await this.setMode(m);
     } catch (e) {
       this.toast(`autosaved scene could not be restored: ${msg(e)}`);
     }
@@ -348,9 +349,9 @@ export class App {
   // --- files ----------------------------------------------------------------------------
 
   async openFiles(list: FileList | File[]): Promise<void> {
-    const files = await Promise.all([...list].map(async (f) => ({ name: f.name, bytes: new Uint8Array(await f.arrayBuffer()) })));
     document.body.dataset.busy = '1';
     try {
+      const files = await Promise.all([...list].map(async (f) => ({ name: f.name, bytes: new Uint8Array(await f.arrayBuffer()) })));
       const jsons = files.filter((f) => isProject(f.name)).map((f) => ({ f, v: JSON.parse(new TextDecoder().decode(f.bytes)) }));
       const sceneFile = jsons.find((j) => Array.isArray(j.v.actors));
       if (sceneFile) return await this.openScene(sceneFile.v, files.filter((f) => f !== sceneFile.f));
@@ -403,8 +404,9 @@ export class App {
     files.forEach((f) => this.scenes.addFile(f.name, f.bytes));
     this.scenes.history.clear();
     if (this.scenes.set(v, false)) {
+      await this.scenes.staging;
       this.scenes.t = 0;
-      this.setMode(this.mode === 'edit' ? 'scene' : this.mode);
+      await this.setMode(this.mode === 'edit' ? 'scene' : this.mode);
       this.scenes.frame();
       this.renderModelChoices();
     }

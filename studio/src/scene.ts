@@ -12,7 +12,9 @@ import * as panels from './scene/panels';
 import * as live from './scene/live';
 import { nextActorName } from './scene/names';
 import { $, round } from './dom';
-import { fmt, place } from './scene/draw';
+import { fmt, label, place } from './scene/draw';
+import { castFirst } from './scene/cast';
+import type { Jobs } from './work/jobs';
 
 export interface PathPoint {
   at: [number, number];
@@ -99,6 +101,10 @@ export class SceneMode {
   private gizmoTarget = new THREE.Object3D();
   onToast: (text: string, info?: boolean) => void = () => {};
   onChange: () => void = () => {}; // after every change of the scene: the App redraws Undo / Redo
+  jobs!: Jobs; // the App's worker: it rigs the actors' models
+  /** Settles when the scene last set is staged (its models rigged in the worker first). */
+  staging: Promise<void> = Promise.resolve();
+  private sets = 0;
 
   constructor(readonly view: View) {
     view.sceneRoot.add(this.overlay);
@@ -126,6 +132,8 @@ export class SceneMode {
 
   /** Sets the scene (staged by the core); on an error nothing changes and the message shows. */
   set(next: SceneFile, undoable = true): boolean {
+    const seq = ++this.sets; // a later scene wins over one still waiting for its rigs
+    if (castFirst(this, next, () => this.sets === seq && this.set(next, undoable))) return true;
     const before = JSON.stringify(this.scene);
     try {
       this.schedule = next.actors.length ? JSON.parse(this.stage.set_scene(JSON.stringify(next))) : null;
@@ -169,6 +177,7 @@ export class SceneMode {
     if (!saved) return;
     for (const f of saved.files) this.addFile(f.name, f.bytes);
     this.set(JSON.parse(saved.text), false);
+    await this.staging;
     this.t = Math.min(saved.t ?? 0, this.stage.end);
     this.show();
   }
@@ -581,20 +590,3 @@ export class SceneMode {
   }
 }
 
-
-function label(text: string, at: THREE.Vector3): THREE.Sprite {
-  const c = Object.assign(document.createElement('canvas'), { width: 256, height: 64 });
-  const g = c.getContext('2d')!;
-  g.fillStyle = 'rgba(20,24,28,0.75)';
-  g.fillRect(0, 0, 256, 64);
-  g.fillStyle = '#ffe080';
-  g.font = '28px sans-serif';
-  g.textAlign = 'center';
-  g.textBaseline = 'middle';
-  g.fillText(text, 128, 32, 240);
-  const s = new THREE.Sprite(new THREE.SpriteMaterial({ map: new THREE.CanvasTexture(c), depthTest: false }));
-  s.position.copy(at);
-  s.scale.set(1.2, 0.3, 1);
-  s.renderOrder = 6;
-  return s;
-}

@@ -19,6 +19,12 @@ beforeEach(() => {
 const position = async (): Promise<number[]> => JSON.parse((await page.getAttribute('[data-testid="actor-position"]', 'data-xyz')) || 'null');
 const heading = async () => Number(await page.getAttribute('[data-testid="actor-position"]', 'data-heading'));
 
+/** Switches mode and waits while the studio readies the scene (its actors rigged in the worker). */
+async function setMode(m: string): Promise<void> {
+  await page.selectOption('[data-testid="mode"]', m);
+  await ready(page);
+}
+
 async function hold(keys: string[], ms: number): Promise<void> {
   for (const k of keys) await page.keyboard.down(k);
   await page.waitForTimeout(ms);
@@ -38,7 +44,7 @@ async function download(testid: string): Promise<Buffer> {
 
 describe('live control', () => {
   it('walks with W at the walk speed, turns with A, runs with Shift, and a recording replays exactly', async () => {
-    await page.selectOption('[data-testid="mode"]', 'control');
+    await setMode('control');
     await page.click('#viewport canvas', { position: { x: 5, y: 5 } }); // focus the page, not a control
     const walk = Number(await page.getAttribute('#live-speeds', 'data-walk'));
     expect(walk).toBeGreaterThan(1);
@@ -87,7 +93,7 @@ describe('live control', () => {
     await page.click('[data-testid="record"]');
     const end = JSON.parse((await page.getAttribute('#live-note', 'data-end'))!);
     expect(Math.hypot(end[0], end[2])).toBeGreaterThan(1);
-    await page.selectOption('[data-testid="mode"]', 'scene');
+    await setMode('scene');
     await scrubTo(Number(await page.getAttribute('#scene-scrub', 'max')));
     const replay = await position();
     expect(Math.hypot(replay[0] - end[0], replay[1] - end[1], replay[2] - end[2])).toBeLessThanOrEqual(1e-6);
@@ -141,7 +147,7 @@ describe('the example reconstruction', () => {
 
 describe('path points', () => {
   it('places three points by clicking, a run segment is faster, the actor arrives on schedule', async () => {
-    await page.selectOption('[data-testid="mode"]', 'scene');
+    await setMode('scene');
     await page.click('#new-scene');
     await page.click('[data-testid="add-actor"]');
     // The edit can be undone from the button as well as with Ctrl+Z.
@@ -188,7 +194,7 @@ describe('path points', () => {
 
 describe('scene edits', () => {
   it('adds a box prop, moves it, and the scene comes back after a reload', async () => {
-    await page.selectOption('[data-testid="mode"]', 'scene');
+    await setMode('scene');
     const props = () => page.$$eval('#prop-list li', (ls) => ls.length);
     const before = await props();
     await page.click('[data-testid="add-prop"]');
@@ -241,7 +247,7 @@ describe('a many-legged actor', () => {
     }
     await shot(page, 'scene-06-dog');
     // Under live keys the dog walks at its own walking speed.
-    await page.selectOption('[data-testid="mode"]', 'control');
+    await setMode('control');
     await page.click('#viewport canvas', { position: { x: 5, y: 5 } });
     const walk = Number(await page.getAttribute('#live-speeds', 'data-walk'));
     expect(walk).toBeGreaterThan(0.3);
@@ -256,6 +262,6 @@ describe('a many-legged actor', () => {
     expect(walked).toBeGreaterThan(0.8 * walk * held);
     expect(walked).toBeLessThan(1.2 * walk * held);
     await shot(page, 'scene-07-dog-live');
-    await page.selectOption('[data-testid="mode"]', 'scene');
+    await setMode('scene');
   });
 });

@@ -1,11 +1,14 @@
-//! A Session across threads: the studio's Web Worker imports and rigs (seconds for a large model),
-//! the page takes the finished rig as bytes and only draws and edits. Clips cross one by one in
-//! the project file's form (docs/project.md).
+//! Sessions and scene actors across threads: the studio's Web Worker imports and rigs (seconds
+//! for a large model) and makes a scene actor's gaits; the page takes the finished rig as bytes
+//! and only draws and edits. Clips cross one by one in the project file's form (docs/project.md).
 
-use super::{err, parse, Out, Session};
+use super::{err, parse, Out, Session, Stage};
 use actorkit::import;
 use actorkit::project;
 use actorkit::rig::{Rig, RigOptions};
+use actorkit::scene::animate::Gaits;
+use actorkit::scene::format;
+use actorkit::scene::stage::Mover;
 use actorkit::Model;
 use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
@@ -39,13 +42,19 @@ impl Session {
         say("reading");
         let model = Session::read(name, bytes, &companion_names, &companion_lengths, companion_bytes)?;
         let opts = RigOptions::default();
-        let rig = actorkit::rig::rig_reporting(model.clone(), &opts, &mut say).map_err(|e| err(format!("{name}: {e}")))?;
+        let rig =
+            actorkit::rig::rig_reporting(model.clone(), &opts, &mut say).map_err(|e| err(format!("{name}: {e}")))?;
         Ok(Session::from_rig(name, model, opts, rig))
     }
 
     /// The model, rig options and rig as bytes for [`Session::restore`] (the clips stay here).
     pub fn snapshot(&self) -> Out<Vec<u8>> {
-        let s = Snapshot { file: self.file.clone(), model: self.model.clone(), opts: self.opts.clone(), rig: self.rig.clone() };
+        let s = Snapshot {
+            file: self.file.clone(),
+            model: self.model.clone(),
+            opts: self.opts.clone(),
+            rig: self.rig.clone(),
+        };
         serde_json::to_vec(&s).map_err(err)
     }
 
@@ -125,5 +134,46 @@ impl Session {
             files.iter().find(|(n, _)| n == rel || n.eq_ignore_ascii_case(base)).map(|(_, b)| b.to_vec())
         };
         import::import(format, bytes, &companion).map_err(|e| err(format!("{name}: {e}")))
+    }
+}
+
+/// A scene's cast member made elsewhere: its model and height (the cast's key), its rig and a
+/// biped's gaits.
+#[derive(Serialize, Deserialize)]
+struct Member {
+    model: String,
+    height: Option<f32>,
+    rig: Rig,
+    gaits: Option<Gaits>,
+}
+
+#[wasm_bindgen]
+impl Stage {
+    /// The actors' models a scene (JSON text) needs that are not rigged yet, as
+    /// `[[model, height or null]]`: the studio has the worker make them first.
+    pub fn missing(&self, text: &str) -> Out<String> {
+        let sc = format::parse(text).map_err(err)?;
+        Ok(serde_json::json!(self.cast.missing(&sc)).to_string())
+    }
+
+    /// Rigs a model for scenes at a height (a biped's gaits too) and gives it as bytes for
+    /// [`Stage::add_member`] on another thread's Stage.
+    pub fn member_snapshot(&mut self, model: &str, height: Option<f32>) -> Out<Vec<u8>> {
+        let files = &self.files;
+        let i = self.cast.prepare(model, height, &mut |name| Stage::load(files, name)).map_err(err)?;
+        let m = &self.cast.members[i];
+        let gaits = match &m.mover {
+            Mover::Biped { gaits, .. } => gaits.as_deref().cloned(),
+            Mover::Legged(_) => None,
+        };
+        let out = Member { model: m.model.clone(), height: m.height, rig: m.rig.clone(), gaits };
+        serde_json::to_vec(&out).map_err(err)
+    }
+
+    /// Takes a member made by [`Stage::member_snapshot`]; scenes naming it stage without rigging.
+    pub fn add_member(&mut self, bytes: &[u8]) -> Out<()> {
+        let m: Member = serde_json::from_slice(bytes).map_err(|e| err(format!("cast member: {e}")))?;
+        self.cast.adopt(&m.model, m.height, m.rig, m.gaits).map_err(err)?;
+        Ok(())
     }
 }

@@ -17,8 +17,8 @@ use wasm_bindgen::prelude::*;
 
 #[wasm_bindgen]
 pub struct Stage {
-    files: Vec<(String, Vec<u8>)>,
-    cast: Cast,
+    pub(crate) files: Vec<(String, Vec<u8>)>,
+    pub(crate) cast: Cast,
     staged: Option<stage::Stage>,
     bodies: Vec<Baked>,
     /// Each actor's body made again as it is needed (one part list per cast member).
@@ -60,7 +60,7 @@ impl Stage {
 
     /// A model a scene names: a file the user gave (by its name, or the last part of its path),
     /// else the bundled mannequin for "mannequin.3ds".
-    fn load(files: &[(String, Vec<u8>)], name: &str) -> Result<Model, String> {
+    pub(crate) fn load(files: &[(String, Vec<u8>)], name: &str) -> Result<Model, String> {
         let base = name.rsplit(['/', '\\']).next().unwrap_or(name);
         let format = import::Format::from_file_name(base).ok_or_else(|| format!("{name}: unknown model format"))?;
         let companion = |rel: &str| -> Option<Vec<u8>> {

@@ -10,7 +10,7 @@ use crate::rig::Rig;
 use glam::{Quat, Vec3};
 
 /// Root position (world) and per-joint anatomical angles (radians from neutral).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Pose {
     pub root: Vec3,
     pub angles: Vec<Angles>,

@@ -54,6 +54,7 @@ export async function openModel(app: App, m: ModelFiles, project?: string): Prom
   const bytes = await app.jobs.run<Uint8Array>(`Rigging ${m.name}`, { job: 'open', name: m.name, files: m.files, project });
   const s = Session.restore(bytes);
   if (project) s.set_clips(project);
+  await nextTask(); // the page paints between taking the rig and drawing it
   return s;
 }
 
@@ -112,6 +113,8 @@ export async function exportClips(app: App, as: 'glb' | 'bvh'): Promise<void> {
     say(app, e);
   }
 }
+
+const nextTask = () => new Promise((ok) => setTimeout(ok, 0));
 
 /** A job's failure as a toast; a cancelled job says so quietly (nothing changed). */
 export function say(app: App, e: unknown): void {

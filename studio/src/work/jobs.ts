@@ -7,7 +7,8 @@ export type Job =
   | { job: 'rerig'; snapshot: Uint8Array; options: string }
   | { job: 'generate'; snapshot: Uint8Array; request: string }
   | { job: 'glb'; snapshot: Uint8Array; project: string }
-  | { job: 'bvh'; snapshot: Uint8Array; project: string; clip: number };
+  | { job: 'bvh'; snapshot: Uint8Array; project: string; clip: number }
+  | { job: 'cast'; files: ModelFiles['files']; model: string; height: number | null };
 
 export type Reply = { id: number; progress: string } | { id: number; ok: unknown } | { id: number; error: string };
 

@@ -1,7 +1,7 @@
 // The core's slow work off the page (a Web Worker with its own copy of the core): reading and
 // rigging a model, re-rigging, making a motion, exporting. It keeps nothing between jobs: each
 // job brings the session it works on as snapshot bytes, so a cancelled worker is simply replaced.
-import init, { Session } from '../../pkg/actorkit_wasm.js';
+import init, { Session, Stage } from '../../pkg/actorkit_wasm.js';
 import type { Job, Reply } from './jobs';
 
 const ready = init();
@@ -33,8 +33,24 @@ function open(job: Extract<Job, { job: 'open' }>, say: (step: string) => void): 
   return s;
 }
 
+/** A scene actor's model rigged at its height, a biped's gaits made, as bytes for the page's Stage. */
+function cast(job: Extract<Job, { job: 'cast' }>, say: (step: string) => void): Uint8Array {
+  const stage = new Stage();
+  try {
+    for (const f of job.files) stage.add_file(f.name, f.bytes);
+    say('rigging and making its gaits');
+    return stage.member_snapshot(job.model, job.height ?? undefined);
+  } finally {
+    stage.free();
+  }
+}
+
 /** Runs one job on a session of its own; the answer and the buffers it hands over. */
 function run(job: Job, say: (step: string) => void): { value: unknown; transfer: Transferable[] } {
+  if (job.job === 'cast') {
+    const bytes = cast(job, say);
+    return { value: bytes, transfer: [bytes.buffer] };
+  }
   const s = job.job === 'open' ? open(job, say) : Session.restore(job.snapshot);
   try {
     switch (job.job) {

@@ -31,9 +31,9 @@ use crate::error::{Error, Result};
 use crate::model::Model;
 use anatomy::{Angles, Frame, JointKind, Limits, Profile, Side};
 use glam::{Quat, Vec3};
-use serde::{Deserialize, Serialize};
 pub use humanoid::BodyPlan;
 use parts::{analyse, body_bounds, find_scenery};
+use serde::{Deserialize, Serialize};
 use skeleton::{finish, Built};
 use tree::build_tree;
 

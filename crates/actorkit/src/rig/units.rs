@@ -21,7 +21,10 @@ impl serde::Serialize for Unit {
 impl<'de> serde::Deserialize<'de> for Unit {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Unit, D::Error> {
         let name = String::deserialize(d)?;
-        UNITS.into_iter().find(|u| u.name == name).ok_or_else(|| serde::de::Error::custom(format!("unknown unit \"{name}\"")))
+        UNITS
+            .into_iter()
+            .find(|u| u.name == name)
+            .ok_or_else(|| serde::de::Error::custom(format!("unknown unit \"{name}\"")))
     }
 }
 

@@ -19,7 +19,7 @@ use crate::Result;
 use glam::{Quat, Vec3};
 
 /// One steady stride of a gait: poses with the root relative to the stride's even progress.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Cycle {
     poses: Vec<Pose>,
     contact: Vec<[bool; 2]>,
@@ -74,7 +74,7 @@ impl Cycle {
 }
 
 /// The gaits an actor's body uses on a schedule, made once per rig.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Gaits {
     walk: Cycle,
     run: Cycle,

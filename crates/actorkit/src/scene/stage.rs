@@ -61,6 +61,59 @@ impl Cast {
         self.members.iter().position(|m| m.model == model && m.height == height)
     }
 
+    /// The (model, height) pairs a scene's actors need that the cast has not rigged yet, once each.
+    pub fn missing(&self, scene: &Scene) -> Vec<(String, Option<f32>)> {
+        let mut out: Vec<(String, Option<f32>)> = Vec::new();
+        for a in &scene.actors {
+            let want = (a.model.clone(), a.height);
+            if self.find(&a.model, a.height).is_none() && !out.contains(&want) {
+                out.push(want);
+            }
+        }
+        out
+    }
+
+    /// Rigs a member ahead of staging, a biped's gaits made too: all of its slow work, so that
+    /// another thread can do it and hand the result over ([`Cast::adopt`]).
+    pub fn prepare(
+        &mut self,
+        model: &str,
+        height: Option<f32>,
+        load: &mut dyn FnMut(&str) -> std::result::Result<Model, String>,
+    ) -> std::result::Result<usize, String> {
+        let i = self.member(model, height, load)?;
+        if matches!(self.members[i].mover, Mover::Biped { .. }) {
+            self.gaits(i).map_err(|e| e.to_string())?;
+        }
+        Ok(i)
+    }
+
+    /// Takes a member rigged elsewhere (its rig, and a biped's gaits when made).
+    pub fn adopt(
+        &mut self,
+        model: &str,
+        height: Option<f32>,
+        rig: Rig,
+        gaits: Option<Gaits>,
+    ) -> std::result::Result<usize, String> {
+        self.members.retain(|m| !(m.model == model && m.height == height));
+        let mut mover = Cast::mover(&rig)?;
+        if let Mover::Biped { gaits: g, .. } = &mut mover {
+            *g = gaits.map(Box::new);
+        }
+        self.members.push(Member { model: model.into(), height, rig, mover });
+        Ok(self.members.len() - 1)
+    }
+
+    /// How a rig moves: a biped's legs, or a body with more.
+    fn mover(rig: &Rig) -> std::result::Result<Mover, String> {
+        Ok(if matches!(rig.body_plan, BodyPlan::Biped | BodyPlan::None) {
+            Mover::Biped { human: Box::new(Humanoid::new(rig).map_err(|e| e.to_string())?), gaits: None }
+        } else {
+            Mover::Legged(Box::new(Legged::new(rig).map_err(|e| e.to_string())?))
+        })
+    }
+
     /// The member for a model file at a height, rigged now if it is new.
     fn member(
         &mut self,
@@ -75,11 +128,7 @@ impl Cast {
         // Scenes are in metres: a model in another unit is read in it and rigged in metres.
         let rig =
             rig_owned(m, &RigOptions { height, metric: true, ..Default::default() }).map_err(|e| e.to_string())?;
-        let mover = if matches!(rig.body_plan, BodyPlan::Biped | BodyPlan::None) {
-            Mover::Biped { human: Box::new(Humanoid::new(&rig).map_err(|e| e.to_string())?), gaits: None }
-        } else {
-            Mover::Legged(Box::new(Legged::new(&rig).map_err(|e| e.to_string())?))
-        };
+        let mover = Cast::mover(&rig)?;
         self.members.push(Member { model: model.into(), height, rig, mover });
         Ok(self.members.len() - 1)
     }
