@@ -177,3 +177,68 @@ impl Stage {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::Value;
+
+    const SCENE: &str = include_str!("../../../examples/reconstruction.json");
+
+    #[test]
+    fn a_restored_session_is_the_same_rig_and_takes_clips_made_elsewhere() {
+        let mut made = Session::new().unwrap();
+        let mut page = Session::restore(&made.snapshot().unwrap()).unwrap();
+        assert_eq!(page.report(), made.report());
+        let rest = made.rest_pose();
+        assert_eq!(page.pose_matrices(&rest).unwrap(), made.pose_matrices(&rest).unwrap());
+        // A walk made on one side, handed over as JSON (the project's degrees), plays the same on
+        // the other to within float rounding.
+        let v: Value = serde_json::from_str(&made.generate(r#"{"spec": "walk", "seconds": 3}"#).unwrap()).unwrap();
+        let i = v["index"].as_u64().unwrap() as usize;
+        assert_eq!(i, 0);
+        assert_eq!(page.add_clip_json(&made.clip_json(i).unwrap()).unwrap(), 0);
+        let (a, b) = (page.play_matrices(0, 45.0).unwrap(), made.play_matrices(0, 45.0).unwrap());
+        assert_eq!(a.len(), b.len());
+        let worst = a.iter().zip(&b).map(|(x, y)| (x - y).abs()).fold(0.0, f32::max);
+        assert!(worst < 1e-5, "the handed-over walk differs by {worst}");
+        // An export from a third session given the project's clips holds the same animation.
+        let mut writer = Session::restore(&page.snapshot().unwrap()).unwrap();
+        writer.set_clips(&page.project()).unwrap();
+        let (w, p) = (writer.export_glb().unwrap(), page.export_glb().unwrap());
+        assert_eq!(w.len(), p.len(), "the glb written elsewhere has another size");
+        assert_eq!(writer.play_matrices(0, 60.0).unwrap().len(), page.play_matrices(0, 60.0).unwrap().len());
+    }
+
+    #[test]
+    fn adopting_a_rig_made_elsewhere_carries_the_clips_as_a_rerig_does() {
+        let mut here = Session::new().unwrap();
+        here.add_clip("mine", 30.0).unwrap();
+        let mut there = Session::restore(&here.snapshot().unwrap()).unwrap();
+        there.rerig(r#"{"height": 1.5}"#).unwrap();
+        assert_ne!(there.options(), here.options());
+        let dropped: Value = serde_json::from_str(&here.adopt(&there.snapshot().unwrap()).unwrap()).unwrap();
+        assert_eq!(dropped, serde_json::json!([]));
+        assert_eq!(here.options(), there.options());
+        assert_eq!(here.report(), there.report());
+        let clips: Value = serde_json::from_str(&here.clips()).unwrap();
+        assert_eq!(clips[0]["name"], "mine");
+        // The project's options read back as the session's own.
+        assert_eq!(Session::project_options(&here.project()).unwrap(), here.options());
+    }
+
+    #[test]
+    fn a_cast_member_made_on_one_stage_stages_on_another_without_rigging() {
+        let mut worker = Stage::new();
+        let bytes = worker.member_snapshot("mannequin.3ds", None).unwrap();
+        let mut page = Stage::new();
+        assert_eq!(page.missing(SCENE).unwrap(), r#"[["mannequin.3ds",null]]"#);
+        page.add_member(&bytes).unwrap();
+        assert_eq!(page.missing(SCENE).unwrap(), "[]");
+        page.set_scene(SCENE).unwrap();
+        let mut fresh = Stage::new();
+        fresh.set_scene(SCENE).unwrap();
+        assert_eq!(page.report(0.05).unwrap(), fresh.report(0.05).unwrap());
+        assert_eq!(page.matrices(1, 4.0).unwrap(), fresh.matrices(1, 4.0).unwrap());
+    }
+}

@@ -129,3 +129,13 @@ fn subdivided_mannequin_rigs_the_same() {
         assert!(r.skeleton.joints[j].position.distance(at) < 0.01, "{name}");
     }
 }
+
+#[test]
+fn rigging_names_its_steps_in_order_and_gives_the_same_rig() {
+    let bytes = actorkit::mannequin::tds_bytes();
+    let model = import(Format::Tds, &bytes, &|_| None).unwrap();
+    let mut steps = Vec::new();
+    let r = actorkit::rig::rig_reporting(model, &RigOptions::default(), &mut |s| steps.push(s.to_string())).unwrap();
+    assert_eq!(steps, ["loops", "contacts", "anatomy"]);
+    assert_eq!(r.skeleton, rigged().skeleton);
+}
