@@ -448,12 +448,14 @@ export class SceneMode {
       const names = new Set(this.scene.actors.map((a) => a.name));
       const name = nextActorName(names);
       const ok = this.edit((s) => s.actors.push({ name, model, path: [{ at }, { at: [...at], action: 'stand', frames: 30 }] }));
-      if (ok) {
+      // A model new to the scene is rigged in the worker first: select the actor once it is in.
+      if (ok) void this.staging.then(() => {
+        if (this.scene.actors.at(-1)?.name !== name) return;
         this.actor = this.scene.actors.length - 1;
         this.autoHold.add(this.actor);
         this.setTool('add-point');
         this.rebuild();
-      }
+      });
     } else if (this.tool === 'add-point') {
       const a = this.scene.actors[this.actor];
       if (!a?.path) return this.onToast('this actor replays recorded input: give it a path by removing and adding it again');

@@ -264,4 +264,41 @@ describe('a many-legged actor', () => {
     await shot(page, 'scene-07-dog-live');
     await setMode('scene');
   });
+
+  it('places an actor of a model new to the scene: rigged in the worker, drawn and selected at once', async () => {
+    const elephant = asset('corpus/kenney_cubepet_elephant.glb');
+    if (!elephant) return;
+    await page.setInputFiles('[data-testid="model-input"]', elephant);
+    await ready(page);
+    await page.selectOption('#actor-model', 'kenney_cubepet_elephant.glb');
+    await page.click('[data-testid="add-actor"]');
+    const [sx, sy] = await page.evaluate(() => (window as any).studio.scenes.screenOf(2, -2));
+    await page.mouse.click(sx, sy);
+    await ready(page);
+    await page.keyboard.press('Escape');
+    const actors = await page.evaluate(() => (window as any).studio.scenes.scene.actors.map((a: any) => [a.name, a.model]));
+    expect(actors).toEqual([
+      ['dog', 'kenney_cubepet_dog.glb'],
+      ['A', 'kenney_cubepet_elephant.glb'],
+    ]);
+    // The status line follows the new actor (selected), standing where it was placed ...
+    const p = await position();
+    expect(Math.hypot(p[0] - 2, p[2] + 2)).toBeLessThan(0.15);
+    // ... and its body is drawn there (not a dot): its parts' centre is over the point.
+    const centre = await page.evaluate(() => {
+      let [n, x, z] = [0, 0, 0];
+      for (const g of (window as any).studio.scenes.groups[1] as any[]) {
+        g.updateMatrixWorld(true);
+        g.traverse((o: any) => {
+          if (!o.isMesh) return;
+          o.geometry.computeBoundingBox();
+          const c = o.geometry.boundingBox.getCenter(o.position.clone()).applyMatrix4(o.matrixWorld);
+          [n, x, z] = [n + 1, x + c.x, z + c.z];
+        });
+      }
+      return [n, x / n, z / n];
+    });
+    expect(centre[0]).toBeGreaterThan(5);
+    expect(Math.hypot(centre[1] - 2, centre[2] + 2)).toBeLessThan(0.5);
+  });
 });

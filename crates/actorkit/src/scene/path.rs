@@ -74,6 +74,8 @@ pub struct Path {
     /// Peak curvature of the corner at each vertex (1/m; 0 at the ends and at sharp corners).
     pub corner_curvature: Vec<f32>,
     pub length: f32,
+    /// The first point: where a path of one place (an actor standing) is.
+    origin: Vec2,
 }
 
 impl Path {
@@ -140,13 +142,14 @@ impl Path {
         };
         let vertex_at =
             (0..n).map(|k| if k == 0 { 0.0 } else { arc_of(vertex_piece[k].0, vertex_piece[k].1) }).collect();
-        Path { pieces, tables, starts, vertex_at, corner_curvature, length: total }
+        let origin = points.first().copied().unwrap_or(Vec2::ZERO);
+        Path { pieces, tables, starts, vertex_at, corner_curvature, length: total, origin }
     }
 
     /// Position and unit direction at arc length `s` (clamped to the path).
     pub fn at(&self, s: f32) -> (Vec2, Vec2) {
         if self.pieces.is_empty() {
-            return (Vec2::ZERO, Vec2::Y);
+            return (self.origin, Vec2::Y);
         }
         let s = s.clamp(0.0, self.length);
         let i = self.starts.partition_point(|&x| x <= s).saturating_sub(1).min(self.pieces.len() - 1);
@@ -178,6 +181,15 @@ pub fn corner_for(phi: f32, k: f32) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_path_of_one_place_is_at_that_place() {
+        // An actor just placed stands where it was put (not at the origin).
+        let p = Path::new(&[Vec2::new(2.0, -2.0), Vec2::new(2.0, -2.0)], &[0.0, 0.0]);
+        assert_eq!(p.length, 0.0);
+        assert_eq!(p.at(0.0).0, Vec2::new(2.0, -2.0));
+        assert_eq!(p.at(5.0).0, Vec2::new(2.0, -2.0));
+    }
 
     #[test]
     fn a_rounded_corner_still_passes_through_its_point() {
