@@ -28,6 +28,8 @@ export class App {
   editPose!: Pose;
   /** The sliders moved since the pose was read from the clip (press I to key it). */
   poseDirty = false;
+  /** The pose as the clip gives it at this frame: what the unkeyed marks compare with. */
+  keyedPose!: Pose;
   selected = 0;
   clipboard: Pose | null = null;
   history = new History();
@@ -66,6 +68,7 @@ export class App {
     document.body.dataset.mode = m;
     $<HTMLSelectElement>('mode').value = m;
     this.view.setEditorVisible(m === 'edit');
+    this.view.setGridFor(m === 'edit' ? this.report.height : 1); // scenes are in metres
     this.scenes.mode = m === 'control' ? 'control' : 'scene';
     this.scenes.play(false);
     if (m === 'control') this.scenes.startLive();
@@ -104,6 +107,7 @@ export class App {
     try {
       const m = await store.loadModel();
       const st = await store.loadState();
+
       const s = m ? await work.openModel(this, m) : null;
       if (this.session !== first) return s?.free(); // the user opened something else meanwhile
       if (s) {
@@ -119,6 +123,8 @@ export class App {
         this.setFrame(st.frame);
       }
       this.changed();
+      // Nothing autosaved: a first visit. Say where to begin until the user does something.
+      $('hint').hidden = !!(m || st);
     } catch (e) {
       work.say(this, new Error(`the autosaved session could not be reopened: ${msg(e)}`));
     } finally {
@@ -201,6 +207,7 @@ export class App {
 
   /** After any edit: redraw panels, autosave, re-measure. */
   changed(): void {
+    if (document.body.dataset.ready) $('hint').hidden = true;
     const c = this.current();
     this.end = Math.max(this.end, c.last_frame);
     this.renderTimeline();
@@ -230,8 +237,10 @@ export class App {
       this.report = JSON.parse(text);
       // Joint names may differ now: read the pose afresh from the clip.
       this.editPose = JSON.parse(this.session.pose_at(this.clip, this.frame));
+      this.keyedPose = structuredClone(this.editPose);
       this.poseDirty = false;
       this.view.setActor(this.session, this.report);
+      this.view.setGridFor(this.mode === 'edit' ? this.report.height : 1);
       this.selected = Math.min(this.selected, this.report.joints.length - 1);
       this.renderRig();
       this.renderAmplitudeChoices();
@@ -244,10 +253,15 @@ export class App {
 
   setFrame(f: number): void {
     const to = Math.max(0, Math.round(f));
-    // A pose not keyed is the clip's again on another frame: say so rather than drop it silently.
-    if (this.poseDirty && to !== this.frame) this.toast(`the pose at frame ${this.frame} was not keyed and is gone: press I to key a pose before moving on`, true);
+    // A pose not keyed would be the clip's again on another frame: ask first (key it, or let it go).
+    if (this.poseDirty && to !== this.frame) {
+      const at = this.frame;
+      if (window.confirm(`The pose at frame ${at} has changes that are not keyed (marked orange). Key them at frame ${at} before moving on? Cancel lets them go.`)) this.insertKey();
+      else this.toast(`the changes at frame ${at} were not keyed and are gone (press I to key a pose)`, true);
+    }
     this.frame = to;
     this.editPose = JSON.parse(this.session.pose_at(this.clip, this.frame));
+    this.keyedPose = structuredClone(this.editPose);
     this.poseDirty = false;
     this.showPose();
     this.renderPose();
@@ -449,13 +463,16 @@ export class App {
     setTimeout(() => URL.revokeObjectURL(a.href), 10_000);
   }
 
+  /** A message: news fades after 6 s; an error stays until it is clicked away, so it can be read. */
   toast(text: string, info = false): void {
     const t = $('toast');
     t.textContent = text;
     t.className = info ? 'toast info' : 'toast';
+    t.title = info ? '' : 'click to close';
     t.hidden = false;
+    t.onclick = () => (t.hidden = true);
     window.clearTimeout(Number(t.dataset.timer));
-    t.dataset.timer = String(window.setTimeout(() => (t.hidden = true), 6000));
+    if (info) t.dataset.timer = String(window.setTimeout(() => (t.hidden = true), 6000));
   }
 
   // --- panels ---------------------------------------------------------------------------

@@ -57,6 +57,18 @@ export class View {
   /** Called when the user clicks a part or joint: the joint index (or -1 for empty space). */
   onPick: (joint: number) => void = () => {};
 
+  /** The floor grid: 20 cells, each a power of ten metres near the actor's height. */
+  grid = new THREE.GridHelper(20, 20, 0x59606b, 0x3b4049);
+
+  /** Scales the floor grid to an actor `height` metres tall (a 1.7 m person: 1 m cells; a 764 m
+   * knight: 100 m; a 2 cm ant: 1 cm). */
+  setGridFor(height: number): void {
+    const cell = 10 ** Math.floor(Math.log10(Math.max(1e-3, height)));
+    this.grid.scale.setScalar(cell);
+    this.grid.userData.cell = cell;
+    this.invalidate();
+  }
+
   constructor(private readonly host: HTMLElement) {
     this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
     this.renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
@@ -66,8 +78,7 @@ export class View {
     const sun = new THREE.DirectionalLight(0xffffff, 1.8);
     sun.position.set(2, 4, 3);
     this.scene.add(sun);
-    const grid = new THREE.GridHelper(20, 20, 0x59606b, 0x3b4049);
-    this.scene.add(grid, this.root, this.sceneRoot);
+    this.scene.add(this.grid, this.root, this.sceneRoot);
     this.sceneRoot.visible = false;
     this.camera.position.set(2.2, 1.6, 3.2);
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);

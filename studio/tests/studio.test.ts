@@ -82,7 +82,9 @@ describe('studio', () => {
     expect(drawn).toBeGreaterThan(0.03);
   });
 
-  it('says on first load what the clip and the timeline hold', async () => {
+  it('says on first load what the clip and the timeline hold, and where to start', async () => {
+    expect(await page.isVisible('#hint')).toBe(true);
+    expect(await page.textContent('#hint')).toContain('open a model');
     expect(await page.textContent('#clip option:checked')).toContain('(one pose)');
     expect((await page.textContent('#last-frame'))?.trim()).toBe('0');
     expect(await page.inputValue('#end-frame')).toBe('60');
@@ -99,11 +101,24 @@ describe('studio', () => {
     expect(await page.getAttribute('[data-testid="slider-bend"]', 'max')).toBe('135');
     expect(await page.isDisabled('[data-testid="slider-askew"]')).toBe(true);
     await shot(page, '02-knee-limit');
-    // Moving to another frame without keying says the pose is gone, rather than drop it silently.
+    // The changed values and their joint are marked as not keyed (orange, as Blender marks them).
+    await setValue('bend', 40);
+    expect(await page.getAttribute('[data-testid="value-bend"]', 'class')).toContain('unkeyed');
+    expect(await page.getAttribute('[data-testid="joint-knee_l"]', 'class')).toContain('unkeyed');
+    expect((await page.getAttribute('[data-testid="joint-knee_r"]', 'class')) ?? '').not.toContain('unkeyed');
+    // Moving to another frame asks first: declined, the changes go (and it says so) ...
     await setFrame(0);
-    await page.click('[data-testid="current-frame-input"]');
+    const asked = new Promise<string>((ok) => page.once('dialog', (d) => (ok(d.message()), d.dismiss())));
     await setFrame(1);
-    await expect.poll(() => page.textContent('#toast')).toContain('was not keyed');
+    expect(await asked).toContain('not keyed');
+    await expect.poll(() => page.textContent('#toast')).toContain('were not keyed and are gone');
+    expect((await page.getAttribute('[data-testid="joint-knee_l"]', 'class')) ?? '').not.toContain('unkeyed');
+    // ... accepted, they are keyed at their frame before the move.
+    await setValue('bend', 30);
+    page.once('dialog', (d) => d.accept());
+    await setFrame(2);
+    expect(await page.$$eval('.dsrow:first-child .key', (ks) => ks.map((k) => Number((k as HTMLElement).dataset.frame)))).toEqual([0, 1]);
+    await page.click('[data-testid="undo"]'); // the next test starts from one key
     await setFrame(0);
   });
 
@@ -234,6 +249,11 @@ describe('studio', () => {
     await ready(page);
     await expect.poll(() => page.textContent('#toast')).toContain('broken.3ds');
     expect(await page.textContent('#file-name')).toBe('mannequin.3ds');
+    // An error stays until it is read and clicked away (news fades after 6 s).
+    await page.waitForTimeout(6500);
+    expect(await page.isVisible('#toast')).toBe(true);
+    await page.click('#toast');
+    expect(await page.isHidden('#toast')).toBe(true);
   });
 
   it('opens an OBJ with its .mtl and texture beside it', async () => {
@@ -338,10 +358,13 @@ describe('studio', () => {
     await openModel(file);
     expect(await text('unit-note-text')).toContain('likely in mm (0.76 m tall)');
     expect(await page.isDisabled('[data-testid="generate"]')).toBe(false);
+    const cell = () => page.evaluate(() => (window as any).studio.view.grid.userData.cell);
+    expect(await cell()).toBe(100); // the floor scales to the 764-unit knight
     await page.click('[data-testid="unit-fix"]');
     await ready(page);
     await expect.poll(() => page.isHidden('#unit-note')).toBe(true);
     expect(await page.textContent('#rig-summary')).toContain('height 0.76 m');
+    expect(await cell()).toBe(0.1);
     // One edit: undo reads it as the file's numbers again.
     await page.click('[data-testid="undo"]');
     await expect.poll(() => page.isHidden('#unit-note')).toBe(false);

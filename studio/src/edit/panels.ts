@@ -87,10 +87,25 @@ export function renderPose(app: App, rebuild = true): void {
     });
   }
   host.querySelectorAll<HTMLInputElement>('input[type=range]').forEach((r, k) => (r.value = String(a[k])));
-  host.querySelectorAll<HTMLInputElement>('input[type=number]').forEach((n, k) => (n.value = String(Math.round(a[k] * 100) / 100)));
+  // Values changed but not keyed are orange, in the fields and on their joints (as Blender marks them).
+  const keyed = app.keyedPose?.joints[j.name] ?? a;
+  host.querySelectorAll<HTMLInputElement>('input[type=number]').forEach((n, k) => {
+    n.value = String(Math.round(a[k] * 100) / 100);
+    n.classList.toggle('unkeyed', app.poseDirty && Math.abs(a[k] - keyed[k]) > 1e-6);
+  });
+  const changed = new Set(app.poseDirty ? unkeyedJoints(app) : []);
+  document.querySelectorAll<HTMLElement>('#joint-tree span[data-joint]').forEach((s) => s.classList.toggle('unkeyed', changed.has(app.report.joints[Number(s.dataset.joint)]?.name)));
   $('root-move').hidden = j.parent !== null;
   ['root-x', 'root-y', 'root-z'].forEach((id, k) => ($<HTMLInputElement>(id).value = app.editPose.root[k].toFixed(3)));
   if (!app.poseDirty) $('pose-note').textContent = app.current().keys.includes(app.frame) ? `key at frame ${app.frame}` : '';
+}
+
+/** The joints whose pose differs from the clip's at this frame (changed, not keyed). */
+export function unkeyedJoints(app: App): string[] {
+  const was = app.keyedPose?.joints ?? {};
+  return Object.entries(app.editPose.joints)
+    .filter(([name, a]) => a.some((v, k) => Math.abs(v - (was[name]?.[k] ?? 0)) > 1e-6))
+    .map(([name]) => name);
 }
 
 export function renderClips(app: App): void {
