@@ -174,6 +174,7 @@ impl Stage {
     pub fn add_member(&mut self, bytes: &[u8]) -> Out<()> {
         let m: Member = serde_json::from_slice(bytes).map_err(|e| err(format!("cast member: {e}")))?;
         self.cast.adopt(&m.model, m.height, m.rig, m.gaits).map_err(err)?;
+        self.bodies.clear();
         Ok(())
     }
 }

@@ -20,7 +20,9 @@ pub struct Stage {
     pub(crate) files: Vec<(String, Vec<u8>)>,
     pub(crate) cast: Cast,
     staged: Option<stage::Stage>,
-    bodies: Vec<Baked>,
+    /// Each actor's body, with the scene entry and rate it was made for: an edit re-animates only
+    /// the actors it changed (a scene of many actors would otherwise hold the page on every drag).
+    pub(crate) bodies: Vec<(format::Actor, f32, Baked)>,
     /// Each actor's body made again as it is needed (one part list per cast member).
     bodies_of: Vec<Body>,
     prop_meshes: Vec<props::PropMesh>,
@@ -75,6 +77,24 @@ impl Stage {
         import::import(format, &bytes, &companion).map_err(|e| format!("{name}: {e}"))
     }
 
+    /// Every actor's body along its schedule: made again only where its scene entry changed.
+    fn bodies_for(&mut self, st: &stage::Stage, fps: f32) -> Out<Vec<(format::Actor, f32, Baked)>> {
+        actorkit::clip::check_length(st.end(), fps).map_err(|e| err(format!("scene: too long to animate: {e}")))?;
+        let mut made = Vec::with_capacity(st.schedules.len());
+        for (i, a) in st.scene.actors.iter().enumerate() {
+            let kept = self.bodies.iter().position(|(b, f, _)| b == a && *f == fps);
+            let body = match kept {
+                Some(k) => self.bodies[k].2.clone(), // (kept whole until the new scene is staged)
+                None => self
+                    .cast
+                    .animate(st.members[i], &st.schedules[i], fps)
+                    .map_err(|e| err(format!("scene: actors[{i}].model: {e}")))?,
+            };
+            made.push((a.clone(), fps, body));
+        }
+        Ok(made)
+    }
+
     fn member_of(&self, actor: usize) -> Out<usize> {
         self.staged()?.members.get(actor).copied().ok_or_else(|| err(format!("no actor {actor}")))
     }
@@ -102,6 +122,7 @@ impl Stage {
         self.files.push((name.into(), bytes.to_vec()));
         // A new file may replace a model already rigged under that name.
         self.cast.members.retain(|m| !m.model.eq_ignore_ascii_case(name));
+        self.bodies.clear();
     }
 
     /// Sets the scene (its JSON text): validates, rigs what is new, schedules every actor, makes
@@ -111,7 +132,7 @@ impl Stage {
         let files = &self.files;
         let st = stage::stage(sc, &mut self.cast, &mut |name| Stage::load(files, name)).map_err(err)?;
         let fps = st.scene.fps;
-        self.bodies = st.bodies(&mut self.cast, fps).map_err(err)?;
+        self.bodies = self.bodies_for(&st, fps)?;
         self.bodies_of = self.cast.members.iter().map(|m| m.body().clone()).collect();
         self.prop_meshes =
             st.scene.props.iter().zip(&st.props).flat_map(|(p, m)| props::meshes(p, m.as_ref())).collect();
@@ -157,7 +178,7 @@ impl Stage {
     /// An actor's part matrices at time t (its body at the nearest scene frame).
     pub fn matrices(&self, actor: usize, t: f32) -> Out<Vec<f32>> {
         let m = self.member_of(actor)?;
-        let b = self.bodies.get(actor).ok_or_else(|| err(format!("no actor {actor}")))?;
+        let b = &self.bodies.get(actor).ok_or_else(|| err(format!("no actor {actor}")))?.2;
         let f = ((t.max(0.0) * b.fps).round() as usize).min(b.poses.len() - 1);
         Ok(part_matrices(&self.cast.members[m].rig, &self.bodies_of[m], &b.poses[f]))
     }
@@ -420,6 +441,23 @@ mod tests {
         assert_eq!(s.matrices(0, 1.0).unwrap().len(), (s.part_count(0).unwrap() + joints) * 16);
         let v: Value = serde_json::from_str(&s.sight(0, "B", 3.0).unwrap()).unwrap();
         assert!(v["distance_m"].as_f64().unwrap() > 0.0);
+    }
+
+    #[test]
+    fn an_edit_makes_again_only_the_bodies_it_changed_and_they_are_as_made_afresh() {
+        let mut s = Stage::new();
+        s.set_scene(SCENE).unwrap();
+        let a_before = s.bodies[0].2.poses.clone();
+        let mut v: Value = serde_json::from_str(SCENE).unwrap();
+        v["actors"][1]["path"][1]["speed"] = json!(2.8);
+        let edited = v.to_string();
+        s.set_scene(&edited).unwrap();
+        assert_eq!(s.bodies[0].2.poses, a_before, "actor A was not edited: its body is kept");
+        let mut fresh = Stage::new();
+        fresh.set_scene(&edited).unwrap();
+        for actor in 0..2 {
+            assert_eq!(s.matrices(actor, 3.0).unwrap(), fresh.matrices(actor, 3.0).unwrap(), "actor {actor}");
+        }
     }
 
     #[test]
