@@ -149,6 +149,8 @@ describe('path points', () => {
   it('places three points by clicking, a run segment is faster, the actor arrives on schedule', async () => {
     await setMode('scene');
     await page.click('#new-scene');
+    // A greyed Undo says why.
+    expect(await page.getAttribute('[data-testid="redo"]', 'title')).toBe('Nothing undone to redo');
     await page.click('[data-testid="add-actor"]');
     // The edit can be undone from the button as well as with Ctrl+Z.
     expect(await page.isDisabled('[data-testid="undo"]')).toBe(false);

@@ -209,8 +209,14 @@ export function keyMark(app: App, frame: number, left: string, same: boolean): H
 
 export function renderHistory(app: App): void {
   const h = app.mode === 'edit' ? app.history : app.scenes.history;
-  $<HTMLButtonElement>('undo').disabled = !h.canUndo;
-  $<HTMLButtonElement>('redo').disabled = !h.canRedo;
+  const where = app.mode === 'edit' ? 'in Edit mode' : 'in this scene';
+  const undo = $<HTMLButtonElement>('undo');
+  const redo = $<HTMLButtonElement>('redo');
+  undo.disabled = !h.canUndo;
+  redo.disabled = !h.canRedo;
+  // A greyed button says why (Ctrl+Z / Ctrl+Y do the same).
+  undo.title = h.canUndo ? 'Undo the last edit (Ctrl+Z)' : `Nothing to undo ${where} yet`;
+  redo.title = h.canRedo ? 'Redo (Ctrl+Y)' : 'Nothing undone to redo';
 }
 
 export function renderAmplitudeChoices(app: App): void {
