@@ -6,6 +6,7 @@ use actorkit::scene::stage::{stage, Cast, Stage};
 use clap::{Parser, Subcommand};
 
 mod animate;
+mod retarget;
 mod serve;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -68,6 +69,24 @@ enum Command {
         #[arg(long)]
         limits: Option<PathBuf>,
         /// Print what was made as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Put a motion capture (BVH) on a rigged model: joints matched by name, feet planted, limits kept.
+    Retarget {
+        mocap: PathBuf,
+        /// The model to move (rigged in metres).
+        #[arg(long)]
+        to: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+        /// The capture's frames A..B (default: all, a leading T-pose left out).
+        #[arg(long)]
+        frames: Option<String>,
+        /// Keep the actor on the spot.
+        #[arg(long)]
+        in_place: bool,
+        /// Print what was matched and measured as JSON.
         #[arg(long)]
         json: bool,
     },
@@ -154,6 +173,9 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::Animate { model, motion, out, seconds, fps, interp, amplitude, inbetweens, limits, json } => {
             let a = animate::Args { model, motion, out, seconds, fps, interp, amplitude, inbetweens, limits, json };
             animate::animate_command(a)
+        }
+        Command::Retarget { mocap, to, out, frames, in_place, json } => {
+            retarget::retarget_command(retarget::Args { mocap, to, out, frames, in_place, json })
         }
         Command::Check { file, rig, actor, json } => check_command(file, rig, actor, json),
         Command::Scene { command } => match command {

@@ -11,4 +11,5 @@ pub mod legged;
 pub mod locomotion;
 pub mod measure;
 pub mod measure_legs;
+pub mod retarget;
 pub mod spec;

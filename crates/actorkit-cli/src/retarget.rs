@@ -1,0 +1,84 @@
+//! `actorkit retarget`: a motion capture (BVH) onto a rigged model, feet planted, written as glb
+//! or BVH, with what was matched with what.
+
+use crate::{load_model, measurement_text, write_atomic};
+use actorkit::motion::retarget::{self, Options};
+use actorkit::rig::RigOptions;
+use std::path::PathBuf;
+
+/// What `actorkit retarget` was asked (its flags).
+pub(crate) struct Args {
+    pub mocap: PathBuf,
+    pub to: PathBuf,
+    pub out: PathBuf,
+    pub frames: Option<String>,
+    pub in_place: bool,
+    pub json: bool,
+}
+
+/// `--frames A..B` as a pair.
+fn frames(text: &str) -> Result<(usize, usize), String> {
+    let bad = || format!("--frames \"{text}\": write A..B, e.g. 1..240");
+    let (a, b) = text.split_once("..").ok_or_else(bad)?;
+    Ok((a.trim().parse().map_err(|_| bad())?, b.trim().parse().map_err(|_| bad())?))
+}
+
+pub(crate) fn retarget_command(args: Args) -> Result<(), String> {
+    let Args { mocap, to, out, frames: range, in_place, json } = args;
+    let kind = match out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        Some("glb") => "glb",
+        Some("bvh") => "bvh",
+        _ => return Err(format!("{}: --out must end in .glb or .bvh", out.display())),
+    };
+    let frames = range.as_deref().map(frames).transpose()?;
+    let bytes = std::fs::read(&mocap).map_err(|e| format!("{}: {e}", mocap.display()))?;
+    let bvh = actorkit::import::bvh::read(&bytes).map_err(|e| format!("{}: {e}", mocap.display()))?;
+    let m = load_model(&to)?;
+    let at = |e: actorkit::Error| format!("{}: {e}", to.display());
+    let rig = actorkit::rig::rig_owned(m, &RigOptions { metric: true, ..Default::default() }).map_err(at)?;
+    let h = actorkit::motion::humanoid::Humanoid::new(&rig).map_err(at)?;
+    let r =
+        retarget::retarget(&h, &bvh, &Options { frames, in_place }).map_err(|e| format!("{}: {e}", mocap.display()))?;
+    let mut baked = retarget::bake(&h, &r);
+    baked.name = mocap.file_stem().and_then(|s| s.to_str()).unwrap_or("capture").to_string();
+    let report = actorkit::motion::measure::measure(&actorkit::motion::measure::track(&h, &baked));
+    let violations = actorkit::motion::measure::violations(&h.body, &baked.poses);
+    let bytes = match kind {
+        "glb" => actorkit::export::gltf::write_glb_animated(&rig, std::slice::from_ref(&baked)),
+        _ => actorkit::export::bvh::write(&rig, &baked).into_bytes(),
+    };
+    write_atomic(&out, &bytes)?;
+    let text = if json {
+        let v = serde_json::json!({
+            "frames": [r.frames.0, r.frames.1],
+            "skipped_t_pose": r.skipped_t_pose,
+            "fps": baked.fps,
+            "matched": r.mapping.pairs.iter().map(|(a, b)| serde_json::json!({"rig": a, "capture": b})).collect::<Vec<_>>(),
+            "left_out": r.mapping.left_out,
+            "clamps": r.clamps,
+            "capture": r.source.to_json(None),
+            "measurements": report.to_json(Some(violations)),
+            "out": out.display().to_string(),
+        });
+        serde_json::to_string_pretty(&v).unwrap() + "\n"
+    } else {
+        format!(
+            "{}: frames {}..{} at {} fps{}; {} joints matched, {} of the capture's left out; {} values clamped into the limits\nthe capture at the actor's size: feet skate up to {:.1} cm, cadence {:.1} steps/min, {:.2} m/s\n{}wrote {}\n",
+            mocap.display(),
+            r.frames.0,
+            r.frames.1,
+            baked.fps,
+            if r.skipped_t_pose { " (its T-pose frame 0 left out)" } else { "" },
+            r.mapping.pairs.len(),
+            r.mapping.left_out.len(),
+            r.clamps,
+            r.source.max_slip_cm,
+            r.source.cadence_spm,
+            r.source.speed_mps,
+            measurement_text(&report, Some(violations)),
+            out.display()
+        )
+    };
+    let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
+    Ok(())
+}

@@ -1,0 +1,68 @@
+//! `actorkit retarget`: a shared CMU capture onto the default actor, and its bad input.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_actorkit"))
+}
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// A shared capture: required under CI, a printed skip elsewhere.
+fn capture(name: &str) -> Option<PathBuf> {
+    let p = root().join("../shared/assets/motion").join(name);
+    if p.exists() {
+        return Some(p);
+    }
+    assert!(std::env::var("CI").as_deref() != Ok("true"), "asset {} is missing under CI", p.display());
+    eprintln!("SKIP: asset {} is missing; see shared/assets/README.md", p.display());
+    None
+}
+
+#[test]
+fn a_capture_onto_the_mannequin_writes_a_glb_and_says_what_it_matched() {
+    let Some(walk) = capture("cmu_07_12_walk.bvh") else { return };
+    let dir = std::env::temp_dir().join(format!("actorkit-retarget-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("walk.glb");
+    let o = bin()
+        .arg("retarget")
+        .arg(&walk)
+        .arg("--to")
+        .arg(root().join("examples/mannequin.3ds"))
+        .arg("--out")
+        .arg(&out)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["skipped_t_pose"], true);
+    assert_eq!(v["frames"], serde_json::json!([1, 131]));
+    let matched = v["matched"].as_array().unwrap();
+    assert!(matched.iter().any(|m| m["rig"] == "knee_l" && m["capture"] == "CC_Base_L_Calf"), "{matched:?}");
+    assert_eq!(v["measurements"]["limit_violations"], 0);
+    assert!(v["measurements"]["slip_cm"]["max"].as_f64().unwrap() <= 1.0);
+    let glb = std::fs::read(&out).unwrap();
+    assert_eq!(&glb[..4], b"glTF");
+    // Bad input: one message naming the file, a non-zero exit, no output file.
+    let bad = dir.join("bad.bvh");
+    std::fs::write(&bad, "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 x\n").unwrap();
+    let none = dir.join("none.glb");
+    let o = bin()
+        .arg("retarget")
+        .arg(&bad)
+        .arg("--to")
+        .arg(root().join("examples/mannequin.3ds"))
+        .arg("--out")
+        .arg(&none)
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("bad.bvh") && err.contains("not a number"), "{err}");
+    assert!(!none.exists());
+}

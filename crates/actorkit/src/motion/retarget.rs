@@ -1,0 +1,453 @@
+//! Captured motion onto a rig: a BVH's joints matched with the rig's by what their names say
+//! (CMU/ASF, Mixamo, iClone `CC_Base_*`, Biovision, 3ds Max Biped), then every frame posed by
+//! directions, not by the capture's local rotations — so rest poses need no reconciling (a
+//! T-pose capture onto an A-pose rig): the pelvis turns as the capture's does, each leg reaches
+//! where the capture's ankle is (scaled by leg length, the knee pointing where its knee points),
+//! the feet, spine, neck and arms point as the capture's do. Contacts come from the capture's own
+//! foot heights and speeds; the bake then holds planted feet where they land, so the capture's
+//! skating is gone.
+
+use super::bake::Baked;
+use super::check::{from_bvh, Motion};
+use super::humanoid::{set_foot, solve_leg_turned, Humanoid};
+use super::measure::{measure, Report, Trace};
+use crate::clip::{Clip, Feet, Interp, Key};
+use crate::import::bvh::Bvh;
+use crate::pose::Pose;
+use crate::{Error, Result};
+use glam::{Quat, Vec3};
+
+/// A segment of the body a capture's joint starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Segment {
+    Pelvis,
+    Spine,
+    Neck,
+    Head,
+    UpperArm,
+    Forearm,
+    Hand,
+    Thigh,
+    Shin,
+    Foot,
+    Toe,
+}
+
+/// Name words that say a segment, most specific first (`forearm` before `arm`, `upleg` before `leg`).
+const WORDS: [(&str, Segment); 31] = [
+    ("toe", Segment::Toe),
+    ("forearm", Segment::Forearm),
+    ("lowerarm", Segment::Forearm),
+    ("radius", Segment::Forearm),
+    ("elbow", Segment::Forearm),
+    ("upperarm", Segment::UpperArm),
+    ("humerus", Segment::UpperArm),
+    ("uparm", Segment::UpperArm),
+    ("hand", Segment::Hand),
+    ("wrist", Segment::Hand),
+    ("upleg", Segment::Thigh),
+    ("upperleg", Segment::Thigh),
+    ("thigh", Segment::Thigh),
+    ("femur", Segment::Thigh),
+    ("calf", Segment::Shin),
+    ("shin", Segment::Shin),
+    ("tibia", Segment::Shin),
+    ("lowerleg", Segment::Shin),
+    ("knee", Segment::Shin),
+    ("foot", Segment::Foot),
+    ("ankle", Segment::Foot),
+    ("head", Segment::Head),
+    ("neck", Segment::Neck),
+    ("chest", Segment::Spine),
+    ("spine", Segment::Spine),
+    ("thorax", Segment::Spine),
+    ("waist", Segment::Spine),
+    ("pelvis", Segment::Pelvis),
+    ("hips", Segment::Pelvis),
+    ("leg", Segment::Shin),
+    ("arm", Segment::UpperArm),
+];
+
+/// The segment and side (`Some(0)` left, `Some(1)` right) a capture's joint name says.
+pub fn read_name(name: &str) -> Option<(Segment, Option<usize>)> {
+    let lower = name.to_ascii_lowercase();
+    let bare = lower.rsplit([':', '|']).next().unwrap_or(&lower);
+    let bare = bare.strip_prefix("cc_base_").or_else(|| bare.strip_prefix("bip01")).unwrap_or(bare);
+    let bare = bare.trim_start_matches([' ', '_']);
+    let (side, rest) = if let Some(r) = bare.strip_prefix("left") {
+        (Some(0), r)
+    } else if let Some(r) = bare.strip_prefix("right") {
+        (Some(1), r)
+    } else if let Some(r) = bare.strip_prefix("l_").or_else(|| bare.strip_prefix("l ")) {
+        (Some(0), r)
+    } else if let Some(r) = bare.strip_prefix("r_").or_else(|| bare.strip_prefix("r ")) {
+        (Some(1), r)
+    } else if bare.len() > 3 && (bare.starts_with('l') || bare.starts_with('r')) && !bare.starts_with("leg") {
+        // CMU/ASF: lfemur, rtibia, lhumerus.
+        (Some(if bare.starts_with('l') { 0 } else { 1 }), &bare[1..])
+    } else {
+        (None, bare)
+    };
+    let seg = WORDS.iter().find(|(w, _)| rest.contains(w)).map(|(_, s)| *s)?;
+    // A limb needs a side; the trunk has none (CMU's `lhipjoint` is a limb's root: no segment).
+    match (seg, side) {
+        (Segment::Pelvis | Segment::Spine | Segment::Neck | Segment::Head, _) => Some((seg, None)),
+        (_, Some(s)) => Some((seg, Some(s))),
+        (_, None) => None,
+    }
+}
+
+/// How a capture's joints were matched: rig joint ↔ capture joint, and what was left out.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Mapping {
+    pub pairs: Vec<(String, String)>,
+    pub left_out: Vec<String>,
+}
+
+/// The capture's joints that start each segment, per side (the first one down the hierarchy).
+struct Found {
+    limb: [[Option<usize>; 7]; 2], // UpperArm, Forearm, Hand, Thigh, Shin, Foot, Toe
+    pelvis: usize,
+    chest: Option<usize>,
+    neck: Option<usize>,
+    head: Option<usize>,
+}
+
+const LIMB: [Segment; 7] =
+    [Segment::UpperArm, Segment::Forearm, Segment::Hand, Segment::Thigh, Segment::Shin, Segment::Foot, Segment::Toe];
+
+fn find(b: &Bvh) -> Result<Found> {
+    let mut f = Found { limb: [[None; 7]; 2], pelvis: 0, chest: None, neck: None, head: None };
+    for (j, joint) in b.joints.iter().enumerate() {
+        match read_name(&joint.name) {
+            Some((seg, Some(side))) => {
+                let k = LIMB.iter().position(|s| *s == seg).expect("limb segments are listed");
+                f.limb[side][k].get_or_insert(j);
+            }
+            Some((Segment::Spine, None)) => f.chest = Some(j), // the last spine joint: the chest
+            Some((Segment::Neck, None)) => {
+                f.neck.get_or_insert(j);
+            }
+            Some((Segment::Head, None)) => {
+                f.head.get_or_insert(j);
+            }
+            _ => {}
+        }
+    }
+    let legs = [3, 4, 5].iter().all(|&k| f.limb[0][k].is_some() && f.limb[1][k].is_some());
+    if !legs {
+        return Err(Error::Input(
+            "the capture's legs were not recognised by their names (thigh / upleg / femur, calf / leg / tibia, foot)"
+                .into(),
+        ));
+    }
+    Ok(f)
+}
+
+/// What to take of the capture.
+#[derive(Debug, Clone, Default)]
+pub struct Options {
+    /// Frames `a..=b` of the capture (by default all, a leading T-pose left out).
+    pub frames: Option<(usize, usize)>,
+    /// Keep the actor on the spot (no root travel).
+    pub in_place: bool,
+}
+
+pub struct Retargeted {
+    pub clip: Clip,
+    pub mapping: Mapping,
+    /// Angle values the rig's limits clamped, over all frames.
+    pub clamps: usize,
+    /// The capture's frames used, and whether frame 0 was a T-pose left out.
+    pub frames: (usize, usize),
+    pub skipped_t_pose: bool,
+    /// The capture itself measured at the rig's size (its skating, knee, cadence, speed).
+    pub source: Report,
+}
+
+/// Tuned numbers of contact detection (fractions of the capture's leg length, seconds).
+struct ContactRule {
+    /// A foot point this close above the capture's ground is down ...
+    height: f32,
+    /// ... when it moves slower than this (leg lengths per second);
+    speed: f32,
+    /// a stance or a swing shorter than this is noise (a flicker at heel strike).
+    shortest_s: f32,
+}
+const CONTACT: ContactRule = ContactRule { height: 0.06, speed: 0.9, shortest_s: 0.05 };
+
+/// Retargets a capture onto a humanoid rig (a clip with a key every frame, feet marked down
+/// where the capture's are; bake it to plant them).
+pub fn retarget(h: &Humanoid, b: &Bvh, o: &Options) -> Result<Retargeted> {
+    if b.rotations.is_empty() {
+        return Err(Error::Input("the capture has no frames".into()));
+    }
+    let found = find(b)?;
+    let m = from_bvh(b);
+    let skipped_t_pose = o.frames.is_none() && m.world.len() > 2 && is_t_pose(&found, &m.world[0]);
+    let (a, z) = o.frames.unwrap_or((usize::from(skipped_t_pose), m.world.len() - 1));
+    if a > z || z >= m.world.len() {
+        return Err(Error::Input(format!("frames {a}..{z}: the capture has frames 0..{}", m.world.len() - 1)));
+    }
+    let reference = &m.world[0];
+    let frame = Reference::new(&found, reference, &m.rot[0], h);
+    let mut contact = contacts(&found, &m, frame.leg);
+    debounce(&mut contact, (CONTACT.shortest_s * m.fps).round().max(1.0) as usize);
+    let mut clip = Clip::new("capture", m.fps);
+    clip.interp = Interp::Linear;
+    clip.planted = true;
+    let mut clamps = 0;
+    let start = frame.align * reference[found.pelvis];
+    let root_at_start = frame.align * m.world[a][found.pelvis];
+    for (k, f) in (a..=z).enumerate() {
+        let w: Vec<Vec3> = m.world[f].iter().map(|p| frame.align * *p).collect();
+        let rot: Vec<Quat> = m.rot[f].iter().map(|q| frame.align * *q).collect();
+        let mut pose = pose_of(h, &found, &frame, &w, &rot);
+        let travel = frame.scale * (w[found.pelvis] - root_at_start);
+        let up = frame.scale * (w[found.pelvis].y - start.y);
+        pose.root =
+            h.body.bind[0] + if o.in_place { Vec3::new(0.0, up, 0.0) } else { Vec3::new(travel.x, up, travel.z) };
+        let (clamped, moved) = h.body.clamp(&pose);
+        clamps += moved.len();
+        clip.keys.push(Key { frame: k as u32, pose: clamped, contact: contact[f] });
+    }
+    let mapping = mapping(h, b, &found);
+    let source = measure(&capture_trace(&found, &m, &frame, a..=z));
+    Ok(Retargeted { clip, mapping, clamps, frames: (a, z), skipped_t_pose, source })
+}
+
+/// The capture's reference pose (its first frame) seen from the rig: the yaw that turns it to
+/// face +Z, its pelvis frame, the scale from its legs to the rig's, its feet's rest directions.
+struct Reference {
+    align: Quat,
+    /// The capture's world rotations in its reference frame (turned to face +Z).
+    rot: Vec<Quat>,
+    /// The rig's joints' world rotations in its rest pose.
+    rig_rest: Vec<Quat>,
+    scale: f32,
+    /// The capture's leg length (its units).
+    leg: f32,
+    foot: [Vec3; 2],
+}
+
+impl Reference {
+    fn new(f: &Found, w: &[Vec3], rot: &[Quat], h: &Humanoid) -> Reference {
+        let lateral = w[f.limb[0][3].unwrap()] - w[f.limb[1][3].unwrap()];
+        let forward = Vec3::new(lateral.x, 0.0, lateral.z).cross(Vec3::Y).normalize_or_zero();
+        let align = Quat::from_rotation_arc(forward, Vec3::Z);
+        let wa: Vec<Vec3> = w.iter().map(|p| align * *p).collect();
+        let leg = (0..2).map(|s| leg_length(f, &wa, s)).sum::<f32>() / 2.0;
+        let rig_leg = h.legs.iter().map(|l| l.thigh + l.shank).sum::<f32>() / 2.0;
+        let foot = [0, 1].map(|s| foot_dir(f, &wa, s));
+        let rot = rot.iter().map(|q| align * *q).collect();
+        let rig_rest = h.body.fk(&h.body.rest_pose()).iter().map(|t| t.rot).collect();
+        Reference { align, rot, rig_rest, scale: rig_leg / leg.max(1e-6), leg, foot }
+    }
+}
+
+fn leg_length(f: &Found, w: &[Vec3], s: usize) -> f32 {
+    let [hip, knee, ankle] = [3, 4, 5].map(|k| w[f.limb[s][k].unwrap()]);
+    hip.distance(knee) + knee.distance(ankle)
+}
+
+/// Ankle → toe (or the foot's own line where the capture has no toe joint).
+fn foot_dir(f: &Found, w: &[Vec3], s: usize) -> Vec3 {
+    let ankle = w[f.limb[s][5].unwrap()];
+    let toe = f.limb[s][6].map(|t| w[t]).unwrap_or(ankle + Vec3::Z);
+    (toe - ankle).normalize_or(Vec3::Z)
+}
+
+/// A T-pose: arms out level with the shoulders, far apart.
+fn is_t_pose(f: &Found, w: &[Vec3]) -> bool {
+    let (Some(l), Some(r)) = (f.limb[0][2], f.limb[1][2]) else { return false };
+    let (Some(sl), Some(sr)) = (f.limb[0][0], f.limb[1][0]) else { return false };
+    let span = w[l].distance(w[r]);
+    let level = (w[l].y - w[sl].y).abs().max((w[r].y - w[sr].y).abs());
+    span > 2.5 * w[sl].distance(w[sr]) && level < 0.25 * w[sl].distance(w[l])
+}
+
+/// The rig's pose for one frame of the capture (`w`, `rot`: its joints' world positions and
+/// rotations, turned to face +Z).
+fn pose_of(h: &Humanoid, f: &Found, r: &Reference, w: &[Vec3], rot: &[Quat]) -> Pose {
+    let b = &h.body;
+    let mut pose = b.rest_pose();
+    // The trunk turns as the capture's has turned since its reference frame: the rig's joints
+    // below its root with the capture's pelvis, the root and those above with its chest, the
+    // neck with its head.
+    let hips = 0.5 * (b.bind[h.legs[0].hip] + b.bind[h.legs[1].hip]);
+    let chest = f.chest.or(f.neck).unwrap_or(f.pelvis);
+    let trunk = std::iter::once(0).chain(h.spine.iter().copied());
+    for j in trunk {
+        let low = j != 0 && b.bind[j].y < b.bind[0].y || j == 0 && b.bind[0].y < hips.y + 0.1 * h.leg_length;
+        turn_as(h, r, &mut pose, j, if low { f.pelvis } else { chest }, rot);
+    }
+    if let (Some(neck), Some(c)) = (h.neck, f.head.or(f.neck)) {
+        turn_as(h, r, &mut pose, neck, c, rot);
+    }
+    for s in 0..2 {
+        leg(h, f, r, w, &mut pose, s);
+        if let Some(arm) = &h.arms[s] {
+            let [sh, el, wr] = [0, 1, 2].map(|k| f.limb[s][k].map(|j| w[j]));
+            if let (Some(sh), Some(el)) = (sh, el) {
+                point(h, &mut pose, arm.shoulder, el - sh);
+                if let (Some(elbow), Some(wr)) = (arm.elbow, wr) {
+                    point(h, &mut pose, elbow, wr - el);
+                }
+            }
+        }
+    }
+    pose
+}
+
+/// Turns rig joint `j` (its parent posed) by the world rotation capture joint `c` made since
+/// the reference frame.
+fn turn_as(h: &Humanoid, r: &Reference, pose: &mut Pose, j: usize, c: usize, rot: &[Quat]) {
+    let b = &h.body;
+    let want = rot[c] * r.rot[c].inverse() * r.rig_rest[j];
+    let above = b.parent[j].map(|p| b.world(pose, p).rot).unwrap_or(Quat::IDENTITY);
+    pose.angles[j] = b.angles_of_local(j, (above.inverse() * want).normalize());
+}
+
+/// Swings joint `j` so that its bone points along `dir` (world), from its posed parent.
+fn point(h: &Humanoid, pose: &mut Pose, j: usize, dir: Vec3) {
+    let b = &h.body;
+    let Some(p) = b.parent[j] else { return };
+    let up = b.world(pose, p).rot * b.rest_world[p];
+    pose.angles[j] = b.frames[j].angles_to(b.bone[j], up.inverse() * dir);
+}
+
+/// Leg `s`: the ankle where the capture's is (from the hip, scaled), the knee turned toward the
+/// capture's knee, the sole turned from its rest as the capture's foot has turned from its own.
+fn leg(h: &Humanoid, f: &Found, r: &Reference, w: &[Vec3], pose: &mut Pose, s: usize) {
+    let leg = h.legs[s].clone();
+    let [hip, knee, ankle] = [3, 4, 5].map(|k| w[f.limb[s][k].unwrap()]);
+    let rig_hip = h.body.world(pose, leg.hip).pos;
+    let target = rig_hip + r.scale * (ankle - hip);
+    let knee_at = rig_hip + r.scale * (knee - hip);
+    // The hip's roll that puts the knee nearest the capture's (coarse, then fine).
+    let miss = |roll: f32, p: &mut Pose| {
+        solve_leg_turned(h, p, &leg, target, roll);
+        h.body.world(p, leg.knee).pos.distance(knee_at)
+    };
+    let mut best = (f32::INFINITY, 0.0);
+    for step in [12.0f32, 3.0, 0.75] {
+        let around = best.1;
+        for i in -4..=4 {
+            let roll = around + (i as f32 * step).to_radians();
+            let mut p = pose.clone();
+            let d = miss(roll, &mut p);
+            if d < best.0 {
+                best = (d, roll);
+            }
+        }
+    }
+    solve_leg_turned(h, pose, &leg, target, best.1);
+    let rest_sole = Vec3::new(leg.toe.x - leg.heel.x, 0.0, leg.toe.z - leg.heel.z).normalize_or(Vec3::Z);
+    let turned = Quat::from_rotation_arc(r.foot[s], foot_dir(f, w, s)) * rest_sole;
+    set_foot(h, pose, &leg, turned);
+}
+
+/// Per capture frame, which feet are down: a foot point (ankle or toe) near the capture's
+/// ground and slow.
+fn contacts(f: &Found, m: &Motion, leg: f32) -> Vec<Feet> {
+    let points =
+        |s: usize, w: &[Vec3]| -> Vec<Vec3> { [f.limb[s][5], f.limb[s][6]].iter().flatten().map(|&j| w[j]).collect() };
+    let lows: Vec<f32> = m.world.iter().flat_map(|w| (0..2).flat_map(move |s| points(s, w)).map(|p| p.y)).collect();
+    let mut sorted = lows.clone();
+    sorted.sort_by(f32::total_cmp);
+    let ground = sorted.get(sorted.len() / 50).copied().unwrap_or(0.0); // 2nd percentile: robust to a stray frame
+    let n = m.world.len();
+    (0..n)
+        .map(|i| {
+            let (i0, i1) = (i.saturating_sub(1), (i + 1).min(n - 1));
+            let dt = (i1 - i0).max(1) as f32 / m.fps;
+            let down = [0, 1].map(|s| {
+                let (now, a, b) = (points(s, &m.world[i]), points(s, &m.world[i0]), points(s, &m.world[i1]));
+                now.iter().zip(a.iter().zip(&b)).any(|(p, (pa, pb))| {
+                    let v = Vec3::new(pb.x - pa.x, 0.0, pb.z - pa.z).length() / dt;
+                    p.y - ground < CONTACT.height * leg && v < CONTACT.speed * leg
+                })
+            });
+            Feet::from(down)
+        })
+        .collect()
+}
+
+/// The capture's legs as the measurements take them, turned and scaled to the rig's size.
+fn capture_trace(f: &Found, m: &Motion, r: &Reference, frames: std::ops::RangeInclusive<usize>) -> Trace {
+    let at = |w: &[Vec3], j: usize| r.scale * (r.align * w[j]);
+    let ws = &m.world[frames];
+    let joint = |s: usize, k: usize| -> Vec<Vec3> { ws.iter().map(|w| at(w, f.limb[s][k].unwrap())).collect() };
+    let sole = |s: usize| -> Vec<Vec<Vec3>> {
+        ws.iter().map(|w| [f.limb[s][5], f.limb[s][6]].iter().flatten().map(|&j| at(w, j)).collect()).collect()
+    };
+    Trace {
+        fps: m.fps,
+        root: ws.iter().map(|w| at(w, f.pelvis)).collect(),
+        hip: [joint(0, 3), joint(1, 3)],
+        knee: [joint(0, 4), joint(1, 4)],
+        ankle: [joint(0, 5), joint(1, 5)],
+        sole: [sole(0), sole(1)],
+    }
+}
+
+/// Per foot, stances and swings shorter than `n` frames taken for noise: gaps filled, blips dropped.
+fn debounce(contact: &mut [Feet], n: usize) {
+    for s in 0..2 {
+        for want in [true, false] {
+            // Runs of !want shorter than n between two runs of want become want.
+            let mut i = 0;
+            while i < contact.len() {
+                if contact[i][s] == want {
+                    i += 1;
+                    continue;
+                }
+                let start = i;
+                while i < contact.len() && contact[i][s] != want {
+                    i += 1;
+                }
+                if start > 0 && i < contact.len() && i - start < n {
+                    for c in &mut contact[start..i] {
+                        *c = c.with(s, want);
+                    }
+                }
+            }
+        }
+    }
+}
+
+fn mapping(h: &Humanoid, b: &Bvh, f: &Found) -> Mapping {
+    let name = |j: usize| b.joints[j].name.clone();
+    let rig = |j: usize| h.body.names[j].clone();
+    let mut pairs = vec![(rig(0), name(f.pelvis))];
+    if let (Some(&w), Some(c)) = (h.spine.first(), f.chest.or(f.neck)) {
+        pairs.push((rig(w), name(c)));
+    }
+    if let (Some(n), Some(c)) = (h.neck, f.neck) {
+        pairs.push((rig(n), name(c)));
+    }
+    for s in 0..2 {
+        let l = &h.legs[s];
+        pairs.push((rig(l.hip), name(f.limb[s][3].unwrap())));
+        pairs.push((rig(l.knee), name(f.limb[s][4].unwrap())));
+        if let Some(a) = l.ankle {
+            pairs.push((rig(a), name(f.limb[s][5].unwrap())));
+        }
+        if let Some(arm) = &h.arms[s] {
+            if let Some(c) = f.limb[s][0] {
+                pairs.push((rig(arm.shoulder), name(c)));
+            }
+            if let (Some(e), Some(c)) = (arm.elbow, f.limb[s][1]) {
+                pairs.push((rig(e), name(c)));
+            }
+        }
+    }
+    let used: Vec<&String> = pairs.iter().map(|(_, c)| c).collect();
+    let left_out = b.joints.iter().map(|j| j.name.clone()).filter(|n| !used.contains(&n)).collect();
+    Mapping { pairs, left_out }
+}
+
+/// The retargeted clip as played: the bake holds each planted foot where it lands.
+pub fn bake(h: &Humanoid, r: &Retargeted) -> Baked {
+    super::bake::bake(&h.body, Some(h), &r.clip)
+}

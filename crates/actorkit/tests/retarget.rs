@@ -1,0 +1,89 @@
+//! Motion capture onto rigs: the shared CMU walks on the default actor and on RobotExpressive.
+
+mod common;
+
+use actorkit::import::bvh;
+use actorkit::motion::humanoid::Humanoid;
+use actorkit::motion::retarget::{self, read_name, Options, Segment};
+
+fn mannequin() -> actorkit::Rig {
+    let m =
+        actorkit::import::import(actorkit::import::Format::Tds, &actorkit::mannequin::tds_bytes(), &|_| None).unwrap();
+    actorkit::rig::rig(&m, &Default::default()).unwrap()
+}
+
+#[test]
+fn names_of_the_common_skeletons_say_their_segments() {
+    let cases = [
+        ("CC_Base_L_Thigh", Some((Segment::Thigh, Some(0)))),
+        ("CC_Base_R_Calf", Some((Segment::Shin, Some(1)))),
+        ("mixamorig:LeftUpLeg", Some((Segment::Thigh, Some(0)))),
+        ("mixamorig:LeftLeg", Some((Segment::Shin, Some(0)))),
+        ("mixamorig:RightForeArm", Some((Segment::Forearm, Some(1)))),
+        ("mixamorig:RightArm", Some((Segment::UpperArm, Some(1)))),
+        ("LeftFoot", Some((Segment::Foot, Some(0)))),
+        ("Bip01 L Thigh", Some((Segment::Thigh, Some(0)))),
+        ("Bip01 R UpperArm", Some((Segment::UpperArm, Some(1)))),
+        ("lfemur", Some((Segment::Thigh, Some(0)))),
+        ("rtibia", Some((Segment::Shin, Some(1)))),
+        ("rhumerus", Some((Segment::UpperArm, Some(1)))),
+        ("lowerback", None),
+        ("lhipjoint", None),
+        ("Hips", Some((Segment::Pelvis, None))),
+        ("CC_Base_Spine02", Some((Segment::Spine, None))),
+        ("LeftShoulder", None),
+    ];
+    for (name, want) in cases {
+        assert_eq!(read_name(name), want, "{name}");
+    }
+}
+
+/// Retargets a shared capture onto a rig and bakes it: (retargeted, baked, rig measurements, violations).
+fn onto(
+    rig: &actorkit::Rig,
+    capture: &str,
+) -> Option<(retarget::Retargeted, actorkit::motion::bake::Baked, actorkit::motion::measure::Report, usize)> {
+    let b = bvh::read(&common::asset(capture)?).unwrap();
+    let h = Humanoid::new(rig).unwrap();
+    let r = retarget::retarget(&h, &b, &Options::default()).unwrap();
+    let baked = retarget::bake(&h, &r);
+    let m = actorkit::motion::measure::measure(&actorkit::motion::measure::track(&h, &baked));
+    let v = actorkit::motion::measure::violations(&h.body, &baked.poses);
+    Some((r, baked, m, v))
+}
+
+#[test]
+fn the_cmu_walks_on_the_default_actor_plant_their_feet_and_bend_their_knees_as_captured() {
+    let rig = mannequin();
+    for (capture, t_pose) in [("motion/cmu_07_02_walk.bvh", false), ("motion/cmu_07_12_walk.bvh", true)] {
+        let Some((r, baked, m, violations)) = onto(&rig, capture) else { return };
+        // Every frame but a leading T-pose, at the capture's rate; legs, arms, spine, neck matched.
+        assert_eq!(r.skipped_t_pose, t_pose, "{capture}");
+        assert_eq!(baked.poses.len(), r.frames.1 - r.frames.0 + 1);
+        assert!((baked.fps - 60.0).abs() < 0.01);
+        let matched: Vec<&str> = r.mapping.pairs.iter().map(|(a, _)| a.as_str()).collect();
+        for j in ["knee_l", "knee_r", "hip_l", "ankle_r", "elbow_l", "shoulder_r"] {
+            assert!(matched.iter().any(|m| m.starts_with(j)), "{capture}: {j} not matched in {matched:?}");
+        }
+        assert!(r.mapping.left_out.iter().any(|n| n.contains("Index")), "fingers the rig lacks are left out");
+        // The capture skates (several cm by the stance rule); the retargeted feet do not.
+        assert!(r.source.max_slip_cm > 2.0, "{capture}: capture skate {}", r.source.max_slip_cm);
+        assert!(m.max_slip_cm <= 1.0, "{capture}: worst slip {} cm", m.max_slip_cm);
+        assert_eq!(violations, 0, "{capture}");
+        // The knee bends as the captured knee does (its peak, at the actor's size).
+        for k in 0..2 {
+            let (got, want) = (m.knee_peak_deg[k], r.source.knee_peak_deg[k]);
+            assert!((got - want).abs() < 8.0, "{capture}: knee {k} peaks at {got}°, the capture's at {want}°");
+        }
+        assert!(m.speed_mps > 0.8, "{capture}: {} m/s", m.speed_mps);
+    }
+}
+
+#[test]
+fn a_capture_onto_robot_expressive_keeps_its_feet_and_its_limits() {
+    let Some(rig) = common::rig_asset("gltf/RobotExpressive.glb") else { return };
+    let Some((r, _, m, violations)) = onto(&rig, "motion/cmu_07_02_walk.bvh") else { return };
+    assert!(r.mapping.pairs.len() >= 11, "{:?}", r.mapping.pairs);
+    assert!(m.max_slip_cm <= 1.0, "worst slip {} cm", m.max_slip_cm);
+    assert_eq!(violations, 0);
+}
