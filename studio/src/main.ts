@@ -369,6 +369,8 @@ export class App {
       const jsons = files.filter((f) => isProject(f.name)).map((f) => ({ f, v: JSON.parse(new TextDecoder().decode(f.bytes)) }));
       const sceneFile = jsons.find((j) => Array.isArray(j.v.actors));
       if (sceneFile) return await this.openScene(sceneFile.v, files.filter((f) => f !== sceneFile.f));
+      const capture = files.find((f) => f.name.toLowerCase().endsWith('.bvh'));
+      if (capture && this.mode === 'edit' && !files.some((f) => isModel(f.name))) return await work.retarget(this, capture);
       const modelFile = files.find((f) => isModel(f.name));
       const projectFile = files.find((f) => isProject(f.name) && !isModel(f.name));
       const projectText = projectFile && new TextDecoder().decode(projectFile.bytes);
@@ -405,7 +407,7 @@ export class App {
         this.ensureClip();
         this.setFrame(0);
         this.changed();
-      } else throw new Error('no model or project file among the files (3DS, PRJ, OBJ, glTF, GLB, .json)');
+      } else throw new Error('no model, project or capture among the files (3DS, PRJ, OBJ, glTF, GLB, .json, .bvh)');
     } catch (e) {
       work.say(this, e);
     } finally {

@@ -195,6 +195,30 @@ describe('studio', () => {
     await shot(page, '05-reloaded');
   });
 
+  it('retargets a dropped motion capture onto the actor as a clip, feet planted, and exports it', async () => {
+    const walk = asset('motion/cmu_07_12_walk.bvh');
+    if (!walk) return;
+    const before = (await page.$$('#clip option')).length;
+    await page.setInputFiles('[data-testid="model-input"]', walk);
+    await ready(page);
+    expect((await page.$$('#clip option')).length).toBe(before + 1);
+    expect(await page.textContent('#clip option:checked')).toContain('cmu_07_12_walk (131 frames)');
+    const note = (await page.textContent('#motion-note')) ?? '';
+    expect(note).toContain('knee_l ← CC_Base_L_Calf');
+    expect(note).toContain('T-pose frame 0 left out');
+    const m = JSON.parse((await page.getAttribute('#measurements', 'data-measured', { timeout: 10_000 })) ?? 'null');
+    expect(m.limit_violations).toBe(0);
+    expect(m.slip_cm.max).toBeLessThan(1);
+    await setFrame(60);
+    await shot(page, '04b-captured-walk');
+    const [glb] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid="export-glb"]')]);
+    await validate(readFileSync((await glb.path())!));
+    // One undoable edit.
+    await page.click('[data-testid="undo"]');
+    expect((await page.$$('#clip option')).length).toBe(before);
+    await page.click('[data-testid="redo"]');
+  });
+
   it('saves a project file and opening it restores the session', async () => {
     const [p] = await Promise.all([page.waitForEvent('download'), page.click('#export-project')]);
     const file = (await p.path())!;

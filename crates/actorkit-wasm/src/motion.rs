@@ -4,7 +4,7 @@ use super::{clamps_json, err, parse, Out, Session};
 use actorkit::clip::Interp;
 use actorkit::export::{bvh, gltf};
 use actorkit::motion::bake::Baked;
-use actorkit::motion::{gait, measure, measure_legs, spec};
+use actorkit::motion::{gait, measure, measure_legs, retarget, spec};
 use serde_json::{json, Value};
 use wasm_bindgen::prelude::*;
 
@@ -85,6 +85,30 @@ impl Session {
             .filter_map(|(b, _)| b.clone())
             .collect();
         Ok(if clips.is_empty() { gltf::write_glb(&self.rig) } else { gltf::write_glb_animated(&self.rig, &clips) })
+    }
+
+    /// Retargets a motion capture (BVH bytes) onto this rig as a new clip (a key every frame,
+    /// feet marked down where the capture's are); returns `{index, frames, skipped_t_pose,
+    /// matched: [[rig, capture]], left_out, clamps, capture}` (`capture`: the capture's own
+    /// measurements at the actor's size).
+    pub fn retarget(&mut self, name: &str, bytes: &[u8]) -> Out<String> {
+        let h = self.human.as_ref().ok_or_else(|| err("a capture goes onto a biped rig (legs, arms and a head)"))?;
+        let b = actorkit::import::bvh::read(bytes).map_err(|e| err(format!("{name}: {e}")))?;
+        let r = retarget::retarget(h, &b, &retarget::Options::default()).map_err(|e| err(format!("{name}: {e}")))?;
+        let mut clip = r.clip.clone();
+        clip.name = name.rsplit(['/', '\\']).next().unwrap_or(name).trim_end_matches(".bvh").to_string();
+        self.clips.push(clip);
+        self.baked.push(None);
+        Ok(json!({
+            "index": self.clips.len() - 1,
+            "frames": [r.frames.0, r.frames.1],
+            "skipped_t_pose": r.skipped_t_pose,
+            "matched": r.mapping.pairs,
+            "left_out": r.mapping.left_out,
+            "clamps": r.clamps,
+            "capture": r.source.to_json(None),
+        })
+        .to_string())
     }
 
     /// One clip as BVH.

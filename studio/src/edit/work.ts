@@ -98,6 +98,38 @@ export async function generate(app: App, spec: string): Promise<void> {
   }
 }
 
+/** What a retarget matched and measured (the core's answer). */
+interface Retargeted {
+  clip: string;
+  frames: [number, number];
+  skipped_t_pose: boolean;
+  matched: [string, string][];
+  left_out: string[];
+  clamps: number;
+}
+
+/** A motion capture (BVH) put on this rig as a new clip, one undoable edit; the note says what
+ * was matched with what. */
+export async function retarget(app: App, file: { name: string; bytes: Uint8Array }): Promise<void> {
+  const session = app.session;
+  try {
+    const r = await app.jobs.run<Retargeted>(`Retargeting ${file.name}`, { job: 'retarget', snapshot: currentRig(app), name: file.name, bytes: file.bytes });
+    if (app.session !== session) return;
+    let index = 0;
+    if (!app.edit(() => (index = app.session.add_clip_json(r.clip)))) return;
+    app.clip = index;
+    app.end = app.current().last_frame;
+    app.setFrame(0);
+    app.changed();
+    const pairs = r.matched.map(([rig, cap]) => `${rig} ← ${cap}`).join(', ');
+    const tpose = r.skipped_t_pose ? ' (its T-pose frame 0 left out)' : '';
+    $('motion-note').textContent = `${file.name}: frames ${r.frames[0]}…${r.frames[1]}${tpose}; matched ${pairs}; ${r.left_out.length} of its joints left out; ${r.clamps} values clamped into the limits`;
+    app.toast(`${file.name}: retargeted onto ${session.file} (${r.matched.length} joints matched)`, true);
+  } catch (e) {
+    say(app, e);
+  }
+}
+
 /** The actor with every clip as a glb, or the current clip as BVH, written in the worker. */
 export async function exportClips(app: App, as: 'glb' | 'bvh'): Promise<void> {
   const job = { snapshot: currentRig(app), project: app.session.project() };

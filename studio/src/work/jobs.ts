@@ -8,7 +8,8 @@ export type Job =
   | { job: 'generate'; snapshot: Uint8Array; request: string }
   | { job: 'glb'; snapshot: Uint8Array; project: string }
   | { job: 'bvh'; snapshot: Uint8Array; project: string; clip: number }
-  | { job: 'cast'; files: ModelFiles['files']; model: string; height: number | null };
+  | { job: 'cast'; files: ModelFiles['files']; model: string; height: number | null }
+  | { job: 'retarget'; snapshot: Uint8Array; name: string; bytes: Uint8Array };
 
 export type Reply = { id: number; progress: string } | { id: number; ok: unknown } | { id: number; error: string };
 

@@ -74,6 +74,11 @@ function run(job: Job, say: (step: string) => void): { value: unknown; transfer:
         const bytes = s.export_glb();
         return { value: bytes, transfer: [bytes.buffer] };
       }
+      case 'retarget': {
+        say('matching joints and posing every frame');
+        const made = JSON.parse(s.retarget(job.name, job.bytes));
+        return { value: { ...made, clip: s.clip_json(made.index) }, transfer: [] };
+      }
       case 'bvh':
         s.set_clips(job.project);
         say('baking and writing');
