@@ -53,6 +53,7 @@ pub(crate) fn retarget_command(args: Args) -> Result<(), String> {
             "frames": [r.frames.0, r.frames.1],
             "skipped_t_pose": r.skipped_t_pose,
             "fps": baked.fps,
+            "keys": r.clip.keys.len(),
             "matched": r.mapping.pairs.iter().map(|(a, b)| serde_json::json!({"rig": a, "capture": b})).collect::<Vec<_>>(),
             "left_out": r.mapping.left_out,
             "clamps": r.clamps,
@@ -63,12 +64,13 @@ pub(crate) fn retarget_command(args: Args) -> Result<(), String> {
         serde_json::to_string_pretty(&v).unwrap() + "\n"
     } else {
         format!(
-            "{}: frames {}..{} at {} fps{}; {} joints matched, {} of the capture's left out; {} values clamped into the limits\nthe capture at the actor's size: feet skate up to {:.1} cm, cadence {:.1} steps/min, {:.2} m/s\n{}wrote {}\n",
+            "{}: frames {}..{} at {} fps{}, {} keys; {} joints matched, {} of the capture's left out; {} values clamped into the limits\nthe capture at the actor's size: feet skate up to {:.1} cm, cadence {:.1} steps/min, {:.2} m/s\n{}wrote {}\n",
             mocap.display(),
             r.frames.0,
             r.frames.1,
             baked.fps,
             if r.skipped_t_pose { " (its T-pose frame 0 left out)" } else { "" },
+            r.clip.keys.len(),
             r.mapping.pairs.len(),
             r.mapping.left_out.len(),
             r.clamps,

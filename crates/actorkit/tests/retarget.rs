@@ -80,6 +80,41 @@ fn the_cmu_walks_on_the_default_actor_plant_their_feet_and_bend_their_knees_as_c
 }
 
 #[test]
+fn reduced_keys_give_every_frame_back_within_half_a_degree() {
+    let Some(bytes) = common::asset("motion/cmu_07_02_walk.bvh") else { return };
+    let b = bvh::read(&bytes).unwrap();
+    let rig = mannequin();
+    let h = Humanoid::new(&rig).unwrap();
+    let r = retarget::retarget(&h, &b, &Options::default()).unwrap();
+    // Every frame keyed, as the retarget made it before reducing: rebuilt from the reduced clip's
+    // own frames would prove nothing, so reduce a clip with a key on every frame here.
+    let full = actorkit::clip::Clip {
+        keys: (0..r.every_frame as u32)
+            .map(|f| actorkit::clip::Key {
+                frame: f,
+                pose: r.clip.sample(&h.body, f as f32),
+                contact: r.clip.contact_at(f),
+            })
+            .collect(),
+        ..r.clip.clone()
+    };
+    let again = actorkit::motion::edit::reduce_keys(&full, 0.5f32.to_radians(), 0.005);
+    assert!(again.keys.len() < full.keys.len());
+    for k in &full.keys {
+        let p = again.sample(&h.body, k.frame as f32);
+        let worst = p
+            .angles
+            .iter()
+            .zip(&k.pose.angles)
+            .map(|(a, b)| (a.bend - b.bend).abs().max((a.askew - b.askew).abs()).max((a.roll - b.roll).abs()))
+            .fold(0.0, f32::max);
+        assert!(worst.to_degrees() <= 0.5 + 1e-3, "frame {}: {}°", k.frame, worst.to_degrees());
+        assert!(p.root.distance(k.pose.root) <= 0.005 + 1e-6);
+        assert_eq!(again.contact_at(k.frame), k.contact, "frame {}", k.frame);
+    }
+}
+
+#[test]
 fn a_capture_onto_robot_expressive_keeps_its_feet_and_its_limits() {
     let Some(rig) = common::rig_asset("gltf/RobotExpressive.glb") else { return };
     let Some((r, _, m, violations)) = onto(&rig, "motion/cmu_07_02_walk.bvh") else { return };

@@ -383,6 +383,45 @@ fn blended_key(body: &Body, parts: &[(&Clip, f32)], tl: &Timeline, down: &[Vec<(
     Key { frame: f as u32, pose, contact }
 }
 
+/// The fewest keys of a linear clip that give every frame back within `tol_rad` per angle and
+/// `tol_m` for the root (a capture keyed on every frame, made editable): greedily, each kept key
+/// reaches as far as the frames between stay within tolerance; a key stays wherever the feet
+/// change, so every frame's contact is as before.
+pub fn reduce_keys(clip: &Clip, tol_rad: f32, tol_m: f32) -> Clip {
+    let keys = &clip.keys;
+    if keys.len() < 3 || clip.interp != crate::clip::Interp::Linear {
+        return clip.clone();
+    }
+    let close = |a: &Key, b: &Key, m: &Key| -> bool {
+        let t = (m.frame - a.frame) as f32 / (b.frame - a.frame) as f32;
+        let root = a.pose.root.lerp(b.pose.root, t).distance(m.pose.root) <= tol_m;
+        root && (a.pose.angles.iter().zip(&b.pose.angles).zip(&m.pose.angles)).all(|((x, y), z)| {
+            let v = x.lerp(*y, t);
+            (v.bend - z.bend).abs() <= tol_rad
+                && (v.askew - z.askew).abs() <= tol_rad
+                && (v.roll - z.roll).abs() <= tol_rad
+        })
+    };
+    // A key where the feet change, and on both sides of the change.
+    let fixed = |i: usize| {
+        i == 0
+            || i + 1 == keys.len()
+            || keys[i].contact != keys[i - 1].contact
+            || keys[i].contact != keys[i + 1].contact
+    };
+    let mut out = vec![keys[0].clone()];
+    let mut a = 0;
+    while a + 1 < keys.len() {
+        let mut b = a + 1;
+        while b + 1 < keys.len() && !fixed(b) && (a + 1..=b).all(|m| close(&keys[a], &keys[b + 1], &keys[m])) {
+            b += 1;
+        }
+        out.push(keys[b].clone());
+        a = b;
+    }
+    Clip { keys: out, ..clip.clone() }
+}
+
 /// How many feet a clip's keys plant (at least a biped's two).
 pub fn feet_used(clip: &Clip) -> usize {
     clip.keys.iter().map(|k| Feet::MAX - k.contact.0.leading_zeros() as usize).max().unwrap_or(0).max(2)

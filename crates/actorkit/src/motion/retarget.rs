@@ -154,7 +154,10 @@ pub struct Options {
 }
 
 pub struct Retargeted {
+    /// Keys where they are needed to give every frame back within [`KEEP_WITHIN_DEG`].
     pub clip: Clip,
+    /// How many keys it had with one on every frame.
+    pub every_frame: usize,
     pub mapping: Mapping,
     /// Angle values the rig's limits clamped, over all frames.
     pub clamps: usize,
@@ -164,6 +167,11 @@ pub struct Retargeted {
     /// The capture itself measured at the rig's size (its skating, knee, cadence, speed).
     pub source: Report,
 }
+
+/// The reduced keys give every frame back within this many degrees per angle ...
+pub const KEEP_WITHIN_DEG: f32 = 0.5;
+/// ... and the root within this fraction of the leg length.
+const KEEP_WITHIN_LEG: f32 = 0.005;
 
 /// Tuned numbers of contact detection (fractions of the capture's leg length, seconds).
 struct ContactRule {
@@ -211,9 +219,11 @@ pub fn retarget(h: &Humanoid, b: &Bvh, o: &Options) -> Result<Retargeted> {
         clamps += moved.len();
         clip.keys.push(Key { frame: k as u32, pose: clamped, contact: contact[f] });
     }
+    let every_frame = clip.keys.len();
+    let clip = super::edit::reduce_keys(&clip, KEEP_WITHIN_DEG.to_radians(), KEEP_WITHIN_LEG * h.leg_length);
     let mapping = mapping(h, b, &found);
     let source = measure(&capture_trace(&found, &m, &frame, a..=z));
-    Ok(Retargeted { clip, mapping, clamps, frames: (a, z), skipped_t_pose, source })
+    Ok(Retargeted { clip, every_frame, mapping, clamps, frames: (a, z), skipped_t_pose, source })
 }
 
 /// The capture's reference pose (its first frame) seen from the rig: the yaw that turns it to
@@ -330,7 +340,7 @@ fn leg(h: &Humanoid, f: &Found, r: &Reference, w: &[Vec3], pose: &mut Pose, s: u
         h.body.world(p, leg.knee).pos.distance(knee_at)
     };
     let mut best = (f32::INFINITY, 0.0);
-    for step in [12.0f32, 3.0, 0.75] {
+    for step in [12.0f32, 3.0, 0.75, 0.19, 0.05] {
         let around = best.1;
         for i in -4..=4 {
             let roll = around + (i as f32 * step).to_radians();
