@@ -31,11 +31,7 @@ pub(crate) fn animate_command(args: Args) -> Result<(), String> {
         let t: f32 = t.parse().map_err(|_| format!("--amplitude \"{a}\": \"{t}\" is not a number"))?;
         amps.push((name.to_string(), t));
     }
-    let kind = match out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
-        Some("glb") => "glb",
-        Some("bvh") => "bvh",
-        _ => return Err(format!("{}: --out must end in .glb or .bvh", out.display())),
-    };
+    let kind = motion_kind(&out)?;
     let m = load_model(&model)?;
     let at = |e: actorkit::Error| format!("{}: {e}", model.display());
     // Motions in metres: a model in millimetres walks at a person's pace, not a giant's.
@@ -53,13 +49,7 @@ pub(crate) fn animate_command(args: Args) -> Result<(), String> {
     let h = actorkit::motion::humanoid::Humanoid::new(&rig).map_err(at)?;
     let made = actorkit::motion::spec::make(&h, &req).map_err(at)?;
     let baked = actorkit::motion::bake::bake(&h.body, Some(&h), &made.clip);
-    let report = actorkit::motion::measure::measure(&actorkit::motion::measure::track(&h, &baked));
-    let violations = actorkit::motion::measure::violations(&h.body, &baked.poses);
-    let bytes = match kind {
-        "glb" => actorkit::export::gltf::write_glb_animated(&rig, std::slice::from_ref(&baked)),
-        _ => actorkit::export::bvh::write(&rig, &baked).into_bytes(),
-    };
-    write_atomic(&out, &bytes)?;
+    let (report, violations) = write_biped_motion(&rig, &h, &baked, &out, kind)?;
     let v = serde_json::json!({
         "clip": baked.name,
         "limits_profile": rig.profile,
@@ -90,6 +80,34 @@ pub(crate) fn animate_command(args: Args) -> Result<(), String> {
     };
     let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
     Ok(())
+}
+
+/// The motion file an `--out` names: `glb` or `bvh`.
+pub(crate) fn motion_kind(out: &Path) -> Result<&'static str, String> {
+    match out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        Some("glb") => Ok("glb"),
+        Some("bvh") => Ok("bvh"),
+        _ => Err(format!("{}: --out must end in .glb or .bvh", out.display())),
+    }
+}
+
+/// Measures a biped's baked motion and writes it (glb with the skin, or BVH); returns the
+/// measurements and the limit violations.
+pub(crate) fn write_biped_motion(
+    rig: &actorkit::rig::Rig,
+    h: &actorkit::motion::humanoid::Humanoid,
+    baked: &actorkit::motion::bake::Baked,
+    out: &Path,
+    kind: &str,
+) -> Result<(actorkit::motion::measure::Report, usize), String> {
+    let report = actorkit::motion::measure::measure(&actorkit::motion::measure::track(h, baked));
+    let violations = actorkit::motion::measure::violations(&h.body, &baked.poses);
+    let bytes = match kind {
+        "glb" => actorkit::export::gltf::write_glb_animated(rig, std::slice::from_ref(baked)),
+        _ => actorkit::export::bvh::write(rig, baked).into_bytes(),
+    };
+    write_atomic(out, &bytes)?;
+    Ok((report, violations))
 }
 
 /// `animate` for a body with more than two legs: its gaits, the legged bake, per-foot measurements.

@@ -1,7 +1,8 @@
 //! `actorkit retarget`: a motion capture (BVH) onto a rigged model, feet planted, written as glb
 //! or BVH, with what was matched with what.
 
-use crate::{load_model, measurement_text, write_atomic};
+use crate::animate::{motion_kind, write_biped_motion};
+use crate::{load_model, measurement_text};
 use actorkit::motion::retarget::{self, Options};
 use actorkit::rig::RigOptions;
 use std::path::PathBuf;
@@ -25,11 +26,7 @@ fn frames(text: &str) -> Result<(usize, usize), String> {
 
 pub(crate) fn retarget_command(args: Args) -> Result<(), String> {
     let Args { mocap, to, out, frames: range, in_place, json } = args;
-    let kind = match out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
-        Some("glb") => "glb",
-        Some("bvh") => "bvh",
-        _ => return Err(format!("{}: --out must end in .glb or .bvh", out.display())),
-    };
+    let kind = motion_kind(&out)?;
     let frames = range.as_deref().map(frames).transpose()?;
     let bytes = std::fs::read(&mocap).map_err(|e| format!("{}: {e}", mocap.display()))?;
     let bvh = actorkit::import::bvh::read(&bytes).map_err(|e| format!("{}: {e}", mocap.display()))?;
@@ -41,13 +38,7 @@ pub(crate) fn retarget_command(args: Args) -> Result<(), String> {
         retarget::retarget(&h, &bvh, &Options { frames, in_place }).map_err(|e| format!("{}: {e}", mocap.display()))?;
     let mut baked = retarget::bake(&h, &r);
     baked.name = mocap.file_stem().and_then(|s| s.to_str()).unwrap_or("capture").to_string();
-    let report = actorkit::motion::measure::measure(&actorkit::motion::measure::track(&h, &baked));
-    let violations = actorkit::motion::measure::violations(&h.body, &baked.poses);
-    let bytes = match kind {
-        "glb" => actorkit::export::gltf::write_glb_animated(&rig, std::slice::from_ref(&baked)),
-        _ => actorkit::export::bvh::write(&rig, &baked).into_bytes(),
-    };
-    write_atomic(&out, &bytes)?;
+    let (report, violations) = write_biped_motion(&rig, &h, &baked, &out, kind)?;
     let text = if json {
         let v = serde_json::json!({
             "frames": [r.frames.0, r.frames.1],

@@ -197,6 +197,16 @@ pub fn retarget(h: &Humanoid, b: &Bvh, o: &Options) -> Result<Retargeted> {
     if a > z || z >= m.world.len() {
         return Err(Error::Input(format!("frames {a}..{z}: the capture has frames 0..{}", m.world.len() - 1)));
     }
+    if z - a >= crate::clip::MAX_FRAMES as usize {
+        return Err(Error::Input(format!(
+            "{} frames: a clip holds at most {} (use --frames)",
+            z - a + 1,
+            crate::clip::MAX_FRAMES
+        )));
+    }
+    if !(m.fps.is_finite() && m.fps > 0.0) {
+        return Err(Error::Input(format!("frame time {}: not a positive number of seconds", b.frame_time)));
+    }
     let reference = &m.world[0];
     let frame = Reference::new(&found, reference, &m.rot[0], h);
     let mut contact = contacts(&found, &m, frame.leg);
