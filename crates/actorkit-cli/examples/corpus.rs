@@ -44,6 +44,21 @@ fn legged_gaits(r: &actorkit::rig::Rig) -> String {
     out.join(", ")
 }
 
+/// A capture retargeted onto the rig: `; capture: worst slip cm, violations, knee peak (the capture's)`.
+fn captured(h: &Humanoid, b: &actorkit::import::bvh::Bvh) -> String {
+    match actorkit::motion::retarget::retarget(h, b, &Default::default()) {
+        Err(e) => format!("; capture: {e}"),
+        Ok(r) => {
+            let baked = actorkit::motion::retarget::bake(h, &r);
+            let m = measure::measure(&measure::track(h, &baked));
+            let v = measure::violations(&h.body, &baked.poses);
+            let knee = m.knee_peak_deg[0].max(m.knee_peak_deg[1]);
+            let theirs = r.source.knee_peak_deg[0].max(r.source.knee_peak_deg[1]);
+            format!("; capture {:.2} cm, {v}, knee {knee:.0}° ({theirs:.0}°)", m.max_slip_cm)
+        }
+    }
+}
+
 fn main() {
     let dir = PathBuf::from(std::env::args().nth(1).unwrap_or_else(|| "../shared/assets".into()));
     let mut files = Vec::new();
@@ -60,8 +75,11 @@ fn main() {
         "joints(i)",
         "plan",
         "legs",
-        "walk: worst slip, violations (many legs: each gait, cm/violations)"
+        "walk: worst slip, violations (many legs: each gait, cm/violations); the CMU walk retargeted: slip, violations, knee peak (capture's)"
     );
+    // The CMU walk, retargeted onto every biped that walks.
+    let capture =
+        std::fs::read(dir.join("motion/cmu_07_02_walk.bvh")).ok().and_then(|b| actorkit::import::bvh::read(&b).ok());
     for path in files {
         let name = path.strip_prefix(&dir).unwrap_or(&path).display().to_string();
         let row = (|| -> Result<String, String> {
@@ -94,7 +112,12 @@ fn main() {
                         Ok(clip) => {
                             let b = bake::bake(&h.body, Some(&h), &clip);
                             let m = measure::measure(&measure::track(&h, &b));
-                            format!("{:.2} cm, {}", m.max_slip_cm, measure::violations(&h.body, &b.poses))
+                            let v = measure::violations(&h.body, &b.poses);
+                            format!(
+                                "{:.2} cm, {v}{}",
+                                m.max_slip_cm,
+                                capture.as_ref().map(|c| captured(&h, c)).unwrap_or_default()
+                            )
                         }
                     },
                 }
