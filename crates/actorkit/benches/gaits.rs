@@ -1,6 +1,7 @@
 //! `make bench`: the time to synthesise and bake each gait of every many-legged model in
 //! ../shared/assets (rigged in metres, as `animate` does; a 4 s clip at 30 frames/s; one core,
-//! median of 5), skipped with a note where the assets are missing.
+//! median of 5), skipped with a note where the assets are missing. Then a biped's walk (the default
+//! actor and RobotExpressive) and the CMU walk retargeted onto them.
 
 use actorkit::import::{import, Format};
 use actorkit::motion::{footfalls, gait, legged};
@@ -43,5 +44,50 @@ fn main() {
             row.push(format!("{name} {:.1}", ms[2]));
         }
         println!("  {rel:<38} ms: {}", row.join(", "));
+    }
+    bipeds(&dir);
+}
+
+/// The median of 5 runs of `f`, in ms.
+fn median_ms(mut f: impl FnMut()) -> f64 {
+    let mut ms: Vec<f64> = (0..5)
+        .map(|_| {
+            let t = Instant::now();
+            f();
+            t.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    ms.sort_by(f64::total_cmp);
+    ms[2]
+}
+
+fn bipeds(dir: &std::path::Path) {
+    println!("bipeds: a 6 s walk synthesised + baked; the CMU walk 07_02 (164 frames at 60 fps) retargeted + baked (1 core, median of 5)");
+    let capture = std::fs::read(dir.join("motion/cmu_07_02_walk.bvh"))
+        .ok()
+        .map(|b| actorkit::import::bvh::read(&b).expect("reads"));
+    let mannequin = import(Format::Tds, &actorkit::mannequin::tds_bytes(), &|_| None).expect("imports");
+    let robot = std::fs::read(dir.join("gltf/RobotExpressive.glb"))
+        .ok()
+        .map(|b| import(Format::Gltf, &b, &|_| None).expect("imports"));
+    for (name, model) in [("mannequin", Some(mannequin)), ("gltf/RobotExpressive.glb", robot)] {
+        let Some(model) = model else {
+            println!("  {name}: missing, skipped (see shared/assets/README.md)");
+            continue;
+        };
+        let r = rig(&model, &RigOptions { metric: true, ..Default::default() }).expect("rigs");
+        let h = actorkit::motion::humanoid::Humanoid::new(&r).expect("a biped");
+        let walk = median_ms(|| {
+            let c = gait::synthesize(&h, gait::Gait::Walk, &gait::Options::default()).expect("walks");
+            black_box(actorkit::motion::bake::bake(&h.body, Some(&h), &c));
+        });
+        let retarget = capture.as_ref().map(|b| {
+            median_ms(|| {
+                let t = actorkit::motion::retarget::retarget(&h, b, &Default::default()).expect("retargets");
+                black_box(actorkit::motion::retarget::bake(&h, &t));
+            })
+        });
+        let retarget = retarget.map(|ms| format!("{ms:.1}")).unwrap_or_else(|| "capture missing".into());
+        println!("  {name:<38} walk {walk:.1} ms, retarget {retarget} ms");
     }
 }
