@@ -6,6 +6,7 @@ use actorkit::scene::stage::{stage, Cast, Stage};
 use clap::{Parser, Subcommand};
 
 mod animate;
+mod compare;
 mod retarget;
 mod serve;
 use std::path::{Path, PathBuf};
@@ -99,6 +100,10 @@ enum Command {
         /// In a scene glb (`scene play --out`), the actor to measure (default: the first).
         #[arg(long)]
         actor: Option<String>,
+        /// Compare the knee and hip curves over the gait cycle with another motion (a BVH
+        /// capture or a glb): RMS after phase alignment, cadence and speed of both.
+        #[arg(long)]
+        against: Option<PathBuf>,
         #[arg(long)]
         json: bool,
     },
@@ -177,7 +182,7 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::Retarget { mocap, to, out, frames, in_place, json } => {
             retarget::retarget_command(retarget::Args { mocap, to, out, frames, in_place, json })
         }
-        Command::Check { file, rig, actor, json } => check_command(file, rig, actor, json),
+        Command::Check { file, rig, actor, against, json } => check_command(file, rig, actor, against, json),
         Command::Scene { command } => match command {
             SceneCommand::Check { scene, json } => {
                 let (st, _) = load_scene(&scene)?;
@@ -229,19 +234,15 @@ fn rig_command(
 }
 
 /// `actorkit check`: the measurements of a BVH or glb motion file.
-fn check_command(file: PathBuf, rig: Option<PathBuf>, actor: Option<String>, json: bool) -> Result<(), String> {
+fn check_command(
+    file: PathBuf,
+    rig: Option<PathBuf>,
+    actor: Option<String>,
+    against: Option<PathBuf>,
+    json: bool,
+) -> Result<(), String> {
     let name = file.display().to_string();
-    let bytes = std::fs::read(&file).map_err(|e| format!("{name}: {e}"))?;
-    let ext = file.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
-    let motion = match ext.as_deref() {
-        Some("bvh") => {
-            actorkit::motion::check::from_bvh(&actorkit::import::bvh::read(&bytes).map_err(|e| format!("{name}: {e}"))?)
-        }
-        Some("glb") => {
-            actorkit::motion::check::from_glb_actor(&bytes, actor.as_deref()).map_err(|e| format!("{name}: {e}"))?
-        }
-        _ => return Err(format!("{name}: check reads .bvh or .glb files")),
-    };
+    let motion = compare::read_motion(&file, actor.as_deref())?;
     let body = match &rig {
         Some(r) => {
             let m = load_model(r)?;
@@ -279,10 +280,16 @@ fn check_command(file: PathBuf, rig: Option<PathBuf>, actor: Option<String>, jso
         let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
         return Ok(());
     }
+    let compared = against.as_deref().map(|r| compare::against(&file, &motion, r)).transpose()?;
     let text = if json {
-        serde_json::to_string_pretty(&serde_json::json!({"file": name, "frames": c.frames, "fps": c.fps, "measurements": c.report.to_json(c.violations)})).unwrap() + "\n"
+        let mut v = serde_json::json!({"file": name, "frames": c.frames, "fps": c.fps, "measurements": c.report.to_json(c.violations)});
+        if let Some((cmp, _)) = &compared {
+            v["comparison"] = cmp.clone();
+        }
+        serde_json::to_string_pretty(&v).unwrap() + "\n"
     } else {
-        format!("{name}: {} frames at {:.1} fps\n{}", c.frames, c.fps, measurement_text(&c.report, c.violations))
+        let more = compared.map(|(_, t)| t).unwrap_or_default();
+        format!("{name}: {} frames at {:.1} fps\n{}{more}", c.frames, c.fps, measurement_text(&c.report, c.violations))
     };
     let _ = std::io::Write::write_all(&mut std::io::stdout(), text.as_bytes());
     Ok(())

@@ -66,3 +66,30 @@ fn a_capture_onto_the_mannequin_writes_a_glb_and_says_what_it_matched() {
     assert!(err.contains("bad.bvh") && err.contains("not a number"), "{err}");
     assert!(!none.exists());
 }
+
+#[test]
+fn check_against_a_capture_compares_the_knee_and_hip_curves() {
+    let Some(cmu) = capture("cmu_07_02_walk.bvh") else { return };
+    let dir = std::env::temp_dir().join(format!("actorkit-against-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let walk = dir.join("walk.bvh");
+    let made = bin().arg("animate").arg(root().join("examples/mannequin.3ds")).args(["--motion", "walk", "--seconds", "8", "--out"]).arg(&walk).output().unwrap();
+    assert!(made.status.success());
+    let o = bin().arg("check").arg(&walk).arg("--against").arg(&cmu).arg("--json").output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let c = &v["comparison"];
+    // The synthesised walk's knee is far from a person's (the issue measured 19–23° RMS).
+    for side in ["left", "right"] {
+        let knee = c["knee_rms_deg"][side].as_f64().unwrap();
+        assert!((15.0..30.0).contains(&knee), "knee RMS {knee}");
+        assert!(c["hip_rms_deg"][side].as_f64().unwrap() > 0.0);
+    }
+    // The capture itself read by its names, in metres: CMU 07_02 walks at about 1.5 m/s.
+    let speed = c["speed_mps"][1].as_f64().unwrap();
+    assert!((1.3..1.8).contains(&speed), "capture speed {speed}");
+    // Against itself: the same curves.
+    let o = bin().arg("check").arg(&walk).arg("--against").arg(&walk).arg("--json").output().unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["comparison"]["knee_rms_deg"]["left"].as_f64().unwrap() < 0.01);
+}

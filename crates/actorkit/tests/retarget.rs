@@ -122,3 +122,31 @@ fn a_capture_onto_robot_expressive_keeps_its_feet_and_its_limits() {
     assert!(m.max_slip_cm <= 1.0, "worst slip {} cm", m.max_slip_cm);
     assert_eq!(violations, 0);
 }
+
+#[test]
+fn the_knee_follows_the_captured_curve_frame_by_frame() {
+    use actorkit::motion::check::{from_bvh, trace};
+    let rig = mannequin();
+    for capture in ["motion/cmu_07_02_walk.bvh", "motion/cmu_07_12_walk.bvh"] {
+        let Some((r, baked, _, _)) = onto(&rig, capture) else { return };
+        let b = bvh::read(&common::asset(capture).unwrap()).unwrap();
+        let theirs = trace(&from_bvh(&b)).unwrap();
+        let h = Humanoid::new(&rig).unwrap();
+        let ours = actorkit::motion::measure::track(&h, &baked);
+        // Frame f of ours is frame f + first of the capture's trace (which lost a T-pose frame 0 too).
+        let skip = usize::from(theirs.root.len() < b.rotations.len());
+        let offset = r.frames.0 - skip;
+        let knee = |t: &actorkit::motion::measure::Trace, k: usize, f: usize| {
+            let (a, b) = (t.knee[k][f] - t.hip[k][f], t.ankle[k][f] - t.knee[k][f]);
+            a.normalize().dot(b.normalize()).clamp(-1.0, 1.0).acos().to_degrees()
+        };
+        for k in 0..2 {
+            let n = ours.root.len();
+            let sq: f32 = (0..n).map(|f| (knee(&ours, k, f) - knee(&theirs, k, f + offset)).powi(2)).sum();
+            let rms = (sq / n as f32).sqrt();
+            // Today 6.8–9.5° (the rig's thigh and shank are not the capture's, and the bake lifts a
+            // skimming swing foot); the aim is 3°.
+            assert!(rms < 11.0, "{capture} leg {k}: knee RMS {rms:.1}° frame by frame");
+        }
+    }
+}

@@ -340,20 +340,35 @@ fn check_many(m: &Motion, legs: &[(usize, usize)]) -> (Vec<String>, LegsReport) 
 }
 
 pub fn check(m: &Motion, body: Option<&Body>) -> Result<Checked> {
-    let find = |n: &str| m.names.iter().position(|x| x == n);
     let violations = violations(m, body);
     let legs = many_legs(m);
     if !legs.is_empty() {
         let many = Some(check_many(m, &legs));
         return Ok(Checked { report: Report::default(), legs: many, frames: m.world.len(), fps: m.fps, violations });
     }
+    Ok(Checked { report: measure(&trace(m)?), legs: None, frames: m.world.len(), fps: m.fps, violations })
+}
+
+/// A biped's legs in motion as the measurements take them: by actorkit's joint names (hip_l,
+/// knee_l, ankle_l, …), else by what a capture's names say (thigh, calf, foot: CMU, Mixamo,
+/// iClone, Biovision, 3ds Max Biped); in metres (a capture in centimetres or inches is scaled by
+/// what its legs' length says).
+pub fn trace(m: &Motion) -> Result<Trace> {
+    let find = |n: &str| m.names.iter().position(|x| x == n);
+    let ours = |s: &str| -> Option<(usize, usize, Option<usize>)> {
+        Some((find(&format!("hip_{s}"))?, find(&format!("knee_{s}"))?, find(&format!("ankle_{s}"))))
+    };
+    let legs = match (ours("l"), ours("r")) {
+        (Some(l), Some(r)) => [l, r],
+        _ => captured_legs(m).ok_or_else(|| {
+            Error::Input(
+                "no legs to measure: joints hip_l and knee_l are missing, and no thigh / calf / foot by name".into(),
+            )
+        })?,
+    };
     let mut track = Trace { fps: m.fps, ..Default::default() };
     track.root = m.world.iter().map(|w| w[0]).collect();
-    for (k, s) in ["l", "r"].iter().enumerate() {
-        let (hip, knee, ankle) = (find(&format!("hip_{s}")), find(&format!("knee_{s}")), find(&format!("ankle_{s}")));
-        let (Some(hip), Some(knee)) = (hip, knee) else {
-            return Err(Error::Input(format!("no legs to measure: joints hip_{s} and knee_{s} are missing")));
-        };
+    for (k, &(hip, knee, ankle)) in legs.iter().enumerate() {
         let foot = ankle.unwrap_or(knee);
         for f in 0..m.world.len() {
             let w = &m.world[f];
@@ -370,7 +385,71 @@ pub fn check(m: &Motion, body: Option<&Body>) -> Result<Checked> {
             track.sole[k].push(sole);
         }
     }
-    Ok(Checked { report: measure(&track), legs: None, frames: m.world.len(), fps: m.fps, violations })
+    let toes = legs.map(|(_, _, a)| a.and_then(|a| (0..m.names.len()).find(|&j| m.parent[j] == Some(a))));
+    for (k, toe) in toes.iter().enumerate() {
+        // A capture's foot: the ankle and its toe joint (it has no sole points of its own).
+        if let (Some(t), None) = (toe, m.sole[legs[k].2.unwrap_or(0)]) {
+            if m.end[legs[k].2.unwrap_or(0)].is_none() {
+                for (f, sole) in track.sole[k].iter_mut().enumerate() {
+                    sole.push(m.world[f][*t]);
+                }
+            }
+        }
+    }
+    Ok(without_a_jump_in(in_metres(track)))
+}
+
+/// A first frame the body leaves at once (a rest pose a converter put before the motion, as in
+/// the CMU conversions: its root half a leg away from the next frame's) is not part of the motion.
+fn without_a_jump_in(mut t: Trace) -> Trace {
+    let leg = match (t.hip[0].first(), t.knee[0].first(), t.ankle[0].first()) {
+        (Some(h), Some(k), Some(a)) => h.distance(*k) + k.distance(*a),
+        _ => return t,
+    };
+    if t.root.len() > 2 && t.root[0].distance(t.root[1]) > 0.5 * leg {
+        t.root.remove(0);
+        for k in 0..2 {
+            t.hip[k].remove(0);
+            t.knee[k].remove(0);
+            t.ankle[k].remove(0);
+            t.sole[k].remove(0);
+        }
+    }
+    t
+}
+
+/// A capture's legs by what its joint names say: (thigh, calf, foot) per side.
+fn captured_legs(m: &Motion) -> Option<[(usize, usize, Option<usize>); 2]> {
+    use super::retarget::{read_name, Segment};
+    let first =
+        |seg: Segment, side: usize| (0..m.names.len()).find(|&j| read_name(&m.names[j]) == Some((seg, Some(side))));
+    let leg = |s: usize| Some((first(Segment::Thigh, s)?, first(Segment::Shin, s)?, first(Segment::Foot, s)));
+    Some([leg(0)?, leg(1)?])
+}
+
+/// The trace in metres: legs (hip to ankle) longer than any person's are read in the unit that
+/// makes them a person's (centimetres, millimetres, inches).
+fn in_metres(mut t: Trace) -> Trace {
+    let leg = match (t.hip[0].first(), t.knee[0].first(), t.ankle[0].first()) {
+        (Some(h), Some(k), Some(a)) => h.distance(*k) + k.distance(*a),
+        _ => return t,
+    };
+    if leg <= 2.0 {
+        return t;
+    }
+    let Some(unit) = crate::rig::units::UNITS.iter().find(|u| (0.2..=2.0).contains(&(leg * u.metres))) else {
+        return t;
+    };
+    let s = unit.metres;
+    let scale = |v: &mut Vec<Vec3>| v.iter_mut().for_each(|p| *p *= s);
+    scale(&mut t.root);
+    for k in 0..2 {
+        scale(&mut t.hip[k]);
+        scale(&mut t.knee[k]);
+        scale(&mut t.ankle[k]);
+        t.sole[k].iter_mut().for_each(scale);
+    }
+    t
 }
 
 /// Frames × joints beyond a limit by more than 0.5°, the joints matched by name (a file may list

@@ -55,7 +55,7 @@ impl Report {
 
 /// The legs' length from the first frame (hip → knee → ankle → the lowest sole point), which
 /// scales the stance threshold; 0 when the track has no legs.
-fn leg_of(t: &Trace) -> f32 {
+pub(crate) fn leg_of(t: &Trace) -> f32 {
     let (Some(h), Some(k), Some(a), Some(s)) =
         (t.hip[0].first(), t.knee[0].first(), t.ankle[0].first(), t.sole[0].first())
     else {
@@ -66,7 +66,7 @@ fn leg_of(t: &Trace) -> f32 {
 }
 
 /// The ground under a motion: the tenth percentile of each frame's lowest sole point.
-fn ground_of(t: &Trace) -> f32 {
+pub(crate) fn ground_of(t: &Trace) -> f32 {
     let frames = t.root.len();
     let mut lows: Vec<f32> = (0..frames)
         .map(|f| t.sole.iter().flat_map(|foot| foot.get(f)).flatten().map(|p| p.y).fold(f32::INFINITY, f32::min))

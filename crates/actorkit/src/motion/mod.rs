@@ -2,6 +2,7 @@
 
 pub mod bake;
 pub mod check;
+pub mod curves;
 pub mod edit;
 pub mod footfalls;
 mod footsteps;

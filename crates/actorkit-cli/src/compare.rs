@@ -1,0 +1,59 @@
+//! `actorkit check FILE --against REF`: a motion's knee and hip curves over the gait cycle beside
+//! another's (a capture's), RMS after phase alignment, with both cadences and speeds.
+
+use actorkit::motion::check::{self, Motion};
+use actorkit::motion::curves;
+use actorkit::motion::measure::measure;
+use std::path::Path;
+
+/// A motion file (BVH, or glb: one actor of a scene glb by name).
+pub(crate) fn read_motion(file: &Path, actor: Option<&str>) -> Result<Motion, String> {
+    let name = file.display().to_string();
+    let bytes = std::fs::read(file).map_err(|e| format!("{name}: {e}"))?;
+    match file.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        Some("bvh") => Ok(check::from_bvh(&actorkit::import::bvh::read(&bytes).map_err(|e| format!("{name}: {e}"))?)),
+        Some("glb") => check::from_glb_actor(&bytes, actor).map_err(|e| format!("{name}: {e}")),
+        _ => Err(format!("{name}: check reads .bvh or .glb files")),
+    }
+}
+
+/// The comparison as JSON and as text.
+pub(crate) fn against(file: &Path, m: &Motion, reference: &Path) -> Result<(serde_json::Value, String), String> {
+    let r = read_motion(reference, None)?;
+    let at = |p: &Path, e: actorkit::Error| format!("{}: {e}", p.display());
+    let (ta, tb) = (check::trace(m).map_err(|e| at(file, e))?, check::trace(&r).map_err(|e| at(reference, e))?);
+    let cycles = |t, p: &Path| {
+        curves::of(t).ok_or_else(|| format!("{}: no step to measure (a strike of each foot)", p.display()))
+    };
+    let (ca, cb) = (cycles(&ta, file)?, cycles(&tb, reference)?);
+    let c = curves::compare(&ca, &cb);
+    let (ma, mb) = (measure(&ta), measure(&tb));
+    let v = serde_json::json!({
+        "against": reference.display().to_string(),
+        "knee_rms_deg": {"left": c.knee_rms[0], "right": c.knee_rms[1]},
+        "hip_rms_deg": {"left": c.hip_rms[0], "right": c.hip_rms[1]},
+        "phase_shift": c.shift as f32 / curves::PHASES as f32,
+        "cycles": [ca.cycles, cb.cycles],
+        "cycle_s": [ca.cycle_s, cb.cycle_s],
+        "cadence_spm": [ma.cadence_spm, mb.cadence_spm],
+        "speed_mps": [ma.speed_mps, mb.speed_mps],
+    });
+    let text = format!(
+        "against {}: knee RMS {:.1}° / {:.1}°, hip RMS {:.1}° / {:.1}° (left / right, phase shifted {:.0} %)\ncycle {:.2} s vs {:.2} s ({} and {} cycles), cadence {:.1} vs {:.1} steps/min, speed {:.2} vs {:.2} m/s\n",
+        reference.display(),
+        c.knee_rms[0],
+        c.knee_rms[1],
+        c.hip_rms[0],
+        c.hip_rms[1],
+        100.0 * c.shift as f32 / curves::PHASES as f32,
+        ca.cycle_s,
+        cb.cycle_s,
+        ca.cycles,
+        cb.cycles,
+        ma.cadence_spm,
+        mb.cadence_spm,
+        ma.speed_mps,
+        mb.speed_mps,
+    );
+    Ok((v, text))
+}

@@ -1,0 +1,172 @@
+//! Joint curves over a gait cycle, to compare a motion with another (a synthesised walk with a
+//! captured one, a retargeted clip with its capture): the knee's flexion and the hip's
+//! (the thigh's angle forward of the vertical in the plane of travel), per side, averaged over
+//! every step (heel strike to the other foot's) at [`PHASES`] evenly spaced phases of the
+//! cycle; then the RMS difference after the shift of phase that fits best.
+
+use super::measure::Trace;
+use glam::Vec3;
+
+/// Samples per cycle (0 %, 2 %, …, 98 %).
+pub const PHASES: usize = 50;
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Curves {
+    /// Degrees per phase, left then right.
+    pub knee: [Vec<f32>; 2],
+    pub hip: [Vec<f32>; 2],
+    /// Steps averaged (each half a cycle), and the cycle's mean length (s).
+    pub cycles: usize,
+    pub cycle_s: f32,
+}
+
+/// A stance or a swing shorter than this (s) is a touch or a bounce, not a step.
+const SHORTEST_PHASE_S: f32 = 0.1;
+
+/// Strikes of foot `k`: the frames where its lowest sole point comes down to the ground (within
+/// the stance height) and stays down, after a swing; touches and bounces shorter than
+/// [`SHORTEST_PHASE_S`] do not count.
+fn strikes(t: &Trace, k: usize) -> Vec<usize> {
+    let frames = t.root.len();
+    let low = |f: usize| t.sole[k][f].iter().map(|p| p.y).fold(f32::INFINITY, f32::min);
+    let ground = super::measure::ground_of(t);
+    let near = super::locomotion::stance_height(super::measure::leg_of(t));
+    let down: Vec<bool> = (0..frames).map(|f| low(f) <= ground + near).collect();
+    let n = ((SHORTEST_PHASE_S * t.fps).round() as usize).max(1);
+    let held = |from: usize, to: usize, v: bool| (from..to.min(frames)).all(|f| down[f] == v);
+    (n..frames.saturating_sub(n))
+        .filter(|&f| down[f] && !down[f - 1] && held(f, f + n, true) && held(f - n, f, false))
+        .collect()
+}
+
+/// The knee's flexion (°) at frame `f` of leg `k`.
+fn knee(t: &Trace, k: usize, f: usize) -> f32 {
+    let (th, sh) = (t.knee[k][f] - t.hip[k][f], t.ankle[k][f] - t.knee[k][f]);
+    crate::geom::acos(th.normalize_or_zero().dot(sh.normalize_or_zero()).clamp(-1.0, 1.0)).to_degrees()
+}
+
+/// The hip's flexion (°) at frame `f` of leg `k`: the thigh forward of straight down, in the
+/// vertical plane along `ahead`.
+fn hip(t: &Trace, k: usize, f: usize, ahead: Vec3) -> f32 {
+    let th = t.knee[k][f] - t.hip[k][f];
+    crate::geom::atan2(th.dot(ahead), -th.y).to_degrees()
+}
+
+/// The cycle curves of a biped's motion, from its steps: each step, from one foot's strike to
+/// the other's, is the first half of the striking leg's cycle and the second half of the other
+/// leg's. A phase no step covered for one leg is the other leg's (a gait is nearly symmetric:
+/// a short capture of three steps still gives whole curves). None without a step.
+pub fn of(t: &Trace) -> Option<Curves> {
+    let frames = t.root.len();
+    let d = t.root[frames - 1] - t.root[0];
+    let ahead = Vec3::new(d.x, 0.0, d.z).normalize_or(Vec3::Z);
+    let mut all: Vec<(usize, usize)> = (0..2).flat_map(|k| strikes(t, k).into_iter().map(move |f| (f, k))).collect();
+    all.sort();
+    let steps: Vec<(usize, usize, usize)> =
+        all.windows(2).filter(|w| w[0].1 != w[1].1 && w[1].0 > w[0].0).map(|w| (w[0].0, w[1].0, w[0].1)).collect();
+    if steps.is_empty() {
+        return None;
+    }
+    const HALF: usize = PHASES / 2;
+    // Sums and counts per leg and phase.
+    let mut sum = [[[0.0f32; PHASES]; 2]; 2]; // [knee|hip][leg][phase]
+    let mut n = [[0usize; PHASES]; 2];
+    for &(a, b, lead) in &steps {
+        for i in 0..HALF {
+            let x = a as f32 + (b - a) as f32 * i as f32 / HALF as f32;
+            let (f0, w) = (x.floor() as usize, x - x.floor());
+            let f1 = (f0 + 1).min(frames - 1);
+            let at = |g: &dyn Fn(usize) -> f32| g(f0) * (1.0 - w) + g(f1) * w;
+            for k in 0..2 {
+                let phase = if k == lead { i } else { i + HALF };
+                sum[0][k][phase] += at(&|f| knee(t, k, f));
+                sum[1][k][phase] += at(&|f| hip(t, k, f, ahead));
+                n[k][phase] += 1;
+            }
+        }
+    }
+    let curve = |j: usize, k: usize| -> Vec<f32> {
+        (0..PHASES)
+            .map(|p| match (n[k][p], n[1 - k][p]) {
+                (0, 0) => 0.0,
+                (0, m) => sum[j][1 - k][p] / m as f32,
+                (c, _) => sum[j][k][p] / c as f32,
+            })
+            .collect()
+    };
+    Some(Curves {
+        knee: [curve(0, 0), curve(0, 1)],
+        hip: [curve(1, 0), curve(1, 1)],
+        cycles: steps.len(),
+        cycle_s: 2.0 * steps.iter().map(|(a, b, _)| (b - a) as f32).sum::<f32>() / steps.len() as f32 / t.fps,
+    })
+}
+
+/// How far two motions' curves are apart: RMS (°) per joint and side after the phase shift
+/// (in phases, of `b`) that fits best.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Comparison {
+    pub knee_rms: [f32; 2],
+    pub hip_rms: [f32; 2],
+    pub shift: usize,
+}
+
+pub fn compare(a: &Curves, b: &Curves) -> Comparison {
+    let rms = |x: &[f32], y: &[f32], s: usize| -> f32 {
+        let sq: f32 = (0..PHASES).map(|i| (x[i] - y[(i + s) % PHASES]).powi(2)).sum();
+        (sq / PHASES as f32).sqrt()
+    };
+    let total =
+        |s: usize| -> f32 { (0..2).map(|k| rms(&a.knee[k], &b.knee[k], s) + rms(&a.hip[k], &b.hip[k], s)).sum() };
+    let shift = (0..PHASES).min_by(|&x, &y| total(x).total_cmp(&total(y))).unwrap_or(0);
+    Comparison {
+        knee_rms: [0, 1].map(|k| rms(&a.knee[k], &b.knee[k], shift)),
+        hip_rms: [0, 1].map(|k| rms(&a.hip[k], &b.hip[k], shift)),
+        shift,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A leg swinging as a sine over 1 s cycles: hip ±20°, knee 0…60°, the foot down in the first half.
+    fn swinging(phase: f32) -> Trace {
+        let fps = 60.0;
+        let mut t = Trace { fps, ..Default::default() };
+        for f in 0..=240 {
+            let u = f as f32 / fps + phase;
+            t.root.push(Vec3::new(0.0, 0.9, 1.2 * f as f32 / fps));
+            for k in 0..2 {
+                let u = u + 0.5 * k as f32;
+                let hip_a = (20.0 * (std::f32::consts::TAU * u).sin()).to_radians();
+                let knee_a = (30.0 - 30.0 * (std::f32::consts::TAU * u).cos()).to_radians();
+                let hip = t.root[f as usize];
+                let knee = hip + Vec3::new(0.0, -hip_a.cos(), hip_a.sin()) * 0.45;
+                let shank = hip_a - knee_a;
+                let ankle = knee + Vec3::new(0.0, -shank.cos(), shank.sin()) * 0.45;
+                let down = (u.rem_euclid(1.0)) < 0.5;
+                t.hip[k].push(hip);
+                t.knee[k].push(knee);
+                t.ankle[k].push(ankle);
+                t.sole[k].push(vec![Vec3::new(0.0, if down { 0.0 } else { 0.1 }, ankle.z)]);
+            }
+        }
+        t
+    }
+
+    #[test]
+    fn a_known_swing_reads_its_curves_and_matches_itself_shifted() {
+        let c = of(&swinging(0.0)).unwrap();
+        assert!(c.cycles >= 6, "{} steps", c.cycles);
+        assert!((c.cycle_s - 1.0).abs() < 0.02, "{}", c.cycle_s);
+        let peak = c.knee[0].iter().copied().fold(0.0, f32::max);
+        assert!((peak - 60.0).abs() < 1.0, "knee peak {peak}");
+        let hip_peak = c.hip[0].iter().copied().fold(f32::MIN, f32::max);
+        assert!((hip_peak - 20.0).abs() < 1.0, "hip peak {hip_peak}");
+        // The same motion a quarter cycle later: the same curves once the phase is aligned.
+        let later = of(&swinging(0.25)).unwrap();
+        let cmp = compare(&c, &later);
+        assert!(cmp.knee_rms.iter().chain(&cmp.hip_rms).all(|r| *r < 1.0), "{cmp:?}");
+    }
+}
