@@ -13,7 +13,7 @@ import * as live from './scene/live';
 import { nextActorName } from './scene/names';
 import { $, round } from './dom';
 import { fmt, label, place } from './scene/draw';
-import { castFirst } from './scene/cast';
+import { bodiesFirst, castFirst } from './scene/cast';
 import type { Jobs } from './work/jobs';
 
 export interface PathPoint {
@@ -104,6 +104,8 @@ export class SceneMode {
   jobs!: Jobs; // the App's worker: it rigs the actors' models
   /** Settles when the scene last set is staged (its models rigged in the worker first). */
   staging: Promise<void> = Promise.resolve();
+  /** The cast members the worker rigged, by model and height: it needs them to animate bodies. */
+  members = new Map<string, Uint8Array>();
   private sets = 0;
 
   constructor(readonly view: View) {
@@ -133,7 +135,8 @@ export class SceneMode {
   /** Sets the scene (staged by the core); on an error nothing changes and the message shows. */
   set(next: SceneFile, undoable = true): boolean {
     const seq = ++this.sets; // a later scene wins over one still waiting for its rigs
-    if (castFirst(this, next, () => this.sets === seq && this.set(next, undoable))) return true;
+    const again = () => this.sets === seq && this.set(next, undoable);
+    if (castFirst(this, next, again) || bodiesFirst(this, next, again)) return true;
     const before = JSON.stringify(this.scene);
     try {
       this.schedule = next.actors.length ? JSON.parse(this.stage.set_scene(JSON.stringify(next))) : null;
@@ -170,6 +173,7 @@ export class SceneMode {
   addFile(name: string, bytes: Uint8Array): void {
     this.files = this.files.filter((f) => f.name !== name).concat({ name, bytes });
     this.stage.add_file(name, bytes);
+    for (const k of [...this.members.keys()]) if (k.startsWith(`${name}@`)) this.members.delete(k); // rigged from the old file
   }
 
   async restore(): Promise<void> {

@@ -1,6 +1,9 @@
 // The core's slow work in the worker: the page stays live while a slow model (the flamingo,
 // 12.9 k triangles, 33 closed parts) is read and rigged, shows what is under way, can cancel
 // it, and a reload with it autosaved shows the page first.
+import { mkdtempSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
 import { beforeEach, describe, expect, it } from 'vitest';
 import type { Page } from 'playwright-core';
 import { asset, ready, useStudio } from './browser';
@@ -109,6 +112,28 @@ describe('slow work in the worker', () => {
     await watchMainThread();
     await ready(page);
     expect(await fileName()).toBe('flamingo_vtk.3ds');
+    console.log(`longest script ${(await longestScript()).toFixed(0)} ms`);
+    expect(await longestScript()).toBeLessThan(100);
+  });
+
+  it('opens a scene of eight actors walking 40 s each with no script of the page running 100 ms', async () => {
+    const actors = Array.from({ length: 8 }, (_, a) => ({
+      name: `W${a}`,
+      model: 'mannequin.3ds',
+      path: [{ at: [a * 2, 0] }, { at: [a * 2, 20], action: 'walk', speed: 1.2 }, { at: [a * 2 + 5, 20], action: 'run', speed: 3 }, { at: [a * 2 + 5, 0], action: 'walk', speed: 1.0 }],
+    }));
+    const file = join(mkdtempSync(join(tmpdir(), 'actorkit-crowd-')), 'crowd.json');
+    writeFileSync(file, JSON.stringify({ version: 1, fps: 30, actors }));
+    await page.reload();
+    await ready(page);
+    await watchMainThread();
+    await page.setInputFiles('[data-testid="model-input"]', file);
+    await ready(page);
+    expect(await page.inputValue('[data-testid="mode"]')).toBe('scene');
+    expect(await page.evaluate(() => (window as any).studio.scenes.scene.actors.length), (await page.textContent('#toast')) ?? '').toBe(8);
+    // Every actor is drawn along its path: the last one at its start.
+    const p = await page.evaluate(() => JSON.parse((window as any).studio.scenes.stage.state(7, 0)));
+    expect([p.x, p.z]).toEqual([14, 0]);
     console.log(`longest script ${(await longestScript()).toFixed(0)} ms`);
     expect(await longestScript()).toBeLessThan(100);
   });

@@ -73,7 +73,13 @@ fn check_against_a_capture_compares_the_knee_and_hip_curves() {
     let dir = std::env::temp_dir().join(format!("actorkit-against-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let walk = dir.join("walk.bvh");
-    let made = bin().arg("animate").arg(root().join("examples/mannequin.3ds")).args(["--motion", "walk", "--seconds", "8", "--out"]).arg(&walk).output().unwrap();
+    let made = bin()
+        .arg("animate")
+        .arg(root().join("examples/mannequin.3ds"))
+        .args(["--motion", "walk", "--seconds", "8", "--out"])
+        .arg(&walk)
+        .output()
+        .unwrap();
     assert!(made.status.success());
     let o = bin().arg("check").arg(&walk).arg("--against").arg(&cmu).arg("--json").output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

@@ -170,6 +170,43 @@ impl Stage {
         serde_json::to_vec(&out).map_err(err)
     }
 
+    /// How many actor-frames staging this scene would animate (the actors whose bodies are not
+    /// made yet): the studio has the worker make them when they are many. 0 when the scene
+    /// cannot be staged yet (its models not rigged, or an error staging says).
+    pub fn unmade(&mut self, text: &str) -> u32 {
+        let Ok(sc) = format::parse(text) else { return 0 };
+        if !self.cast.missing(&sc).is_empty() {
+            return 0;
+        }
+        let fps = sc.fps;
+        let files = &self.files;
+        let Ok(st) = actorkit::scene::stage::stage(sc, &mut self.cast, &mut |name| Stage::load(files, name)) else {
+            return 0;
+        };
+        let keys = super::stage::actor_keys(text);
+        let made = |k: &String| self.bodies.iter().any(|(b, f, _)| b == k && *f == fps);
+        (st.schedules.iter().zip(&keys))
+            .filter(|(_, k)| !made(k))
+            .map(|(s, _)| (s.end() * fps).ceil().min(actorkit::clip::MAX_FRAMES as f32) as u32 + 1)
+            .sum()
+    }
+
+    /// The bodies made so far, as bytes for [`Stage::add_bodies`] on another thread's Stage.
+    pub fn bodies_snapshot(&self) -> Vec<u8> {
+        bodies::write(&self.bodies)
+    }
+
+    /// Takes bodies made elsewhere: the scenes they were made for stage without animating them.
+    pub fn add_bodies(&mut self, bytes: &[u8]) -> Out<()> {
+        let more =
+            bodies::read(bytes).ok_or_else(|| err("scene bodies: the bytes end early or hold more than they say"))?;
+        for b in more {
+            self.bodies.retain(|(k, f, _)| !(k == &b.0 && *f == b.1));
+            self.bodies.push(b);
+        }
+        Ok(())
+    }
+
     /// Takes a member made by [`Stage::member_snapshot`]; scenes naming it stage without rigging.
     pub fn add_member(&mut self, bytes: &[u8]) -> Out<()> {
         let m: Member = serde_json::from_slice(bytes).map_err(|e| err(format!("cast member: {e}")))?;
@@ -229,6 +266,23 @@ mod tests {
     }
 
     #[test]
+    fn bodies_made_on_one_stage_stage_on_another_without_animating() {
+        let mut worker = Stage::new();
+        worker.set_scene(SCENE).unwrap();
+        let bodies = worker.bodies_snapshot();
+        let mut page = Stage::new();
+        page.add_member(&worker.member_snapshot("mannequin.3ds", None).unwrap()).unwrap();
+        let frames = page.unmade(SCENE);
+        assert!(frames > 600, "the example's two actors: {frames} actor-frames to animate");
+        page.add_bodies(&bodies).unwrap();
+        assert_eq!(page.unmade(SCENE), 0);
+        page.set_scene(SCENE).unwrap();
+        for actor in 0..2 {
+            assert_eq!(page.matrices(actor, 5.0).unwrap(), worker.matrices(actor, 5.0).unwrap());
+        }
+    }
+
+    #[test]
     fn a_cast_member_made_on_one_stage_stages_on_another_without_rigging() {
         let mut worker = Stage::new();
         let bytes = worker.member_snapshot("mannequin.3ds", None).unwrap();
@@ -241,5 +295,100 @@ mod tests {
         fresh.set_scene(SCENE).unwrap();
         assert_eq!(page.report(0.05).unwrap(), fresh.report(0.05).unwrap());
         assert_eq!(page.matrices(1, 4.0).unwrap(), fresh.matrices(1, 4.0).unwrap());
+    }
+}
+
+/// Bodies as bytes: JSON would be 4× larger and take 50 ms to read for eight actors walking 40 s.
+/// Little-endian: a count; per body its key, rate and name, frames and joints, then per frame the
+/// root and every joint's three angles (f32) and the feet (u32).
+mod bodies {
+    use actorkit::clip::Feet;
+    use actorkit::glam::Vec3;
+    use actorkit::motion::bake::Baked;
+    use actorkit::pose::Pose;
+    use actorkit::rig::anatomy::Angles;
+
+    type Made = (String, f32, Baked);
+
+    pub fn write(bodies: &[Made]) -> Vec<u8> {
+        let mut out = Vec::new();
+        let u32s = |out: &mut Vec<u8>, v: u32| out.extend_from_slice(&v.to_le_bytes());
+        let f32s = |out: &mut Vec<u8>, v: f32| out.extend_from_slice(&v.to_le_bytes());
+        u32s(&mut out, bodies.len() as u32);
+        for (key, fps, b) in bodies {
+            for text in [key, &b.name] {
+                u32s(&mut out, text.len() as u32);
+                out.extend_from_slice(text.as_bytes());
+            }
+            f32s(&mut out, *fps);
+            f32s(&mut out, b.fps);
+            let joints = b.poses.first().map_or(0, |p| p.angles.len());
+            u32s(&mut out, b.poses.len() as u32);
+            u32s(&mut out, joints as u32);
+            for p in &b.poses {
+                p.root.to_array().into_iter().for_each(|v| f32s(&mut out, v));
+                for a in p.angles.iter().chain(std::iter::repeat(&Angles::default())).take(joints) {
+                    [a.bend, a.askew, a.roll].into_iter().for_each(|v| f32s(&mut out, v));
+                }
+            }
+            for f in 0..b.poses.len() {
+                u32s(&mut out, b.contact.get(f).map_or(0, |c| c.0));
+            }
+        }
+        out
+    }
+
+    /// Reads the bytes front to back; every read checks what is left.
+    struct Reader<'a> {
+        bytes: &'a [u8],
+        at: usize,
+    }
+
+    impl<'a> Reader<'a> {
+        fn take(&mut self, n: usize) -> Option<&'a [u8]> {
+            let s = self.bytes.get(self.at..self.at.checked_add(n)?)?;
+            self.at += n;
+            Some(s)
+        }
+        fn u32(&mut self) -> Option<u32> {
+            Some(u32::from_le_bytes(self.take(4)?.try_into().ok()?))
+        }
+        fn text(&mut self) -> Option<String> {
+            let n = self.u32()? as usize;
+            String::from_utf8(self.take(n)?.to_vec()).ok()
+        }
+    }
+
+    fn f32s(data: &[u8]) -> impl Iterator<Item = f32> + '_ {
+        data.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+    }
+
+    /// None when the bytes end early or say more than they hold (nothing is sized beyond them).
+    pub fn read(bytes: &[u8]) -> Option<Vec<Made>> {
+        let mut r = Reader { bytes, at: 0 };
+        let count = r.u32()? as usize;
+        let mut out = Vec::with_capacity(count.min(bytes.len() / 24));
+        for _ in 0..count {
+            let (key, name) = (r.text()?, r.text()?);
+            let (fps, rate) = (f32::from_bits(r.u32()?), f32::from_bits(r.u32()?));
+            let (frames, joints) = (r.u32()? as usize, r.u32()? as usize);
+            let floats = frames.checked_mul(joints.checked_mul(3)?.checked_add(3)?)?;
+            let mut vals = f32s(r.take(floats.checked_mul(4)?)?);
+            let mut poses = Vec::with_capacity(frames);
+            for _ in 0..frames {
+                let root = Vec3::new(vals.next()?, vals.next()?, vals.next()?);
+                let angles = (0..joints)
+                    .map(|_| Some(Angles { bend: vals.next()?, askew: vals.next()?, roll: vals.next()? }))
+                    .collect::<Option<Vec<_>>>()?;
+                poses.push(Pose { root, angles });
+            }
+            let contact = r
+                .take(frames.checked_mul(4)?)?
+                .chunks_exact(4)
+                .map(|c| Feet(u32::from_le_bytes([c[0], c[1], c[2], c[3]])))
+                .collect();
+            out.push((key, fps, Baked { name, fps: rate, poses, contact }));
+        }
+        Some(out)
     }
 }

@@ -20,9 +20,10 @@ pub struct Stage {
     pub(crate) files: Vec<(String, Vec<u8>)>,
     pub(crate) cast: Cast,
     staged: Option<stage::Stage>,
-    /// Each actor's body, with the scene entry and rate it was made for: an edit re-animates only
-    /// the actors it changed (a scene of many actors would otherwise hold the page on every drag).
-    pub(crate) bodies: Vec<(format::Actor, f32, Baked)>,
+    /// Each actor's body, with the scene entry (its JSON) and rate it was made for: an edit
+    /// re-animates only the actors it changed (a scene of many actors would otherwise hold the
+    /// page on every drag), and bodies made on another thread can be handed in.
+    pub(crate) bodies: Vec<(String, f32, Baked)>,
     /// Each actor's body made again as it is needed (one part list per cast member).
     bodies_of: Vec<Body>,
     prop_meshes: Vec<props::PropMesh>,
@@ -78,10 +79,10 @@ impl Stage {
     }
 
     /// Every actor's body along its schedule: made again only where its scene entry changed.
-    fn bodies_for(&mut self, st: &stage::Stage, fps: f32) -> Out<Vec<(format::Actor, f32, Baked)>> {
+    fn bodies_for(&mut self, st: &stage::Stage, fps: f32, keys: &[String]) -> Out<Vec<(String, f32, Baked)>> {
         actorkit::clip::check_length(st.end(), fps).map_err(|e| err(format!("scene: too long to animate: {e}")))?;
         let mut made = Vec::with_capacity(st.schedules.len());
-        for (i, a) in st.scene.actors.iter().enumerate() {
+        for (i, a) in keys.iter().enumerate() {
             let kept = self.bodies.iter().position(|(b, f, _)| b == a && *f == fps);
             let body = match kept {
                 Some(k) => self.bodies[k].2.clone(), // (kept whole until the new scene is staged)
@@ -132,7 +133,7 @@ impl Stage {
         let files = &self.files;
         let st = stage::stage(sc, &mut self.cast, &mut |name| Stage::load(files, name)).map_err(err)?;
         let fps = st.scene.fps;
-        self.bodies = self.bodies_for(&st, fps)?;
+        self.bodies = self.bodies_for(&st, fps, &actor_keys(text))?;
         self.bodies_of = self.cast.members.iter().map(|m| m.body().clone()).collect();
         self.prop_meshes =
             st.scene.props.iter().zip(&st.props).flat_map(|(p, m)| props::meshes(p, m.as_ref())).collect();
@@ -417,6 +418,12 @@ impl Default for Stage {
     fn default() -> Stage {
         Stage::new()
     }
+}
+
+/// Each actor's entry of a scene (JSON text) as canonical JSON: what its body was made for.
+pub(crate) fn actor_keys(text: &str) -> Vec<String> {
+    let v: serde_json::Value = serde_json::from_str(text).unwrap_or_default();
+    v["actors"].as_array().map(|a| a.iter().map(|x| x.to_string()).collect()).unwrap_or_default()
 }
 
 fn glam_vec2(x: f32, y: f32) -> actorkit::glam::Vec2 {

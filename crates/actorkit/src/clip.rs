@@ -53,7 +53,7 @@ impl Interp {
 
 /// Which feet are planted: one bit per foot — a biped's 0 = left, 1 = right; a many-legged
 /// body's in the order of its legs. At most [`Feet::MAX`] feet.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash, serde::Serialize, serde::Deserialize)]
 pub struct Feet(pub u32);
 
 impl Feet {

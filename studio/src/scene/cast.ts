@@ -1,10 +1,16 @@
 // A scene's actors rigged in the worker before the scene is staged: a model's rig and a biped's
-// gaits take a third of a second and more, too long for the page. The Stage then stages at once.
+// gaits take a third of a second and more, too long for the page; and when many actors' bodies
+// are to be made at once (a scene opened), they are animated there too. The Stage then stages
+// at once.
 import type { SceneFile, SceneMode } from '../scene';
 import { Cancelled } from '../work/jobs';
 
-/** Scenes whose models went to the worker once: if they are still missing after, the Stage rigs them. */
+/** Scenes whose models (bodies) went to the worker once: if still missing after, the Stage makes them. */
 const tried = new WeakMap<SceneMode, string>();
+const triedBodies = new WeakMap<SceneMode, string>();
+
+/** Actor-frames the page animates itself (about 30 ms); more go to the worker. */
+const BODIES_ON_PAGE = 2400;
 
 /**
  * When the scene names models the Stage has not rigged yet, has the worker rig them, then calls
@@ -25,12 +31,45 @@ export function castFirst(mode: SceneMode, next: SceneFile, then: () => void): b
     missing.map(async ([model, height]) => {
       const bytes = await mode.jobs.run<Uint8Array>(`Rigging ${model} for the scene`, { job: 'cast', files, model, height });
       mode.stage.add_member(bytes);
+      mode.members.set(`${model}@${height}`, bytes); // for the worker's bodies
     }),
   )
     .then(() => {
-      then();
       tried.delete(mode);
+      return staged(mode, then);
     })
-    .catch((e) => void mode.onToast(e instanceof Cancelled ? `${e.message}: the scene is as it was` : e instanceof Error ? e.message : String(e), e instanceof Cancelled));
+    .catch((e) => failed(mode, e));
+  return true;
+}
+
+/** Runs `then` (it stages the scene, and may hand more work to the worker: the bodies) and
+ * settles when that is done too, so whoever waits for `mode.staging` waits for the scene. */
+function staged(mode: SceneMode, then: () => void): Promise<void> {
+  const before = mode.staging;
+  then();
+  return mode.staging !== before ? mode.staging : Promise.resolve();
+}
+
+function failed(mode: SceneMode, e: unknown): void {
+  mode.onToast(e instanceof Cancelled ? `${e.message}: the scene is as it was` : e instanceof Error ? e.message : String(e), e instanceof Cancelled);
+}
+
+/**
+ * When staging the scene would animate many actor-frames (a scene opened, many actors changed),
+ * has the worker animate them, then calls `then`; returns whether it did.
+ */
+export function bodiesFirst(mode: SceneMode, next: SceneFile, then: () => void): boolean {
+  const text = JSON.stringify(next);
+  if (!next.actors.length || triedBodies.get(mode) === text || mode.stage.unmade(text) <= BODIES_ON_PAGE) return false;
+  triedBodies.set(mode, text);
+  const job = { job: 'bodies' as const, members: [...mode.members.values()], files: mode.files, scene: text };
+  mode.staging = mode.jobs
+    .run<Uint8Array>(`Animating ${next.actors.length} actors`, job)
+    .then((bytes) => {
+      mode.stage.add_bodies(bytes);
+      triedBodies.delete(mode);
+      return staged(mode, then);
+    })
+    .catch((e) => failed(mode, e));
   return true;
 }

@@ -45,10 +45,24 @@ function cast(job: Extract<Job, { job: 'cast' }>, say: (step: string) => void): 
   }
 }
 
+/** A scene's actors animated along their schedules, as bytes for the page's Stage. */
+function bodies(job: Extract<Job, { job: 'bodies' }>, say: (step: string) => void): Uint8Array {
+  const stage = new Stage();
+  try {
+    for (const f of job.files) stage.add_file(f.name, f.bytes);
+    for (const m of job.members) stage.add_member(m);
+    say('animating the actors along their paths');
+    stage.set_scene(job.scene);
+    return stage.bodies_snapshot();
+  } finally {
+    stage.free();
+  }
+}
+
 /** Runs one job on a session of its own; the answer and the buffers it hands over. */
 function run(job: Job, say: (step: string) => void): { value: unknown; transfer: Transferable[] } {
-  if (job.job === 'cast') {
-    const bytes = cast(job, say);
+  if (job.job === 'cast' || job.job === 'bodies') {
+    const bytes = job.job === 'cast' ? cast(job, say) : bodies(job, say);
     return { value: bytes, transfer: [bytes.buffer] };
   }
   const s = job.job === 'open' ? open(job, say) : Session.restore(job.snapshot);

@@ -13,7 +13,7 @@ use crate::pose::{Body, Pose};
 use glam::Vec3;
 
 /// A clip as played: one pose per frame, and which feet are planted.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Baked {
     pub name: String,
     pub fps: f32,
