@@ -87,6 +87,9 @@ enum Command {
         /// Keep the actor on the spot.
         #[arg(long)]
         in_place: bool,
+        /// Rig joint → capture joint pairs (JSON object) that overrule the matching by name.
+        #[arg(long)]
+        map: Option<PathBuf>,
         /// Print what was matched and measured as JSON.
         #[arg(long)]
         json: bool,
@@ -179,8 +182,8 @@ fn run(cli: Cli) -> Result<(), String> {
             let a = animate::Args { model, motion, out, seconds, fps, interp, amplitude, inbetweens, limits, json };
             animate::animate_command(a)
         }
-        Command::Retarget { mocap, to, out, frames, in_place, json } => {
-            retarget::retarget_command(retarget::Args { mocap, to, out, frames, in_place, json })
+        Command::Retarget { mocap, to, out, frames, in_place, map, json } => {
+            retarget::retarget_command(retarget::Args { mocap, to, out, frames, in_place, map, json })
         }
         Command::Check { file, rig, actor, against, json } => check_command(file, rig, actor, against, json),
         Command::Scene { command } => match command {

@@ -14,7 +14,22 @@ pub(crate) struct Args {
     pub out: PathBuf,
     pub frames: Option<String>,
     pub in_place: bool,
+    pub map: Option<PathBuf>,
     pub json: bool,
+}
+
+/// A `--map` file: `{"rig joint": "capture joint", …}`.
+fn read_map(path: &std::path::Path) -> Result<Vec<(String, String)>, String> {
+    let at = |e: String| format!("{}: {e}", path.display());
+    let text = std::fs::read_to_string(path).map_err(|e| at(e.to_string()))?;
+    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| at(e.to_string()))?;
+    let pairs = v.as_object().ok_or_else(|| at("a map is an object {\"rig joint\": \"capture joint\"}".into()))?;
+    pairs
+        .iter()
+        .map(|(k, c)| {
+            Ok((k.clone(), c.as_str().ok_or_else(|| at(format!("\"{k}\": the capture joint is a name")))?.to_string()))
+        })
+        .collect()
 }
 
 /// `--frames A..B` as a pair.
@@ -25,7 +40,8 @@ fn frames(text: &str) -> Result<(usize, usize), String> {
 }
 
 pub(crate) fn retarget_command(args: Args) -> Result<(), String> {
-    let Args { mocap, to, out, frames: range, in_place, json } = args;
+    let Args { mocap, to, out, frames: range, in_place, map, json } = args;
+    let map = map.as_deref().map(read_map).transpose()?.unwrap_or_default();
     let kind = motion_kind(&out)?;
     let frames = range.as_deref().map(frames).transpose()?;
     let bytes = std::fs::read(&mocap).map_err(|e| format!("{}: {e}", mocap.display()))?;
@@ -34,8 +50,8 @@ pub(crate) fn retarget_command(args: Args) -> Result<(), String> {
     let at = |e: actorkit::Error| format!("{}: {e}", to.display());
     let rig = actorkit::rig::rig_owned(m, &RigOptions { metric: true, ..Default::default() }).map_err(at)?;
     let h = actorkit::motion::humanoid::Humanoid::new(&rig).map_err(at)?;
-    let r =
-        retarget::retarget(&h, &bvh, &Options { frames, in_place }).map_err(|e| format!("{}: {e}", mocap.display()))?;
+    let r = retarget::retarget(&h, &bvh, &Options { frames, in_place, map })
+        .map_err(|e| format!("{}: {e}", mocap.display()))?;
     let mut baked = retarget::bake(&h, &r);
     baked.name = mocap.file_stem().and_then(|s| s.to_str()).unwrap_or("capture").to_string();
     let (report, violations) = write_biped_motion(&rig, &h, &baked, &out, kind)?;

@@ -150,3 +150,29 @@ fn the_knee_follows_the_captured_curve_frame_by_frame() {
         }
     }
 }
+
+#[test]
+fn a_map_matches_what_the_names_do_not_say() {
+    let Some(bytes) = common::asset("motion/cmu_07_02_walk.bvh") else { return };
+    // The left calf (and the share bone at its knee) under names that say nothing.
+    let text = String::from_utf8(bytes)
+        .unwrap()
+        .replace("CC_Base_L_Calf", "Bone7")
+        .replace("CC_Base_L_KneeShareBone", "Bone8");
+    let b = bvh::read(text.as_bytes()).unwrap();
+    let rig = mannequin();
+    let h = Humanoid::new(&rig).unwrap();
+    let Err(e) = retarget::retarget(&h, &b, &Options::default()) else { panic!("a leg without its calf retargets") };
+    assert!(e.to_string().contains("legs were not recognised"), "{e}");
+    let map = vec![("knee_l".to_string(), "Bone7".to_string())];
+    let r = retarget::retarget(&h, &b, &Options { map, ..Default::default() }).unwrap();
+    assert!(r.mapping.pairs.contains(&("knee_l".into(), "Bone7".into())), "{:?}", r.mapping.pairs);
+    for (rig_joint, capture, want) in [
+        ("knee_l", "Nothing", "the capture has no joint \"Nothing\""),
+        ("kneecap", "Bone7", "the rig has no joint \"kneecap\""),
+    ] {
+        let o = Options { map: vec![(rig_joint.into(), capture.into())], ..Default::default() };
+        let Err(e) = retarget::retarget(&h, &b, &o) else { panic!("{rig_joint} → {capture} accepted") };
+        assert!(e.to_string().contains(want), "{e}");
+    }
+}

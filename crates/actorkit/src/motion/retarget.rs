@@ -116,7 +116,7 @@ struct Found {
 const LIMB: [Segment; 7] =
     [Segment::UpperArm, Segment::Forearm, Segment::Hand, Segment::Thigh, Segment::Shin, Segment::Foot, Segment::Toe];
 
-fn find(b: &Bvh) -> Result<Found> {
+fn find(b: &Bvh, h: &Humanoid, map: &[(String, String)]) -> Result<Found> {
     let mut f = Found { limb: [[None; 7]; 2], pelvis: 0, chest: None, neck: None, head: None };
     for (j, joint) in b.joints.iter().enumerate() {
         match read_name(&joint.name) {
@@ -134,6 +134,9 @@ fn find(b: &Bvh) -> Result<Found> {
             _ => {}
         }
     }
+    for (rig, capture) in map {
+        overrule(&mut f, b, h, rig, capture)?;
+    }
     let legs = [3, 4, 5].iter().all(|&k| f.limb[0][k].is_some() && f.limb[1][k].is_some());
     if !legs {
         return Err(Error::Input(
@@ -144,6 +147,40 @@ fn find(b: &Bvh) -> Result<Found> {
     Ok(f)
 }
 
+/// A pair the user gave (`--map`): rig joint `rig` follows capture joint `capture`.
+fn overrule(f: &mut Found, b: &Bvh, h: &Humanoid, rig: &str, capture: &str) -> Result<()> {
+    let c = b.joints.iter().position(|j| j.name == capture);
+    let c = c.ok_or_else(|| Error::Input(format!("map: the capture has no joint \"{capture}\"")))?;
+    let j = h.body.names.iter().position(|n| n == rig);
+    let j = j.ok_or_else(|| Error::Input(format!("map: the rig has no joint \"{rig}\"")))?;
+    for s in 0..2 {
+        let l = &h.legs[s];
+        let arm = h.arms[s].as_ref();
+        let roles = [
+            (Some(l.hip), 3),
+            (Some(l.knee), 4),
+            (l.ankle, 5),
+            (arm.map(|a| a.shoulder), 0),
+            (arm.and_then(|a| a.elbow), 1),
+            (arm.and_then(|a| a.wrist), 2),
+        ];
+        if let Some(&(_, k)) = roles.iter().find(|(r, _)| *r == Some(j)) {
+            f.limb[s][k] = Some(c);
+            return Ok(());
+        }
+    }
+    if h.neck == Some(j) {
+        f.head = Some(c);
+    } else if j == 0 || h.spine.contains(&j) {
+        f.chest = Some(c);
+    } else {
+        return Err(Error::Input(format!(
+            "map: \"{rig}\" is not a joint the retarget poses (legs, arms, spine, neck)"
+        )));
+    }
+    Ok(())
+}
+
 /// What to take of the capture.
 #[derive(Debug, Clone, Default)]
 pub struct Options {
@@ -151,6 +188,8 @@ pub struct Options {
     pub frames: Option<(usize, usize)>,
     /// Keep the actor on the spot (no root travel).
     pub in_place: bool,
+    /// Pairs (rig joint, capture joint) that overrule the matching by name.
+    pub map: Vec<(String, String)>,
 }
 
 pub struct Retargeted {
@@ -190,7 +229,7 @@ pub fn retarget(h: &Humanoid, b: &Bvh, o: &Options) -> Result<Retargeted> {
     if b.rotations.is_empty() {
         return Err(Error::Input("the capture has no frames".into()));
     }
-    let found = find(b)?;
+    let found = find(b, h, &o.map)?;
     let m = from_bvh(b);
     let skipped_t_pose = o.frames.is_none() && m.world.len() > 2 && is_t_pose(&found, &m.world[0]);
     let (a, z) = o.frames.unwrap_or((usize::from(skipped_t_pose), m.world.len() - 1));
