@@ -213,7 +213,19 @@ describe('studio', () => {
     await shot(page, '04b-captured-walk');
     const [glb] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid="export-glb"]')]);
     await validate(readFileSync((await glb.path())!));
-    // One undoable edit.
+    // A captured clip blends with a synthesised walk (the paper's a% + b%).
+    await page.click('summary:has-text("Blend and sequences")');
+    await page.selectOption('#blend-a', '@cmu_07_12_walk');
+    await page.selectOption('#blend-b', 'walk');
+    await page.click('#blend');
+    await ready(page);
+    expect((await page.$$('#clip option')).length).toBe(before + 2);
+    expect(await page.textContent('#motion-note')).toContain('@cmu_07_12_walk:60+walk:40');
+    const blended = JSON.parse((await page.getAttribute('#measurements', 'data-measured', { timeout: 10_000 })) ?? 'null');
+    expect(blended.limit_violations).toBe(0);
+    expect(blended.slip_cm.max).toBeLessThan(1);
+    // Each is one undoable edit.
+    await page.click('[data-testid="undo"]');
     await page.click('[data-testid="undo"]');
     expect((await page.$$('#clip option')).length).toBe(before);
     await page.click('[data-testid="redo"]');

@@ -120,7 +120,7 @@ fn animate_legged(
 ) -> actorkit::Result<()> {
     use actorkit::motion::{legged, measure_legs, spec};
     let g = legged::Legged::new(rig)?;
-    let made = spec::make_legged(&g, req)?;
+    let made = spec::make_legged(&g, req, &[])?;
     let baked = legged::bake(&g, &made.clip);
     let report = measure_legs::measure(&g, &baked.poses, baked.fps);
     let violations = actorkit::motion::measure::violations(&g.body, &baked.poses);

@@ -11,7 +11,8 @@ use wasm_bindgen::prelude::*;
 #[wasm_bindgen]
 impl Session {
     /// Makes a motion as `actorkit animate --motion` does: `{"spec": "walk" | "walk,run" |
-    /// "walk:60+run:40", "seconds", "fps", "interp", "amplitude": [[name, t]], "inbetweens"}`.
+    /// "walk:60+run:40", "seconds", "fps", "interp", "amplitude": [[name, t]], "inbetweens"}`;
+    /// `@NAME` in the spec is this session's clip of that name (`@capture:50+walk:50`).
     /// Appends it as a new clip; returns `{index, transitions, clamps}`.
     pub fn generate(&mut self, request_json: &str) -> Out<String> {
         let v = parse(request_json, "motion request")?;
@@ -39,8 +40,8 @@ impl Session {
             return Err(err(format!("{} s: a motion lasts more than 0 and at most 600 s", req.options.seconds)));
         }
         let made = match (&self.human, &self.legged) {
-            (Some(h), _) => spec::make(h, &req),
-            (_, Some(g)) => spec::make_legged(g, &req),
+            (Some(h), _) => spec::make_using(h, &req, &self.clips),
+            (_, Some(g)) => spec::make_legged(g, &req, &self.clips),
             _ => unreachable!("checked above"),
         }
         .map_err(err)?;

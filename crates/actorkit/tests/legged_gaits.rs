@@ -128,7 +128,7 @@ fn edits_keep_the_feet_planted() {
             amplitude,
             inbetweens,
         };
-        let made = actorkit::motion::spec::make_legged(&g, &req).unwrap();
+        let made = actorkit::motion::spec::make_legged(&g, &req, &[]).unwrap();
         let b = legged::bake(&g, &made.clip);
         let m = measure_legs::measure(&g, &b.poses, b.fps);
         assert!(m.max_slip_cm <= 1.0, "{spec}: slip {} cm", m.max_slip_cm);

@@ -176,3 +176,33 @@ fn a_map_matches_what_the_names_do_not_say() {
         assert!(e.to_string().contains(want), "{e}");
     }
 }
+
+#[test]
+fn a_captured_clip_blends_with_a_walk_and_is_entered_from_one() {
+    let rig = mannequin();
+    let Some((r, _, _, _)) = onto(&rig, "motion/cmu_07_12_walk.bvh") else { return };
+    let h = Humanoid::new(&rig).unwrap();
+    let mut capture = r.clip.clone();
+    capture.name = "capture".into();
+    // The capture is at 60 frames/s: the walk made at the same rate.
+    let req = |spec: &str| actorkit::motion::spec::Request {
+        spec: spec.into(),
+        options: actorkit::motion::gait::Options { fps: capture.fps, seconds: 4.0, key_every: 2 },
+        interp: actorkit::clip::Interp::Linear,
+        amplitude: Vec::new(),
+        inbetweens: None,
+    };
+    for (spec, transitions) in [("@capture:50+walk:50", 0), ("walk,@capture", 1)] {
+        let made = actorkit::motion::spec::make_using(&h, &req(spec), std::slice::from_ref(&capture)).unwrap();
+        assert_eq!(made.transitions.len(), transitions, "{spec}");
+        let baked = actorkit::motion::bake::bake(&h.body, Some(&h), &made.clip);
+        let m = actorkit::motion::measure::measure(&actorkit::motion::measure::track(&h, &baked));
+        assert!(m.max_slip_cm <= 1.0, "{spec}: worst slip {} cm", m.max_slip_cm);
+        assert_eq!(actorkit::motion::measure::violations(&h.body, &baked.poses), 0, "{spec}");
+        assert!(m.speed_mps > 0.5, "{spec}: {} m/s", m.speed_mps);
+    }
+    let Err(e) = actorkit::motion::spec::make_using(&h, &req("@nothing,walk"), &[capture]) else {
+        panic!("an unknown clip")
+    };
+    assert!(e.to_string().contains("no clip \"nothing\""), "{e}");
+}

@@ -108,7 +108,20 @@ export function unkeyedJoints(app: App): string[] {
     .map(([name]) => name);
 }
 
+/** The blend menus offer the session's clips too (`@NAME`: a captured clip blended with a walk). */
+function renderClipChoices(app: App): void {
+  const clips = app.clips().filter((c) => c.keys.length > 1 && !/[+,]/.test(c.name));
+  for (const id of ['blend-a', 'blend-b']) {
+    const s = $<HTMLSelectElement>(id);
+    const was = s.value;
+    [...s.options].filter((o) => o.value.startsWith('@')).forEach((o) => o.remove());
+    clips.forEach((c) => s.add(new Option(`clip: ${c.name}`, `@${c.name}`)));
+    if ([...s.options].some((o) => o.value === was)) s.value = was;
+  }
+}
+
 export function renderClips(app: App): void {
+  renderClipChoices(app);
   const sel = $<HTMLSelectElement>('clip');
   const cs = app.clips();
   // A clip's length: the frames to its last key (one key: a single pose).

@@ -84,7 +84,7 @@ export async function generate(app: App, spec: string): Promise<void> {
   const session = app.session;
   const request = JSON.stringify({ spec, seconds: Number($<HTMLInputElement>('gait-seconds').value) || 6, fps: app.current().fps });
   try {
-    const made = await app.jobs.run<{ clip: string; transitions: unknown[]; clamps: unknown[] }>(`Making ${spec}`, { job: 'generate', snapshot: currentRig(app), request });
+    const made = await app.jobs.run<{ clip: string; transitions: unknown[]; clamps: unknown[] }>(`Making ${spec}`, { job: 'generate', snapshot: currentRig(app), request, project: app.session.project() });
     if (app.session !== session) return;
     let index = 0;
     if (!app.edit(() => (index = app.session.add_clip_json(made.clip)))) return;

@@ -5,7 +5,7 @@ import type { ModelFiles } from '../core';
 export type Job =
   | { job: 'open'; name: string; files: ModelFiles['files']; project?: string }
   | { job: 'rerig'; snapshot: Uint8Array; options: string }
-  | { job: 'generate'; snapshot: Uint8Array; request: string }
+  | { job: 'generate'; snapshot: Uint8Array; request: string; project: string }
   | { job: 'glb'; snapshot: Uint8Array; project: string }
   | { job: 'bvh'; snapshot: Uint8Array; project: string; clip: number }
   | { job: 'cast'; files: ModelFiles['files']; model: string; height: number | null }

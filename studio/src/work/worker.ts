@@ -78,6 +78,7 @@ function run(job: Job, say: (step: string) => void): { value: unknown; transfer:
         return { value: bytes, transfer: [bytes.buffer] };
       }
       case 'generate': {
+        s.set_clips(job.project); // a spec may use them: @NAME
         say('making the motion');
         const made = JSON.parse(s.generate(job.request));
         return { value: { clip: s.clip_json(made.index), transitions: made.transitions, clamps: made.clamps }, transfer: [] };

@@ -35,12 +35,32 @@ fn gait_of(name: &str) -> Result<Gait> {
 
 /// A humanoid's motion.
 pub fn make(h: &Humanoid, r: &Request) -> Result<Made> {
-    make_with(&h.body, r, &|name| gait::synthesize(h, gait_of(name)?, &r.options))
+    make_using(h, r, &[])
 }
 
-/// A many-legged body's motion (its gaits by name: `walk,trot,gallop`).
-pub fn make_legged(g: &Legged, r: &Request) -> Result<Made> {
-    make_with(&g.body, r, &|name| footfalls::synthesize(g, name.trim(), &r.options))
+/// [`make`] where `@NAME` in the spec is one of `clips` (a captured clip blended with a walk,
+/// `@capture:50+walk:50`, or entered from a walk, `walk,@capture`).
+pub fn make_using(h: &Humanoid, r: &Request, clips: &[Clip]) -> Result<Made> {
+    make_with(&h.body, r, &|name| named(clips, name).unwrap_or_else(|| gait::synthesize(h, gait_of(name)?, &r.options)))
+}
+
+/// A many-legged body's motion (its gaits by name: `walk,trot,gallop`; `@NAME` one of `clips`).
+pub fn make_legged(g: &Legged, r: &Request, clips: &[Clip]) -> Result<Made> {
+    make_with(&g.body, r, &|name| {
+        named(clips, name).unwrap_or_else(|| footfalls::synthesize(g, name.trim(), &r.options))
+    })
+}
+
+/// `@NAME`: the clip of that name (None: not a clip reference).
+fn named(clips: &[Clip], name: &str) -> Option<Result<Clip>> {
+    let n = name.trim().strip_prefix('@')?;
+    Some(
+        clips
+            .iter()
+            .find(|c| c.name == n)
+            .cloned()
+            .ok_or_else(|| Error::Input(format!("no clip \"{n}\" to use in the motion"))),
+    )
 }
 
 /// The motion of a request, each named motion made by `synthesize`.
