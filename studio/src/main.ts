@@ -35,6 +35,8 @@ export class App {
   history = new History();
   /** The worker that reads, rigs, makes motions and exports (the page only draws and edits). */
   jobs = new Jobs();
+  /** The last motion capture retargeted (to retarget again with another mapping). */
+  capture: { name: string; bytes: Uint8Array } | null = null;
   /** This model's rigs made so far, as snapshot bytes by their options (see edit/work.ts). */
   rigs = new Map<string, Uint8Array>();
   view: View;
@@ -137,6 +139,8 @@ export class App {
     this.session?.free();
     this.session = s;
     this.rigs.clear();
+    this.capture = null; // a capture's mapping is for the rig it was made on
+    $('capture-box').hidden = true;
     this.clip = 0;
     this.frame = 0;
     this.selected = 0;

@@ -213,6 +213,18 @@ describe('studio', () => {
     await shot(page, '04b-captured-walk');
     const [glb] = await Promise.all([page.waitForEvent('download'), page.click('[data-testid="export-glb"]')]);
     await validate(readFileSync((await glb.path())!));
+    // The mapping is shown and can be changed: the left knee follows the right calf now.
+    expect(await page.isVisible('#capture-box')).toBe(true);
+    await page.click('summary:has-text("Capture mapping")');
+    const map = JSON.parse(await page.inputValue('#capture-map'));
+    expect(map.knee_l).toBe('CC_Base_L_Calf');
+    await page.fill('#capture-map', JSON.stringify({ ...map, knee_l: 'CC_Base_R_Calf' }));
+    await page.click('#retarget-again');
+    await ready(page);
+    expect((await page.$$('#clip option')).length).toBe(before + 2);
+    expect(JSON.parse(await page.inputValue('#capture-map')).knee_l).toBe('CC_Base_R_Calf');
+    await page.click('[data-testid="undo"]'); // back to the capture as matched by name
+    expect((await page.$$('#clip option')).length).toBe(before + 1);
     // A captured clip blends with a synthesised walk (the paper's a% + b%).
     await page.click('summary:has-text("Blend and sequences")');
     await page.selectOption('#blend-a', '@cmu_07_12_walk');

@@ -92,10 +92,22 @@ impl Session {
     /// feet marked down where the capture's are); returns `{index, frames, skipped_t_pose,
     /// matched: [[rig, capture]], left_out, clamps, capture}` (`capture`: the capture's own
     /// measurements at the actor's size).
-    pub fn retarget(&mut self, name: &str, bytes: &[u8]) -> Out<String> {
+    /// `map_json`: `{"rig joint": "capture joint"}` pairs that overrule the matching by name
+    /// (`{}` for none).
+    pub fn retarget(&mut self, name: &str, bytes: &[u8], map_json: &str) -> Out<String> {
         let h = self.human.as_ref().ok_or_else(|| err("a capture goes onto a biped rig (legs, arms and a head)"))?;
         let b = actorkit::import::bvh::read(bytes).map_err(|e| err(format!("{name}: {e}")))?;
-        let r = retarget::retarget(h, &b, &retarget::Options::default()).map_err(|e| err(format!("{name}: {e}")))?;
+        let map = parse(map_json, "capture mapping")?;
+        let map: Vec<(String, String)> = (map.as_object().into_iter().flatten())
+            .map(|(k, v)| {
+                Ok((
+                    k.clone(),
+                    v.as_str().ok_or_else(|| err(format!("mapping \"{k}\": a capture joint's name")))?.to_string(),
+                ))
+            })
+            .collect::<Out<_>>()?;
+        let o = retarget::Options { map, ..Default::default() };
+        let r = retarget::retarget(h, &b, &o).map_err(|e| err(format!("{name}: {e}")))?;
         let mut clip = r.clip.clone();
         clip.name = name.rsplit(['/', '\\']).next().unwrap_or(name).trim_end_matches(".bvh").to_string();
         self.clips.push(clip);

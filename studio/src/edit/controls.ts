@@ -35,6 +35,7 @@ export function wire(app: App): void {
   const sc = app.scenes;
   click('export-bvh', () => work.exportClips(app, 'bvh'));
   click('work-cancel', () => app.jobs.cancel());
+  click('retarget-again', () => work.retargetAgain(app));
   click('export-project', () => app.download(JSON.stringify(JSON.parse(app.session.project()), null, 1), `${app.base()}.actorkit.json`, 'application/json'));
   click('help', () => ($('help-overlay').hidden = !$('help-overlay').hidden));
   click('help-close', () => ($('help-overlay').hidden = true));

@@ -110,10 +110,11 @@ interface Retargeted {
 
 /** A motion capture (BVH) put on this rig as a new clip, one undoable edit; the note says what
  * was matched with what. */
-export async function retarget(app: App, file: { name: string; bytes: Uint8Array }): Promise<void> {
+export async function retarget(app: App, file: { name: string; bytes: Uint8Array }, map: Record<string, string> = {}): Promise<void> {
   const session = app.session;
   try {
-    const r = await app.jobs.run<Retargeted>(`Retargeting ${file.name}`, { job: 'retarget', snapshot: currentRig(app), name: file.name, bytes: file.bytes });
+    const job = { job: 'retarget' as const, snapshot: currentRig(app), name: file.name, bytes: file.bytes, map: JSON.stringify(map) };
+    const r = await app.jobs.run<Retargeted>(`Retargeting ${file.name}`, job);
     if (app.session !== session) return;
     let index = 0;
     if (!app.edit(() => (index = app.session.add_clip_json(r.clip)))) return;
@@ -125,9 +126,25 @@ export async function retarget(app: App, file: { name: string; bytes: Uint8Array
     const tpose = r.skipped_t_pose ? ' (its T-pose frame 0 left out)' : '';
     $('motion-note').textContent = `${file.name}: frames ${r.frames[0]}…${r.frames[1]}${tpose}; matched ${pairs}; ${r.left_out.length} of its joints left out; ${r.clamps} values clamped into the limits`;
     app.toast(`${file.name}: retargeted onto ${session.file} (${r.matched.length} joints matched)`, true);
+    // The mapping, to change and retarget again.
+    app.capture = file;
+    $('capture-box').hidden = false;
+    $<HTMLTextAreaElement>('capture-map').value = JSON.stringify(Object.fromEntries(r.matched), null, 1);
   } catch (e) {
     say(app, e);
   }
+}
+
+/** The last capture again, with the mapping as the user has edited it. */
+export function retargetAgain(app: App): Promise<void> | void {
+  if (!app.capture) return app.toast('open a capture (.bvh) first');
+  let map: Record<string, string>;
+  try {
+    map = JSON.parse($<HTMLTextAreaElement>('capture-map').value);
+  } catch (e) {
+    return app.toast(`the mapping is not JSON: ${msg(e)}`);
+  }
+  return retarget(app, app.capture, map);
 }
 
 /** The actor with every clip as a glb, or the current clip as BVH, written in the worker. */

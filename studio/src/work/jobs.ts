@@ -9,7 +9,7 @@ export type Job =
   | { job: 'glb'; snapshot: Uint8Array; project: string }
   | { job: 'bvh'; snapshot: Uint8Array; project: string; clip: number }
   | { job: 'cast'; files: ModelFiles['files']; model: string; height: number | null }
-  | { job: 'retarget'; snapshot: Uint8Array; name: string; bytes: Uint8Array }
+  | { job: 'retarget'; snapshot: Uint8Array; name: string; bytes: Uint8Array; map: string }
   | { job: 'bodies'; members: Uint8Array[]; files: ModelFiles['files']; scene: string };
 
 export type Reply = { id: number; progress: string } | { id: number; ok: unknown } | { id: number; error: string };

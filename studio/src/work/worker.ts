@@ -91,7 +91,7 @@ function run(job: Job, say: (step: string) => void): { value: unknown; transfer:
       }
       case 'retarget': {
         say('matching joints and posing every frame');
-        const made = JSON.parse(s.retarget(job.name, job.bytes));
+        const made = JSON.parse(s.retarget(job.name, job.bytes, job.map));
         return { value: { ...made, clip: s.clip_json(made.index) }, transfer: [] };
       }
       case 'bvh':
