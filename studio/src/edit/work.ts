@@ -79,19 +79,24 @@ export async function rerig(app: App, opts: object): Promise<void> {
   }
 }
 
+/** A clip made in the worker (project JSON) added as one undoable edit and shown from its start. */
+function takeClip(app: App, clip: string): boolean {
+  let index = 0;
+  if (!app.edit(() => (index = app.session.add_clip_json(clip)))) return false;
+  app.clip = index;
+  app.end = app.current().last_frame;
+  app.setFrame(0);
+  app.changed();
+  return true;
+}
+
 /** Makes a motion (a gait, a sequence, a blend) as a new clip, one undoable edit. */
 export async function generate(app: App, spec: string): Promise<void> {
   const session = app.session;
   const request = JSON.stringify({ spec, seconds: Number($<HTMLInputElement>('gait-seconds').value) || 6, fps: app.current().fps });
   try {
     const made = await app.jobs.run<{ clip: string; transitions: unknown[]; clamps: unknown[] }>(`Making ${spec}`, { job: 'generate', snapshot: currentRig(app), request, project: app.session.project() });
-    if (app.session !== session) return;
-    let index = 0;
-    if (!app.edit(() => (index = app.session.add_clip_json(made.clip)))) return;
-    app.clip = index;
-    app.end = app.current().last_frame;
-    app.setFrame(0);
-    app.changed();
+    if (app.session !== session || !takeClip(app, made.clip)) return;
     $('motion-note').textContent = `${spec}: ${app.current().keys.length} keys, ${made.transitions.length} transitions, ${made.clamps.length} clamps`;
   } catch (e) {
     say(app, e);
@@ -115,13 +120,7 @@ export async function retarget(app: App, file: { name: string; bytes: Uint8Array
   try {
     const job = { job: 'retarget' as const, snapshot: currentRig(app), name: file.name, bytes: file.bytes, map: JSON.stringify(map) };
     const r = await app.jobs.run<Retargeted>(`Retargeting ${file.name}`, job);
-    if (app.session !== session) return;
-    let index = 0;
-    if (!app.edit(() => (index = app.session.add_clip_json(r.clip)))) return;
-    app.clip = index;
-    app.end = app.current().last_frame;
-    app.setFrame(0);
-    app.changed();
+    if (app.session !== session || !takeClip(app, r.clip)) return;
     const pairs = r.matched.map(([rig, cap]) => `${rig} ← ${cap}`).join(', ');
     const tpose = r.skipped_t_pose ? ' (its T-pose frame 0 left out)' : '';
     $('motion-note').textContent = `${file.name}: frames ${r.frames[0]}…${r.frames[1]}${tpose}; matched ${pairs}; ${r.left_out.length} of its joints left out; ${r.clamps} values clamped into the limits`;

@@ -402,11 +402,8 @@ pub fn trace(m: &Motion) -> Result<Trace> {
 /// A first frame the body leaves at once (a rest pose a converter put before the motion, as in
 /// the CMU conversions: its root half a leg away from the next frame's) is not part of the motion.
 fn without_a_jump_in(mut t: Trace) -> Trace {
-    let leg = match (t.hip[0].first(), t.knee[0].first(), t.ankle[0].first()) {
-        (Some(h), Some(k), Some(a)) => h.distance(*k) + k.distance(*a),
-        _ => return t,
-    };
-    if t.root.len() > 2 && t.root[0].distance(t.root[1]) > 0.5 * leg {
+    let leg = super::measure::leg_of(&t);
+    if leg > 0.0 && t.root.len() > 2 && t.root[0].distance(t.root[1]) > 0.5 * leg {
         t.root.remove(0);
         for k in 0..2 {
             t.hip[k].remove(0);
@@ -430,10 +427,7 @@ fn captured_legs(m: &Motion) -> Option<[(usize, usize, Option<usize>); 2]> {
 /// The trace in metres: legs (hip to ankle) longer than any person's are read in the unit that
 /// makes them a person's (centimetres, millimetres, inches).
 fn in_metres(mut t: Trace) -> Trace {
-    let leg = match (t.hip[0].first(), t.knee[0].first(), t.ankle[0].first()) {
-        (Some(h), Some(k), Some(a)) => h.distance(*k) + k.distance(*a),
-        _ => return t,
-    };
+    let leg = super::measure::leg_of(&t);
     if leg <= 2.0 {
         return t;
     }
