@@ -352,8 +352,13 @@ pub fn check(m: &Motion, body: Option<&Body>) -> Result<Checked> {
 /// A biped's legs in motion as the measurements take them: by actorkit's joint names (hip_l,
 /// knee_l, ankle_l, …), else by what a capture's names say (thigh, calf, foot: CMU, Mixamo,
 /// iClone, Biovision, 3ds Max Biped); in metres (a capture in centimetres or inches is scaled by
-/// what its legs' length says).
+/// what its legs' length says), a prepended rest frame left out.
 pub fn trace(m: &Motion) -> Result<Trace> {
+    Ok(without_a_jump_in(in_metres(trace_as_read(m)?)))
+}
+
+/// [`trace`] in the file's units, every frame.
+pub fn trace_as_read(m: &Motion) -> Result<Trace> {
     let find = |n: &str| m.names.iter().position(|x| x == n);
     let ours = |s: &str| -> Option<(usize, usize, Option<usize>)> {
         Some((find(&format!("hip_{s}"))?, find(&format!("knee_{s}"))?, find(&format!("ankle_{s}"))))
@@ -396,21 +401,16 @@ pub fn trace(m: &Motion) -> Result<Trace> {
             }
         }
     }
-    Ok(without_a_jump_in(in_metres(track)))
+    Ok(track)
 }
 
 /// A first frame the body leaves at once (a rest pose a converter put before the motion, as in
 /// the CMU conversions: its root half a leg away from the next frame's) is not part of the motion.
-fn without_a_jump_in(mut t: Trace) -> Trace {
+fn without_a_jump_in(t: Trace) -> Trace {
     let leg = super::measure::leg_of(&t);
     if leg > 0.0 && t.root.len() > 2 && t.root[0].distance(t.root[1]) > 0.5 * leg {
-        t.root.remove(0);
-        for k in 0..2 {
-            t.hip[k].remove(0);
-            t.knee[k].remove(0);
-            t.ankle[k].remove(0);
-            t.sole[k].remove(0);
-        }
+        let last = t.root.len() - 1;
+        return t.frames(1, last);
     }
     t
 }
@@ -426,24 +426,15 @@ fn captured_legs(m: &Motion) -> Option<[(usize, usize, Option<usize>); 2]> {
 
 /// The trace in metres: legs (hip to ankle) longer than any person's are read in the unit that
 /// makes them a person's (centimetres, millimetres, inches).
-fn in_metres(mut t: Trace) -> Trace {
+fn in_metres(t: Trace) -> Trace {
     let leg = super::measure::leg_of(&t);
     if leg <= 2.0 {
         return t;
     }
-    let Some(unit) = crate::rig::units::UNITS.iter().find(|u| (0.2..=2.0).contains(&(leg * u.metres))) else {
-        return t;
-    };
-    let s = unit.metres;
-    let scale = |v: &mut Vec<Vec3>| v.iter_mut().for_each(|p| *p *= s);
-    scale(&mut t.root);
-    for k in 0..2 {
-        scale(&mut t.hip[k]);
-        scale(&mut t.knee[k]);
-        scale(&mut t.ankle[k]);
-        t.sole[k].iter_mut().for_each(scale);
+    match crate::rig::units::UNITS.iter().find(|u| (0.2..=2.0).contains(&(leg * u.metres))) {
+        Some(unit) => t.scaled(unit.metres),
+        None => t,
     }
-    t
 }
 
 /// Frames × joints beyond a limit by more than 0.5°, the joints matched by name (a file may list

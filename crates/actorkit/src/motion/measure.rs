@@ -23,6 +23,37 @@ pub struct Trace {
     pub sole: [Vec<Vec<Vec3>>; 2],
 }
 
+impl Trace {
+    /// Every position multiplied by `s` (another unit, another size).
+    pub fn scaled(mut self, s: f32) -> Trace {
+        let scale = |v: &mut Vec<Vec3>| v.iter_mut().for_each(|p| *p *= s);
+        scale(&mut self.root);
+        for k in 0..2 {
+            scale(&mut self.hip[k]);
+            scale(&mut self.knee[k]);
+            scale(&mut self.ankle[k]);
+            self.sole[k].iter_mut().for_each(scale);
+        }
+        self
+    }
+
+    /// Frames `from..=to` only.
+    pub fn frames(mut self, from: usize, to: usize) -> Trace {
+        fn keep<T>(v: &mut Vec<T>, from: usize, to: usize) {
+            v.truncate(to.saturating_add(1));
+            v.drain(..from.min(v.len()));
+        }
+        keep(&mut self.root, from, to);
+        for k in 0..2 {
+            keep(&mut self.hip[k], from, to);
+            keep(&mut self.knee[k], from, to);
+            keep(&mut self.ankle[k], from, to);
+            keep(&mut self.sole[k], from, to);
+        }
+        self
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Report {
     /// Worst slip of each stance, per foot, in cm.

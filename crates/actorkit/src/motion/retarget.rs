@@ -10,7 +10,7 @@
 use super::bake::Baked;
 use super::check::{from_bvh, Motion};
 use super::humanoid::{set_foot, solve_leg_turned, Humanoid};
-use super::measure::{measure, Report, Trace};
+use super::measure::{measure, Report};
 use crate::clip::{Clip, Feet, Interp, Key};
 use crate::import::bvh::Bvh;
 use crate::pose::Pose;
@@ -271,7 +271,8 @@ pub fn retarget(h: &Humanoid, b: &Bvh, o: &Options) -> Result<Retargeted> {
     let every_frame = clip.keys.len();
     let clip = super::edit::reduce_keys(&clip, KEEP_WITHIN_DEG.to_radians(), KEEP_WITHIN_LEG * h.leg_length);
     let mapping = mapping(h, b, &found);
-    let source = measure(&capture_trace(&found, &m, &frame, a..=z));
+    // The capture measured as `check` reads it, at the rig's size, over the frames used.
+    let source = measure(&super::check::trace_as_read(&m)?.frames(a, z).scaled(frame.scale));
     Ok(Retargeted { clip, every_frame, mapping, clamps, frames: (a, z), skipped_t_pose, source })
 }
 
@@ -430,24 +431,6 @@ fn contacts(f: &Found, m: &Motion, leg: f32) -> Vec<Feet> {
             Feet::from(down)
         })
         .collect()
-}
-
-/// The capture's legs as the measurements take them, turned and scaled to the rig's size.
-fn capture_trace(f: &Found, m: &Motion, r: &Reference, frames: std::ops::RangeInclusive<usize>) -> Trace {
-    let at = |w: &[Vec3], j: usize| r.scale * (r.align * w[j]);
-    let ws = &m.world[frames];
-    let joint = |s: usize, k: usize| -> Vec<Vec3> { ws.iter().map(|w| at(w, f.limb[s][k].unwrap())).collect() };
-    let sole = |s: usize| -> Vec<Vec<Vec3>> {
-        ws.iter().map(|w| [f.limb[s][5], f.limb[s][6]].iter().flatten().map(|&j| at(w, j)).collect()).collect()
-    };
-    Trace {
-        fps: m.fps,
-        root: ws.iter().map(|w| at(w, f.pelvis)).collect(),
-        hip: [joint(0, 3), joint(1, 3)],
-        knee: [joint(0, 4), joint(1, 4)],
-        ankle: [joint(0, 5), joint(1, 5)],
-        sole: [sole(0), sole(1)],
-    }
 }
 
 /// Per foot, stances and swings shorter than `n` frames taken for noise: gaps filled, blips dropped.
