@@ -371,6 +371,13 @@ pub fn trace_as_read(m: &Motion) -> Result<Trace> {
             )
         })?,
     };
+    Ok(legs_trace(m, legs))
+}
+
+/// The legs `(hip, knee, ankle)` of a motion as the measurements take them, in the file's
+/// units: each leg's joints, and its sole (the file's sole points, else the foot and its end or
+/// its toe joint).
+pub fn legs_trace(m: &Motion, legs: [(usize, usize, Option<usize>); 2]) -> Trace {
     let mut track = Trace { fps: m.fps, ..Default::default() };
     track.root = m.world.iter().map(|w| w[0]).collect();
     for (k, &(hip, knee, ankle)) in legs.iter().enumerate() {
@@ -401,7 +408,7 @@ pub fn trace_as_read(m: &Motion) -> Result<Trace> {
             }
         }
     }
-    Ok(track)
+    track
 }
 
 /// A first frame the body leaves at once (a rest pose a converter put before the motion, as in

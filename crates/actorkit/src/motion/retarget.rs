@@ -271,8 +271,10 @@ pub fn retarget(h: &Humanoid, b: &Bvh, o: &Options) -> Result<Retargeted> {
     let every_frame = clip.keys.len();
     let clip = super::edit::reduce_keys(&clip, KEEP_WITHIN_DEG.to_radians(), KEEP_WITHIN_LEG * h.leg_length);
     let mapping = mapping(h, b, &found);
-    // The capture measured as `check` reads it, at the rig's size, over the frames used.
-    let source = measure(&super::check::trace_as_read(&m)?.frames(a, z).scaled(frame.scale));
+    // The capture's legs (as matched) measured as `check` reads them, at the rig's size, over
+    // the frames used.
+    let legs = [0, 1].map(|s| (found.limb[s][3].unwrap(), found.limb[s][4].unwrap(), found.limb[s][5]));
+    let source = measure(&super::check::legs_trace(&m, legs).frames(a, z).scaled(frame.scale));
     Ok(Retargeted { clip, every_frame, mapping, clamps, frames: (a, z), skipped_t_pose, source })
 }
 
