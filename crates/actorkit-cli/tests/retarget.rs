@@ -22,11 +22,17 @@ fn capture(name: &str) -> Option<PathBuf> {
     None
 }
 
+/// A fresh directory for one test's files.
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("actorkit-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
 #[test]
 fn a_capture_onto_the_mannequin_writes_a_glb_and_says_what_it_matched() {
     let Some(walk) = capture("cmu_07_12_walk.bvh") else { return };
-    let dir = std::env::temp_dir().join(format!("actorkit-retarget-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = temp("retarget");
     let out = dir.join("walk.glb");
     let o = bin()
         .arg("retarget")
@@ -70,8 +76,7 @@ fn a_capture_onto_the_mannequin_writes_a_glb_and_says_what_it_matched() {
 #[test]
 fn check_against_a_capture_compares_the_knee_and_hip_curves() {
     let Some(cmu) = capture("cmu_07_02_walk.bvh") else { return };
-    let dir = std::env::temp_dir().join(format!("actorkit-against-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = temp("against");
     let walk = dir.join("walk.bvh");
     let made = bin()
         .arg("animate")
