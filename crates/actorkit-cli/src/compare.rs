@@ -37,6 +37,7 @@ pub(crate) fn against(file: &Path, m: &Motion, reference: &Path) -> Result<(serd
         "cycle_s": [ca.cycle_s, cb.cycle_s],
         "cadence_spm": [ma.cadence_spm, mb.cadence_spm],
         "speed_mps": [ma.speed_mps, mb.speed_mps],
+        "curves": {"motion": curves_json(&ca, 0), "against": curves_json(&cb, c.shift)},
     });
     let text = format!(
         "against {}: knee RMS {:.1}° / {:.1}°, hip RMS {:.1}° / {:.1}° (left / right, phase shifted {:.0} %)\ncycle {:.2} s vs {:.2} s ({} and {} cycles), cadence {:.1} vs {:.1} steps/min, speed {:.2} vs {:.2} m/s\n",
@@ -56,4 +57,14 @@ pub(crate) fn against(file: &Path, m: &Motion, reference: &Path) -> Result<(serd
         mb.speed_mps,
     );
     Ok((v, text))
+}
+
+/// A motion's knee and hip curves (degrees per phase, left and right), read from `shift` phases
+/// on (the reference's, so both line up).
+fn curves_json(c: &curves::Curves, shift: usize) -> serde_json::Value {
+    let at = |v: &[f32]| -> Vec<f32> { (0..curves::PHASES).map(|i| v[(i + shift) % curves::PHASES]).collect() };
+    serde_json::json!({
+        "knee_deg": {"left": at(&c.knee[0]), "right": at(&c.knee[1])},
+        "hip_deg": {"left": at(&c.hip[0]), "right": at(&c.hip[1])},
+    })
 }

@@ -90,11 +90,20 @@ fn check_against_a_capture_compares_the_knee_and_hip_curves() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let c = &v["comparison"];
-    // The synthesised walk's knee is far from a person's (the issue measured 19–23° RMS).
+    // The synthesised walk against this brisker capture (1.56 m/s, a 40° loading knee): knee
+    // 12.9° RMS, hip 7.5–8.7° (before the walk straightened its stance knee: 22°, 12°).
     for side in ["left", "right"] {
         let knee = c["knee_rms_deg"][side].as_f64().unwrap();
-        assert!((15.0..30.0).contains(&knee), "knee RMS {knee}");
-        assert!(c["hip_rms_deg"][side].as_f64().unwrap() > 0.0);
+        assert!((8.0..14.0).contains(&knee), "knee RMS {knee}");
+        let hip = c["hip_rms_deg"][side].as_f64().unwrap();
+        assert!((3.0..10.0).contains(&hip), "hip RMS {hip}");
+    }
+    // Both motions' curves, the reference's shifted into line: 50 phases each.
+    for who in ["motion", "against"] {
+        let knee = c["curves"][who]["knee_deg"]["left"].as_array().unwrap();
+        assert_eq!(knee.len(), 50, "{who}");
+        let peak = knee.iter().map(|x| x.as_f64().unwrap()).fold(0.0, f64::max);
+        assert!((60.0..80.0).contains(&peak), "{who} knee peak {peak}");
     }
     // The capture itself read by its names, in metres: CMU 07_02 walks at about 1.5 m/s.
     let speed = c["speed_mps"][1].as_f64().unwrap();

@@ -31,9 +31,8 @@ struct Plan<'a> {
     gait: Gait,
     spec: Spec,
     o: Options,
-    /// Leg length, stride time, step length, cruising speed.
+    /// Leg length, step length, cruising speed.
     l: f32,
-    stride: f32,
     step_len: f32,
     speed: f32,
     stance_t: f32,
@@ -50,22 +49,32 @@ struct Plan<'a> {
     /// Root travel at each step of `travel_dt` (the speed's running sum, made once: the build
     /// asks for it at every sample of every trial lift).
     travelled: Vec<f32>,
+    /// The highest the hips may ride, every `reach_dt`: as high as the planted legs reach,
+    /// the valley between two steps rounded (see [`HIP_BEND`]).
+    hip_top: Vec<f32>,
 }
 
+/// The sharpest the hips' path may bend upward (m/s², an upward acceleration): where the
+/// planted legs' reach has a kink (the valley of double support) the hips pass below it on a
+/// parabola of this curvature, as a person's centre of mass does (up to ≈ 0.5 g at a brisk walk),
+/// and ride as high as the legs reach everywhere else — up over the stance leg.
+const HIP_BEND: f32 = 0.5 * 9.81;
+
+/// Samples of the legs' reach per frame, and how far (s) either side the rounding looks.
+const REACH_PER_FRAME: f32 = 2.0;
+/// The share of a stance after which the heel rises (the foot rolls onto its toe).
+const TOE_ROLL_FROM: f32 = 0.7;
+const HIP_BEND_WINDOW_S: f32 = 0.3;
+/// The swing foot's lift above its ground path, in leg lengths: at least this much at mid-swing
+/// (tapering to the ends), at most this much anywhere.
+const SWING_LIFT: [f32; 2] = [0.06, 0.3];
+/// The share of the gait's peak knee flexion a swing from or to a standstill keeps.
+const SLOW_SWING: f32 = 0.6;
+/// Marking time, an arm swings fully when one foot is this far (in leg lengths) above the other.
+const ARM_FULL_LIFT: f32 = 0.15;
+
 pub(super) fn stepping(h: &Humanoid, gait: Gait, o: &Options) -> Result<Clip> {
-    let plan = Plan::new(h, gait, o)?;
-    // Lift the swing foot just enough for the gait's peak knee flexion (bisection)
-    // (never lower than a clearance that keeps the toes off the ground).
-    let (mut lo, mut hi) = (0.08 * plan.l, 0.6 * plan.l);
-    for _ in 0..18 {
-        let mid = 0.5 * (lo + hi);
-        if plan.build(mid).1 < plan.spec.knee_peak {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    Ok(plan.build(0.5 * (lo + hi)).0)
+    Ok(Plan::new(h, gait, o)?.build())
 }
 
 impl<'a> Plan<'a> {
@@ -96,7 +105,6 @@ impl<'a> Plan<'a> {
             spec,
             o: *o,
             l,
-            stride,
             step_len,
             speed,
             stance_t,
@@ -109,6 +117,7 @@ impl<'a> Plan<'a> {
             hip_offsets: [0, 1].map(|k| h.body.bind[h.legs[k].hip] - root0),
             stances: [Vec::new(), Vec::new()],
             travelled: Vec::new(),
+            hip_top: Vec::new(),
         };
         plan.travelled = plan.running_travel(end + 1.0);
         for k in 0..2 {
@@ -120,7 +129,8 @@ impl<'a> Plan<'a> {
                 let land = lift + swing_t;
                 let last = lift + stride >= t_dec + ramp;
                 let next_lift = if last { f32::INFINITY } else { land + stance_t };
-                let mid = if last { (land + end).min(land + stance_t * 0.5) } else { land + stance_t * 0.5 };
+                let under = stance_t * under_hip_at(spec.duty, leg.toe.z - leg.heel.z, l);
+                let mid = if last { (land + end).min(land + under) } else { land + under };
                 let ankle_to_heel = leg.end_bind(&h.body).z - leg.heel.z;
                 let z = if plan.moving {
                     plan.hip_mid(mid) - ankle_to_heel - (root0.z - h.body.bind[leg.hip].z)
@@ -135,6 +145,7 @@ impl<'a> Plan<'a> {
             }
             plan.stances[k] = st;
         }
+        plan.hip_top = plan.hip_tops(end);
         Ok(plan)
     }
 
@@ -192,8 +203,8 @@ impl<'a> Plan<'a> {
         }
     }
 
-    /// Foot `k` at time t with the swing lifted `lift_h` at its highest.
-    fn foot(&self, k: usize, t: f32, lift_h: f32) -> FootState {
+    /// Foot `k` at time t, the root's heights (once planned) placing a swinging foot.
+    fn foot(&self, k: usize, t: f32, ys: Option<&Heights>) -> FootState {
         let (h, spec, l) = (self.h, &self.spec, self.l);
         let leg = &h.legs[k];
         let st = &self.stances[k];
@@ -214,8 +225,8 @@ impl<'a> Plan<'a> {
             let first = !s.land.is_finite();
             let (p, heel_pivot) = if u < 0.12 && !first {
                 (hs * (1.0 - smooth(u / 0.12)), true)
-            } else if u > 0.55 && s.lift.is_finite() {
-                (-to * smooth((u - 0.55) / 0.45), false)
+            } else if u > TOE_ROLL_FROM && s.lift.is_finite() {
+                (-to * smooth((u - TOE_ROLL_FROM) / (1.0 - TOE_ROLL_FROM)), false)
             } else {
                 (0.0, true)
             };
@@ -223,22 +234,49 @@ impl<'a> Plan<'a> {
             let (a, d) = foot_targets(h, leg, pivot, p, heel_pivot);
             return (a, d, true, 0.0, Some((pivot, p, heel_pivot)));
         }
-        // In the air: from toe-off to the next heel strike.
+        // In the air: from toe-off to the next heel strike. The foot travels ahead (coming to
+        // rest over its footstep before it lands, so it does not skid in) while the knee follows
+        // the swing's curve: the ankle is as far from the hip as that knee makes it.
         let next = st[i + 1];
         let w = (t - s.lift) / (next.land - s.lift);
         let foot_len = leg.toe.z - leg.heel.z;
         let (hs, to) = rockers(spec, foot_len, l);
         let (a0, _) = foot_targets(h, leg, s.at + Vec3::Z * foot_len, -to, false);
         let (a1, _) = foot_targets(h, leg, next.at, hs, true);
-        // The foot rises before it travels and travels before it comes down, so it neither scuffs
-        // nor skids within the last centimetres.
-        let delay = if self.gait == Gait::Run { 0.1 } else { 0.2 };
-        let m = min_jerk((w - delay) / (0.8 - delay));
-        let bump = crate::geom::sin(std::f32::consts::PI * crate::geom::powf(w, 0.6)).max(0.0);
-        let mut a = a0.lerp(a1, m);
-        a.y = a0.y + (a1.y - a0.y) * min_jerk(w) + lift_h * bump;
+        let shape = SwingShape::of(self.gait);
+        let mut a = a0.lerp(a1, min_jerk(w / shape.arrive));
+        let ground = a0.y + (a1.y - a0.y) * min_jerk(w);
         let p = -to + (hs + to) * smooth(w);
-        (a, pitch(p) * (leg.toe - leg.heel).normalize_or_zero(), false, lift_h * bump, None)
+        let dir = pitch(p) * (leg.toe - leg.heel).normalize_or_zero();
+        // Before the heights are planned (which only ask which feet are down): the ground path.
+        let Some(ys) = ys else {
+            a.y = ground;
+            return (a, dir, false, 0.0, None);
+        };
+        let hip_at = |t: f32| Vec3::new(self.root0.x, ys.at(t), self.root0.z + self.travel(t)) + self.hip_offsets[k];
+        // The ankle's height for the swing's knee, over the line between the heights it gives at
+        // lift-off and landing (which are the footsteps' own where the two-bone model fits the
+        // leg exactly): the foot's lift above its ground path, within bounds.
+        let (thigh, shank) = (leg.thigh, leg.shank);
+        let knee_at = |a: Vec3, t: f32| knee_of(thigh, shank, a.distance(hip_at(t)));
+        let (k0, k1) = (knee_at(a0, s.lift), knee_at(a1, next.land));
+        // The gait's peak is the rig's knee bend, from its rest (an inferred knee may sit off
+        // the hip–ankle line, so the rest leg already reads bent).
+        let rest = knee_of(thigh, shank, h.body.bind[leg.hip].distance(leg.end_bind(&h.body)));
+        // Slower steps (the first and the last) swing the knee less, as slower walks do.
+        let pace = self.amount_at(0.5 * (s.lift + next.land));
+        let peak = (rest + spec.knee_peak.to_radians() * (SLOW_SWING + (1.0 - SLOW_SWING) * pace)).max(k0).max(k1);
+        let ankle_y = |w: f32, t: f32, at: Vec3| {
+            let hip = hip_at(t);
+            let reach = reach_of(thigh, shank, shape.knee(w, k0, peak, k1));
+            let flat = Vec3::new(at.x - hip.x, 0.0, at.z - hip.z).length();
+            hip.y - (reach * reach - flat * flat).max(0.0).sqrt()
+        };
+        let (y0, y1) = (ankle_y(0.0, s.lift, a0), ankle_y(1.0, next.land, a1));
+        let lift = ankle_y(w, t, a) - (y0 + (y1 - y0) * min_jerk(w));
+        let floor = SWING_LIFT[0] * l * crate::geom::sin(std::f32::consts::PI * crate::geom::powf(w, 0.6)).max(0.0);
+        a.y = ground + lift.clamp(floor, SWING_LIFT[1] * l);
+        (a, dir, false, a.y - ground, None)
     }
 
     /// Key frames: every `key_every` frames, the last one, and every landing and lift-off (and
@@ -266,13 +304,42 @@ impl<'a> Plan<'a> {
         frames
     }
 
+    /// The spacing of [`Plan::hip_top`].
+    fn reach_dt(&self) -> f32 {
+        1.0 / (self.o.fps * REACH_PER_FRAME)
+    }
+
+    /// The legs' reach sampled to `end`, rounded from below by upward parabolas of curvature
+    /// [`HIP_BEND`] (an erosion: each sample is the lowest of the reach nearby plus a/2·s²).
+    fn hip_tops(&self, end: f32) -> Vec<f32> {
+        let dt = self.reach_dt();
+        let reach: Vec<f32> = (0..=(end / dt).ceil() as usize).map(|i| self.reach_y(i as f32 * dt)).collect();
+        let w = (HIP_BEND_WINDOW_S / dt).round() as usize;
+        let bend = |d: usize| 0.5 * HIP_BEND * (d as f32 * dt).powi(2);
+        (0..reach.len())
+            .map(|i| {
+                let (a, b) = (i.saturating_sub(w), (i + w).min(reach.len() - 1));
+                (a..=b).map(|j| reach[j] + bend(i.abs_diff(j))).fold(f32::INFINITY, f32::min)
+            })
+            .collect()
+    }
+
+    /// [`Plan::hip_top`] at time t.
+    fn hip_top_at(&self, t: f32) -> f32 {
+        let x = (t / self.reach_dt()).max(0.0);
+        let i = (x.floor() as usize).min(self.hip_top.len() - 1);
+        let j = (i + 1).min(self.hip_top.len() - 1);
+        let w = (x - i as f32).clamp(0.0, 1.0);
+        self.hip_top[i] * (1.0 - w) + self.hip_top[j] * w
+    }
+
     /// Hip height: as high as the planted legs reach at t.
-    fn reach_y(&self, t: f32, lift_h: f32) -> f32 {
+    fn reach_y(&self, t: f32) -> f32 {
         let (h, root0) = (self.h, self.root0);
         let root_z = root0.z + self.travel(t);
         let mut y = root0.y - 0.004 * self.l;
         for k in 0..2 {
-            let (a, _, planted, _, _) = self.foot(k, t, lift_h);
+            let (a, _, planted, _, _) = self.foot(k, t, None);
             if planted {
                 let hip = Vec3::new(root0.x, 0.0, root_z) + self.hip_offsets[k];
                 let r = 0.993 * (h.legs[k].thigh + h.legs[k].shank);
@@ -287,23 +354,20 @@ impl<'a> Plan<'a> {
     /// legs reach (smoothed over a window), less the stance knee dip, lowered until every
     /// planted leg reaches its foot within its limits (a trailing leg cannot extend the hip past
     /// 15°).
-    fn hip_height(&self, t: f32, lift_h: f32) -> (f32, bool) {
+    fn hip_height(&self, t: f32) -> (f32, bool) {
         let (h, spec, root0, l) = (self.h, &self.spec, self.root0, self.l);
-        let window = self.stride * 0.15;
-        let y = (0..9)
-            .map(|i| self.reach_y((t + window * (i as f32 / 4.0 - 1.0)).max(0.0), lift_h))
-            .fold(f32::INFINITY, f32::min);
+        let y = self.hip_top_at(t);
         let mut dip = 0.0f32;
         let mut any = false;
         for k in 0..2 {
-            let planted = self.foot(k, t, lift_h).2;
+            let planted = self.foot(k, t, None).2;
             any |= planted;
             let st = &self.stances[k];
             let i = st.iter().rposition(|s| s.land <= t).unwrap_or(0);
             let s = st[i];
             if planted && s.land.is_finite() && s.lift.is_finite() {
                 let u = (t - s.land) / (s.lift - s.land);
-                let knee = spec.knee_stance.to_radians() * crate::geom::sin(std::f32::consts::PI * u).max(0.0);
+                let knee = spec.knee_stance.to_radians() * loading(u);
                 dip = dip.max(h.legs[k].thigh * (1.0 - crate::geom::cos(knee)) * 0.8);
             }
         }
@@ -313,7 +377,7 @@ impl<'a> Plan<'a> {
             pose.root = Vec3::new(root0.x, y, root0.z + self.travel(t));
             upper_body(h, &mut pose, [0.0, 0.0], 0.0, spec.lean * self.amount_at(t));
             (0..2).all(|k| {
-                let (a, _, planted, _, _) = self.foot(k, t, lift_h);
+                let (a, _, planted, _, _) = self.foot(k, t, None);
                 if !planted {
                     return true;
                 }
@@ -365,17 +429,17 @@ impl<'a> Plan<'a> {
         }
     }
 
-    /// The key pose at time t with the root at height y: arms swinging against the legs, each
-    /// foot planted on its pivot or swung to its target. Returns it clamped, its contacts, and
-    /// the largest knee flexion of a swinging leg.
-    fn key_pose(&self, t: f32, y: f32, lift_h: f32) -> (Pose, [bool; 2], f32) {
+    /// The key pose at time t with the root at its planned height: arms swinging against the
+    /// legs, each foot planted on its pivot or swung to its target. Returns it clamped and its
+    /// contacts.
+    fn key_pose(&self, t: f32, ys: &Heights) -> (Pose, [bool; 2]) {
         let (h, spec, root0) = (self.h, &self.spec, self.root0);
         let mut contact = [false; 2];
         let mut targets = [(Vec3::ZERO, Vec3::Z); 2];
         let mut lifts = [0.0; 2];
         let mut pivots = [None; 2];
         for k in 0..2 {
-            let (a, d, planted, lifted, pivot) = self.foot(k, t, lift_h);
+            let (a, d, planted, lifted, pivot) = self.foot(k, t, Some(ys));
             contact[k] = planted;
             targets[k] = (a, d);
             lifts[k] = lifted;
@@ -383,49 +447,127 @@ impl<'a> Plan<'a> {
         }
         let amount = self.amount_at(t);
         let mut pose = h.body.rest_pose();
-        pose.root = Vec3::new(root0.x, y, root0.z + self.travel(t));
+        pose.root = Vec3::new(root0.x, ys.at(t), root0.z + self.travel(t));
         // Arms swing against the legs: an arm goes back as its own foot goes ahead.
         let ahead = |k: usize| {
             if self.moving {
                 ((targets[k].0.z - pose.root.z) / (0.5 * self.step_len).max(1e-6)).clamp(-1.0, 1.0)
             } else {
-                ((lifts[1 - k] - lifts[k]) / lift_h.max(1e-6)).clamp(-1.0, 1.0)
+                ((lifts[1 - k] - lifts[k]) / (ARM_FULL_LIFT * self.l)).clamp(-1.0, 1.0)
             }
         };
         let swing = [-spec.arm_swing * ahead(0) * amount, -spec.arm_swing * ahead(1) * amount];
         upper_body(h, &mut pose, swing, spec.elbow * amount.max(0.25), spec.lean * amount);
-        let mut peak = 0f32;
         for k in 0..2 {
             let leg = h.legs[k].clone();
             match pivots[k] {
                 Some((pivot, p, heel_pivot)) => place_foot(h, &mut pose, &leg, pivot, p, heel_pivot),
                 None => swing_foot(h, &mut pose, &leg, k, targets[k]),
             }
-            if !contact[k] {
-                peak = peak.max(pose.angles[leg.knee].bend.to_degrees());
-            }
         }
-        (h.body.clamp(&pose).0, contact, peak)
+        (h.body.clamp(&pose).0, contact)
     }
 
-    /// The clip for a swing lift of `lift_h`, and its peak knee flexion in swing.
-    fn build(&self, lift_h: f32) -> (Clip, f32) {
+    /// The clip: the root's height at every key, then the key poses.
+    fn build(&self) -> Clip {
         let mut clip = Clip::new(self.gait.as_str(), self.o.fps);
         clip.interp = Interp::Linear;
         clip.planted = true;
         let frames = self.key_frames();
-        let mut heights: Vec<(f32, bool)> =
-            frames.iter().map(|&f| self.hip_height(f as f32 / self.o.fps, lift_h)).collect();
+        let mut heights: Vec<(f32, bool)> = frames.iter().map(|&f| self.hip_height(f as f32 / self.o.fps)).collect();
         self.flights(&frames, &mut heights);
-        let mut peak = 0f32;
-        for (k, &f) in frames.iter().enumerate() {
-            let (pose, contact, knee) = self.key_pose(f as f32 / self.o.fps, heights[k].0, lift_h);
-            peak = peak.max(knee);
+        let ys = Heights { fps: self.o.fps, y: heights.iter().map(|h| h.0).collect(), frames };
+        for &f in &ys.frames {
+            let (pose, contact) = self.key_pose(f as f32 / self.o.fps, &ys);
             clip.keys.push(Key { frame: f, pose, contact: contact.into() });
         }
-        (clip, peak)
+        clip
     }
 }
+
+/// The stance knee's give over a stance (0…1 at share u): people's knee flexes as the leg takes
+/// the weight (a peak at ≈ 15 % of the cycle, a quarter of the stance) and is straight again by
+/// mid-stance.
+fn loading(u: f32) -> f32 {
+    const LOADING_PEAK: f32 = 0.25;
+    crate::geom::sin(std::f32::consts::PI * (u / (2.0 * LOADING_PEAK)).min(1.0)).max(0.0)
+}
+
+/// The knee's course through a swing (shares of the swing): from toe-off it flexes to its peak
+/// at `crest` (people's: ≈ 70 % of the cycle, a third into the swing), then straightens to its
+/// heel-strike angle by `settle`; the foot is over its footstep by `arrive`.
+struct SwingShape {
+    crest: f32,
+    settle: f32,
+    arrive: f32,
+}
+
+impl SwingShape {
+    fn of(g: Gait) -> SwingShape {
+        match g {
+            Gait::Run => SwingShape { crest: 0.4, settle: 0.95, arrive: 0.8 },
+            _ => SwingShape { crest: 0.2, settle: 0.95, arrive: 0.8 },
+        }
+    }
+    /// The knee (radians) at share w of a swing from `k0` through `peak` to `k1`.
+    fn knee(&self, w: f32, k0: f32, peak: f32, k1: f32) -> f32 {
+        if w < self.crest {
+            k0 + (peak - k0) * smooth(w / self.crest)
+        } else {
+            peak + (k1 - peak) * smooth((w - self.crest) / (self.settle - self.crest))
+        }
+    }
+}
+
+/// The knee flexion (radians) that puts the ankle `d` from the hip, and the distance a flexion
+/// gives (a thigh and a shank as straight bones).
+fn knee_of(thigh: f32, shank: f32, d: f32) -> f32 {
+    let inner = (thigh * thigh + shank * shank - d * d) / (2.0 * thigh * shank).max(1e-9);
+    std::f32::consts::PI - crate::geom::acos(inner.clamp(-1.0, 1.0))
+}
+
+fn reach_of(thigh: f32, shank: f32, knee: f32) -> f32 {
+    (thigh * thigh + shank * shank + 2.0 * thigh * shank * crate::geom::cos(knee)).max(0.0).sqrt()
+}
+
+/// The root's planned height at the key frames, read at any time between them.
+struct Heights {
+    fps: f32,
+    frames: Vec<u32>,
+    y: Vec<f32>,
+}
+
+impl Heights {
+    fn at(&self, t: f32) -> f32 {
+        let f = t * self.fps;
+        let j = self.frames.partition_point(|&k| (k as f32) < f);
+        if j == 0 {
+            return self.y[0];
+        }
+        if j >= self.frames.len() {
+            return self.y[self.y.len() - 1];
+        }
+        let (fa, fb) = (self.frames[j - 1] as f32, self.frames[j] as f32);
+        let u = ((f - fa) / (fb - fa).max(1e-6)).clamp(0.0, 1.0);
+        self.y[j - 1] + (self.y[j] - self.y[j - 1]) * u
+    }
+}
+
+/// The share of a stance at which the ankle passes under the hip. Where both feet are down at a
+/// heel strike (a walk), it is where the leading and the trailing ankle are as far ahead as
+/// behind the hip then (a quarter stride from each), so both legs reach the same height and the
+/// hips glide from one stance to the next; people's shank is upright at about this point (≈ 28 %
+/// of the cycle). Without double support (a run), and for a foot half as long as the leg or
+/// longer (a robot's, a toy's: rolling over it moves the contact more than the ankle does),
+/// mid-stance.
+fn under_hip_at(duty: f32, foot_len: f32, leg: f32) -> f32 {
+    let symmetric = (0.25 / duty.max(1e-3)).min(0.5);
+    let long_foot = ((foot_len / leg.max(1e-6) - LONG_FOOT[0]) / (LONG_FOOT[1] - LONG_FOOT[0])).clamp(0.0, 1.0);
+    symmetric + (0.5 - symmetric) * long_foot
+}
+
+/// Feet from this long to this long (in leg lengths) go from a person's placement to mid-stance.
+const LONG_FOOT: [f32; 2] = [0.3, 0.6];
 
 /// Heel-strike and toe-off pitch (radians), capped so that rolling over a long foot (a robot's)
 /// lifts the ankle no more than a tenth of the leg.
