@@ -3,7 +3,7 @@
 
 use actorkit::motion::check::{self, Motion};
 use actorkit::motion::curves;
-use actorkit::motion::measure::measure;
+use actorkit::motion::measure::{measure, Trace};
 use std::path::Path;
 
 /// A motion file (BVH, or glb: one actor of a scene glb by name).
@@ -17,11 +17,24 @@ pub(crate) fn read_motion(file: &Path, actor: Option<&str>) -> Result<Motion, St
     }
 }
 
+/// A reference motion's legs: a BVH or glb as `check` reads it, or a DeepMimic clip (.txt or
+/// .json, a loop repeated).
+fn reference_trace(reference: &Path) -> Result<Trace, String> {
+    let name = reference.display().to_string();
+    match reference.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        Some("txt" | "json") => {
+            let bytes = std::fs::read(reference).map_err(|e| format!("{name}: {e}"))?;
+            let clip = actorkit::import::deepmimic::read(&bytes).map_err(|e| format!("{name}: {e}"))?;
+            Ok(check::deepmimic_trace(&clip))
+        }
+        _ => check::trace(&read_motion(reference, None)?).map_err(|e| format!("{name}: {e}")),
+    }
+}
+
 /// The comparison as JSON and as text.
 pub(crate) fn against(file: &Path, m: &Motion, reference: &Path) -> Result<(serde_json::Value, String), String> {
-    let r = read_motion(reference, None)?;
-    let at = |p: &Path, e: actorkit::Error| format!("{}: {e}", p.display());
-    let (ta, tb) = (check::trace(m).map_err(|e| at(file, e))?, check::trace(&r).map_err(|e| at(reference, e))?);
+    let ta = check::trace(m).map_err(|e| format!("{}: {e}", file.display()))?;
+    let tb = reference_trace(reference)?;
     let cycles = |t, p: &Path| {
         curves::of(t).ok_or_else(|| format!("{}: no step to measure (a strike of each foot)", p.display()))
     };

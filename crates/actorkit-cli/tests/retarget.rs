@@ -113,3 +113,40 @@ fn check_against_a_capture_compares_the_knee_and_hip_curves() {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert!(v["comparison"]["knee_rms_deg"]["left"].as_f64().unwrap() < 0.01);
 }
+
+/// #13's targets, against the DeepMimic walk (a loop of a person walking at 0.98 m/s): the
+/// default actor's walk within 8° RMS at the knee and the hip (today 7.0 / 7.6° and 5.3 / 6.5°;
+/// before its stance knee straightened, 16–18° at the knee).
+#[test]
+fn the_default_walk_is_within_eight_degrees_of_a_captured_walk() {
+    let Some(reference) = capture("deepmimic_walk.txt") else { return };
+    let dir = temp("deepmimic");
+    let walk = dir.join("walk.bvh");
+    let made = bin()
+        .arg("animate")
+        .arg(root().join("examples/mannequin.3ds"))
+        .args(["--motion", "walk", "--seconds", "8", "--out"])
+        .arg(&walk)
+        .output()
+        .unwrap();
+    assert!(made.status.success());
+    let o = bin().arg("check").arg(&walk).arg("--against").arg(&reference).arg("--json").output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let c = &v["comparison"];
+    for side in ["left", "right"] {
+        let knee = c["knee_rms_deg"][side].as_f64().unwrap();
+        let hip = c["hip_rms_deg"][side].as_f64().unwrap();
+        assert!(knee <= 8.0 && hip <= 8.0, "{side}: knee {knee}°, hip {hip}° RMS");
+    }
+    // The clip read as the loop it is (repeated): about 95 steps/min at 0.98 m/s.
+    let (cadence, speed) = (c["cadence_spm"][1].as_f64().unwrap(), c["speed_mps"][1].as_f64().unwrap());
+    assert!((90.0..100.0).contains(&cadence) && (0.9..1.05).contains(&speed), "{cadence} steps/min, {speed} m/s");
+    // A clip that is not one: one error naming the file.
+    let bad = dir.join("bad.txt");
+    std::fs::write(&bad, "{\"Frames\": [[0.03, 0.0]]}").unwrap();
+    let o = bin().arg("check").arg(&walk).arg("--against").arg(&bad).output().unwrap();
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("bad.txt") && err.contains("DeepMimic"), "{err}");
+}

@@ -214,12 +214,12 @@ fn a_captured_clip_blends_with_a_walk_and_is_entered_from_one() {
         amplitude: Vec::new(),
         inbetweens: None,
     };
-    for (spec, transitions) in [("@capture:50+walk:50", 0), ("walk,@capture", 1)] {
+    for (spec, transitions) in [("@capture:50+walk:50", 0), ("@capture:60+walk:40", 0), ("walk,@capture", 1)] {
         let made = actorkit::motion::spec::make_using(&h, &req(spec), std::slice::from_ref(&capture)).unwrap();
         assert_eq!(made.transitions.len(), transitions, "{spec}");
         let baked = actorkit::motion::bake::bake(&h.body, Some(&h), &made.clip);
         let m = actorkit::motion::measure::measure(&actorkit::motion::measure::track(&h, &baked));
-        assert!(m.max_slip_cm <= 1.0, "{spec}: worst slip {} cm", m.max_slip_cm);
+        assert!(m.max_slip_cm <= 1.0, "{spec}: worst slip {} cm {:?}", m.max_slip_cm, m.slip_cm);
         assert_eq!(actorkit::motion::measure::violations(&h.body, &baked.poses), 0, "{spec}");
         assert!(m.speed_mps > 0.5, "{spec}: {} m/s", m.speed_mps);
     }

@@ -1,5 +1,6 @@
 //! Any bytes as a BVH file: parsed or one error, never a panic; a parsed capture retargeted onto
-//! the default actor (its names may match a skeleton's) gives a clip or one error.
+//! the default actor (its names may match a skeleton's) gives a clip or one error. The same bytes
+//! as a DeepMimic clip: read and measured, or one error.
 #![no_main]
 use libfuzzer_sys::fuzz_target;
 use std::sync::OnceLock;
@@ -15,6 +16,9 @@ fn mannequin() -> &'static actorkit::motion::humanoid::Humanoid {
 }
 
 fuzz_target!(|bytes: &[u8]| {
+    if let Ok(d) = actorkit::import::deepmimic::read(bytes) {
+        let _ = actorkit::motion::curves::of(&actorkit::motion::check::deepmimic_trace(&d));
+    }
     if let Ok(b) = actorkit::import::bvh::read(bytes) {
         let _ = actorkit::motion::retarget::retarget(mannequin(), &b, &Default::default());
     }

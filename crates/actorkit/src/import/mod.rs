@@ -3,6 +3,7 @@
 //! connected pieces (one 3DS object may hold both feet).
 
 pub mod bvh;
+pub mod deepmimic;
 pub mod gltf;
 pub mod obj;
 pub mod tds;

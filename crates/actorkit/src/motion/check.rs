@@ -457,3 +457,80 @@ fn violations(m: &Motion, body: Option<&Body>) -> Option<usize> {
             .sum()
     })
 }
+
+/// The humanoid3d character's legs (metres, its own frame: Y up, facing +X, right +Z): each hip
+/// from the root, thigh and shank, and the foot's heel and toe below and about the ankle.
+const DEEPMIMIC_HIP: f32 = 0.0849;
+const DEEPMIMIC_THIGH: f32 = 0.4215;
+const DEEPMIMIC_SHANK: f32 = 0.4099;
+const DEEPMIMIC_SOLE: [Vec3; 2] = [Vec3::new(-0.0435, -0.05, 0.0), Vec3::new(0.1335, -0.05, 0.0)];
+/// A looping clip (one cycle) is measured over this many seconds of it repeated.
+const DEEPMIMIC_LOOP_S: f32 = 6.0;
+
+/// A DeepMimic clip's legs as the measurements take them; a looping clip repeated, each cycle
+/// moved on by the travel of one.
+pub fn deepmimic_trace(d: &crate::import::deepmimic::DeepMimic) -> Trace {
+    let n = d.frames.len();
+    let cycle = d.frames[n - 1].root - d.frames[0].root;
+    let (once, repeats) = if d.looped {
+        (n - 1, ((DEEPMIMIC_LOOP_S / (d.dt * (n - 1) as f32)).ceil() as usize).clamp(1, 64))
+    } else {
+        (n, 1)
+    };
+    let mut t = Trace { fps: 1.0 / d.dt, ..Default::default() };
+    for r in 0..repeats {
+        for f in &d.frames[..once] {
+            let root = f.root + Vec3::new(cycle.x, 0.0, cycle.z) * r as f32;
+            t.root.push(root);
+            for k in 0..2 {
+                let side = if k == 1 { 1.0 } else { -1.0 };
+                let hip = root + f.root_rot * Vec3::new(0.0, 0.0, side * DEEPMIMIC_HIP);
+                let thigh = f.root_rot * f.hip[k];
+                let knee = hip + thigh * Vec3::new(0.0, -DEEPMIMIC_THIGH, 0.0);
+                let shank = thigh * Quat::from_rotation_z(f.knee[k]);
+                let ankle = knee + shank * Vec3::new(0.0, -DEEPMIMIC_SHANK, 0.0);
+                let foot = shank * f.ankle[k];
+                t.hip[k].push(hip);
+                t.knee[k].push(knee);
+                t.ankle[k].push(ankle);
+                t.sole[k].push(DEEPMIMIC_SOLE.iter().map(|&p| ankle + foot * p).collect());
+            }
+        }
+    }
+    t
+}
+
+#[cfg(test)]
+mod deepmimic_tests {
+    use super::*;
+    use crate::import::deepmimic::{DeepMimic, Frame};
+
+    /// Standing straight, then the right knee bent 90°, walking 1 m per loop along +X.
+    #[test]
+    fn a_clip_s_legs_are_its_character_s_and_a_loop_repeats_moving_on() {
+        let stand = Frame {
+            root: Vec3::new(0.0, 0.9, 0.0),
+            root_rot: Quat::IDENTITY,
+            hip: [Quat::IDENTITY; 2],
+            knee: [0.0; 2],
+            ankle: [Quat::IDENTITY; 2],
+        };
+        let bent = Frame { knee: [0.0, -std::f32::consts::FRAC_PI_2], root: Vec3::new(1.0, 0.9, 0.0), ..stand };
+        let t = deepmimic_trace(&DeepMimic { looped: true, dt: 0.5, frames: vec![stand, bent] });
+        // One cycle of one frame, 0.5 s, repeated to 6 s: 12 frames, each 1 m on.
+        assert_eq!(t.root.len(), 12);
+        assert!((t.root[11].x - 11.0).abs() < 1e-5);
+        assert_eq!(t.fps, 2.0);
+        // Straight legs: the ankle a thigh and a shank below the hip, the right hip at +Z.
+        assert!((t.hip[1][0].z - DEEPMIMIC_HIP).abs() < 1e-6 && (t.hip[0][0].z + DEEPMIMIC_HIP).abs() < 1e-6);
+        let drop = t.hip[0][0].y - t.ankle[0][0].y;
+        assert!((drop - DEEPMIMIC_THIGH - DEEPMIMIC_SHANK).abs() < 1e-5, "{drop}");
+        // The heel behind the ankle, the toe ahead, both 5 cm below it.
+        let [heel, toe] = [t.sole[0][0][0], t.sole[0][0][1]];
+        assert!(heel.x < t.ankle[0][0].x && toe.x > t.ankle[0][0].x && (heel.y - t.ankle[0][0].y + 0.05).abs() < 1e-6);
+        // Unlooped, the bent knee puts the right shank backward (-X), level with the knee.
+        let t = deepmimic_trace(&DeepMimic { looped: false, dt: 0.5, frames: vec![stand, bent] });
+        let shank = t.ankle[1][1] - t.knee[1][1];
+        assert!((shank - Vec3::new(-DEEPMIMIC_SHANK, 0.0, 0.0)).length() < 1e-5, "{shank}");
+    }
+}

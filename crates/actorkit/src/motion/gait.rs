@@ -101,7 +101,7 @@ impl Spec {
                 cadence: 116.0,
                 step: 0.68,
                 duty: 0.58,
-                knee_peak: 72.0,
+                knee_peak: 76.0,
                 knee_stance: 10.0,
                 lean: 0.0,
                 arm_swing: 18.0,
