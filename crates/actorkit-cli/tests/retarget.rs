@@ -73,11 +73,10 @@ fn a_capture_onto_the_mannequin_writes_a_glb_and_says_what_it_matched() {
     assert!(!none.exists());
 }
 
-#[test]
-fn check_against_a_capture_compares_the_knee_and_hip_curves() {
-    let Some(cmu) = capture("cmu_07_02_walk.bvh") else { return };
-    let dir = temp("against");
-    let walk = dir.join("walk.bvh");
+/// The default actor's 8 s walk (written as BVH in a fresh directory `name`) and
+/// `check --against reference --json` of it.
+fn default_walk_against(name: &str, reference: &std::path::Path) -> (PathBuf, serde_json::Value) {
+    let walk = temp(name).join("walk.bvh");
     let made = bin()
         .arg("animate")
         .arg(root().join("examples/mannequin.3ds"))
@@ -86,9 +85,15 @@ fn check_against_a_capture_compares_the_knee_and_hip_curves() {
         .output()
         .unwrap();
     assert!(made.status.success());
-    let o = bin().arg("check").arg(&walk).arg("--against").arg(&cmu).arg("--json").output().unwrap();
+    let o = bin().arg("check").arg(&walk).arg("--against").arg(reference).arg("--json").output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    (walk, serde_json::from_slice(&o.stdout).unwrap())
+}
+
+#[test]
+fn check_against_a_capture_compares_the_knee_and_hip_curves() {
+    let Some(cmu) = capture("cmu_07_02_walk.bvh") else { return };
+    let (walk, v) = default_walk_against("against", &cmu);
     let c = &v["comparison"];
     // The synthesised walk against this brisker capture (1.56 m/s, a 40° loading knee): knee
     // 12.9° RMS, hip 7.5–8.7° (before the walk straightened its stance knee: 22°, 12°).
@@ -120,19 +125,7 @@ fn check_against_a_capture_compares_the_knee_and_hip_curves() {
 #[test]
 fn the_default_walk_is_within_eight_degrees_of_a_captured_walk() {
     let Some(reference) = capture("deepmimic_walk.txt") else { return };
-    let dir = temp("deepmimic");
-    let walk = dir.join("walk.bvh");
-    let made = bin()
-        .arg("animate")
-        .arg(root().join("examples/mannequin.3ds"))
-        .args(["--motion", "walk", "--seconds", "8", "--out"])
-        .arg(&walk)
-        .output()
-        .unwrap();
-    assert!(made.status.success());
-    let o = bin().arg("check").arg(&walk).arg("--against").arg(&reference).arg("--json").output().unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let (walk, v) = default_walk_against("deepmimic", &reference);
     let c = &v["comparison"];
     for side in ["left", "right"] {
         let knee = c["knee_rms_deg"][side].as_f64().unwrap();
@@ -143,7 +136,7 @@ fn the_default_walk_is_within_eight_degrees_of_a_captured_walk() {
     let (cadence, speed) = (c["cadence_spm"][1].as_f64().unwrap(), c["speed_mps"][1].as_f64().unwrap());
     assert!((90.0..100.0).contains(&cadence) && (0.9..1.05).contains(&speed), "{cadence} steps/min, {speed} m/s");
     // A clip that is not one: one error naming the file.
-    let bad = dir.join("bad.txt");
+    let bad = walk.with_file_name("bad.txt");
     std::fs::write(&bad, "{\"Frames\": [[0.03, 0.0]]}").unwrap();
     let o = bin().arg("check").arg(&walk).arg("--against").arg(&bad).output().unwrap();
     assert!(!o.status.success());
