@@ -227,9 +227,6 @@ describe('studio', () => {
     expect((await page.$$('#clip option')).length).toBe(before + 1);
     // A captured clip blends with a synthesised walk (the paper's a% + b%).
     await page.click('summary:has-text("Blend and sequences")');
-    // 4 s: blended with a 6 s walk at the capture's 60 frames/s, the left foot's last stance
-    // slips 1.15 cm since the walk straightened its stance knee (issue #14's notes).
-    await page.fill('#gait-seconds', '4');
     await page.selectOption('#blend-a', '@cmu_07_12_walk');
     await page.selectOption('#blend-b', 'walk');
     await page.click('#blend');

@@ -206,10 +206,13 @@ fn a_captured_clip_blends_with_a_walk_and_is_entered_from_one() {
     let h = Humanoid::new(&rig).unwrap();
     let mut capture = r.clip.clone();
     capture.name = "capture".into();
-    // The capture is at 60 frames/s: the walk made at the same rate.
+    // The capture is at 60 frames/s: the walk made at the same rate, 6 s long (the studio's
+    // default) against the capture's 2.2 s: the blend ends as soon after the last common foot
+    // strike as the shorter clip does (it once squeezed the walk's further steps into the
+    // capture's last frames: 1.15 cm of slip).
     let req = |spec: &str| actorkit::motion::spec::Request {
         spec: spec.into(),
-        options: actorkit::motion::gait::Options { fps: capture.fps, seconds: 4.0, key_every: 2 },
+        options: actorkit::motion::gait::Options { fps: capture.fps, seconds: 6.0, key_every: 2 },
         interp: actorkit::clip::Interp::Linear,
         amplitude: Vec::new(),
         inbetweens: None,

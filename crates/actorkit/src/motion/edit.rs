@@ -261,13 +261,17 @@ impl Timeline {
                 break;
             }
         }
-        let anchors: Vec<Vec<f32>> = parts
-            .iter()
-            .zip(&lists)
+        // After the last matched strike every clip runs on for as long as the shortest does, so
+        // a long walk's further steps are not squeezed against a short capture's last frames.
+        let last_strike = |l: &[(f32, usize)]| if n > 0 { l[n - 1].0 } else { 0.0 };
+        let tail = (parts.iter().zip(&lists))
+            .map(|(p, l)| p.0.last_frame() as f32 - last_strike(l))
+            .fold(f32::INFINITY, f32::min);
+        let anchors: Vec<Vec<f32>> = (parts.iter().zip(&lists))
             .map(|(p, l)| {
                 let mut a = vec![0.0];
                 a.extend(l[..n].iter().map(|s| s.0));
-                a.push(p.0.last_frame() as f32);
+                a.push((last_strike(l) + tail).min(p.0.last_frame() as f32));
                 a
             })
             .collect();
