@@ -76,11 +76,16 @@ fn a_capture_onto_the_mannequin_writes_a_glb_and_says_what_it_matched() {
 /// The default actor's 8 s walk (written as BVH in a fresh directory `name`) and
 /// `check --against reference --json` of it.
 fn default_walk_against(name: &str, reference: &std::path::Path) -> (PathBuf, serde_json::Value) {
-    let walk = temp(name).join("walk.bvh");
+    default_against("walk", name, reference)
+}
+
+/// The default actor's 8 s `motion` and `check --against reference --json` of it.
+fn default_against(motion: &str, name: &str, reference: &std::path::Path) -> (PathBuf, serde_json::Value) {
+    let walk = temp(name).join(format!("{motion}.bvh"));
     let made = bin()
         .arg("animate")
         .arg(root().join("examples/mannequin.3ds"))
-        .args(["--motion", "walk", "--seconds", "8", "--out"])
+        .args(["--motion", motion, "--seconds", "8", "--out"])
         .arg(&walk)
         .output()
         .unwrap();
@@ -142,4 +147,22 @@ fn the_default_walk_is_within_eight_degrees_of_a_captured_walk() {
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("bad.txt") && err.contains("DeepMimic"), "{err}");
+}
+
+/// The run against the DeepMimic run (3.56 m/s): today knee 12.1° / 14.7°, hip 9.8° / 11.8°
+/// RMS (before the runner's foot placement and swing: 21–24° and 21°). Issue #13's 8° is not
+/// met yet: with the hip's 15° of extension the push-off knee cannot straighten as a runner's.
+#[test]
+fn the_default_run_is_near_a_captured_run() {
+    let Some(reference) = capture("deepmimic_run.txt") else { return };
+    let (_, v) = default_against("run", "deepmimic-run", &reference);
+    let c = &v["comparison"];
+    for side in ["left", "right"] {
+        let knee = c["knee_rms_deg"][side].as_f64().unwrap();
+        let hip = c["hip_rms_deg"][side].as_f64().unwrap();
+        assert!(knee <= 16.0 && hip <= 13.0, "{side}: knee {knee}°, hip {hip}° RMS");
+    }
+    let peak = c["curves"]["motion"]["knee_deg"]["left"].as_array().unwrap();
+    let peak = peak.iter().map(|x| x.as_f64().unwrap()).fold(0.0, f64::max);
+    assert!((90.0..=130.0).contains(&peak), "swing knee peak {peak}°");
 }

@@ -53,7 +53,7 @@ fn walk_meets_its_targets() {
 fn run_meets_its_targets() {
     let rig = rig();
     let h = Humanoid::new(&rig).unwrap();
-    let (_, r, v) = run(&h, "run", |_| {});
+    let (b, r, v) = run(&h, "run", |_| {});
     println!("run: {r:?}");
     assert_eq!(v, 0);
     assert!(r.max_slip_cm <= 1.0, "slip {}", r.max_slip_cm);
@@ -61,7 +61,15 @@ fn run_meets_its_targets() {
         assert!((90.0..=120.0).contains(&k), "knee peak {k}");
     }
     assert!((150.0..=180.0).contains(&r.cadence_spm), "cadence {}", r.cadence_spm);
-    assert!((2.5..=4.5).contains(&r.speed_mps), "speed {}", r.speed_mps);
+    // A jogger's cruise (issue #13: 3–4 m/s for a 1.7 m adult; today 3.2), with a flight phase
+    // in every stride: about a third of the cruise's frames have neither foot down.
+    let (a, z) = (b.frames() / 3, 2 * b.frames() / 3);
+    let cruise_speed = b.poses[z].root.distance(b.poses[a].root) * b.fps / (z - a) as f32;
+    assert!((3.0..=4.0).contains(&cruise_speed), "cruising at {cruise_speed} m/s");
+    assert!((2.5..=4.0).contains(&r.speed_mps), "speed {} (the ramps' steps included)", r.speed_mps);
+    let cruise = &b.contact[a..z];
+    let flying = cruise.iter().filter(|c| !c[0] && !c[1]).count() as f32 / cruise.len() as f32;
+    assert!((0.2..0.5).contains(&flying), "{:.0} % of the cruise in flight", flying * 100.0);
 }
 
 #[test]

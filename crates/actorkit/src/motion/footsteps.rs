@@ -67,7 +67,7 @@ const TOE_ROLL_FROM: f32 = 0.7;
 const HIP_BEND_WINDOW_S: f32 = 0.3;
 /// The swing foot's lift above its ground path, in leg lengths: at least this much at mid-swing
 /// (tapering to the ends), at most this much anywhere.
-const SWING_LIFT: [f32; 2] = [0.06, 0.3];
+const SWING_LIFT: [f32; 2] = [0.06, 0.6];
 /// The share of the gait's peak knee flexion a swing from or to a standstill keeps.
 const SLOW_SWING: f32 = 0.6;
 /// Marking time, an arm swings fully when one foot is this far (in leg lengths) above the other.
@@ -505,7 +505,7 @@ struct SwingShape {
 impl SwingShape {
     fn of(g: Gait) -> SwingShape {
         match g {
-            Gait::Run => SwingShape { crest: 0.4, settle: 0.95, arrive: 0.8 },
+            Gait::Run => SwingShape { crest: 0.4, settle: 0.95, arrive: 0.95 },
             _ => SwingShape { crest: 0.2, settle: 0.95, arrive: 0.8 },
         }
     }
@@ -557,14 +557,18 @@ impl Heights {
 /// heel strike (a walk), it is where the leading and the trailing ankle are as far ahead as
 /// behind the hip then (a quarter stride from each), so both legs reach the same height and the
 /// hips glide from one stance to the next; people's shank is upright at about this point (≈ 28 %
-/// of the cycle). Without double support (a run), and for a foot half as long as the leg or
-/// longer (a robot's, a toy's: rolling over it moves the contact more than the ankle does),
-/// mid-stance.
+/// of the cycle). Without double support (a run): see [`RUN_UNDER_HIP`]. For a foot half as
+/// long as the leg or longer (a robot's, a toy's: rolling over it moves the contact more than
+/// the ankle does), mid-stance.
 fn under_hip_at(duty: f32, foot_len: f32, leg: f32) -> f32 {
-    let symmetric = (0.25 / duty.max(1e-3)).min(0.5);
+    let person = if duty < 0.5 { RUN_UNDER_HIP } else { 0.25 / duty };
     let long_foot = ((foot_len / leg.max(1e-6) - LONG_FOOT[0]) / (LONG_FOOT[1] - LONG_FOOT[0])).clamp(0.0, 1.0);
-    symmetric + (0.5 - symmetric) * long_foot
+    person + (0.5 - person) * long_foot
 }
+
+/// A runner's foot lands close ahead of the hips and pushes off far behind them: the ankle is
+/// under the hip at this share of the stance.
+const RUN_UNDER_HIP: f32 = 0.3;
 
 /// Feet from this long to this long (in leg lengths) go from a person's placement to mid-stance.
 const LONG_FOOT: [f32; 2] = [0.3, 0.6];

@@ -74,10 +74,10 @@ impl Spec {
     pub fn of(g: Gait) -> Spec {
         match g {
             Gait::Run => Spec {
-                cadence: 166.0,
-                step: 1.28,
-                duty: 0.36,
-                knee_peak: 100.0,
+                cadence: 158.0,
+                step: 1.5,
+                duty: 0.32,
+                knee_peak: 112.0,
                 knee_stance: 30.0,
                 lean: 8.0,
                 arm_swing: 32.0,
