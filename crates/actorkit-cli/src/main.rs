@@ -2,7 +2,7 @@
 
 use actorkit::import::{self, Format};
 use actorkit::rig::{anatomy::Profile, report::report, Rig, RigOptions, Role};
-use actorkit::scene::stage::{stage, Cast, Stage};
+use actorkit::scene::stage::{stage_with, Cast, Loaders, Stage};
 use clap::{Parser, Subcommand};
 
 mod animate;
@@ -351,8 +351,8 @@ fn scene_play_command(
     Ok(())
 }
 
-/// Reads a scene file and stages it: each actor's model rigged (paths relative to the scene file)
-/// and scheduled, each prop's model loaded.
+/// Reads a scene file and stages it: each actor's model rigged (paths relative to the scene file),
+/// the captured clips it plays retargeted onto it, and scheduled; each prop's model loaded.
 fn load_scene(path: &Path) -> Result<(Stage, Cast), String> {
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| format!("{name}: {e}"))?;
@@ -365,8 +365,14 @@ fn load_scene(path: &Path) -> Result<(Stage, Cast), String> {
         }
         load_model(&file)
     };
+    let mut capture = |f: &str| -> Result<actorkit::import::bvh::Bvh, String> {
+        let file = dir.join(f);
+        let bytes = std::fs::read(&file).map_err(|e| format!("{}: {e}", file.display()))?;
+        actorkit::import::bvh::read(&bytes).map_err(|e| format!("{}: {e}", file.display()))
+    };
     let mut cast = Cast::default();
-    let st = stage(sc, &mut cast, &mut load).map_err(|e| format!("{name}: {e}"))?;
+    let loaders = Loaders { model: &mut load, capture: &mut capture };
+    let st = stage_with(sc, &mut cast, loaders).map_err(|e| format!("{name}: {e}"))?;
     Ok((st, cast))
 }
 

@@ -179,8 +179,7 @@ impl Stage {
             return 0;
         }
         let fps = sc.fps;
-        let files = &self.files;
-        let Ok(st) = actorkit::scene::stage::stage(sc, &mut self.cast, &mut |name| Stage::load(files, name)) else {
+        let Ok(st) = self.stage_scene(sc) else {
             return 0;
         };
         let keys = super::stage::actor_keys(text);

@@ -78,6 +78,24 @@ impl Stage {
         import::import(format, &bytes, &companion).map_err(|e| format!("{name}: {e}"))
     }
 
+    /// A captured clip (BVH) a scene names, from the files given.
+    fn load_capture(files: &[(String, Vec<u8>)], name: &str) -> Result<actorkit::import::bvh::Bvh, String> {
+        let base = name.rsplit(['/', '\\']).next().unwrap_or(name);
+        let (_, bytes) = (files.iter().find(|(n, _)| n.eq_ignore_ascii_case(base)))
+            .ok_or_else(|| format!("{name} was not given: open it together with the scene"))?;
+        actorkit::import::bvh::read(bytes).map_err(|e| format!("{name}: {e}"))
+    }
+
+    /// Stages a scene with the files given: its models, props and captured clips.
+    pub(crate) fn stage_scene(&mut self, sc: format::Scene) -> actorkit::Result<stage::Stage> {
+        let files = &self.files;
+        let loaders = stage::Loaders {
+            model: &mut |name| Stage::load(files, name),
+            capture: &mut |name| Stage::load_capture(files, name),
+        };
+        stage::stage_with(sc, &mut self.cast, loaders)
+    }
+
     /// Every actor's body along its schedule: made again only where its scene entry changed.
     fn bodies_for(&mut self, st: &stage::Stage, fps: f32, keys: &[String]) -> Out<Vec<(String, f32, Baked)>> {
         actorkit::clip::check_length(st.end(), fps).map_err(|e| err(format!("scene: too long to animate: {e}")))?;
@@ -88,7 +106,7 @@ impl Stage {
                 Some(k) => self.bodies[k].2.clone(), // (kept whole until the new scene is staged)
                 None => self
                     .cast
-                    .animate(st.members[i], &st.schedules[i], fps)
+                    .animate(st.members[i], &st.schedules[i], fps, &st.played[i])
                     .map_err(|e| err(format!("scene: actors[{i}].model: {e}")))?,
             };
             made.push((a.clone(), fps, body));
@@ -130,8 +148,7 @@ impl Stage {
     /// the bodies. Returns the schedules as `actorkit scene check --json` prints them.
     pub fn set_scene(&mut self, text: &str) -> Out<String> {
         let sc = format::parse(text).map_err(err)?;
-        let files = &self.files;
-        let st = stage::stage(sc, &mut self.cast, &mut |name| Stage::load(files, name)).map_err(err)?;
+        let st = self.stage_scene(sc).map_err(err)?;
         let fps = st.scene.fps;
         self.bodies = self.bodies_for(&st, fps, &actor_keys(text))?;
         self.bodies_of = self.cast.members.iter().map(|m| m.body().clone()).collect();

@@ -9,6 +9,7 @@
 //! A [`Stepper`] makes one frame after another, so live control steps on from the last frame.
 
 use super::format::Action;
+use super::schedule::ClipAt;
 use super::schedule::Schedule;
 use crate::motion::bake::{bake, Baked, FootLock};
 use crate::motion::gait::{self, Gait, Options};
@@ -91,7 +92,7 @@ impl Gaits {
             Use::Run => Some(&self.run),
             Use::Mark => Some(&self.mark),
             Use::Jump => Some(&self.jump),
-            Use::Stand => None,
+            Use::Stand | Use::Clip => None,
         }
     }
 
@@ -111,14 +112,51 @@ impl Gaits {
 
 /// Turns a pose (root relative to its ground point, facing +Z) to `heading` degrees and puts it
 /// at ground point (x, z).
-fn place(h: &Humanoid, mut pose: Pose, ground: glam::Vec2, heading: f32) -> Pose {
-    let yaw = Quat::from_rotation_y(heading.to_radians());
+fn place(h: &Humanoid, pose: Pose, ground: glam::Vec2, heading: f32) -> Pose {
+    let mut pose = turned(h, pose, heading);
+    pose.root = Vec3::new(ground.x + pose.root.x, pose.root.y, ground.y + pose.root.z);
+    pose
+}
+
+/// A pose turned `deg` degrees about the vertical through the ground's origin.
+fn turned(h: &Humanoid, mut pose: Pose, deg: f32) -> Pose {
+    let yaw = Quat::from_rotation_y(deg.to_radians());
     let f = &h.body.frames[0];
     let q = yaw * f.rotation(pose.angles[0]);
     pose.angles[0] = f.angles_of(f.roll, q);
     let off = yaw * Vec3::new(pose.root.x, 0.0, pose.root.z);
-    pose.root = Vec3::new(ground.x + off.x, pose.root.y, ground.y + off.z);
+    pose.root = Vec3::new(off.x, pose.root.y, off.z);
     pose
+}
+
+/// Frame `time` s into a baked clip played over a segment (its pose placed in the scene, and its
+/// contacts), as a pose for [`place`] at the actor's scheduled ground point and heading. Along a
+/// segment the clip's travel is turned onto it and stretched to its length; in place it keeps its
+/// own, turned to the heading the actor had.
+fn clip_pose(h: &Humanoid, clip: &Baked, at: &ClipAt, ground: glam::Vec2, heading: f32) -> (Pose, [bool; 2]) {
+    let last = clip.frames() - 1;
+    let f = ((at.time * clip.fps).round() as usize).min(last);
+    let mut pose = clip.poses[f].clone();
+    let start = clip.poses[0].root.with_y(0.0);
+    let travel = (clip.poses[last].root - clip.poses[0].root).with_y(0.0);
+    let way = (at.to - at.from).extend(0.0);
+    let way = Vec3::new(way.x, 0.0, way.y);
+    let mut p = pose.root.with_y(0.0) - start;
+    let turn = if way.length() > 0.01 && travel.length() > 0.01 {
+        // Stretch along the clip's own travel so its end lands on the segment's.
+        let d = travel.normalize();
+        let along = p.dot(d);
+        p += d * along * (way.length() / travel.length() - 1.0);
+        (crate::geom::atan2(way.x, way.z) - crate::geom::atan2(d.x, d.z)).to_degrees()
+    } else {
+        at.heading_deg
+    };
+    pose.root = Vec3::new(p.x, pose.root.y, p.z);
+    let mut pose = turned(h, pose, turn);
+    let off = at.from - ground;
+    pose.root += Vec3::new(off.x, 0.0, off.y);
+    let c = clip.contact[f];
+    (turned(h, pose, -heading), [c.has(0), c.has(1)])
 }
 
 /// Which of the gaits a frame uses.
@@ -129,6 +167,8 @@ enum Use {
     Mark,
     Jump,
     Stand,
+    /// A captured clip the scene plays.
+    Clip,
 }
 
 impl Use {
@@ -173,10 +213,13 @@ fn stand_on(h: &Humanoid, pose: &mut Pose, k: usize, at: [Vec3; 3]) {
 }
 
 /// The body's animation along a schedule at `fps`.
-pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32) -> Baked {
+/// The body's animation along a schedule at `fps`, playing `clips` (the scene's, retargeted onto
+/// this body) where the schedule says.
+pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32, clips: &[Option<Baked>]) -> Baked {
     let n = (sched.end() * fps).ceil() as usize + 1;
     let (mut poses, mut contact) = (Vec::with_capacity(n), Vec::with_capacity(n));
     let mut stepper = Stepper::new(h, fps);
+    stepper.clips = clips.to_vec();
     for _ in 0..n {
         let (pose, c) = stepper.next(h, g, sched);
         poses.push(pose);
@@ -215,6 +258,8 @@ pub struct Stepper {
     u0: f32,
     phase: f32,
     lock: FootLock,
+    /// The scene's clips retargeted onto this body (see [`animate`]).
+    clips: Vec<Option<Baked>>,
 }
 
 impl Stepper {
@@ -237,6 +282,7 @@ impl Stepper {
             u0: 0.0,
             phase: 0.0,
             lock: FootLock::default(),
+            clips: Vec::new(),
         }
     }
 
@@ -249,7 +295,9 @@ impl Stepper {
     pub fn next(&mut self, h: &Humanoid, g: &Gaits, sched: &Schedule) -> (Pose, [bool; 2]) {
         let t = self.frame as f32 / self.fps;
         let st = sched.state(t);
+        let playing = sched.clip_at(t).and_then(|at| Some((at, self.clips.get(at.clip)?.as_ref()?)));
         let now = match st.action {
+            _ if playing.is_some() => Use::Clip,
             Action::Walk if st.speed <= self.run_above => Use::Walk,
             // (A biped's schedule has no many-legged gaits; were one given, it would run.)
             Action::Walk | Action::Run | Action::Trot | Action::Gallop | Action::Wave => Use::Run,
@@ -286,6 +334,10 @@ impl Stepper {
                 self.phase = self.u0 + (t - self.t0) * cy.fps / cy.poses.len() as f32;
                 cy.at(self.phase)
             }
+            (Use::Clip, _) => match playing {
+                Some((at, clip)) => clip_pose(h, clip, &at, st.pos, st.heading_deg),
+                None => (g.stand.clone(), [true, true]),
+            },
             _ => (g.stand.clone(), [true, true]),
         };
         if self.since_change == 0.0 {
@@ -343,7 +395,8 @@ impl Stepper {
     /// walking and running, a foot is held where both gaits have it down. Otherwise (into or out
     /// of a jump) no foot is held and the foot locking lifts any that skims the ground.
     fn begin_change(&mut self, h: &Humanoid, was: Option<Use>, now: Use, local: &Pose) {
-        let sets_off = was == Some(Use::Stand) && now != Use::Stand;
+        // Into or out of a clip too, a foot down in both stays held through the fade.
+        let sets_off = (was == Some(Use::Stand) && now != Use::Stand) || now == Use::Clip || was == Some(Use::Clip);
         let stops = match was {
             Some(w) if w.travels() => matches!(now, Use::Stand | Use::Mark),
             Some(Use::Mark) => true,

@@ -1,8 +1,9 @@
 //! The scene file (JSON, `version: 1`): actors with path points or recorded input, props,
-//! cameras, labels. Unknown fields are rejected; every error names the field (serde's path).
-//! The JSON Schema is docs/scene.schema.json.
+//! cameras, labels, captured clips. Unknown fields are rejected; every error names the field
+//! (serde's path). The JSON Schema is docs/scene.schema.json.
 
 use serde::Deserialize;
+use std::collections::BTreeMap;
 
 pub const VERSION: u32 = 1;
 
@@ -21,6 +22,17 @@ pub struct Scene {
     pub cameras: Vec<Camera>,
     #[serde(default)]
     pub labels: Vec<Label>,
+    /// Captured motions a path point may play (`"action": "clip:NAME"`): name → BVH file,
+    /// relative to the scene file. Retargeted onto each actor that plays them.
+    #[serde(default)]
+    pub clips: BTreeMap<String, String>,
+}
+
+impl Scene {
+    /// The clips' names in order: a clip's index in a schedule is its place here.
+    pub fn clip_names(&self) -> Vec<String> {
+        self.clips.keys().cloned().collect()
+    }
 }
 
 fn default_fps() -> f32 {
@@ -61,11 +73,12 @@ pub struct Actor {
 pub struct PathPoint {
     /// Ground position [x, z] in metres.
     pub at: [f32; 2],
-    /// How the actor gets here from the previous point (absent on the first point).
+    /// How the actor gets here from the previous point (absent on the first point): a gait, or
+    /// `clip:NAME`, one of the scene's `clips` played in place or along the segment.
     #[serde(default)]
-    pub action: Option<Action>,
+    pub action: Option<Act>,
     /// Exactly one of: frames since the previous point, arrival time (seconds since the scene
-    /// starts), or speed (m/s).
+    /// starts), or speed (m/s); a clip may give none (it takes as long as it lasts).
     #[serde(default)]
     pub frames: Option<i64>,
     #[serde(default)]
@@ -87,6 +100,35 @@ pub enum Action {
     Stand,
     /// Jumping on the spot (a live `jump` command, or an in-place path entry).
     Jump,
+}
+
+/// A path point's action as written: a gait, or a captured clip by name.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Act {
+    Gait(Action),
+    Clip(String),
+}
+
+impl Act {
+    pub fn clip(&self) -> Option<&str> {
+        match self {
+            Act::Clip(name) => Some(name),
+            Act::Gait(_) => None,
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Act {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Act, D::Error> {
+        use serde::de::{Error, IntoDeserializer};
+        let s = String::deserialize(d)?;
+        if let Some(name) = s.strip_prefix("clip:") {
+            return Ok(Act::Clip(name.to_string()));
+        }
+        Action::deserialize(s.as_str().into_deserializer())
+            .map(Act::Gait)
+            .map_err(|e: serde::de::value::Error| D::Error::custom(format!("{e} (or clip:NAME)")))
+    }
 }
 
 impl Action {
@@ -233,6 +275,7 @@ fn validate(s: &Scene) -> crate::Result<()> {
                 }
                 let given =
                     [pt.frames.is_some(), pt.arrive.is_some(), pt.speed.is_some()].iter().filter(|x| **x).count();
+                let clip = pt.action.as_ref().and_then(Act::clip);
                 if k == 0 {
                     if pt.action.is_some() || given > 0 {
                         return Err(bad(
@@ -245,7 +288,23 @@ fn validate(s: &Scene) -> crate::Result<()> {
                 if pt.action.is_none() {
                     return Err(bad(g("action"), "missing: walk, run, mark-time or stand"));
                 }
-                if given != 1 {
+                if let Some(name) = clip {
+                    if !s.clips.contains_key(name) {
+                        let known = s.clip_names().join(", ");
+                        let why = if known.is_empty() {
+                            format!("no clip \"{name}\": the scene's \"clips\" name none")
+                        } else {
+                            format!("no clip \"{name}\" among the scene's clips ({known})")
+                        };
+                        return Err(bad(g("action"), &why));
+                    }
+                    if given > 1 {
+                        return Err(bad(
+                            g("frames"),
+                            "give at most one of frames, arrive or speed (none: as long as the clip)",
+                        ));
+                    }
+                } else if given != 1 {
                     return Err(bad(g("frames"), "give exactly one of frames, arrive or speed"));
                 }
                 if let Some(n) = pt.frames {
@@ -260,6 +319,11 @@ fn validate(s: &Scene) -> crate::Result<()> {
                     return Err(bad(g("speed"), "must be a positive number of m/s"));
                 }
             }
+        }
+    }
+    for (name, file) in &s.clips {
+        if name.is_empty() || file.is_empty() {
+            return Err(bad(format!("clips.{name}"), "a clip needs a name and a BVH file"));
         }
     }
     for (i, p) in s.props.iter().enumerate() {

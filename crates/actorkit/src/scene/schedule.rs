@@ -43,6 +43,28 @@ pub struct Segment {
     /// Cruising speed and the acceleration of the ramps (the average when there are none).
     pub peak: f32,
     pub accel: f32,
+    /// The scene clip played over this segment (its index in `Scene::clip_names`); the action
+    /// is then a walk (along the segment) or a stand (in place), for the path's geometry.
+    pub clip: Option<usize>,
+}
+
+/// The clips a schedule may play: their names (the scene's order) and, for those this actor
+/// plays, how long each lasts on it (s).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct ClipTimes<'a> {
+    pub names: &'a [String],
+    pub seconds: &'a [Option<f32>],
+}
+
+/// A clip playing at a moment: which, how far into it (s), and the segment it plays over
+/// (from and to on the ground, and the heading the actor had when it began).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClipAt {
+    pub clip: usize,
+    pub time: f32,
+    pub from: Vec2,
+    pub to: Vec2,
+    pub heading_deg: f32,
 }
 
 impl Segment {
@@ -104,6 +126,30 @@ impl Schedule {
         self.segments.last().map(|s| s.end).unwrap_or(0.0)
     }
 
+    /// The clip playing at time t, if one is.
+    pub fn clip_at(&self, t: f32) -> Option<ClipAt> {
+        let i = self.segments.iter().position(|s| s.clip.is_some() && s.start < t && t <= s.end)?;
+        let seg = &self.segments[i];
+        let heading_deg =
+            if seg.action.in_place() { self.heading_before(i) } else { heading_of(self.path.at(seg.s0 + 1e-3).1) };
+        Some(ClipAt {
+            clip: seg.clip?,
+            time: t - seg.start,
+            from: self.path.at(seg.s0).0,
+            to: self.path.at(seg.s1).0,
+            heading_deg,
+        })
+    }
+
+    /// The heading the actor had when it stopped moving before segment i.
+    fn heading_before(&self, i: usize) -> f32 {
+        (0..i)
+            .rev()
+            .find(|&k| !self.segments[k].action.in_place())
+            .map(|k| heading_of(self.path.at((self.segments[k].s1 - 1e-3).max(self.segments[k].s0)).1))
+            .unwrap_or(self.start_heading)
+    }
+
     pub fn state(&self, t: f32) -> State {
         if let Some(l) = &self.live {
             return super::state::state_at(l, LIVE_HZ, t);
@@ -127,14 +173,7 @@ impl Schedule {
         }
         let i = self.segments.partition_point(|s| s.end < t).min(self.segments.len() - 1);
         let seg = &self.segments[i];
-        let heading_before = |i: usize| -> f32 {
-            // The heading the actor had when it stopped moving before segment i.
-            (0..i)
-                .rev()
-                .find(|&k| !self.segments[k].action.in_place())
-                .map(|k| heading_of(self.path.at((self.segments[k].s1 - 1e-3).max(self.segments[k].s0)).1))
-                .unwrap_or(self.start_heading)
-        };
+        let heading_before = |i: usize| self.heading_before(i);
         if t > seg.end {
             return hold(seg, heading_before(self.segments.len()));
         }
@@ -168,8 +207,15 @@ impl Schedule {
     }
 }
 
-/// How long a segment takes and why, before the path's corners are known.
-fn duration(pt: &super::format::PathPoint, length: f32, prev_time: f32, fps: f32) -> std::result::Result<f32, String> {
+/// How long a segment takes and why, before the path's corners are known: as the point says, else
+/// (a clip) as long as the clip lasts.
+fn duration(
+    pt: &super::format::PathPoint,
+    length: f32,
+    prev_time: f32,
+    fps: f32,
+    clip_seconds: Option<f32>,
+) -> std::result::Result<f32, String> {
     if let Some(n) = pt.frames {
         return Ok(n as f32 / fps);
     }
@@ -178,6 +224,9 @@ fn duration(pt: &super::format::PathPoint, length: f32, prev_time: f32, fps: f32
             return Err(format!("arrive {a} s is not after the previous point ({prev_time:.3} s)"));
         }
         return Ok(a - prev_time);
+    }
+    if let (None, Some(c)) = (pt.speed, clip_seconds) {
+        return Ok(c);
     }
     let v = pt.speed.unwrap_or(1.0);
     Ok(length / v)
@@ -191,6 +240,19 @@ pub fn schedule(actor: &Actor, index: usize, fps: f32, leg_length: f32) -> Resul
 /// Schedules an actor of body plan `plan`: a biped walks and runs, a many-legged body takes its
 /// own gaits (`footfalls::patterns`), each within its speeds.
 pub fn schedule_for(actor: &Actor, index: usize, fps: f32, leg_length: f32, plan: BodyPlan) -> Result<Schedule> {
+    schedule_with_clips(actor, index, fps, leg_length, plan, ClipTimes::default())
+}
+
+/// [`schedule_for`] with the scene's clips: a `clip:NAME` segment lasts as long as the clip
+/// does on this actor unless the point says otherwise.
+pub fn schedule_with_clips(
+    actor: &Actor,
+    index: usize,
+    fps: f32,
+    leg_length: f32,
+    plan: BodyPlan,
+    clips: ClipTimes,
+) -> Result<Schedule> {
     let Some(path) = actor.path.as_ref() else {
         // Live input: walking and running speeds; a many-legged body takes the gait the speed
         // calls for as it goes.
@@ -198,15 +260,24 @@ pub fn schedule_for(actor: &Actor, index: usize, fps: f32, leg_length: f32, plan
     };
     let at = Place { index };
     let pts: Vec<Vec2> = path.iter().map(|p| Vec2::new(p.at[0], p.at[1])).collect();
-    let actions = entry_actions(path, &pts, &at)?;
+    let (actions, played) = entry_actions(path, &pts, &at, clips.names)?;
+    if plan != BodyPlan::Biped && played.iter().any(Option::is_some) {
+        let k = played.iter().position(Option::is_some).unwrap_or(0) + 1;
+        return Err(Error::Input(format!(
+            "{}: captured clips are retargeted onto bipeds; this actor is a {}",
+            at.field(k, ".action"),
+            plan.as_str()
+        )));
+    }
+    let timing = Timing { actions: &actions, clips: &played, seconds: clips.seconds };
     let corners = Corners::of(&pts, &actions);
     let build = |radius: &[f32]| Path::new(&corners.verts, radius);
     // Two passes: time the segments on sharp corners, round each corner for the speeds found,
     // and time them again on the rounded path.
     let mut geo = build(&vec![0f32; corners.verts.len()]);
-    let first = time_segments(path, &actions, &geo, &corners, fps, &at)?;
+    let first = time_segments(path, &timing, &geo, &corners, fps, &at)?;
     geo = build(&corners.radii(&first, leg_length));
-    let mut segments = time_segments(path, &actions, &geo, &corners, fps, &at)?;
+    let mut segments = time_segments(path, &timing, &geo, &corners, fps, &at)?;
     let mut warnings = if plan == BodyPlan::Biped {
         super::speeds::gaits_for_speeds(&mut segments, leg_length, &|k, f| at.field(k, f))?
     } else {
@@ -260,13 +331,37 @@ pub fn from_states(actor: &str, start: Vec2, heading: f32, states: Vec<State>) -
 
 /// The action of every entry after the first (index k − 1 for entry k), checked: in-place
 /// entries repeat the point and take no speed; moving ones must go somewhere.
-fn entry_actions(path: &[super::format::PathPoint], pts: &[Vec2], at: &Place) -> Result<Vec<Action>> {
+/// A clip plays along a segment that goes somewhere (as a walk, for the path) or in place (as a
+/// stand); the second list is each entry's clip.
+fn entry_actions(
+    path: &[super::format::PathPoint],
+    pts: &[Vec2],
+    at: &Place,
+    clip_names: &[String],
+) -> Result<(Vec<Action>, Vec<Option<usize>>)> {
+    use super::format::Act;
     let mut actions = Vec::with_capacity(path.len().saturating_sub(1));
+    let mut clips = Vec::with_capacity(actions.capacity());
     for k in 1..path.len() {
-        let action = path[k].action.ok_or_else(|| {
+        let act = path[k].action.as_ref().ok_or_else(|| {
             Error::Input(format!("{}: every point after the first needs an action", at.field(k, ".action")))
         })?;
         let moved = pts[k].distance(pts[k - 1]);
+        if let Act::Clip(name) = act {
+            let c = clip_names.iter().position(|n| n == name).ok_or_else(|| {
+                Error::Input(format!("{}: no clip \"{name}\" in the scene's clips", at.field(k, ".action")))
+            })?;
+            if moved < 0.01 && path[k].speed.is_some() {
+                return Err(Error::Input(format!(
+                    "{}: clip:{name} plays in place here: give frames or arrive, not speed",
+                    at.field(k, ".speed")
+                )));
+            }
+            actions.push(if moved < 0.01 { Action::Stand } else { Action::Walk });
+            clips.push(Some(c));
+            continue;
+        }
+        let Act::Gait(action) = *act else { unreachable!("a clip is handled above") };
         if action.in_place() && moved > 0.01 {
             return Err(Error::Input(format!(
                 "{}: {} stays in place, so \"at\" must repeat the previous point ({:.2} m away)",
@@ -290,8 +385,16 @@ fn entry_actions(path: &[super::format::PathPoint], pts: &[Vec2], at: &Place) ->
             )));
         }
         actions.push(action);
+        clips.push(None);
     }
-    Ok(actions)
+    Ok((actions, clips))
+}
+
+/// What times the segments: each entry's action and clip, and the clips' lengths.
+struct Timing<'a> {
+    actions: &'a [Action],
+    clips: &'a [Option<usize>],
+    seconds: &'a [Option<f32>],
 }
 
 /// The geometric path's corners: its distinct points, the vertex each entry ends at, and the
@@ -353,19 +456,23 @@ impl Corners {
 /// to rest: a hold after it or the end).
 fn time_segments(
     path: &[super::format::PathPoint],
-    actions: &[Action],
+    timing: &Timing,
     geo: &Path,
     corners: &Corners,
     fps: f32,
     at: &Place,
 ) -> Result<Vec<Segment>> {
+    let actions = timing.actions;
     let mut segments = Vec::with_capacity(actions.len());
     let mut t = 0.0f32;
     for k in 1..path.len() {
         let action = actions[k - 1];
+        let clip = timing.clips[k - 1];
+        let clip_seconds = clip.and_then(|c| timing.seconds.get(c).copied().flatten());
         let (s0, s1) = (geo.vertex_at[corners.vertex_of_entry[k - 1]], geo.vertex_at[corners.vertex_of_entry[k]]);
         let len = s1 - s0;
-        let dt = duration(&path[k], len, t, fps).map_err(|e| Error::Input(format!("{}: {e}", at.field(k, ""))))?;
+        let dt = duration(&path[k], len, t, fps, clip_seconds)
+            .map_err(|e| Error::Input(format!("{}: {e}", at.field(k, ""))))?;
         let dt = ((t + dt) * fps).round().max((t * fps).round() + 1.0) / fps - t;
         let speed = if action.in_place() { 0.0 } else { len / dt };
         let rest = |j: usize| j == 0 || j >= path.len() || actions[j - 1].in_place();
@@ -384,6 +491,7 @@ fn time_segments(
             ramp,
             peak,
             accel,
+            clip,
         });
         t += dt;
     }

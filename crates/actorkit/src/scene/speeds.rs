@@ -52,6 +52,11 @@ pub(super) fn gaits_for_speeds(segments: &mut [Segment], leg_length: f32, at: &F
     let possible = format!("walking goes {lo_w:.1}–{hi_w:.1} m/s and running {lo_r:.1}–{hi_r:.1} m/s for this actor");
     let mut warnings = Vec::new();
     for s in segments {
+        if s.clip.is_some() {
+            // A captured clip moves at its own pace, stretched to the segment.
+            s.gait = "clip".into();
+            continue;
+        }
         let here = at(s.entry, "");
         let fail = |why: String| Err(Error::Input(format!("{here}: {why}; {possible}")));
         match s.action {

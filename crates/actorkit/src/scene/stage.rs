@@ -7,8 +7,9 @@
 
 use super::animate::{animate, Gaits};
 use super::format::Scene;
-use super::schedule::{schedule_for, Schedule};
+use super::schedule::{schedule_with_clips, ClipTimes, Schedule};
 use super::sight::{blocks, look, Figure, Sight};
+use crate::import::bvh::Bvh;
 use crate::motion::bake::Baked;
 use crate::motion::humanoid::Humanoid;
 use crate::motion::legged::Legged;
@@ -133,13 +134,14 @@ impl Cast {
         Ok(self.members.len() - 1)
     }
 
-    /// Member `i`'s body along a schedule at `fps` (a biped's gaits made the first time).
-    pub fn animate(&mut self, i: usize, sched: &Schedule, fps: f32) -> Result<Baked> {
+    /// Member `i`'s body along a schedule at `fps` (a biped's gaits made the first time),
+    /// playing `clips` (the scene's, retargeted onto it) where the schedule says.
+    pub fn animate(&mut self, i: usize, sched: &Schedule, fps: f32, clips: &[Option<Baked>]) -> Result<Baked> {
         if let Mover::Legged(g) = &self.members[i].mover {
             return Ok(super::legged::animate(g, sched, fps));
         }
         let (human, gaits) = self.gaits(i)?;
-        Ok(animate(human, gaits, sched, fps))
+        Ok(animate(human, gaits, sched, fps, clips))
     }
 
     /// A biped member's body and its gaits (made the first time they are needed); a
@@ -165,32 +167,81 @@ pub struct Stage {
     /// Each actor's member of the cast.
     pub members: Vec<usize>,
     pub props: Vec<Option<Model>>,
+    /// Each actor's clips (the scene's, in `Scene::clip_names` order) retargeted onto it and
+    /// baked, for those it plays.
+    pub played: Vec<Vec<Option<Baked>>>,
 }
 
-/// Stages a scene: rigs each actor's model (through the cast) and schedules it; loads each prop's
-/// model. `load` turns a file name from the scene into a model, or says why it cannot.
+/// Turns a file name from the scene into its contents, or says why it cannot: a model, a
+/// captured motion (BVH).
+pub struct Loaders<'a> {
+    pub model: &'a mut dyn FnMut(&str) -> std::result::Result<Model, String>,
+    pub capture: &'a mut dyn FnMut(&str) -> std::result::Result<Bvh, String>,
+}
+
+/// Stages a scene: rigs each actor's model (through the cast), retargets the clips it plays onto
+/// it and schedules it; loads each prop's model.
 pub fn stage(
     scene: Scene,
     cast: &mut Cast,
     load: &mut dyn FnMut(&str) -> std::result::Result<Model, String>,
 ) -> Result<Stage> {
+    let mut no_captures = |f: &str| Err(format!("{f}: captured clips are not read here"));
+    stage_with(scene, cast, Loaders { model: load, capture: &mut no_captures })
+}
+
+/// [`stage`] with a loader for the scene's captured clips too.
+pub fn stage_with(scene: Scene, cast: &mut Cast, load: Loaders) -> Result<Stage> {
+    let names = scene.clip_names();
+    let captures = (names.iter())
+        .map(|n| (load.capture)(&scene.clips[n]).map_err(|e| Error::Input(format!("scene: clips.{n}: {e}"))))
+        .collect::<Result<Vec<Bvh>>>()?;
     let mut schedules = Vec::new();
     let mut members = Vec::new();
+    let mut played = Vec::new();
     for (i, a) in scene.actors.iter().enumerate() {
         let at = |e: String| Error::Input(format!("scene: actors[{i}].model: {e}"));
-        let m = cast.member(&a.model, a.height, load).map_err(at)?;
+        let m = cast.member(&a.model, a.height, load.model).map_err(at)?;
         let member = &cast.members[m];
-        schedules.push(schedule_for(a, i, scene.fps, member.leg_length(), member.rig.body_plan)?);
+        let clips =
+            retargeted(member, a, &names, &captures).map_err(|e| Error::Input(format!("scene: actors[{i}]: {e}")))?;
+        let seconds: Vec<Option<f32>> =
+            clips.iter().map(|c| c.as_ref().map(|b| b.frames().saturating_sub(1) as f32 / b.fps)).collect();
+        let times = ClipTimes { names: &names, seconds: &seconds };
+        schedules.push(schedule_with_clips(a, i, scene.fps, member.leg_length(), member.rig.body_plan, times)?);
         members.push(m);
+        played.push(clips);
     }
     let mut props = Vec::new();
     for (i, p) in scene.props.iter().enumerate() {
         props.push(match &p.file {
             None => None,
-            Some(f) => Some(load(f).map_err(|e| Error::Input(format!("scene: props[{i}].file: {e}")))?),
+            Some(f) => Some((load.model)(f).map_err(|e| Error::Input(format!("scene: props[{i}].file: {e}")))?),
         });
     }
-    Ok(Stage { scene, schedules, members, props })
+    Ok(Stage { scene, schedules, members, props, played })
+}
+
+/// The scene's clips an actor plays, retargeted onto its rig and baked (None for the others).
+fn retargeted(
+    member: &Member,
+    actor: &super::format::Actor,
+    names: &[String],
+    captures: &[Bvh],
+) -> Result<Vec<Option<Baked>>> {
+    use crate::motion::retarget;
+    let plays = |n: &str| actor.path.iter().flatten().any(|p| p.action.as_ref().and_then(|a| a.clip()) == Some(n));
+    (names.iter().zip(captures))
+        .map(|(n, b)| {
+            let Mover::Biped { human, .. } = &member.mover else { return Ok(None) };
+            if !plays(n) {
+                return Ok(None);
+            }
+            let r = retarget::retarget(human, b, &Default::default())
+                .map_err(|e| Error::Input(format!("clip \"{n}\": {e}")))?;
+            Ok(Some(retarget::bake(human, &r)))
+        })
+        .collect()
 }
 
 impl Stage {
@@ -210,7 +261,7 @@ impl Stage {
         let mut out = Vec::with_capacity(self.schedules.len());
         for (i, s) in self.schedules.iter().enumerate() {
             out.push(
-                cast.animate(self.members[i], s, fps)
+                cast.animate(self.members[i], s, fps, &self.played[i])
                     .map_err(|e| Error::Input(format!("scene: actors[{i}].model: {e}")))?,
             );
         }
@@ -319,7 +370,10 @@ impl Stage {
                     "points": s.segments.iter().map(|g| json!({
                         "entry": g.entry,
                         "at": path[g.entry].at,
-                        "action": g.action.as_str(),
+                        "action": match g.clip {
+                            Some(c) => format!("clip:{}", sc.clip_names()[c]),
+                            None => g.action.as_str().into(),
+                        },
                         "frame": round(g.end * sc.fps),
                         "time": round(g.end),
                         "speed_mps": round(g.speed),
