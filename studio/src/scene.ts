@@ -18,7 +18,8 @@ import type { Jobs } from './work/jobs';
 
 export interface PathPoint {
   at: [number, number];
-  action?: 'walk' | 'run' | 'trot' | 'gallop' | 'wave' | 'mark-time' | 'stand';
+  /** A gait, or `clip:NAME`: one of the scene's captured clips. */
+  action?: 'walk' | 'run' | 'trot' | 'gallop' | 'wave' | 'mark-time' | 'stand' | `clip:${string}`;
   frames?: number;
   arrive?: number;
   speed?: number;
@@ -48,6 +49,8 @@ export interface SceneFile {
   props: SceneProp[];
   cameras: { name: string; position?: [number, number, number]; look_at?: [number, number, number]; fov?: number; actor?: string }[];
   labels: { text: string; at: [number, number, number] }[];
+  /** Captured clips path points may play: name → BVH file (opened with the scene). */
+  clips?: Record<string, string>;
 }
 interface Scheduled {
   fps: number;

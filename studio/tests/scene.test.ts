@@ -304,3 +304,33 @@ describe('a many-legged actor', () => {
     expect(Math.hypot(centre[1] - 2, centre[2] + 2)).toBeLessThan(0.5);
   });
 });
+
+describe('a captured clip', () => {
+  it('plays a captured clip on a path segment: opened with the scene, offered as an action, reached on schedule', async () => {
+    const bvh = asset('motion/cmu_07_02_walk.bvh');
+    if (!bvh) return;
+    const dir = mkdtempSync(join(tmpdir(), 'actorkit-clip-'));
+    const file = join(dir, 'clip.json');
+    const path = [
+      { at: [0, 0] },
+      { at: [0, 3], action: 'walk', frames: 90 },
+      { at: [0, 6], action: 'clip:cmu' },
+      { at: [0, 6], action: 'stand', frames: 30 },
+    ];
+    const actors = [{ name: 'P', model: 'mannequin.3ds', path }];
+    writeFileSync(file, JSON.stringify({ version: 1, fps: 30, actors, clips: { cmu: 'cmu_07_02_walk.bvh' } }));
+    await page.setInputFiles('[data-testid="model-input"]', [file, bvh]);
+    await ready(page);
+    expect(await page.inputValue('[data-testid="mode"]')).toBe('scene');
+    const offered = await page.$$eval('[data-testid="action-2"] option', (os) => os.map((o) => (o as HTMLOptionElement).value));
+    expect(offered).toContain('clip:cmu');
+    expect(await page.inputValue('[data-testid="action-2"]')).toBe('clip:cmu');
+    // The clip lasts as long as the capture (2.73 s after its T-pose), from 3 s on.
+    const t2 = Number(await page.textContent('[data-testid="time-2"]'));
+    expect(t2).toBeCloseTo(5.73, 1);
+    await scrubTo(t2);
+    const p = await position();
+    expect(Math.hypot(p[0], p[2] - 6)).toBeLessThan(0.01);
+    await shot(page, 'scene-08-clip');
+  });
+});

@@ -398,3 +398,51 @@ fn robot_expressive_walks_and_runs_a_scene_path() {
     assert!(m["sink_cm"].as_f64().unwrap() < 1.0, "{v}");
     assert!(m["stances"].as_u64().unwrap() >= 6, "{v}");
 }
+
+/// A scene that plays the CMU walk on one segment (issue #14): the glb's actor keeps its feet
+/// and its limits; a capture that is not there is one error naming the clip, and no file.
+#[test]
+fn a_scene_plays_a_captured_clip_on_a_segment() {
+    let capture = root().join("../shared/assets/motion/cmu_07_02_walk.bvh");
+    if !capture.exists() {
+        assert!(std::env::var("CI").as_deref() != Ok("true"), "asset {} is missing under CI", capture.display());
+        eprintln!("SKIP: asset {} is missing; see shared/assets/README.md", capture.display());
+        return;
+    }
+    let d = temp("clip");
+    let scene = |clip: &std::path::Path| {
+        serde_json::json!({
+            "version": 1,
+            "clips": {"cmu": clip},
+            "actors": [{"name": "A", "model": root().join("examples/mannequin.3ds"), "path": [
+                {"at": [0, 0]}, {"at": [0, 3], "action": "walk", "frames": 90},
+                {"at": [0, 6], "action": "clip:cmu"}, {"at": [0, 6], "action": "stand", "frames": 30}]}]
+        })
+        .to_string()
+    };
+    let file = d.join("clip.json");
+    std::fs::write(&file, scene(&capture)).unwrap();
+    let glb = d.join("clip.glb");
+    let o = bin().args(["scene", "play"]).arg(&file).arg("--out").arg(&glb).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = bin().arg("check").arg(&glb).args(["--actor", "A", "--json"]).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let m = &v["measurements"];
+    assert!(m["slip_cm"]["max"].as_f64().unwrap() <= 1.0, "{m}");
+    assert_eq!(m["limit_violations"], 0, "{m}");
+    // The schedule names the clip and gives it the capture's length.
+    let o = bin().args(["scene", "check"]).arg(&file).arg("--json").output().unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let point = &v["actors"][0]["points"][1];
+    assert_eq!(point["action"], "clip:cmu");
+    assert!((point["time"].as_f64().unwrap() - 5.73).abs() < 0.05, "{point}");
+    // A capture that is not there.
+    std::fs::write(&file, scene(&d.join("gone.bvh"))).unwrap();
+    let none = d.join("none.glb");
+    let o = bin().args(["scene", "play"]).arg(&file).arg("--out").arg(&none).output().unwrap();
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("clips.cmu") && err.contains("gone.bvh"), "{err}");
+    assert!(!none.exists());
+}

@@ -7,7 +7,7 @@ import * as THREE from 'three';
 import { fmt } from './draw';
 
 /** Each action's colour on the timeline tracks. */
-const ACTION_COLOR: Record<string, string> = { walk: '#5b9bd5', run: '#e07040', trot: '#d09040', gallop: '#e05050', wave: '#60b0a0', 'mark-time': '#c0b040', stand: '#808890', jump: '#b060c0' };
+const ACTION_COLOR: Record<string, string> = { walk: '#5b9bd5', run: '#e07040', trot: '#d09040', gallop: '#e05050', wave: '#60b0a0', 'mark-time': '#c0b040', stand: '#808890', jump: '#b060c0', clip: '#40a060' };
 
 export function renderPanels(sm: SceneMode): void {
   const list = $('actor-list');
@@ -110,6 +110,8 @@ export function renderPointTable(sm: SceneMode): void {
     } catch {
       // Not staged (a bad scene): the biped's actions.
     }
+    // And the scene's captured clips, played along the segment or in place.
+    actions = actions.concat(Object.keys(sm.scene.clips ?? {}).map((n) => `clip:${n}`));
     for (const o of actions) action.add(new Option(o, o));
     action.value = p.action ?? 'walk';
     action.onchange = () => sm.setAction(k, action.value as PathPoint['action']);
@@ -168,7 +170,12 @@ export function setAction(sm: SceneMode, k: number, action: PathPoint['action'])
     const wasInPlace = q.action === 'mark-time' || q.action === 'stand';
     q.action = action;
     const inPlace = action === 'mark-time' || action === 'stand';
-    if (inPlace) {
+    if (action?.startsWith('clip:')) {
+      // A clip plays where the point is, for as long as it lasts.
+      delete q.frames;
+      delete q.arrive;
+      delete q.speed;
+    } else if (inPlace) {
       q.at = [...path[k - 1].at];
       if (q.speed !== undefined) ((q.frames = 60), delete q.speed);
     } else if (q.speed !== undefined || wasInPlace) {
@@ -200,7 +207,7 @@ export function renderTracks(sm: SceneMode): void {
       b.className = 'bar';
       b.style.left = `${(t0 / end) * 100}%`;
       b.style.width = `${((p.time - t0) / end) * 100}%`;
-      b.style.background = ACTION_COLOR[p.action] ?? '#888';
+      b.style.background = ACTION_COLOR[p.action.startsWith('clip:') ? 'clip' : p.action] ?? '#888';
       b.title = `${p.action} to point ${p.entry}: ${t0.toFixed(2)}–${p.time.toFixed(2)} s, ${p.speed_mps.toFixed(2)} m/s`;
       bars.appendChild(b);
       t0 = p.time;
