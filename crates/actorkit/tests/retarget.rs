@@ -166,7 +166,8 @@ fn the_knee_follows_the_captured_curve_frame_by_frame() {
             let n = ours.root.len();
             let sq: f32 = (0..n).map(|f| (knee(&ours, k, f) - knee(&theirs, k, f + offset)).powi(2)).sum();
             let rms = (sq / n as f32).sqrt();
-            // Today 6.8–9.5° (the rig's thigh and shank are not the capture's, and the bake lifts a
+            println!("{capture} leg {k}: knee RMS {rms:.1}° frame by frame");
+            // Today 6.9–9.5° (the rig's thigh and shank are not the capture's, and the bake lifts a
             // skimming swing foot); the aim is 3°.
             assert!(rms < 11.0, "{capture} leg {k}: knee RMS {rms:.1}° frame by frame");
         }

@@ -247,7 +247,8 @@ pub fn retarget(h: &Humanoid, b: &Bvh, o: &Options) -> Result<Retargeted> {
         return Err(Error::Input(format!("frame time {}: not a positive number of seconds", b.frame_time)));
     }
     let reference = &m.world[0];
-    let frame = Reference::new(&found, reference, &m.rot[0], h);
+    let mut frame = Reference::new(&found, reference, &m.rot[0], h);
+    frame.foot = [0, 1].map(|s| flat_foot(&found, reference, &m.world[a..=z], frame.align, s));
     let mut contact = contacts(&found, &m, frame.leg);
     debounce(&mut contact, (CONTACT.shortest_s * m.fps).round().max(1.0) as usize);
     let mut clip = Clip::new("capture", m.fps);
@@ -317,6 +318,21 @@ fn foot_dir(f: &Found, w: &[Vec3], s: usize) -> Vec3 {
     let ankle = w[f.limb[s][5].unwrap()];
     let toe = f.limb[s][6].map(|t| w[t]).unwrap_or(ankle + Vec3::Z);
     (toe - ankle).normalize_or(Vec3::Z)
+}
+
+/// Foot `s`'s direction at rest: its heading in the reference frame, its pitch where it is flattest
+/// on the ground (the frame where ankle and toe are lowest together): a capture's first frame may
+/// catch a foot mid-step (CMU 07_02's right foot: 20° toe up, against 11° toe down standing),
+/// which would tip every frame's foot by as much.
+fn flat_foot(f: &Found, reference: &[Vec3], frames: &[Vec<Vec3>], align: Quat, s: usize) -> Vec3 {
+    let aligned = |w: &[Vec3]| -> Vec<Vec3> { w.iter().map(|p| align * *p).collect() };
+    let low = |w: &[Vec3]| w[f.limb[s][5].unwrap()].y + f.limb[s][6].map_or(0.0, |t| w[t].y);
+    let flattest = (frames.iter()).min_by(|a, b| low(a).total_cmp(&low(b))).map(|w| foot_dir(f, &aligned(w), s));
+    let first = foot_dir(f, &aligned(reference), s);
+    let Some(flat) = flattest else { return first };
+    let ahead = Vec3::new(first.x, 0.0, first.z).normalize_or(Vec3::Z);
+    let level = Vec3::new(flat.x, 0.0, flat.z).length();
+    (ahead * level + Vec3::Y * flat.y).normalize_or(first)
 }
 
 /// A T-pose: arms out level with the shoulders, far apart.
