@@ -100,7 +100,7 @@ fn bodies() {
         (0..9)
             .map(|_| {
                 let t0 = Instant::now();
-                frames = s.iter().map(|a| black_box(animate(&h, &g, a, 30.0)).frames()).sum();
+                frames = s.iter().map(|a| black_box(animate(&h, &g, a, 30.0, &[])).frames()).sum();
                 t0.elapsed().as_secs_f64()
             })
             .collect(),

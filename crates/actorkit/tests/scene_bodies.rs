@@ -26,7 +26,7 @@ fn feet_up(h: &Humanoid, pose: &actorkit::pose::Pose) -> [f32; 2] {
 fn one_actor(h: &Humanoid, g: &Gaits, scene: &str) -> (Schedule, actorkit::motion::bake::Baked) {
     let sc = parse(scene).unwrap();
     let s = schedule(&sc.actors[0], 0, sc.fps, h.leg_length).unwrap();
-    let b = animate(h, g, &s, 30.0);
+    let b = animate(h, g, &s, 30.0, &[]);
     (s, b)
 }
 
@@ -36,7 +36,7 @@ fn the_example_scene_walks_runs_and_marks_time_without_sliding() {
     let sc = parse(include_str!("../../../examples/reconstruction.json")).unwrap();
     for (i, a) in sc.actors.iter().enumerate() {
         let s = schedule(a, i, sc.fps, h.leg_length).unwrap();
-        let b = animate(&h, &g, &s, 30.0);
+        let b = animate(&h, &g, &s, 30.0, &[]);
         let r = measure(&track(&h, &b));
         println!(
             "{}: slip {:.2} cm {:?}, knee {:?}, {} violations",
