@@ -7,6 +7,7 @@
 
 use super::gait::{foot_targets, min_jerk, pitch, smooth, upper_body, Gait, Options, Spec};
 use super::humanoid::{clear_foot, set_foot, solve_leg, Humanoid, Leg};
+use super::swing::{Swing, SwingShape, SLOW_SWING};
 use crate::clip::{Clip, Interp, Key};
 use crate::pose::Pose;
 use crate::{Error, Result};
@@ -65,11 +66,6 @@ const REACH_PER_FRAME: f32 = 2.0;
 /// The share of a stance after which the heel rises (the foot rolls onto its toe).
 const TOE_ROLL_FROM: f32 = 0.7;
 const HIP_BEND_WINDOW_S: f32 = 0.3;
-/// The swing foot's lift above its ground path, in leg lengths: at least this much at mid-swing
-/// (tapering to the ends), at most this much anywhere.
-const SWING_LIFT: [f32; 2] = [0.06, 0.6];
-/// The share of the gait's peak knee flexion a swing from or to a standstill keeps.
-const SLOW_SWING: f32 = 0.6;
 /// Marking time, an arm swings fully when one foot is this far (in leg lengths) above the other.
 const ARM_FULL_LIFT: f32 = 0.15;
 
@@ -254,28 +250,19 @@ impl<'a> Plan<'a> {
             return (a, dir, false, 0.0, None);
         };
         let hip_at = |t: f32| Vec3::new(self.root0.x, ys.at(t), self.root0.z + self.travel(t)) + self.hip_offsets[k];
-        // The ankle's height for the swing's knee, over the line between the heights it gives at
-        // lift-off and landing (which are the footsteps' own where the two-bone model fits the
-        // leg exactly): the foot's lift above its ground path, within bounds.
-        let (thigh, shank) = (leg.thigh, leg.shank);
-        let knee_at = |a: Vec3, t: f32| knee_of(thigh, shank, a.distance(hip_at(t)));
-        let (k0, k1) = (knee_at(a0, s.lift), knee_at(a1, next.land));
-        // The gait's peak is the rig's knee bend, from its rest (an inferred knee may sit off
-        // the hip–ankle line, so the rest leg already reads bent).
-        let rest = knee_of(thigh, shank, h.body.bind[leg.hip].distance(leg.end_bind(&h.body)));
-        // Slower steps (the first and the last) swing the knee less, as slower walks do.
+        // The gait's peak is the rig's knee bend from its rest (an inferred knee may sit off the
+        // hip–ankle line, so the rest leg already reads bent); slower steps (the first and the
+        // last) swing the knee less, as slower walks do.
         let pace = self.amount_at(0.5 * (s.lift + next.land));
-        let peak = (rest + spec.knee_peak.to_radians() * (SLOW_SWING + (1.0 - SLOW_SWING) * pace)).max(k0).max(k1);
-        let ankle_y = |w: f32, t: f32, at: Vec3| {
-            let hip = hip_at(t);
-            let reach = reach_of(thigh, shank, shape.knee(w, k0, peak, k1));
-            let flat = Vec3::new(at.x - hip.x, 0.0, at.z - hip.z).length();
-            hip.y - (reach * reach - flat * flat).max(0.0).sqrt()
+        let swing = Swing {
+            ends: [a0, a1],
+            bones: [leg.thigh, leg.shank],
+            rest: h.body.bind[leg.hip].distance(leg.end_bind(&h.body)),
+            peak: spec.knee_peak.to_radians() * (SLOW_SWING + (1.0 - SLOW_SWING) * pace),
+            shape,
+            leg: l,
         };
-        let (y0, y1) = (ankle_y(0.0, s.lift, a0), ankle_y(1.0, next.land, a1));
-        let lift = ankle_y(w, t, a) - (y0 + (y1 - y0) * min_jerk(w));
-        let floor = SWING_LIFT[0] * l * crate::geom::sin(std::f32::consts::PI * crate::geom::powf(w, 0.6)).max(0.0);
-        a.y = ground + lift.clamp(floor, SWING_LIFT[1] * l);
+        a.y = swing.ankle_height(w, [hip_at(s.lift), hip_at(t), hip_at(next.land)], a, ground);
         (a, dir, false, a.y - ground, None)
     }
 
@@ -491,43 +478,6 @@ impl<'a> Plan<'a> {
 fn loading(u: f32) -> f32 {
     const LOADING_PEAK: f32 = 0.25;
     crate::geom::sin(std::f32::consts::PI * (u / (2.0 * LOADING_PEAK)).min(1.0)).max(0.0)
-}
-
-/// The knee's course through a swing (shares of the swing): from toe-off it flexes to its peak
-/// at `crest` (people's: ≈ 70 % of the cycle, a third into the swing), then straightens to its
-/// heel-strike angle by `settle`; the foot is over its footstep by `arrive`.
-struct SwingShape {
-    crest: f32,
-    settle: f32,
-    arrive: f32,
-}
-
-impl SwingShape {
-    fn of(g: Gait) -> SwingShape {
-        match g {
-            Gait::Run => SwingShape { crest: 0.4, settle: 0.95, arrive: 0.95 },
-            _ => SwingShape { crest: 0.2, settle: 0.95, arrive: 0.8 },
-        }
-    }
-    /// The knee (radians) at share w of a swing from `k0` through `peak` to `k1`.
-    fn knee(&self, w: f32, k0: f32, peak: f32, k1: f32) -> f32 {
-        if w < self.crest {
-            k0 + (peak - k0) * smooth(w / self.crest)
-        } else {
-            peak + (k1 - peak) * smooth((w - self.crest) / (self.settle - self.crest))
-        }
-    }
-}
-
-/// The knee flexion (radians) that puts the ankle `d` from the hip, and the distance a flexion
-/// gives (a thigh and a shank as straight bones).
-fn knee_of(thigh: f32, shank: f32, d: f32) -> f32 {
-    let inner = (thigh * thigh + shank * shank - d * d) / (2.0 * thigh * shank).max(1e-9);
-    std::f32::consts::PI - crate::geom::acos(inner.clamp(-1.0, 1.0))
-}
-
-fn reach_of(thigh: f32, shank: f32, knee: f32) -> f32 {
-    (thigh * thigh + shank * shank + 2.0 * thigh * shank * crate::geom::cos(knee)).max(0.0).sqrt()
 }
 
 /// The root's planned height at the key frames, read at any time between them.

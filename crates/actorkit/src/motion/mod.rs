@@ -14,3 +14,4 @@ pub mod measure;
 pub mod measure_legs;
 pub mod retarget;
 pub mod spec;
+mod swing;

@@ -1,0 +1,141 @@
+//! A swinging foot's height (what `footsteps` asks between lift-off and landing): the knee
+//! follows the swing's curve — up from its toe-off angle to the gait's peak, then down to its
+//! heel-strike angle — and the ankle sits as far below the hip as that knee makes it, taken over
+//! the line between the lift-off and landing heights (the footsteps' own where the two-bone
+//! model fits the leg exactly) and kept within bounds.
+
+use super::gait::{min_jerk, smooth, Gait};
+use glam::Vec3;
+
+/// The swing foot's lift above its ground path, in leg lengths: at least this much at mid-swing
+/// (tapering to the ends), at most this much anywhere.
+const SWING_LIFT: [f32; 2] = [0.06, 0.6];
+/// The share of the gait's peak knee flexion a swing from or to a standstill keeps.
+pub(super) const SLOW_SWING: f32 = 0.6;
+/// The knee's course through a swing (shares of the swing): from toe-off it flexes to its peak
+/// at `crest` (walking a fifth into the swing, ≈ 68 % of the cycle as people's; running two
+/// fifths), then straightens to its heel-strike angle by `settle`; the foot is over its footstep
+/// by `arrive`.
+pub(super) struct SwingShape {
+    crest: f32,
+    settle: f32,
+    pub(super) arrive: f32,
+}
+
+impl SwingShape {
+    pub(super) fn of(g: Gait) -> SwingShape {
+        match g {
+            Gait::Run => SwingShape { crest: 0.4, settle: 0.95, arrive: 0.95 },
+            _ => SwingShape { crest: 0.2, settle: 0.95, arrive: 0.8 },
+        }
+    }
+    /// The knee (radians) at share w of a swing from `k0` through `peak` to `k1`.
+    fn knee(&self, w: f32, k0: f32, peak: f32, k1: f32) -> f32 {
+        if w < self.crest {
+            k0 + (peak - k0) * smooth(w / self.crest)
+        } else {
+            peak + (k1 - peak) * smooth((w - self.crest) / (self.settle - self.crest))
+        }
+    }
+}
+
+/// The knee flexion (radians) that puts the ankle `d` from the hip, and the distance a flexion
+/// gives (a thigh and a shank as straight bones).
+fn knee_of(thigh: f32, shank: f32, d: f32) -> f32 {
+    let inner = (thigh * thigh + shank * shank - d * d) / (2.0 * thigh * shank).max(1e-9);
+    std::f32::consts::PI - crate::geom::acos(inner.clamp(-1.0, 1.0))
+}
+
+fn reach_of(thigh: f32, shank: f32, knee: f32) -> f32 {
+    (thigh * thigh + shank * shank + 2.0 * thigh * shank * crate::geom::cos(knee)).max(0.0).sqrt()
+}
+
+/// One swing of one leg: its ankle at lift-off and landing, thigh and shank, the hip-to-ankle
+/// distance at rest, the gait's peak knee bend from rest (radians), the knee's course, the leg's
+/// length.
+pub(super) struct Swing {
+    pub ends: [Vec3; 2],
+    pub bones: [f32; 2],
+    pub rest: f32,
+    pub peak: f32,
+    pub shape: SwingShape,
+    pub leg: f32,
+}
+
+impl Swing {
+    /// The ankle's height at share `w` of the swing, the hip at lift-off, now and at landing,
+    /// the ankle at `at` (its ground position) over a ground path at height `ground`.
+    pub fn ankle_height(&self, w: f32, hips: [Vec3; 3], at: Vec3, ground: f32) -> f32 {
+        let [thigh, shank] = self.bones;
+        let [a0, a1] = self.ends;
+        let (k0, k1) = (knee_of(thigh, shank, a0.distance(hips[0])), knee_of(thigh, shank, a1.distance(hips[2])));
+        let peak = (knee_of(thigh, shank, self.rest) + self.peak).max(k0).max(k1);
+        let below_hip = |w: f32, hip: Vec3, at: Vec3| {
+            let reach = reach_of(thigh, shank, self.shape.knee(w, k0, peak, k1));
+            let flat = Vec3::new(at.x - hip.x, 0.0, at.z - hip.z).length();
+            hip.y - (reach * reach - flat * flat).max(0.0).sqrt()
+        };
+        let (y0, y1) = (below_hip(0.0, hips[0], a0), below_hip(1.0, hips[2], a1));
+        let lift = below_hip(w, hips[1], at) - (y0 + (y1 - y0) * min_jerk(w));
+        let floor =
+            SWING_LIFT[0] * self.leg * crate::geom::sin(std::f32::consts::PI * crate::geom::powf(w, 0.6)).max(0.0);
+        ground + lift.clamp(floor, SWING_LIFT[1] * self.leg)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_knee_and_the_reach_it_gives_are_inverse() {
+        let (t, s) = (0.45, 0.4);
+        assert!((reach_of(t, s, 0.0) - 0.85).abs() < 1e-6, "straight: thigh + shank");
+        let right = std::f32::consts::FRAC_PI_2;
+        assert!((reach_of(t, s, right) - (t * t + s * s).sqrt()).abs() < 1e-6, "90°: the hypotenuse");
+        for deg in [5.0f32, 30.0, 76.0, 120.0] {
+            let k = deg.to_radians();
+            assert!((knee_of(t, s, reach_of(t, s, k)) - k).abs() < 1e-3, "{deg}°");
+        }
+        assert!(knee_of(t, s, 2.0).abs() < 1e-5, "out of reach: straight");
+    }
+
+    /// A leg of 0.45 + 0.40 m swinging 1.2 m forward under a hip at 0.83 m: it starts and ends on
+    /// its footsteps' heights, rises between (at least 6 % of the leg where the lift's floor
+    /// crests, a third into the swing) and never more than the knee's peak allows.
+    #[test]
+    fn a_swing_starts_and_ends_on_its_footsteps_and_lifts_between() {
+        let (t, s) = (0.45f32, 0.4f32);
+        let hip = |z: f32| Vec3::new(0.0, 0.83, z);
+        let ankle = |z: f32, hip_z: f32| {
+            // On the ground (0.08 m up) with the knee at 10°: as far from the hip as that gives.
+            let d = reach_of(t, s, 10f32.to_radians());
+            let flat = ((d * d) - (0.83f32 - 0.08).powi(2)).max(0.0).sqrt();
+            Vec3::new(0.0, 0.08, hip_z + flat * z.signum())
+        };
+        let (a0, a1) = (ankle(-1.0, 0.0), ankle(1.0, 0.6));
+        let swing = Swing {
+            ends: [a0, a1],
+            bones: [t, s],
+            rest: t + s,
+            peak: 70f32.to_radians(),
+            shape: SwingShape::of(Gait::Walk),
+            leg: 0.9,
+        };
+        let hips = |w: f32| [hip(0.0), hip(0.6 * w), hip(0.6)];
+        let at = |w: f32| a0.lerp(a1, min_jerk(w));
+        let height = |w: f32| swing.ankle_height(w, hips(w), at(w), 0.08);
+        assert!(
+            (height(0.0) - 0.08).abs() < 1e-4 && (height(1.0) - 0.08).abs() < 1e-4,
+            "{} {}",
+            height(0.0),
+            height(1.0)
+        );
+        let crest = height(0.5f32.powf(1.0 / 0.6));
+        assert!(crest - 0.08 >= 0.06 * 0.9 - 1e-4, "lift {crest}");
+        assert!(height(0.5) > 0.08 + 0.03, "mid-swing {}", height(0.5));
+        // The knee's peak (70°) early in the swing lifts the ankle well clear, not to the hip.
+        let top = (0..=20).map(|i| height(i as f32 / 20.0)).fold(0.0, f32::max);
+        assert!((0.15..0.45).contains(&top), "highest {top}");
+    }
+}
