@@ -208,3 +208,34 @@ fn stopping_into_a_stand_steps_twice_with_a_foot_always_down() {
     println!("stop and go: slip {:.2} cm over {} stances", r.max_slip_cm, r.stances);
     assert!(r.max_slip_cm < 1.0, "slip {} cm: {:?}", r.max_slip_cm, r.slip_cm);
 }
+
+#[test]
+fn a_faster_walk_takes_both_quicker_and_longer_steps() {
+    let (h, g) = mannequin();
+    // 12 m at 0.8, 1.2 and 1.5 m/s: as people's, cadence and step length both grow with speed
+    // (≈ 92, 107 and 117 steps/min), not the cadence alone.
+    let mut last = (0.0f32, 0.0f32);
+    for v in [0.8f32, 1.2, 1.5] {
+        let (_, b) = one_actor(
+            &h,
+            &g,
+            &format!(
+                r#"{{"version": 1, "actors": [{{"name": "W", "model": "m.3ds", "path": [{{"at": [0, 0]}},
+                {{"at": [0, 12], "action": "walk", "speed": {v}}}]}}]}}"#
+            ),
+        );
+        assert_eq!(violations(&h.body, &b.poses), 0, "{v} m/s");
+        let r = measure(&track(&h, &b));
+        let step = r.speed_mps * 60.0 / r.cadence_spm;
+        println!("walk at {v} m/s: {:.0} steps/min, steps of {step:.2} m, slip {:.2} cm", r.cadence_spm, r.max_slip_cm);
+        assert!(r.max_slip_cm < 1.0, "{v} m/s: slip {} cm", r.max_slip_cm);
+        let want = 100.0 * v.powf(0.38);
+        assert!(
+            (r.cadence_spm - want).abs() < 0.08 * want,
+            "{v} m/s: {} steps/min, a person's ≈ {want:.0}",
+            r.cadence_spm
+        );
+        assert!(r.cadence_spm > last.0 && step > last.1, "{v} m/s: {} steps/min, {step} m", r.cadence_spm);
+        last = (r.cadence_spm, step);
+    }
+}

@@ -69,15 +69,14 @@ const HIP_BEND_WINDOW_S: f32 = 0.3;
 /// Marking time, an arm swings fully when one foot is this far (in leg lengths) above the other.
 const ARM_FULL_LIFT: f32 = 0.15;
 
-pub(super) fn stepping(h: &Humanoid, gait: Gait, o: &Options) -> Result<Clip> {
-    Ok(Plan::new(h, gait, o)?.build())
+pub(super) fn stepping(h: &Humanoid, gait: Gait, spec: Spec, o: &Options) -> Result<Clip> {
+    Ok(Plan::new(h, gait, spec, o)?.build())
 }
 
 impl<'a> Plan<'a> {
     /// Timing, then footsteps: the right foot leads; each foot lands under the hip at its
     /// mid-stance.
-    fn new(h: &'a Humanoid, gait: Gait, o: &Options) -> Result<Plan<'a>> {
-        let spec = Spec::of(gait);
+    fn new(h: &'a Humanoid, gait: Gait, spec: Spec, o: &Options) -> Result<Plan<'a>> {
         let l = h.leg_length;
         let cadence = spec.cadence * (0.9 / l).sqrt();
         // A stride is a whole (even) number of frames.

@@ -113,6 +113,22 @@ impl Spec {
     }
 }
 
+/// How a person's walk changes with speed (for the reference leg): cadence ≈ `CADENCE_AT_1`·v^`EXPONENT`
+/// steps/min at v m/s — about 100 at 1.0 m/s, 114 at 1.4 and 125 at 1.8 — the step length
+/// making up the rest, so both grow with speed as they do in people.
+pub const WALK_CADENCE_AT_1: f32 = 100.0;
+pub const WALK_CADENCE_EXPONENT: f32 = 0.38;
+
+impl Spec {
+    /// A walk at `speed` m/s for the reference leg (0.9 m; scaled to a rig like every spec).
+    pub fn walk_at(speed: f32) -> Spec {
+        let v = speed.max(0.1);
+        let cadence = WALK_CADENCE_AT_1 * crate::geom::powf(v, WALK_CADENCE_EXPONENT);
+        let step = v * 60.0 / cadence / super::locomotion::REFERENCE_LEG;
+        Spec { cadence, step, ..Spec::of(Gait::Walk) }
+    }
+}
+
 /// Options of a synthesis.
 #[derive(Debug, Clone, Copy)]
 pub struct Options {
@@ -146,6 +162,12 @@ pub(super) fn pitch(p: f32) -> Quat {
 
 /// The clip of a gait on a humanoid rig.
 pub fn synthesize(h: &Humanoid, gait: Gait, o: &Options) -> Result<Clip> {
+    synthesize_with(h, gait, Spec::of(gait), o)
+}
+
+/// [`synthesize`] with the numbers of a stepping gait given (a walk at some speed:
+/// [`Spec::walk_at`]).
+pub fn synthesize_with(h: &Humanoid, gait: Gait, spec: Spec, o: &Options) -> Result<Clip> {
     if !(o.fps.is_finite() && o.fps > 0.0 && o.seconds.is_finite() && o.seconds > 0.0 && o.key_every >= 1) {
         return Err(Error::Input("a gait needs a positive frame rate, length and key spacing".into()));
     }
@@ -153,7 +175,7 @@ pub fn synthesize(h: &Humanoid, gait: Gait, o: &Options) -> Result<Clip> {
     match gait {
         Gait::Stand => Ok(stand(h, o)),
         Gait::Jump => jump(h, o),
-        _ => super::footsteps::stepping(h, gait, o),
+        _ => super::footsteps::stepping(h, gait, spec, o),
     }
 }
 

@@ -14,7 +14,7 @@ use super::schedule::Schedule;
 use crate::motion::bake::{bake, Baked, FootLock};
 use crate::motion::gait::{self, Gait, Options};
 use crate::motion::humanoid::{set_foot, solve_leg_turned, Humanoid};
-use crate::motion::locomotion::{froude_scale, RUN_STRIDE_ABOVE};
+use crate::motion::locomotion::{self, froude_scale, RUN_STRIDE_ABOVE};
 use crate::pose::Pose;
 use crate::Result;
 use glam::{Quat, Vec3};
@@ -33,8 +33,15 @@ pub struct Cycle {
 
 impl Cycle {
     fn of(h: &Humanoid, g: Gait) -> Result<Cycle> {
-        let clip = gait::synthesize(h, g, &Options { seconds: 6.0, ..Default::default() })?;
+        Ok(Cycle::of_spec(h, g, gait::Spec::of(g))?.0)
+    }
+
+    /// The steady stride of a gait made with `spec`, and the worst slip of the clip it came
+    /// from (cm).
+    fn of_spec(h: &Humanoid, g: Gait, spec: gait::Spec) -> Result<(Cycle, f32)> {
+        let clip = gait::synthesize_with(h, g, spec, &Options { seconds: 6.0, ..Default::default() })?;
         let b = bake(&h.body, Some(h), &clip);
+        let slip = crate::motion::measure::measure(&crate::motion::measure::track(h, &b)).max_slip_cm;
         // Left heel strikes; the stride between the two in the middle.
         let strikes: Vec<usize> = (1..b.frames()).filter(|&f| b.contact[f][0] && !b.contact[f - 1][0]).collect();
         let mid = strikes.len() / 2;
@@ -55,7 +62,7 @@ impl Cycle {
         let contact: Vec<[bool; 2]> = b.contact[a..z].iter().map(|c| c.pair()).collect();
         let down = contact.iter().take_while(|c| c[0]).count();
         let mid_stance = down as f32 * 0.5 / contact.len().max(1) as f32;
-        Ok(Cycle { poses, contact, stride: travel.length(), fps: b.fps, mid_stance })
+        Ok((Cycle { poses, contact, stride: travel.length(), fps: b.fps, mid_stance }, slip))
     }
 
     /// The pose at phase u (strides; linear between frames) and its contacts.
@@ -77,7 +84,9 @@ impl Cycle {
 /// The gaits an actor's body uses on a schedule, made once per rig.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Gaits {
-    walk: Cycle,
+    /// Walks at a person's paces (see [`WALK_PACES`]): the speed each is for (m/s, this rig)
+    /// and its stride; a segment walks at the one nearest its cruising speed.
+    walks: Vec<(f32, Cycle)>,
     run: Cycle,
     mark: Cycle,
     jump: Cycle,
@@ -88,7 +97,7 @@ impl Gaits {
     /// The cycle a gait steps with (none for standing).
     fn cycle(&self, u: Use) -> Option<&Cycle> {
         match u {
-            Use::Walk => Some(&self.walk),
+            Use::Walk(i) => self.walks.get(i as usize).map(|w| &w.1),
             Use::Run => Some(&self.run),
             Use::Mark => Some(&self.mark),
             Use::Jump => Some(&self.jump),
@@ -100,13 +109,39 @@ impl Gaits {
         let mut stand =
             gait::synthesize(h, Gait::Stand, &Options { seconds: 1.0, ..Default::default() })?.keys[0].pose.clone();
         stand.root = Vec3::new(stand.root.x - h.body.bind[0].x, stand.root.y, stand.root.z - h.body.bind[0].z);
+        let scale = locomotion::froude_scale(h.leg_length);
+        let mut walks = Vec::new();
+        for v in WALK_PACES {
+            // A pace whose steps the legs cannot make (its planted feet slip) is left out.
+            let (cycle, slip) = Cycle::of_spec(h, Gait::Walk, gait::Spec::walk_at(v))?;
+            if slip <= 1.0 {
+                walks.push((v * scale, cycle));
+            }
+        }
+        if walks.is_empty() {
+            let c = Cycle::of(h, Gait::Walk)?;
+            walks.push((c.stride * gait::Spec::of(Gait::Walk).cadence / 120.0 * (0.9 / h.leg_length).sqrt(), c));
+        }
         Ok(Gaits {
-            walk: Cycle::of(h, Gait::Walk)?,
+            walks,
             run: Cycle::of(h, Gait::Run)?,
             mark: Cycle::of(h, Gait::MarkTime)?,
             jump: Cycle::of(h, Gait::Jump)?,
             stand,
         })
+    }
+}
+
+/// The walking paces a body has cycles for (m/s for the reference leg; scaled to each rig by the
+/// Froude rule): slow, normal, brisk. Between them a segment takes the nearest.
+pub const WALK_PACES: [f32; 3] = [0.8, 1.2, 1.5];
+
+impl Gaits {
+    /// The walk nearest `speed` (m/s).
+    fn walk_for(&self, speed: f32) -> u8 {
+        (0..self.walks.len())
+            .min_by(|&a, &b| (self.walks[a].0 - speed).abs().total_cmp(&(self.walks[b].0 - speed).abs()))
+            .unwrap_or(0) as u8
     }
 }
 
@@ -162,7 +197,8 @@ fn clip_pose(h: &Humanoid, clip: &Baked, at: &ClipAt, ground: glam::Vec2, headin
 /// Which of the gaits a frame uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Use {
-    Walk,
+    /// Walking at one of the body's paces.
+    Walk(u8),
     Run,
     Mark,
     Jump,
@@ -176,7 +212,7 @@ impl Use {
     /// with the same foot in the same part of its stride. (Marking time keeps the feet side by
     /// side, so setting off from it starts afresh, as from standing.)
     fn travels(self) -> bool {
-        matches!(self, Use::Walk | Use::Run)
+        matches!(self, Use::Walk(_) | Use::Run)
     }
 }
 
@@ -239,6 +275,8 @@ pub struct Stepper {
     /// Frames a change of gait fades over (a third of a second).
     fade: f32,
     run_above: f32,
+    /// Live control's walking speed, for the pace it walks at.
+    live_walk: f32,
     /// The last frame's gait and pose (before placing), and its pose as placed.
     prev: Option<(Use, Pose)>,
     last_placed: Option<Pose>,
@@ -269,6 +307,7 @@ impl Stepper {
             frame: 0,
             fade: (fps / 3.0).max(1.0),
             run_above: RUN_STRIDE_ABOVE * froude_scale(h.leg_length),
+            live_walk: locomotion::LIVE_SPEEDS[0] * froude_scale(h.leg_length),
             prev: None,
             last_placed: None,
             since_change: f32::INFINITY,
@@ -298,7 +337,10 @@ impl Stepper {
         let playing = sched.clip_at(t).and_then(|at| Some((at, self.clips.get(at.clip)?.as_ref()?)));
         let now = match st.action {
             _ if playing.is_some() => Use::Clip,
-            Action::Walk if st.speed <= self.run_above => Use::Walk,
+            // A segment walks at the pace of its cruise; live control at its walking speed.
+            Action::Walk if st.speed <= self.run_above => {
+                Use::Walk(g.walk_for(sched.cruise_at(t).unwrap_or(self.live_walk)))
+            }
             // (A biped's schedule has no many-legged gaits; were one given, it would run.)
             Action::Walk | Action::Run | Action::Trot | Action::Gallop | Action::Wave => Use::Run,
             Action::MarkTime => Use::Mark,
@@ -326,7 +368,7 @@ impl Stepper {
         }
         // Walking and running are paced by the ground covered, marking time and jumping by time.
         let (local, c) = match (now, cycle) {
-            (Use::Walk | Use::Run, Some(cy)) => {
+            (Use::Walk(_) | Use::Run, Some(cy)) => {
                 self.phase = self.u0 + (st.travelled - self.d0) / cy.stride.max(1e-6);
                 cy.at(self.phase)
             }

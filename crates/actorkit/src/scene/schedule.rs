@@ -141,6 +141,13 @@ impl Schedule {
         })
     }
 
+    /// The cruising speed of the segment moving at time t (m/s); None standing, playing a clip,
+    /// or under live control.
+    pub fn cruise_at(&self, t: f32) -> Option<f32> {
+        let seg = self.segments.iter().find(|s| s.start < t && t <= s.end)?;
+        (!seg.action.in_place() && seg.clip.is_none()).then_some(seg.peak)
+    }
+
     /// The heading the actor had when it stopped moving before segment i.
     fn heading_before(&self, i: usize) -> f32 {
         (0..i)
