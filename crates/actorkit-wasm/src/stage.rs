@@ -99,15 +99,23 @@ impl Stage {
     /// Every actor's body along its schedule: made again only where its scene entry changed.
     fn bodies_for(&mut self, st: &stage::Stage, fps: f32, keys: &[String]) -> Out<Vec<(String, f32, Baked)>> {
         actorkit::clip::check_length(st.end(), fps).map_err(|e| err(format!("scene: too long to animate: {e}")))?;
-        let mut made = Vec::with_capacity(st.schedules.len());
+        let mut made: Vec<(String, f32, Baked)> = Vec::with_capacity(st.schedules.len());
+        let mut kept = std::mem::take(&mut self.bodies);
         for (i, a) in keys.iter().enumerate() {
-            let kept = self.bodies.iter().position(|(b, f, _)| b == a && *f == fps);
-            let body = match kept {
-                Some(k) => self.bodies[k].2.clone(), // (kept whole until the new scene is staged)
-                None => self
-                    .cast
-                    .animate(st.members[i], &st.schedules[i], fps, &st.played[i])
-                    .map_err(|e| err(format!("scene: actors[{i}].model: {e}")))?,
+            // A body made before is moved over (a second actor with the same entry copies it).
+            let body = match kept.iter().position(|(b, f, _)| b == a && *f == fps) {
+                Some(k) => kept.swap_remove(k).2,
+                None => match made.iter().find(|(b, _, _)| b == a) {
+                    Some(m) => m.2.clone(),
+                    None => match self.cast.animate(st.members[i], &st.schedules[i], fps, &st.played[i]) {
+                        Ok(b) => b,
+                        Err(e) => {
+                            // The bodies made so far stay for the next staging.
+                            self.bodies = kept.into_iter().chain(made).collect();
+                            return Err(err(format!("scene: actors[{i}].model: {e}")));
+                        }
+                    },
+                },
             };
             made.push((a.clone(), fps, body));
         }
