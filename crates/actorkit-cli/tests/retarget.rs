@@ -81,10 +81,21 @@ fn default_walk_against(name: &str, reference: &std::path::Path) -> (PathBuf, se
 
 /// The default actor's 8 s `motion` and `check --against reference --json` of it.
 fn default_against(motion: &str, name: &str, reference: &std::path::Path) -> (PathBuf, serde_json::Value) {
+    model_against(&root().join("examples/mannequin.3ds"), motion, name, reference)
+}
+
+/// A model's 8 s `motion` (written as BVH in a fresh directory `name`) and `check --against
+/// reference --json` of it.
+fn model_against(
+    model: &std::path::Path,
+    motion: &str,
+    name: &str,
+    reference: &std::path::Path,
+) -> (PathBuf, serde_json::Value) {
     let walk = temp(name).join(format!("{motion}.bvh"));
     let made = bin()
         .arg("animate")
-        .arg(root().join("examples/mannequin.3ds"))
+        .arg(model)
         .args(["--motion", motion, "--seconds", "8", "--out"])
         .arg(&walk)
         .output()
@@ -165,4 +176,24 @@ fn the_default_run_is_near_a_captured_run() {
     let peak = c["curves"]["motion"]["knee_deg"]["left"].as_array().unwrap();
     let peak = peak.iter().map(|x| x.as_f64().unwrap()).fold(0.0, f64::max);
     assert!((90.0..=130.0).contains(&peak), "swing knee peak {peak}°");
+}
+
+/// RobotExpressive's walk against the DeepMimic walk: today knee 11.9° / 14.9°, hip 11.6° /
+/// 14.9° RMS (its straight mid-stance knee and early swing; issue #13's 8° is not met yet).
+#[test]
+fn robot_expressive_walks_near_a_captured_walk() {
+    let Some(reference) = capture("deepmimic_walk.txt") else { return };
+    let model = root().join("../shared/assets/gltf/RobotExpressive.glb");
+    assert!(model.exists() || std::env::var("CI").as_deref() != Ok("true"), "RobotExpressive.glb missing under CI");
+    if !model.exists() {
+        eprintln!("SKIP: RobotExpressive.glb missing; see shared/assets/README.md");
+        return;
+    }
+    let (_, v) = model_against(&model, "walk", "robot-walk", &reference);
+    let c = &v["comparison"];
+    for side in ["left", "right"] {
+        let knee = c["knee_rms_deg"][side].as_f64().unwrap();
+        let hip = c["hip_rms_deg"][side].as_f64().unwrap();
+        assert!(knee <= 17.0 && hip <= 17.0, "{side}: knee {knee}°, hip {hip}° RMS");
+    }
 }
