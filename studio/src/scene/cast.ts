@@ -34,8 +34,9 @@ export function castFirst(mode: SceneMode, next: SceneFile, then: () => void): b
       mode.members.set(`${model}@${height}`, bytes); // for the worker's bodies
     }),
   )
-    .then(() => {
+    .then(async () => {
       tried.delete(mode);
+      await nextTask();
       return staged(mode, then);
     })
     .catch((e) => failed(mode, e));
@@ -43,11 +44,23 @@ export function castFirst(mode: SceneMode, next: SceneFile, then: () => void): b
 }
 
 /** Runs `then` (it stages the scene, and may hand more work to the worker: the bodies) and
- * settles when that is done too, so whoever waits for `mode.staging` waits for the scene. */
+ * settles when that is done too, so whoever waits for `mode.staging` waits for the scene. The
+ * page stays busy until then. */
 function staged(mode: SceneMode, then: () => void): Promise<void> {
   const before = mode.staging;
-  then();
+  try {
+    then();
+  } finally {
+    if (!mode.jobs.busy) delete document.body.dataset.busy;
+  }
   return mode.staging !== before ? mode.staging : Promise.resolve();
+}
+
+/** Lets the page draw and answer input between taking the worker's results and staging with
+ * them (each is tens of milliseconds), busy meanwhile. */
+function nextTask(): Promise<void> {
+  document.body.dataset.busy = '1';
+  return new Promise((resolve) => setTimeout(resolve, 0));
 }
 
 function failed(mode: SceneMode, e: unknown): void {
@@ -65,9 +78,10 @@ export function bodiesFirst(mode: SceneMode, next: SceneFile, then: () => void):
   const job = { job: 'bodies' as const, members: [...mode.members.values()], files: mode.files, scene: text };
   mode.staging = mode.jobs
     .run<Uint8Array>(`Animating ${next.actors.length} actors`, job)
-    .then((bytes) => {
+    .then(async (bytes) => {
       mode.stage.add_bodies(bytes);
       triedBodies.delete(mode);
+      await nextTask();
       return staged(mode, then);
     })
     .catch((e) => failed(mode, e));
