@@ -49,8 +49,7 @@ export interface SceneFile {
   props: SceneProp[];
   cameras: { name: string; position?: [number, number, number]; look_at?: [number, number, number]; fov?: number; actor?: string }[];
   labels: { text: string; at: [number, number, number] }[];
-  /** Captured clips path points may play: name → BVH file (opened with the scene). */
-  clips?: Record<string, string>;
+  clips?: Record<string, string>; // captured clips path points may play: name → BVH file
 }
 interface Scheduled {
   fps: number;
