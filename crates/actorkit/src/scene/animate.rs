@@ -9,8 +9,7 @@
 //! A [`Stepper`] makes one frame after another, so live control steps on from the last frame.
 
 use super::format::Action;
-use super::schedule::ClipAt;
-use super::schedule::Schedule;
+use super::schedule::{ClipAt, Schedule};
 use crate::motion::bake::{bake, Baked, FootLock};
 use crate::motion::gait::{self, Gait, Options};
 use crate::motion::humanoid::{set_foot, solve_leg_turned, Humanoid};
@@ -33,15 +32,17 @@ pub struct Cycle {
 
 impl Cycle {
     fn of(h: &Humanoid, g: Gait) -> Result<Cycle> {
-        Ok(Cycle::of_spec(h, g, gait::Spec::of(g))?.0)
+        Ok(Cycle::from_baked(&Cycle::clip(h, g, gait::Spec::of(g))?))
     }
 
-    /// The steady stride of a gait made with `spec`, and the worst slip of the clip it came
-    /// from (cm).
-    fn of_spec(h: &Humanoid, g: Gait, spec: gait::Spec) -> Result<(Cycle, f32)> {
+    /// The 6 s clip a cycle is taken from: a gait made with `spec`, baked.
+    fn clip(h: &Humanoid, g: Gait, spec: gait::Spec) -> Result<Baked> {
         let clip = gait::synthesize_with(h, g, spec, &Options { seconds: 6.0, ..Default::default() })?;
-        let b = bake(&h.body, Some(h), &clip);
-        let slip = crate::motion::measure::measure(&crate::motion::measure::track(h, &b)).max_slip_cm;
+        Ok(bake(&h.body, Some(h), &clip))
+    }
+
+    /// The steady stride of a baked gait.
+    fn from_baked(b: &Baked) -> Cycle {
         // Left heel strikes; the stride between the two in the middle.
         let strikes: Vec<usize> = (1..b.frames()).filter(|&f| b.contact[f][0] && !b.contact[f - 1][0]).collect();
         let mid = strikes.len() / 2;
@@ -62,7 +63,12 @@ impl Cycle {
         let contact: Vec<[bool; 2]> = b.contact[a..z].iter().map(|c| c.pair()).collect();
         let down = contact.iter().take_while(|c| c[0]).count();
         let mid_stance = down as f32 * 0.5 / contact.len().max(1) as f32;
-        Ok((Cycle { poses, contact, stride: travel.length(), fps: b.fps, mid_stance }, slip))
+        Cycle { poses, contact, stride: travel.length(), fps: b.fps, mid_stance }
+    }
+
+    /// The speed of walking with this cycle as it was made (m/s).
+    fn speed(&self) -> f32 {
+        self.stride * self.fps / self.poses.len().max(1) as f32
     }
 
     /// The pose at phase u (strides; linear between frames) and its contacts.
@@ -113,14 +119,14 @@ impl Gaits {
         let mut walks = Vec::new();
         for v in WALK_PACES {
             // A pace whose steps the legs cannot make (its planted feet slip) is left out.
-            let (cycle, slip) = Cycle::of_spec(h, Gait::Walk, gait::Spec::walk_at(v))?;
-            if slip <= 1.0 {
-                walks.push((v * scale, cycle));
+            let b = Cycle::clip(h, Gait::Walk, gait::Spec::walk_at(v))?;
+            if crate::motion::measure::measure(&crate::motion::measure::track(h, &b)).max_slip_cm <= 1.0 {
+                walks.push((v * scale, Cycle::from_baked(&b)));
             }
         }
         if walks.is_empty() {
             let c = Cycle::of(h, Gait::Walk)?;
-            walks.push((c.stride * gait::Spec::of(Gait::Walk).cadence / 120.0 * (0.9 / h.leg_length).sqrt(), c));
+            walks.push((c.speed(), c));
         }
         Ok(Gaits {
             walks,
@@ -174,8 +180,8 @@ fn clip_pose(h: &Humanoid, clip: &Baked, at: &ClipAt, ground: glam::Vec2, headin
     let mut pose = clip.poses[f].clone();
     let start = clip.poses[0].root.with_y(0.0);
     let travel = (clip.poses[last].root - clip.poses[0].root).with_y(0.0);
-    let way = (at.to - at.from).extend(0.0);
-    let way = Vec3::new(way.x, 0.0, way.y);
+    let d = at.to - at.from;
+    let way = Vec3::new(d.x, 0.0, d.y);
     let mut p = pose.root.with_y(0.0) - start;
     let turn = if way.length() > 0.01 && travel.length() > 0.01 {
         // Stretch along the clip's own travel so its end lands on the segment's.
@@ -248,7 +254,6 @@ fn stand_on(h: &Humanoid, pose: &mut Pose, k: usize, at: [Vec3; 3]) {
     *pose = h.body.clamp(pose).0;
 }
 
-/// The body's animation along a schedule at `fps`.
 /// The body's animation along a schedule at `fps`, playing `clips` (the scene's, retargeted onto
 /// this body) where the schedule says.
 pub fn animate(h: &Humanoid, g: &Gaits, sched: &Schedule, fps: f32, clips: &[Option<Baked>]) -> Baked {

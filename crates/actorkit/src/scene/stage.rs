@@ -353,6 +353,7 @@ impl Stage {
     pub fn schedule_json(&self) -> Value {
         let round = |v: f32| (v as f64 * 1000.0).round() / 1000.0;
         let sc = &self.scene;
+        let clips = sc.clip_names();
         json!({
             "fps": sc.fps,
             "actors": self.schedules.iter().zip(&sc.actors).map(|(s, a)| {
@@ -371,7 +372,7 @@ impl Stage {
                         "entry": g.entry,
                         "at": path[g.entry].at,
                         "action": match g.clip {
-                            Some(c) => format!("clip:{}", sc.clip_names()[c]),
+                            Some(c) => format!("clip:{}", clips[c]),
                             None => g.action.as_str().into(),
                         },
                         "frame": round(g.end * sc.fps),
