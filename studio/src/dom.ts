@@ -15,3 +15,6 @@ export function esc(s: string): string {
 
 /** `v` rounded to `d` decimals. */
 export const round = (v: number, d = 2) => Math.round(v * 10 ** d) / 10 ** d;
+
+/** Lets the page draw and answer input before going on (a new task). */
+export const nextTask = () => new Promise<void>((resolve) => setTimeout(resolve, 0));

@@ -6,7 +6,7 @@ import { Jobs } from './work/jobs';
 import * as work from './edit/work';
 import { History } from './history';
 import * as store from './store';
-import { $, esc, msg } from './dom';
+import { $, esc, msg, nextTask } from './dom';
 import * as panels from './edit/panels';
 import { wire } from './edit/controls';
 import { View } from './view';
@@ -425,6 +425,7 @@ export class App {
     this.scenes.history.clear();
     if (this.scenes.set(v, false)) {
       await this.scenes.staging;
+      await nextTask(); // the scene staged and drawn in one task, the mode's panels in the next
       this.scenes.t = 0;
       await this.setMode(this.mode === 'edit' ? 'scene' : this.mode);
       this.scenes.frame();

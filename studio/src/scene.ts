@@ -12,7 +12,7 @@ import * as panels from './scene/panels';
 import * as live from './scene/live';
 import { nextActorName } from './scene/names';
 import { $, round } from './dom';
-import { fmt, label, place } from './scene/draw';
+import { Kept, fmt, label, pathMarks, place } from './scene/draw';
 import { bodiesFirst, castFirst } from './scene/cast';
 import type { Jobs } from './work/jobs';
 
@@ -97,6 +97,8 @@ export class SceneMode {
   overlay = new THREE.Group();
   sightLine: THREE.Line | null = null;
   private saveTimer = 0;
+  /** Geometry and materials kept from one rebuild to the next. */
+  private kept = new Kept();
   frameReq = 0;
   /** The move gizmo of the selected prop, on a stand-in object at the prop's position. */
   private gizmo: TransformControls;
@@ -175,6 +177,7 @@ export class SceneMode {
   addFile(name: string, bytes: Uint8Array): void {
     this.files = this.files.filter((f) => f.name !== name).concat({ name, bytes });
     this.stage.add_file(name, bytes);
+    this.kept.forgetGeometry();
     for (const k of [...this.members.keys()]) if (k.startsWith(`${name}@`)) this.members.delete(k); // rigged from the old file
   }
 
@@ -200,21 +203,23 @@ export class SceneMode {
   /** Rebuilds everything drawn from the staged scene, then the panels. */
   rebuild(): void {
     const root = this.view.sceneRoot;
+    this.kept.free(root, [this.gizmo.getHelper()]);
     root.clear();
     this.overlay = new THREE.Group();
     root.add(this.overlay);
-    this.groups = [];
-    this.scene.actors.forEach((_, a) => {
-      const n = this.stage.part_count(a);
+    this.groups = this.scene.actors.map((actor, a) => {
       const gs: THREE.Group[] = [];
-      for (let i = 0; i < n; i++) {
-        const g = new THREE.BufferGeometry();
-        g.setAttribute('position', new THREE.BufferAttribute(this.stage.part_positions(a, i), 3));
-        g.setIndex(new THREE.BufferAttribute(this.stage.part_triangles(a, i), 1));
-        g.computeVertexNormals();
+      for (let i = 0; i < this.stage.part_count(a); i++) {
+        const g = this.kept.geometry(`${actor.model}@${actor.height ?? ''}#${i}`, () => {
+          const g = new THREE.BufferGeometry();
+          g.setAttribute('position', new THREE.BufferAttribute(this.stage.part_positions(a, i), 3));
+          g.setIndex(new THREE.BufferAttribute(this.stage.part_triangles(a, i), 1));
+          return g.computeVertexNormals(), g;
+        });
         const c = this.stage.part_color(a, i);
         const color = c.length === 3 ? new THREE.Color().setRGB(c[0], c[1], c[2], THREE.LinearSRGBColorSpace) : new THREE.Color(ACTOR_COLORS[a % ACTOR_COLORS.length]);
-        const mesh = new THREE.Mesh(g, new THREE.MeshStandardMaterial({ color, roughness: 0.75, flatShading: true }));
+        const material = this.kept.material(`part ${color.getHexString()}`, () => new THREE.MeshStandardMaterial({ color, roughness: 0.75, flatShading: true }));
+        const mesh = new THREE.Mesh(g, material);
         mesh.userData.actor = a;
         const group = new THREE.Group();
         group.matrixAutoUpdate = false;
@@ -222,7 +227,7 @@ export class SceneMode {
         root.add(group);
         gs.push(group);
       }
-      this.groups.push(gs);
+      return gs;
     });
     for (let i = 0; i < this.stage.prop_count; i++) {
       const g = new THREE.BufferGeometry();
@@ -240,20 +245,9 @@ export class SceneMode {
       root.add(this.gizmoTarget, this.gizmo.getHelper());
       this.gizmo.attach(this.gizmoTarget);
     } else this.gizmo.detach();
-    // Paths, rounded as the core rounds them, and the points.
     this.scene.actors.forEach((actor, a) => {
-      const line = this.stage.path_line(a);
-      const pts: THREE.Vector3[] = [];
-      for (let k = 0; k < line.length; k += 2) pts.push(new THREE.Vector3(line[k], 0.01, line[k + 1]));
-      const color = ACTOR_COLORS[a % ACTOR_COLORS.length];
-      if (pts.length > 1) root.add(new THREE.Line(new THREE.BufferGeometry().setFromPoints(pts), new THREE.LineBasicMaterial({ color })));
-      (actor.path ?? []).forEach((p, k) => {
-        const selected = a === this.actor && k === this.point;
-        const m = new THREE.Mesh(new THREE.CylinderGeometry(0.12, 0.12, 0.04, 20), new THREE.MeshBasicMaterial({ color: selected ? 0xffffff : color }));
-        m.position.set(p.at[0], 0.02, p.at[1]);
-        m.userData.point = [a, k];
-        root.add(m);
-      });
+      const selected = a === this.actor ? this.point : -1;
+      for (const m of pathMarks(this.kept, this.stage.path_line(a), actor.path ?? [], ACTOR_COLORS[a % ACTOR_COLORS.length], selected, a)) root.add(m);
     });
     for (const l of this.scene.labels) root.add(label(l.text, new THREE.Vector3(...l.at)));
     for (const c of this.scene.cameras) {

@@ -4,6 +4,7 @@
 // at once.
 import type { SceneFile, SceneMode } from '../scene';
 import { Cancelled } from '../work/jobs';
+import { nextTask } from '../dom';
 
 /** Scenes whose models (bodies) went to the worker once: if still missing after, the Stage makes them. */
 const tried = new WeakMap<SceneMode, string>();
@@ -36,7 +37,7 @@ export function castFirst(mode: SceneMode, next: SceneFile, then: () => void): b
   )
     .then(async () => {
       tried.delete(mode);
-      await nextTask();
+      await busyTask();
       return staged(mode, then);
     })
     .catch((e) => failed(mode, e));
@@ -58,9 +59,9 @@ function staged(mode: SceneMode, then: () => void): Promise<void> {
 
 /** Lets the page draw and answer input between taking the worker's results and staging with
  * them (each is tens of milliseconds), busy meanwhile. */
-function nextTask(): Promise<void> {
+function busyTask(): Promise<void> {
   document.body.dataset.busy = '1';
-  return new Promise((resolve) => setTimeout(resolve, 0));
+  return nextTask();
 }
 
 function failed(mode: SceneMode, e: unknown): void {
@@ -81,7 +82,7 @@ export function bodiesFirst(mode: SceneMode, next: SceneFile, then: () => void):
     .then(async (bytes) => {
       mode.stage.add_bodies(bytes);
       triedBodies.delete(mode);
-      await nextTask();
+      await busyTask();
       return staged(mode, then);
     })
     .catch((e) => failed(mode, e));
