@@ -160,20 +160,26 @@ pub fn principal_axis(points: &[Vec3]) -> Vec3 {
             }
         }
     }
+    power_iteration(&cov).as_vec3()
+}
+
+/// The leading eigenvector of a symmetric 3×3 matrix (a covariance), by power iteration; +Y for
+/// a zero matrix.
+pub fn power_iteration(m: &[[f64; 3]; 3]) -> DVec3 {
     let mut v = DVec3::new(0.577, 0.577, 0.577);
     for _ in 0..64 {
         let n = DVec3::new(
-            cov[0][0] * v.x + cov[0][1] * v.y + cov[0][2] * v.z,
-            cov[1][0] * v.x + cov[1][1] * v.y + cov[1][2] * v.z,
-            cov[2][0] * v.x + cov[2][1] * v.y + cov[2][2] * v.z,
+            m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z,
+            m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
+            m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z,
         );
         let l = n.length();
         if l < 1e-30 {
-            return Vec3::Y;
+            return DVec3::Y;
         }
         v = n / l;
     }
-    v.as_vec3()
+    v
 }
 
 /// Extents of a point set along its principal axes, largest first (the axes by power iteration:

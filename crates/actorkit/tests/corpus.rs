@@ -83,10 +83,38 @@ fn a_bird_is_a_biped_whose_wings_are_not_arms() {
     // Both feet step (its square cube feet face forward, not along a diagonal).
     assert!(m.slip_cm[0].len() >= 4 && m.slip_cm[1].len() >= 4, "stances {:?}", m.slip_cm);
     assert!(m.sink_cm < 0.1, "sinks {} cm", m.sink_cm);
-    // A leg that rests folded the other way is refused with its reason, not walked through itself.
-    let Some(f) = rig_asset("corpus/flamingo_vtk.3ds") else { return };
-    let e = Humanoid::new(&f).unwrap_err().to_string();
-    assert!(e.contains("folds another way"), "{e}");
+}
+
+#[test]
+fn a_bird_resting_on_one_leg_stands_on_both_and_walks() {
+    let Some(r) = rig_metric("corpus/flamingo_vtk.3ds") else { return };
+    assert!(
+        r.warnings
+            .iter()
+            .any(|w| w.starts_with("the leg hip_l→knee_l→ankle_l rested 52 % of its length off the ground")),
+        "{:?}",
+        r.warnings
+    );
+    let joint = |n: &str| &r.skeleton.joints[r.skeleton.find(n).unwrap()];
+    let leg = joint("hip_r").position.y - joint("ankle_r").position.y;
+    // The tucked leg stands as the other's mirror, its foot under its hip and on the ground.
+    let (hip, ankle) = (joint("hip_l").position, joint("ankle_l").position);
+    assert!((ankle.x - hip.x).abs() < 0.02 * leg, "ankle {ankle} under hip {hip}");
+    assert!((ankle.y - joint("ankle_r").position.y).abs() < 0.01 * leg, "ankle {ankle}");
+    assert!((joint("knee_l").rest.bend - joint("knee_r").rest.bend).abs() < 1f32.to_radians());
+    assert!((hip.x + joint("hip_r").position.x).abs() < 1e-3, "hips mirrored: {hip}");
+    // Its neck (the beak on the head) rests as modelled: the bird profile measures from there.
+    let neck = joint("neck").rest;
+    assert_eq!([neck.bend, neck.askew, neck.roll], [0.0; 3]);
+    let h = Humanoid::new(&r).unwrap();
+    let clip = gait::synthesize(&h, gait::Gait::Walk, &gait::Options::default()).unwrap();
+    let b = bake::bake(&h.body, Some(&h), &clip);
+    let m = measure::measure(&measure::track(&h, &b));
+    assert!(m.max_slip_cm <= 1.0, "slip {} cm", m.max_slip_cm);
+    assert_eq!(measure::violations(&h.body, &b.poses), 0);
+    assert!(m.slip_cm[0].len() >= 4 && m.slip_cm[1].len() >= 4, "stances {:?}", m.slip_cm);
+    assert!(m.sink_cm < 0.1, "sinks {} cm", m.sink_cm);
+    assert!(m.speed_mps > 0.2, "{} m/s", m.speed_mps);
 }
 
 #[test]

@@ -3,19 +3,10 @@
 //! them (rigged in metres).
 
 mod common;
-use actorkit::import::{import, Format};
 use actorkit::motion::{footfalls, gait, legged, measure, measure_legs};
 use actorkit::rig::anatomy::Side;
-use actorkit::rig::{rig, BodyPlan, Rig, RigOptions};
+use actorkit::rig::BodyPlan;
 use common::*;
-
-fn rig_metric(rel: &str) -> Option<Rig> {
-    let bytes = asset(rel)?;
-    let dir = assets_dir().join(rel).parent().unwrap().to_path_buf();
-    let companion = move |name: &str| std::fs::read(dir.join(name)).ok();
-    let model = import(Format::from_file_name(rel).unwrap(), &bytes, &companion).expect("imports");
-    Some(rig(&model, &RigOptions { metric: true, ..Default::default() }).expect("rigs"))
-}
 
 /// Bakes `name` on the body and measures it.
 fn gait_of(g: &legged::Legged, name: &str) -> (measure_legs::LegsReport, usize) {

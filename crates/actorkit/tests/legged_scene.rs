@@ -1,5 +1,6 @@
-//! Many-legged actors in a scene: the dog, the spider and the ant of ../shared/assets on path
-//! points, each gait within its speeds, the feet held, passing every point on its frame.
+//! Animals in a scene: the dog, the spider and the ant of ../shared/assets on path points, each
+//! gait within its speeds, the feet held, passing every point on its frame; the birds (bipeds) on
+//! path points and under live control.
 
 mod common;
 use actorkit::import::{import, Format};
@@ -102,5 +103,49 @@ fn recorded_live_input_drives_a_dog_the_gait_following_the_speed() {
         let st = s.state(f as f32 / 30.0);
         let p = b.poses[f].root;
         assert!(((p.x - st.pos.x).powi(2) + (p.z - st.pos.y).powi(2)).sqrt() < 0.05, "frame {f}");
+    }
+}
+
+/// The parrot and the flamingo (which rests on one leg as modelled) each walk a path with a turn
+/// and a stop, then follow recorded keys: the feet held, the joints in limits, on their track.
+#[test]
+fn birds_walk_their_paths_and_under_live_control() {
+    if asset("corpus/flamingo_vtk.3ds").is_none() {
+        return;
+    }
+    let scene = r#"{"version": 1, "fps": 30, "actors": [
+        {"name": "parrot", "model": "corpus/kenney_cubepet_parrot.glb",
+         "path": [{"at": [0, 0]}, {"at": [0, 1.5], "action": "walk", "speed": 0.5}, {"at": [1, 2], "action": "walk", "speed": 0.4},
+                  {"at": [1, 2], "action": "stand", "frames": 20}]},
+        {"name": "flamingo", "model": "corpus/flamingo_vtk.3ds",
+         "path": [{"at": [3, 0]}, {"at": [3, 1.5], "action": "walk", "speed": 0.5}, {"at": [4, 2], "action": "walk", "speed": 0.4},
+                  {"at": [4, 2], "action": "stand", "frames": 20}]},
+        {"name": "live flamingo", "model": "corpus/flamingo_vtk.3ds", "start": [6, 0], "input": [
+            {"step": 0, "command": "walk"}, {"step": 90, "command": "turn-left"},
+            {"step": 150, "command": "straight"}, {"step": 240, "command": "stop"}]}
+    ]}"#;
+    let mut cast = Cast::default();
+    let st = stage(actorkit::scene::format::parse(scene).unwrap(), &mut cast, &mut |m: &str| load(m)).unwrap();
+    let bodies = st.bodies(&mut cast, 30.0).unwrap();
+    for (i, b) in bodies.iter().enumerate() {
+        let name = &st.scene.actors[i].name;
+        let Mover::Biped { human, .. } = &cast.members[st.members[i]].mover else { panic!("{name} is a biped") };
+        let r = measure::measure(&measure::track(human, b));
+        println!(
+            "{name}: slip {:.2} cm over {:?} stances, {} frames",
+            r.max_slip_cm,
+            r.slip_cm.each_ref().map(|s| s.len()),
+            b.frames()
+        );
+        assert!(r.max_slip_cm <= 1.0, "{name}: slip {} cm {:?}", r.max_slip_cm, r.slip_cm);
+        assert!(r.slip_cm[0].len() >= 3 && r.slip_cm[1].len() >= 3, "{name}: stances {:?}", r.slip_cm);
+        assert_eq!(measure::violations(&human.body, &b.poses), 0, "{name}");
+        let s = &st.schedules[i];
+        for f in (0..b.frames()).step_by(5) {
+            let at = s.state(f as f32 / 30.0).pos;
+            let p = b.poses[f].root;
+            let off = glam::Vec2::new(p.x - at.x, p.z - at.y).length();
+            assert!(off < 0.1 * human.leg_length + 0.01, "{name} frame {f}: {off} m off its track");
+        }
     }
 }

@@ -277,6 +277,14 @@ impl Frame {
         Frame { bend, askew, roll, bend_first }
     }
 
+    /// This frame turned (by the shortest arc) so that its neutral bone is `bind_dir`: the
+    /// bone as modelled is neutral, the axes keep their senses.
+    pub fn as_modelled(self, kind: JointKind, side: Side, bind_dir: Vec3) -> Frame {
+        let Some(d) = bind_dir.try_normalize() else { return self };
+        let q = Quat::from_rotation_arc(self.bone(kind, side), d);
+        Frame { bend: q * self.bend, askew: q * self.askew, roll: q * self.roll, bend_first: self.bend_first }
+    }
+
     /// The bone's neutral direction (roll axis without the mirror sign).
     pub fn bone(&self, kind: JointKind, side: Side) -> Vec3 {
         match kind {

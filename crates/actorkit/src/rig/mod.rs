@@ -23,6 +23,7 @@ mod parts;
 pub mod report;
 mod skeleton;
 pub mod skin;
+mod stand;
 mod tree;
 pub mod tuning;
 pub mod units;
@@ -251,6 +252,8 @@ fn rig_as_is(mut model: Model, opts: &RigOptions, progress: &mut dyn FnMut(&str)
             facing = format!("+Z (from the {cue})");
         }
     }
+    // A leg posed off the ground (resting on the other) stands before the anatomy reads it.
+    stand::stand_legs(&mut model, &mut geo, &mut tree, &scenery);
     let profile = opts.profile.clone().unwrap_or_else(|| Profile::for_plan(tree.naming.plan, tree.naming.humanoid));
     progress("anatomy");
     Ok(finish(Built { model, geo, scenery, tree, height }, profile, facing))

@@ -4,7 +4,7 @@
 use super::boundary::{self, Loop};
 use super::tuning::TUNING;
 use crate::geom::{surface_centroid, Aabb};
-use crate::model::Model;
+use crate::model::{Model, Part};
 use glam::Vec3;
 
 /// Per-part geometry that every later step reads.
@@ -18,22 +18,15 @@ pub(super) struct Geo {
 
 /// One [`Geo`] per part of `model`; linear in its triangles.
 pub(super) fn analyse(model: &Model) -> Vec<Geo> {
-    model
-        .parts
-        .iter()
-        .map(|p| {
-            let counts = boundary::count_edges(p.positions.len(), &p.triangles);
-            let loops = boundary::loops(&p.positions, &counts.boundary);
-            let (centre, area) = surface_centroid(&p.positions, &p.triangles);
-            Geo {
-                bounds: Aabb::of(p.positions.iter().copied()),
-                centre,
-                area,
-                loops,
-                non_manifold: counts.non_manifold,
-            }
-        })
-        .collect()
+    model.parts.iter().map(analyse_part).collect()
+}
+
+/// One part's [`Geo`].
+pub(super) fn analyse_part(p: &Part) -> Geo {
+    let counts = boundary::count_edges(p.positions.len(), &p.triangles);
+    let loops = boundary::loops(&p.positions, &counts.boundary);
+    let (centre, area) = surface_centroid(&p.positions, &p.triangles);
+    Geo { bounds: Aabb::of(p.positions.iter().copied()), centre, area, loops, non_manifold: counts.non_manifold }
 }
 
 /// A flat part much wider than everything else together (a floor) is scenery.

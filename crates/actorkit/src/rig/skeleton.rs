@@ -143,6 +143,10 @@ fn joints(b: &Built, bones: &Bones, profile: &Profile, warnings: &mut Vec<String
             (standing_frame(kind, side, local, up.inverse() * hinge), Angles::default())
         } else if matches!(kind, JointKind::Generic | JointKind::Root) {
             (Frame::neutral(kind, side, local), Angles::default())
+        } else if !naming.humanoid && matches!(kind, JointKind::Neck | JointKind::Waist) {
+            // An animal's neck or spine (a bird's S-curve, a beak on the head) is neutral as
+            // modelled: the animal profiles measure from the model's own pose.
+            (Frame::neutral(kind, side, local).as_modelled(kind, side, local), Angles::default())
         } else {
             let f = Frame::neutral(kind, side, local);
             let r = f.angles_to(f.bone(kind, side), local);

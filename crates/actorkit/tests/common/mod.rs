@@ -27,11 +27,21 @@ pub fn asset(rel: &str) -> Option<Vec<u8>> {
 }
 
 pub fn rig_asset(rel: &str) -> Option<Rig> {
+    rig_asset_with(rel, &RigOptions::default())
+}
+
+/// [`rig_asset`] in metres where the model's size says it is in other units (as the CLI rigs).
+#[allow(dead_code)]
+pub fn rig_metric(rel: &str) -> Option<Rig> {
+    rig_asset_with(rel, &RigOptions { metric: true, ..Default::default() })
+}
+
+fn rig_asset_with(rel: &str, opts: &RigOptions) -> Option<Rig> {
     let bytes = asset(rel)?;
     let dir = assets_dir().join(rel).parent().unwrap().to_path_buf();
     let companion = move |name: &str| std::fs::read(dir.join(name)).ok();
     let model = import(Format::from_file_name(rel).unwrap(), &bytes, &companion).expect("imports");
-    Some(rig(&model, &RigOptions::default()).expect("rigs"))
+    Some(rig(&model, opts).expect("rigs"))
 }
 
 /// The name of the part whose joint is the parent of the joint that moves `part`.
