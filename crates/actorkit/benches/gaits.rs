@@ -62,15 +62,21 @@ fn median_ms(mut f: impl FnMut()) -> f64 {
 }
 
 fn bipeds(dir: &std::path::Path) {
-    println!("bipeds: a 6 s walk synthesised + baked; the CMU walk 07_02 (164 frames at 60 fps) retargeted + baked (1 core, median of 5)");
+    println!("bipeds (birds too): a 6 s walk synthesised + baked; the CMU walk 07_02 (164 frames at 60 fps) retargeted + baked (1 core, median of 5)");
     let capture = std::fs::read(dir.join("motion/cmu_07_02_walk.bvh"))
         .ok()
         .map(|b| actorkit::import::bvh::read(&b).expect("reads"));
     let mannequin = import(Format::Tds, &actorkit::mannequin::tds_bytes(), &|_| None).expect("imports");
-    let robot = std::fs::read(dir.join("gltf/RobotExpressive.glb"))
-        .ok()
-        .map(|b| import(Format::Gltf, &b, &|_| None).expect("imports"));
-    for (name, model) in [("mannequin", Some(mannequin)), ("gltf/RobotExpressive.glb", robot)] {
+    let asset = |rel: &str| {
+        std::fs::read(dir.join(rel))
+            .ok()
+            .map(|b| import(Format::from_file_name(rel).expect("a model"), &b, &|_| None).expect("imports"))
+    };
+    let mut bipeds = vec![("mannequin", Some(mannequin))];
+    for rel in ["gltf/RobotExpressive.glb", "corpus/kenney_cubepet_parrot.glb", "corpus/flamingo_vtk.3ds"] {
+        bipeds.push((rel, asset(rel)));
+    }
+    for (name, model) in bipeds {
         let Some(model) = model else {
             println!("  {name}: missing, skipped (see shared/assets/README.md)");
             continue;

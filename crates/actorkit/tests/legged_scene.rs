@@ -149,3 +149,68 @@ fn birds_walk_their_paths_and_under_live_control() {
         }
     }
 }
+
+/// Every legged model of ../shared/assets not walked above follows path points, and each of them
+/// follows recorded live keys (walk, a turn, straight on, stop): feet held, joints in limits.
+#[test]
+fn every_legged_model_follows_path_points_and_live_keys() {
+    if asset("corpus/kenney_cubepet_elephant.glb").is_none() {
+        return;
+    }
+    let live = |name: &str, model: &str, x: f32| {
+        format!(
+            r#"{{"name": "{name}", "model": "{model}", "start": [{x}, -4], "input": [
+            {{"step": 0, "command": "walk"}}, {{"step": 120, "command": "turn-left"}},
+            {{"step": 200, "command": "straight"}}, {{"step": 320, "command": "stop"}}]}}"#
+        )
+    };
+    let actors = [
+        r#"{"name": "elephant", "model": "corpus/kenney_cubepet_elephant.glb", "path": [{"at": [-6, 0]},
+            {"at": [-6, 3], "action": "walk", "speed": 0.6}, {"at": [-4, 5], "action": "trot", "speed": 1.4},
+            {"at": [-1, 5], "action": "gallop", "speed": 2.6}]}"#
+            .to_string(),
+        live("live elephant", "corpus/kenney_cubepet_elephant.glb", -6.0),
+        live("live dog", "corpus/kenney_cubepet_dog.glb", -3.0),
+        live("live spider", "obj/spider.obj", 0.0),
+        live("live ant", "3ds/ant.3ds", 2.0),
+        live("live parrot", "corpus/kenney_cubepet_parrot.glb", 4.0),
+    ];
+    let scene = format!(r#"{{"version": 1, "fps": 30, "actors": [{}]}}"#, actors.join(","));
+    let mut cast = Cast::default();
+    let st = stage(actorkit::scene::format::parse(&scene).unwrap(), &mut cast, &mut |m: &str| load(m)).unwrap();
+    let bodies = st.bodies(&mut cast, 30.0).unwrap();
+    for (i, b) in bodies.iter().enumerate() {
+        let name = &st.scene.actors[i].name;
+        let (slip, stances, violations, leg) = match &cast.members[st.members[i]].mover {
+            Mover::Legged(g) => {
+                let r = measure_legs::measure(g, &b.poses, b.fps);
+                (
+                    r.max_slip_cm,
+                    r.stances.iter().copied().min().unwrap_or(0),
+                    measure::violations(&g.body, &b.poses),
+                    g.leg_length,
+                )
+            }
+            Mover::Biped { human, .. } => {
+                let r = measure::measure(&measure::track(human, b));
+                (
+                    r.max_slip_cm,
+                    r.slip_cm.iter().map(|s| s.len()).min().unwrap_or(0),
+                    measure::violations(&human.body, &b.poses),
+                    human.leg_length,
+                )
+            }
+        };
+        println!("{name}: slip {slip:.2} cm, at least {stances} stances a foot, {} frames", b.frames());
+        assert!(slip <= 1.0, "{name}: slip {slip} cm");
+        assert!(stances >= 2, "{name}: {stances} stances");
+        assert_eq!(violations, 0, "{name}");
+        let s = &st.schedules[i];
+        for f in (0..b.frames()).step_by(5) {
+            let at = s.state(f as f32 / 30.0).pos;
+            let p = b.poses[f].root;
+            let off = glam::Vec2::new(p.x - at.x, p.z - at.y).length();
+            assert!(off < 0.1 * leg + 0.01, "{name} frame {f}: {off} m off its track");
+        }
+    }
+}
