@@ -143,11 +143,12 @@ fn turning_on_the_spot_steps_round() {
     assert!(r.stances >= 6, "{} stances", r.stances);
     assert!(r.max_slip_cm < 1.0, "slip {} cm: {:?}", r.max_slip_cm, r.slip_cm);
     // Setting off from standing (the fade into stepping, frames ~13–23) keeps a foot on the
-    // ground. (Later, a foot that lets go because the hip cannot turn it further lifts a few
-    // frames before the other lands — a short hop, left for the start-step work of issue #4.)
-    for (f, p) in b.poses.iter().enumerate().take(26) {
+    // ground, and so does every step round: no hop (a foot that lets go because its hip turns
+    // no further has the other, just landing, set down first; the inner foot steps first, and
+    // each foot lands turned ahead by half its stance's turn).
+    for (f, p) in b.poses.iter().enumerate() {
         let up = feet_up(&h, p);
-        assert!(up[0].min(up[1]) < 0.005, "frame {f}: both feet in the air");
+        assert!(up[0].min(up[1]) < 0.01, "frame {f}: both feet in the air ({:.3}, {:.3} m)", up[0], up[1]);
     }
     let last = h.soles(b.poses.last().unwrap());
     assert!(last.iter().flatten().all(|p| (p.y - h.ground).abs() < 0.005), "{last:?}");
@@ -156,6 +157,19 @@ fn turning_on_the_spot_steps_round() {
         let d = foot[1] - foot[0];
         assert!(d.z < 0.0 && d.x.abs() < 0.3 * d.z.abs(), "{d}");
     }
+    // Turning right for 6 s (540°): one frame with both feet 2 cm up (a held foot lifting as its
+    // hip rolls it round), against 15 before feet landed turned ahead.
+    let (_, b) = one_actor(
+        &h,
+        &g,
+        r#"{"version": 1, "actors": [{"name": "T", "model": "m.3ds", "input": [
+        {"step": 60, "command": "turn-right"}, {"step": 420, "command": "straight"}, {"step": 480, "command": "stop"}]}]}"#,
+    );
+    let r = measure(&track(&h, &b));
+    let up: Vec<usize> = (0..b.frames()).filter(|&f| feet_up(&h, &b.poses[f]).iter().all(|&y| y > 0.01)).collect();
+    println!("turn right on the spot: slip {:.2} cm, both feet up at {up:?}", r.max_slip_cm);
+    assert!(up.len() <= 1 && r.max_slip_cm < 1.0, "both feet up at {up:?}; slip {} cm", r.max_slip_cm);
+    assert_eq!(violations(&h.body, &b.poses), 0);
 }
 
 #[test]

@@ -158,18 +158,63 @@ pub struct FootLock {
     /// out over the first frames of the swing, so the foot leaves its place smoothly.
     fix: [Option<(Vec3, f32)>; 2],
     carry: [Option<(Vec3, f32, usize)>; 2],
+    /// A foot set down before its keys said (the other had to let go; see [`FootLock::hold`]).
+    early: [bool; 2],
+    /// The last frame's sole points as keyed.
+    keyed: Option<[[Vec3; 2]; 2]>,
 }
 
 impl FootLock {
     /// Holds the feet of the next frame's pose, planted as `contact` says.
     pub fn hold(&mut self, h: &Humanoid, pose: &mut Pose, contact: [bool; 2]) {
+        let keyed = pose.clone();
+        let (low, landing) = self.landing(h, &keyed);
+        // A foot set down early stays down while its keys keep it at the ground.
+        self.early = [0, 1].map(|k| self.early[k] && !contact[k] && low[k]);
+        let contact = [0, 1].map(|k| contact[k] || self.early[k]);
+        let before = self.clone();
+        let mut held = self.hold_feet(h, pose, contact);
+        // A foot out of reach (or turned as far as its hip turns) lets go. If the other is in
+        // the air but about to land, it lands now, so that one foot stays on the ground (no hop).
+        if let Some(k) = (0..2).find(|&k| held[k] == Held::OutOfReach && held[1 - k] == Held::Up && landing[1 - k]) {
+            (*pose, *self) = (keyed, before);
+            self.early[1 - k] = true;
+            held = self.hold_feet(h, pose, [contact[0] || k == 1, contact[1] || k == 0]);
+        }
         for k in 0..2 {
-            self.hold_foot(h, pose, k, contact[k]);
+            if held[k] == Held::OutOfReach {
+                self.released[k] = Some(self.frame);
+                lift_clear(h, pose, k, h.ground);
+            }
         }
         self.frame += 1;
     }
 
-    fn hold_foot(&mut self, h: &Humanoid, pose: &mut Pose, k: usize, contact: bool) {
+    /// Which feet the pose keys just over the ground, and which of those are landing: no longer
+    /// travelling (on the spot they come down on; a foot still on its way would be set down short
+    /// of it). Remembers the keyed soles for the next frame.
+    fn landing(&mut self, h: &Humanoid, keyed: &Pose) -> ([bool; 2], [bool; 2]) {
+        let soles = h.soles(keyed);
+        let last = self.keyed.replace(soles);
+        let low = soles.map(|s| s[0].y.min(s[1].y) <= h.ground + swing_clearance(h.leg_length) * LANDING_CLEARANCE);
+        let still = [0, 1].map(|k| {
+            let moved = |l: [[Vec3; 2]; 2]| (soles[k][0] + soles[k][1] - l[k][0] - l[k][1]).with_y(0.0).length() * 0.5;
+            last.is_some_and(|l| moved(l) <= LANDING_DRIFT * h.leg_length)
+        });
+        (low, [low[0] && still[0], low[1] && still[1]])
+    }
+
+    /// Both feet held or let swing as `contact` says; a foot set down early is first put on the
+    /// ground.
+    fn hold_feet(&mut self, h: &Humanoid, pose: &mut Pose, contact: [bool; 2]) -> [Held; 2] {
+        for k in (0..2).filter(|&k| self.early[k]) {
+            set_down(h, pose, k);
+        }
+        [0, 1].map(|k| self.hold_foot(h, pose, k, contact[k]))
+    }
+
+    /// Holds foot `k` where it came down, or lets it swing (lifted clear if it skims the ground).
+    fn hold_foot(&mut self, h: &Humanoid, pose: &mut Pose, k: usize, contact: bool) -> Held {
         let (ground, f) = (h.ground, self.frame);
         if !contact || self.released[k].is_some_and(|at| f >= at + RESTEP) {
             self.released[k] = None;
@@ -195,7 +240,7 @@ impl FootLock {
             if low || self.carry[k].is_some() {
                 lift_clear(h, pose, k, ground);
             }
-            return;
+            return Held::Up;
         }
         self.carry[k] = None;
         let anchor = &mut self.anchor[k];
@@ -222,7 +267,7 @@ impl FootLock {
         }
         let (anchor, dir) = (*anchor, self.facing[k]);
         if was_held == [false, false] {
-            return;
+            return Held::Down;
         }
         // Turning the foot about its ankle moves heel and toe as well, so correct again from
         // where they end up; two or three passes leave well under a millimetre.
@@ -249,11 +294,23 @@ impl FootLock {
         let moved = (now[0] + now[1] - start[0] - start[1]) * 0.5;
         self.fix[k] = Some((Vec3::new(moved.x, 0.0, moved.z), pose.angles[leg.hip].roll - start_roll));
         if shift.length() > UNREACHABLE || turn.abs() > UNTURNABLE {
-            // Out of reach: it lets go now, lifting clear rather than dragging where it stands.
-            self.released[k] = Some(f);
-            lift_clear(h, pose, k, ground);
+            // Out of reach: it lets go now (see `hold`), lifting clear rather than dragging
+            // where it stands.
+            return Held::OutOfReach;
         }
+        Held::Down
     }
+}
+
+/// What holding did with a foot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Held {
+    /// Swinging (lifted clear if it skimmed the ground).
+    Up,
+    /// Held where it came down.
+    Down,
+    /// Held as near its anchor as the leg reaches, but not there: it lets go.
+    OutOfReach,
 }
 
 /// How far (rad) a held foot may stay turned from its direction (the hip's roll at its limit)
@@ -266,6 +323,13 @@ const RESTEP: usize = 8;
 
 /// Frames over which a released foot's last hold fades out.
 const CARRY: usize = 5;
+
+/// A swinging foot keyed this many swing clearances over the ground or less is landing: it may
+/// be set down early (see [`FootLock::hold`]).
+const LANDING_CLEARANCE: f32 = 1.2;
+
+/// How far a landing foot may still travel in a frame (in leg lengths) to be set down early.
+const LANDING_DRIFT: f32 = 0.01;
 
 /// How far (m) a held foot may stay from its anchor before it counts as out of reach.
 const UNREACHABLE: f32 = 0.0015;
@@ -297,6 +361,15 @@ fn foot_error(anchor: [Option<Vec3>; 2], held: [bool; 2], facing: Option<Vec3>, 
 
 /// Moves foot `k` (whose sole points are `sole`) by `shift` with the leg solver, with the hip
 /// rolled to `roll`, keeping the sole's direction, and clamps the pose back into the limits.
+/// Sets foot `k` on the ground where it is: the leg solver brings its lowest point to it.
+fn set_down(h: &Humanoid, pose: &mut Pose, k: usize) {
+    let sole = h.soles(pose)[k];
+    let rise = h.ground - sole[0].y.min(sole[1].y);
+    if rise.abs() > 1e-4 {
+        move_foot_turned(h, pose, k, sole, Vec3::Y * rise, pose.angles[h.legs[k].hip].roll);
+    }
+}
+
 fn move_foot_turned(h: &Humanoid, pose: &mut Pose, k: usize, sole: [Vec3; 2], shift: Vec3, roll: f32) {
     let leg = h.legs[k].clone();
     let t = h.body.fk(pose);

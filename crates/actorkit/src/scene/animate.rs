@@ -71,6 +71,25 @@ impl Cycle {
         self.stride * self.fps / self.poses.len().max(1) as f32
     }
 
+    /// How far through its swing foot `k` is at phase u (0 at lift-off, 1 landing); None while
+    /// it is down.
+    fn swing_at(&self, u: f32, k: usize) -> Option<f32> {
+        let n = self.contact.len();
+        let i = ((u.rem_euclid(1.0) * n as f32) as usize).min(n - 1);
+        if self.contact[i][k] {
+            return None;
+        }
+        let up = |d: usize| !self.contact[d % n][k];
+        let back = (1..n).take_while(|&d| up(i + n - d)).count();
+        let ahead = (1..n).take_while(|&d| up(i + d)).count();
+        Some((back as f32 + 0.5) / (back + ahead + 1) as f32)
+    }
+
+    /// How long foot `k` is down in one stride (s).
+    fn stance_seconds(&self, k: usize) -> f32 {
+        self.contact.iter().filter(|c| c[k]).count() as f32 / self.fps
+    }
+
     /// The pose at phase u (strides; linear between frames) and its contacts.
     fn at(&self, u: f32) -> (Pose, [bool; 2]) {
         let n = self.poses.len();
@@ -224,9 +243,41 @@ impl Use {
 
 /// Whether the heading changes at t by more than 5°/s (looked at over 0.1 s either side).
 fn turning(sched: &Schedule, t: f32) -> bool {
+    turn_rate(sched, t).abs() > 5.0
+}
+
+/// How fast the heading turns at t (degrees a second, positive to the left).
+fn turn_rate(sched: &Schedule, t: f32) -> f32 {
     let (a, b) = (sched.state((t - 0.1).max(0.0)).heading_deg, sched.state(t + 0.1).heading_deg);
-    let d = (b - a + 180.0).rem_euclid(360.0) - 180.0;
-    d.abs() > 5.0 * 0.2
+    ((b - a + 180.0).rem_euclid(360.0) - 180.0) / 0.2
+}
+
+/// Marking time while the body turns, each swinging foot turns ahead of the body as it comes
+/// down, to the heading the body will have halfway through its stance: a planted foot then turns
+/// from half a stance's turn one way to half the other under the body (as people step round),
+/// not a whole stance's turn one way, past what its hip turns (it would let go early: a hop).
+fn turn_ahead(h: &Humanoid, cy: &Cycle, pose: &mut Pose, phase: f32, c: [bool; 2], rate_deg: f32) {
+    for k in 0..2 {
+        // Through the swing, and on the frames it lands (the foot locking takes the foot's
+        // direction from them and holds it through the stance).
+        let w = match (c[k], cy.swing_at(phase, k)) {
+            (false, Some(w)) => smoothstep(w),
+            (true, _) if cy.swing_at(phase - LANDED_FRAMES / cy.contact.len() as f32, k).is_some() => 1.0,
+            _ => continue,
+        };
+        let ahead = (rate_deg * cy.stance_seconds(k) * 0.5).to_radians();
+        let hip = h.legs[k].hip;
+        pose.angles[hip].roll -= ahead * w * h.body.sides[hip].sign();
+    }
+    *pose = h.body.clamp(pose).0;
+}
+
+/// The frames of a stance on which a foot counts as landing (see [`turn_ahead`]).
+const LANDED_FRAMES: f32 = 2.0;
+
+fn smoothstep(w: f32) -> f32 {
+    let w = w.clamp(0.0, 1.0);
+    w * w * (3.0 - 2.0 * w)
 }
 
 /// Where foot `k` is in a pose, set down on the ground: its ankle (or heel) and its sole points
@@ -368,6 +419,10 @@ impl Stepper {
             self.u0 = match (was, cycle) {
                 (Some(w), _) if w.travels() && now.travels() => self.phase,
                 (_, Some(c)) if now != Use::Mark => c.mid_stance,
+                // Stepping round, the foot on the inside of the turn steps first: the outer
+                // one, turning out under the body, has the more room to turn (a hip turns
+                // further out than in).
+                _ if turn_rate(sched, t) > 0.0 => 0.5,
                 _ => 0.0,
             };
         }
@@ -426,6 +481,9 @@ impl Stepper {
                 local.angles[j] = placed.angles[j];
             }
             local.root.y = placed.root.y;
+        }
+        if let (Use::Mark, Some(cy)) = (now, cycle) {
+            turn_ahead(h, cy, &mut placed, self.phase, c, turn_rate(sched, t));
         }
         self.prev = Some((now, local));
         self.last_placed = Some(placed.clone());
