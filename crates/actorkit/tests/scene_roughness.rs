@@ -29,6 +29,7 @@ fn situations() -> Vec<(&'static str, String, usize, f32)> {
             0,
             8.0,
         ),
+        ("live run, then stop", live(r#"{"step": 0, "command": "run"}, {"step": 300, "command": "stop"}"#), 2, 40.0),
         (
             "run to a stop",
             path(

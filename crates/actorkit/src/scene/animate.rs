@@ -8,103 +8,16 @@
 //! down by the leg solver (the bake's foot locking), so turning and changing speed do not slide.
 //! A [`Stepper`] makes one frame after another, so live control steps on from the last frame.
 
+use super::cycle::Cycle;
 use super::format::Action;
 use super::schedule::{ClipAt, Schedule};
-use crate::motion::bake::{bake, Baked, FootLock};
+use crate::motion::bake::{Baked, FootLock};
 use crate::motion::gait::{self, Gait, Options};
 use crate::motion::humanoid::{set_foot, solve_leg_turned, Humanoid};
 use crate::motion::locomotion::{self, froude_scale, RUN_STRIDE_ABOVE};
 use crate::pose::Pose;
 use crate::Result;
 use glam::{Quat, Vec3};
-
-/// One steady stride of a gait: poses with the root relative to the stride's even progress.
-#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
-pub struct Cycle {
-    poses: Vec<Pose>,
-    contact: Vec<[bool; 2]>,
-    /// Ground covered by one stride (m).
-    stride: f32,
-    fps: f32,
-    /// Phase of the left foot's mid-stance (the stride starts at its strike).
-    mid_stance: f32,
-}
-
-impl Cycle {
-    fn of(h: &Humanoid, g: Gait) -> Result<Cycle> {
-        Ok(Cycle::from_baked(&Cycle::clip(h, g, gait::Spec::of(g))?))
-    }
-
-    /// The 6 s clip a cycle is taken from: a gait made with `spec`, baked.
-    fn clip(h: &Humanoid, g: Gait, spec: gait::Spec) -> Result<Baked> {
-        let clip = gait::synthesize_with(h, g, spec, &Options { seconds: 6.0, ..Default::default() })?;
-        Ok(bake(&h.body, Some(h), &clip))
-    }
-
-    /// The steady stride of a baked gait.
-    fn from_baked(b: &Baked) -> Cycle {
-        // Left heel strikes; the stride between the two in the middle.
-        let strikes: Vec<usize> = (1..b.frames()).filter(|&f| b.contact[f][0] && !b.contact[f - 1][0]).collect();
-        let mid = strikes.len() / 2;
-        let (a, z) = match (strikes.get(mid.saturating_sub(1)), strikes.get(mid)) {
-            (Some(&a), Some(&z)) if z > a + 2 => (a, z),
-            _ => (0, b.frames() - 1),
-        };
-        let (ra, rz) = (b.poses[a].root, b.poses[z].root);
-        let travel = Vec3::new(rz.x - ra.x, 0.0, rz.z - ra.z);
-        let poses = (a..z)
-            .map(|f| {
-                let mut p = b.poses[f].clone();
-                let even = ra + travel * ((f - a) as f32 / (z - a) as f32);
-                p.root = Vec3::new(p.root.x - even.x, p.root.y, p.root.z - even.z);
-                p
-            })
-            .collect();
-        let contact: Vec<[bool; 2]> = b.contact[a..z].iter().map(|c| c.pair()).collect();
-        let down = contact.iter().take_while(|c| c[0]).count();
-        let mid_stance = down as f32 * 0.5 / contact.len().max(1) as f32;
-        Cycle { poses, contact, stride: travel.length(), fps: b.fps, mid_stance }
-    }
-
-    /// The speed of walking with this cycle as it was made (m/s).
-    fn speed(&self) -> f32 {
-        self.stride * self.fps / self.poses.len().max(1) as f32
-    }
-
-    /// How far through its swing foot `k` is at phase u (0 at lift-off, 1 landing); None while
-    /// it is down.
-    fn swing_at(&self, u: f32, k: usize) -> Option<f32> {
-        let n = self.contact.len();
-        let i = ((u.rem_euclid(1.0) * n as f32) as usize).min(n - 1);
-        if self.contact[i][k] {
-            return None;
-        }
-        let up = |d: usize| !self.contact[d % n][k];
-        let back = (1..n).take_while(|&d| up(i + n - d)).count();
-        let ahead = (1..n).take_while(|&d| up(i + d)).count();
-        Some((back as f32 + 0.5) / (back + ahead + 1) as f32)
-    }
-
-    /// How long foot `k` is down in one stride (s).
-    fn stance_seconds(&self, k: usize) -> f32 {
-        self.contact.iter().filter(|c| c[k]).count() as f32 / self.fps
-    }
-
-    /// The pose at phase u (strides; linear between frames) and its contacts.
-    fn at(&self, u: f32) -> (Pose, [bool; 2]) {
-        let n = self.poses.len();
-        let x = u.rem_euclid(1.0) * n as f32;
-        let i = (x as usize).min(n - 1);
-        let j = (i + 1) % n;
-        let s = x - i as f32;
-        let (a, b) = (&self.poses[i], &self.poses[j]);
-        let pose = Pose {
-            root: a.root.lerp(b.root, s),
-            angles: a.angles.iter().zip(&b.angles).map(|(x, y)| x.lerp(*y, s)).collect(),
-        };
-        (pose, self.contact[i])
-    }
-}
 
 /// The gaits an actor's body uses on a schedule, made once per rig.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
@@ -246,6 +159,20 @@ fn turning(sched: &Schedule, t: f32) -> bool {
     turn_rate(sched, t).abs() > 5.0
 }
 
+/// A run whose speed falls by more than this in 0.1 s is slowing (m/s).
+const SLOWING_MPS: f32 = 0.01;
+
+/// A slowing run hands over to walking at a footfall once under this many times the walk's top
+/// speed (the next footfall would come below it, after a long flight).
+const WALK_SOON: f32 = 1.25;
+
+/// Whether gaits `a` and `b` have a foot down together at phase u.
+fn shares_a_foot(g: &Gaits, a: Use, b: Use, u: f32) -> bool {
+    let down = |x: Use| g.cycle(x).map_or([true, true], |c| c.at(u).1);
+    let (p, q) = (down(a), down(b));
+    (p[0] && q[0]) || (p[1] && q[1])
+}
+
 /// How fast the heading turns at t (degrees a second, positive to the left).
 fn turn_rate(sched: &Schedule, t: f32) -> f32 {
     let (a, b) = (sched.state((t - 0.1).max(0.0)).heading_deg, sched.state(t + 0.1).heading_deg);
@@ -339,6 +266,8 @@ pub struct Stepper {
     since_change: f32,
     /// Contacts of the last frame before a change, and which feet a change's fade holds down.
     last_c: [bool; 2],
+    /// The last frame's planted feet.
+    held: [bool; 2],
     keep: [bool; 2],
     /// Stopping: the foot that stays while the other steps, and where it is ([`foot_at`]).
     stay: Option<(usize, [Vec3; 3])>,
@@ -368,6 +297,7 @@ impl Stepper {
             last_placed: None,
             since_change: f32::INFINITY,
             last_c: [true, true],
+            held: [true, true],
             keep: [false, false],
             stay: None,
             stepping: None,
@@ -379,6 +309,11 @@ impl Stepper {
             lock: FootLock::default(),
             clips: Vec::new(),
         }
+    }
+
+    /// The phase running would be at, `travelled` metres along (the current gait being a run).
+    fn run_phase(&self, g: &Gaits, travelled: f32) -> f32 {
+        self.u0 + (travelled - self.d0) / g.run.stride.max(1e-6)
     }
 
     /// Frames made so far.
@@ -405,8 +340,25 @@ impl Stepper {
             Action::Stand if turning(sched, t) => Use::Mark,
             Action::Stand => Use::Stand,
         };
-        let cycle = g.cycle(now);
         let was = self.prev.as_ref().map(|p| p.0);
+        // Slowing from a run to a walk, the walk takes over at a footfall (a foot down in both
+        // at this phase), not in a flight (a slowing run's flights grow long, and the fade
+        // would carry one into the walk as both feet in the air): at the last footfall before
+        // walking speed, else the first after.
+        let slowing = st.action == Action::Walk && sched.state(t + 0.1).speed < st.speed - SLOWING_MPS;
+        let walk_soon = slowing && st.speed <= self.run_above * WALK_SOON;
+        let walk = match now {
+            Use::Walk(_) => Some(now),
+            Use::Run if walk_soon => Some(Use::Walk(g.walk_for(self.live_walk))),
+            _ => None,
+        };
+        let now = match (was, walk) {
+            (Some(Use::Run), Some(w)) if shares_a_foot(g, Use::Run, w, self.run_phase(g, st.travelled)) => w,
+            (Some(Use::Run), Some(_)) => Use::Run,
+            (Some(Use::Walk(_)), Some(w)) => w,
+            _ => now,
+        };
+        let cycle = g.cycle(now);
         if was != Some(now) {
             if was.is_some() {
                 self.since_change = 0.0;
@@ -417,7 +369,9 @@ impl Stepper {
             (self.d0, self.t0) = (st.travelled, t);
             // Setting off (or landing) the body is over its left foot: the left mid-stance.
             self.u0 = match (was, cycle) {
-                (Some(w), _) if w.travels() && now.travels() => self.phase,
+                (Some(w), Some(c)) if w.travels() && now.travels() => {
+                    g.cycle(w).map_or(self.phase, |old| c.matched(old, self.phase))
+                }
                 (_, Some(c)) if now != Use::Mark => c.mid_stance,
                 // Stepping round, the foot on the inside of the turn steps first: the outer
                 // one, turning out under the body, has the more room to turn (a hip turns
@@ -489,6 +443,7 @@ impl Stepper {
         self.last_placed = Some(placed.clone());
         self.lock.hold(h, &mut placed, c);
         self.frame += 1;
+        self.held = c;
         (placed, c)
     }
 
@@ -526,9 +481,14 @@ impl Stepper {
     /// Which feet are planted during a fade, `c` being the new gait's contacts.
     fn fade_contacts(&self, g: &Gaits, now: Use, travelled: f32, c: [bool; 2]) -> [bool; 2] {
         if let Some((old, u, d)) = self.handover {
+            // Into walking, the walk's feet (it has one down at every moment); into running, a
+            // foot down in both is held, and stays held while the run keeps it down.
+            if matches!(now, Use::Walk(_)) {
+                return c;
+            }
             let old = g.cycle(old).expect("walking or running");
             let was_down = old.at(u + (travelled - d) / old.stride.max(1e-6)).1;
-            return [c[0] && was_down[0], c[1] && was_down[1]];
+            return [0, 1].map(|k| c[k] && (was_down[k] || self.held[k]));
         }
         match (self.stepping, now) {
             // The foot that stepped first stands and the other steps to its place; into

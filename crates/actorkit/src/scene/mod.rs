@@ -2,6 +2,7 @@
 //! schedule of each actor and the time–position report.
 
 pub mod animate;
+mod cycle;
 pub mod format;
 pub mod legged;
 pub mod live;
