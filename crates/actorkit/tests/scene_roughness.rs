@@ -1,8 +1,9 @@
 //! Roughness of scene bodies (issue #13, item 4), measured over the example scene and the
 //! everyday situations docs/scene.md names: frames with both feet more than 1 cm up outside runs
-//! and jumps (the target is none), and each sole point's largest second difference (cm/frame²)
-//! against a steady walk's (the target: within 3×). Printed as a table; each row's figures are
-//! held to at most what they are today, so a change that roughens a transition fails here.
+//! and jumps (the target is none), and each sole point's largest second difference (cm/frame²),
+//! held within 3× a steady walk's (the target, met). Printed as a table (steady walk first); each
+//! row's figures are held to at most what they are today, so a change that roughens a transition
+//! fails here.
 
 use actorkit::import::{import, Format};
 use actorkit::motion::humanoid::Humanoid;
@@ -72,7 +73,8 @@ fn scene_bodies_stay_within_todays_roughness() {
     let h = Humanoid::new(&actorkit::rig::rig(&m, &Default::default()).unwrap()).unwrap();
     let g = Gaits::new(&h).unwrap();
     println!("{:<26} {:>7} {:>10} {:>12}", "situation", "slip cm", "both up", "sole cm/f²");
-    for (name, text, most_up, most_accel) in situations() {
+    let mut steady = None;
+    for (name, text, most_up, most_accel) in situations().into_iter().rev() {
         let sc = parse(&text).unwrap();
         let s = schedule(&sc.actors[0], 0, sc.fps, h.leg_length).unwrap();
         let b = animate(&h, &g, &s, 30.0, &[]);
@@ -92,6 +94,12 @@ fn scene_bodies_stay_within_todays_roughness() {
         assert!(
             accel <= most_accel,
             "{name}: a sole point's second difference {accel} cm/frame² (at most {most_accel})"
+        );
+        // Every change of action within 3× a steady walk's (issue #13's target).
+        let walk = *steady.get_or_insert(accel);
+        assert!(
+            accel <= 3.0 * walk,
+            "{name}: a sole point's second difference {accel} cm/frame², over 3× a steady walk's {walk}"
         );
     }
 }
