@@ -378,3 +378,7 @@ fn move_foot_turned(h: &Humanoid, pose: &mut Pose, k: usize, sole: [Vec3; 2], sh
     set_foot(h, pose, &leg, (sole[1] - sole[0]).normalize_or_zero());
     *pose = h.body.clamp(pose).0;
 }
+
+#[cfg(test)]
+#[path = "bake_tests.rs"]
+mod tests;

@@ -92,7 +92,7 @@ fn place(h: &Humanoid, pose: Pose, ground: glam::Vec2, heading: f32) -> Pose {
 }
 
 /// A pose turned `deg` degrees about the vertical through the ground's origin.
-fn turned(h: &Humanoid, mut pose: Pose, deg: f32) -> Pose {
+pub(crate) fn turned(h: &Humanoid, mut pose: Pose, deg: f32) -> Pose {
     let yaw = Quat::from_rotation_y(deg.to_radians());
     let f = &h.body.frames[0];
     let q = yaw * f.rotation(pose.angles[0]);
