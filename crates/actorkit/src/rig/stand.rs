@@ -107,8 +107,20 @@ fn fit(own: (&[Vec3], &[[u32; 3]]), target: (&[Vec3], &[[u32; 3]])) -> (Vec3, Ve
     let (c_target, f) = principal_frame(target.0, target.1);
     let tree = TriangleTree::new(target.0, target.1);
     let stride = own.0.len().div_ceil(SCORED_POINTS).max(1);
-    let score =
-        |r: Mat3| -> f32 { own.0.iter().step_by(stride).map(|&p| tree.distance(c_target + r * (p - c_own))).sum() };
+    // Each point's distance counts up to a tenth of the target's size (a wrong turn leaves most
+    // points that far off; the search stops there), and a choice is dropped once it scores worse
+    // than the best so far.
+    let cap = 0.1 * crate::geom::Aabb::of(target.0.iter().copied()).diagonal();
+    let score = |r: Mat3, best: f32| -> f32 {
+        let mut sum = 0.0;
+        for &p in own.0.iter().step_by(stride) {
+            sum += tree.distance_within(c_target + r * (p - c_own), cap).min(cap);
+            if sum >= best {
+                break;
+            }
+        }
+        sum
+    };
     let own_axes = Mat3::from_cols(e[0], e[1], e[2]);
     let mut best = (f32::INFINITY, Quat::IDENTITY);
     for (order, flip) in [([0, 1, 2], 1.0), ([0, 2, 1], -1.0)] {
@@ -117,7 +129,7 @@ fn fit(own: (&[Vec3], &[[u32; 3]]), target: (&[Vec3], &[[u32; 3]])) -> (Vec3, Ve
             let s = [signs[0], signs[1], signs[2] * flip];
             let target_axes = Mat3::from_cols(f[order[0]] * s[0], f[order[1]] * s[1], f[order[2]] * s[2]);
             let r = target_axes * own_axes.transpose();
-            let d = score(r);
+            let d = score(r, best.0);
             if d < best.0 {
                 best = (d, Quat::from_mat3(&r).normalize());
             }
