@@ -73,16 +73,23 @@ fn a_bird_is_a_biped_whose_wings_are_not_arms() {
     assert!(!r.humanoid && r.body_plan == BodyPlan::Biped);
     assert!(r.skeleton.joints.iter().any(|j| j.name.starts_with("wing_l")), "wings named as wings");
     assert!(r.skeleton.find("shoulder_l").is_none() && r.skeleton.find("elbow_l").is_none());
-    // Its legs walk with the biped gait.
-    let h = Humanoid::new(&r).unwrap();
+    // Its legs walk with the biped gait; both feet step (its square cube feet face forward, not
+    // along a diagonal).
+    walks_on_both_feet(&r);
+}
+
+/// The biped walk on a bird: feet held (≤ 1 cm), none sinking, in limits, each foot stepping at
+/// least four times.
+fn walks_on_both_feet(r: &actorkit::rig::Rig) -> measure::Report {
+    let h = Humanoid::new(r).unwrap();
     let clip = gait::synthesize(&h, gait::Gait::Walk, &gait::Options::default()).unwrap();
     let b = bake::bake(&h.body, Some(&h), &clip);
     let m = measure::measure(&measure::track(&h, &b));
     assert!(m.max_slip_cm <= 1.0, "slip {} cm", m.max_slip_cm);
     assert_eq!(measure::violations(&h.body, &b.poses), 0);
-    // Both feet step (its square cube feet face forward, not along a diagonal).
     assert!(m.slip_cm[0].len() >= 4 && m.slip_cm[1].len() >= 4, "stances {:?}", m.slip_cm);
     assert!(m.sink_cm < 0.1, "sinks {} cm", m.sink_cm);
+    m
 }
 
 #[test]
@@ -106,14 +113,7 @@ fn a_bird_resting_on_one_leg_stands_on_both_and_walks() {
     // Its neck (the beak on the head) rests as modelled: the bird profile measures from there.
     let neck = joint("neck").rest;
     assert_eq!([neck.bend, neck.askew, neck.roll], [0.0; 3]);
-    let h = Humanoid::new(&r).unwrap();
-    let clip = gait::synthesize(&h, gait::Gait::Walk, &gait::Options::default()).unwrap();
-    let b = bake::bake(&h.body, Some(&h), &clip);
-    let m = measure::measure(&measure::track(&h, &b));
-    assert!(m.max_slip_cm <= 1.0, "slip {} cm", m.max_slip_cm);
-    assert_eq!(measure::violations(&h.body, &b.poses), 0);
-    assert!(m.slip_cm[0].len() >= 4 && m.slip_cm[1].len() >= 4, "stances {:?}", m.slip_cm);
-    assert!(m.sink_cm < 0.1, "sinks {} cm", m.sink_cm);
+    let m = walks_on_both_feet(&r);
     assert!(m.speed_mps > 0.2, "{} m/s", m.speed_mps);
 }
 
