@@ -349,7 +349,7 @@ impl Stepper {
         let walk_soon = slowing && st.speed <= self.run_above * WALK_SOON;
         let walk = match now {
             Use::Walk(_) => Some(now),
-            Use::Run if walk_soon => Some(Use::Walk(g.walk_for(self.live_walk))),
+            Use::Run if walk_soon => Some(Use::Walk(g.walk_for(st.speed))),
             _ => None,
         };
         let now = match (was, walk) {
