@@ -359,8 +359,6 @@ fn foot_error(anchor: [Option<Vec3>; 2], held: [bool; 2], facing: Option<Vec3>, 
     (Vec3::new(d.x, 0.0, d.z), turn)
 }
 
-/// Moves foot `k` (whose sole points are `sole`) by `shift` with the leg solver, with the hip
-/// rolled to `roll`, keeping the sole's direction, and clamps the pose back into the limits.
 /// Sets foot `k` on the ground where it is: the leg solver brings its lowest point to it.
 fn set_down(h: &Humanoid, pose: &mut Pose, k: usize) {
     let sole = h.soles(pose)[k];
@@ -370,6 +368,8 @@ fn set_down(h: &Humanoid, pose: &mut Pose, k: usize) {
     }
 }
 
+/// Moves foot `k` (whose sole points are `sole`) by `shift` with the leg solver, with the hip
+/// rolled to `roll`, keeping the sole's direction, and clamps the pose back into the limits.
 fn move_foot_turned(h: &Humanoid, pose: &mut Pose, k: usize, sole: [Vec3; 2], shift: Vec3, roll: f32) {
     let leg = h.legs[k].clone();
     let t = h.body.fk(pose);

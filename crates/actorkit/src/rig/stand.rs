@@ -144,8 +144,8 @@ fn fit(own: (&[Vec3], &[[u32; 3]]), target: (&[Vec3], &[[u32; 3]])) -> (Vec3, Ve
 /// segment goes onto the mirrored segment of the counterpart and each joint onto the mirrored
 /// joint (a folded leg's own contacts say little about where its straightened joints are); the
 /// leg then rolls about its hip so its foot is under it, as a one-legged stance tucks the
-/// standing foot under the body and its mirror would stand on it — the foot carried along flat. Says what it did in the tree's
-/// warnings.
+/// standing foot under the body and its mirror would stand on it — the foot carried along flat.
+/// Says what it did in the tree's warnings.
 pub(super) fn stand_legs(model: &mut Model, geo: &mut [Geo], tree: &mut Tree, scenery: &[bool]) {
     let body: Vec<usize> = (0..model.parts.len()).filter(|&p| !scenery[p]).collect();
     let ground = lowest(model, &body);
