@@ -68,17 +68,19 @@ async function clickLatency(selector: string): Promise<{ ms: number; busy: boole
   return page.evaluate(() => (window as any).clicked);
 }
 
-/** When the progress box shows, note its text and press its Cancel (as a user would, at once). */
+/** When the progress box shows a step of the work, note its text and press its Cancel (as a
+ * user would, at once). */
 async function cancelWhenShown(): Promise<void> {
   await page.evaluate(() => {
     const box = document.getElementById('work')!;
+    const text = document.getElementById('work-text')!;
     const seen = new MutationObserver(() => {
-      if (box.hidden) return;
-      (window as any).shown = document.getElementById('work-text')!.textContent;
+      if (box.hidden || !/: \w+…$/.test(text.textContent ?? '')) return;
+      (window as any).shown = text.textContent;
       seen.disconnect();
       document.getElementById('work-cancel')!.click();
     });
-    seen.observe(box, { attributes: true, attributeFilter: ['hidden'] });
+    seen.observe(box, { attributes: true, attributeFilter: ['hidden'], childList: true, subtree: true, characterData: true });
   });
 }
 
@@ -87,6 +89,8 @@ describe('slow work in the worker', () => {
     const flamingo = asset('corpus/flamingo_vtk.3ds');
     if (!flamingo) return;
     expect(await fileName()).toBe('mannequin.3ds');
+    // The progress shows at once (the rig may take less than the 300 ms it waits for a user).
+    await page.evaluate(() => ((window as any).studio.jobs.showAfterMs = 0));
     await cancelWhenShown();
     await page.setInputFiles('[data-testid="model-input"]', flamingo);
     await ready(page);

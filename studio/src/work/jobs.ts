@@ -36,6 +36,8 @@ export class Jobs {
   private next = 1;
   private pending = new Map<number, Pending>();
   private showTimer = 0;
+  /** How long a job runs before its progress shows (ms). */
+  showAfterMs = SHOW_AFTER_MS;
   /** Called with what is under way ("Rigging x.3ds: contacts"), or null when nothing is. */
   onProgress: (text: string | null) => void = () => {};
 
@@ -55,7 +57,7 @@ export class Jobs {
     this.worker.postMessage({ ...job, id }, transfer);
     document.body.dataset.busy = '1';
     window.clearTimeout(this.showTimer);
-    this.showTimer = window.setTimeout(() => this.show(), SHOW_AFTER_MS);
+    this.showTimer = window.setTimeout(() => this.show(), this.showAfterMs);
     return done;
   }
 
