@@ -121,6 +121,7 @@ describe('slow work in the worker', () => {
     expect(await fileName()).toBe('flamingo_vtk.3ds');
     expect(Number(await page.textContent('#joint-count'))).toBe(20);
     // The rig took long enough to matter, and no script of the studio's ran 100 ms meanwhile.
+    console.log(`opening and rigging the flamingo took ${Date.now() - started} ms`);
     expect(Date.now() - started).toBeGreaterThan(300);
     await expectPageLive();
   });
