@@ -43,20 +43,20 @@ pub use stage::Stage;
 /// 16 floats (column-major) per part, then 16 per joint: the rigid placement of each part and
 /// each joint's skin matrix (bind → posed), which smooth-skinned parts blend by their weights.
 pub(crate) fn part_matrices(rig: &Rig, body: &Body, pose: &Pose) -> Vec<f32> {
-    let t = body.fk(pose);
+    matrices_of(rig, body, &body.fk(pose))
+}
+
+/// [`part_matrices`] from the joints' world transforms.
+pub(crate) fn matrices_of(rig: &Rig, body: &Body, t: &[actorkit::pose::Transform]) -> Vec<f32> {
+    let skin = |j: usize| {
+        glam::Mat4::from_rotation_translation(t[j].rot, t[j].pos) * glam::Mat4::from_translation(-body.bind[j])
+    };
     let mut out = Vec::with_capacity((rig.parts.len() + t.len()) * 16);
     for p in &rig.parts {
-        let m = match p.joint {
-            Some(j) => {
-                glam::Mat4::from_rotation_translation(t[j].rot, t[j].pos) * glam::Mat4::from_translation(-body.bind[j])
-            }
-            None => glam::Mat4::IDENTITY,
-        };
-        out.extend_from_slice(&m.to_cols_array());
+        out.extend_from_slice(&p.joint.map(skin).unwrap_or(glam::Mat4::IDENTITY).to_cols_array());
     }
-    for (j, x) in t.iter().enumerate() {
-        let m = glam::Mat4::from_rotation_translation(x.rot, x.pos) * glam::Mat4::from_translation(-body.bind[j]);
-        out.extend_from_slice(&m.to_cols_array());
+    for j in 0..t.len() {
+        out.extend_from_slice(&skin(j).to_cols_array());
     }
     out
 }
@@ -416,18 +416,15 @@ impl Session {
     /// Part matrices of the clip as played at a frame: a planted clip shows its baked frame (root
     /// travel from the feet, feet locked), any other clip its sample.
     pub fn play_matrices(&mut self, i: usize, frame: f32) -> Out<Vec<f32>> {
-        let planted = self.clip(i)?.planted;
-        let pose = if planted {
-            let b = self.baked(i)?;
-            b.poses[(frame.max(0.0).round() as usize).min(b.poses.len() - 1)].clone()
-        } else {
-            let c = self.clip(i)?;
-            if c.keys.is_empty() {
-                self.body.rest_pose()
-            } else {
-                c.sample(&self.body, frame)
-            }
-        };
+        if self.clip(i)?.planted {
+            let skeleton = actorkit::playback::Skeleton::of(&self.body);
+            self.baked(i)?;
+            let b = self.baked[i].as_ref().expect("baked above");
+            let t = actorkit::playback::transforms_at(&self.body, &skeleton, b, frame / b.fps);
+            return Ok(matrices_of(&self.rig, &self.body, &t));
+        }
+        let c = self.clip(i)?;
+        let pose = if c.keys.is_empty() { self.body.rest_pose() } else { c.sample(&self.body, frame) };
         Ok(self.matrices(&pose))
     }
 

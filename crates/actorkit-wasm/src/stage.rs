@@ -2,9 +2,10 @@
 //! (kept while paths are edited), the staged scene and every actor's body along its schedule.
 //! The scene itself is the core's JSON (docs/scene.md); the studio edits it and sets it again.
 
-use super::{err, part_matrices, Out, MANNEQUIN};
+use super::{err, matrices_of, part_matrices, Out, MANNEQUIN};
 use actorkit::motion::bake::Baked;
 use actorkit::motion::footfalls;
+use actorkit::playback::{transforms_at, Skeleton};
 use actorkit::pose::{Body, Pose};
 use actorkit::scene::animate::Stepper;
 use actorkit::scene::format::{self, Command};
@@ -24,8 +25,9 @@ pub struct Stage {
     /// re-animates only the actors it changed (a scene of many actors would otherwise hold the
     /// page on every drag), and bodies made on another thread can be handed in.
     pub(crate) bodies: Vec<(String, f32, Baked)>,
-    /// Each actor's body made again as it is needed (one part list per cast member).
+    /// Each cast member's body and its flat skeleton, for drawing.
     bodies_of: Vec<Body>,
+    skeletons: Vec<Skeleton>,
     prop_meshes: Vec<props::PropMesh>,
     /// The body under live control so far, so each call only steps on from the last.
     live_body: Option<LiveBody>,
@@ -137,6 +139,7 @@ impl Stage {
             staged: None,
             bodies: Vec::new(),
             bodies_of: Vec::new(),
+            skeletons: Vec::new(),
             prop_meshes: Vec::new(),
             live_body: None,
             live_legs: None,
@@ -160,6 +163,7 @@ impl Stage {
         let fps = st.scene.fps;
         self.bodies = self.bodies_for(&st, fps, &actor_keys(text))?;
         self.bodies_of = self.cast.members.iter().map(|m| m.body().clone()).collect();
+        self.skeletons = self.bodies_of.iter().map(Skeleton::of).collect();
         self.prop_meshes =
             st.scene.props.iter().zip(&st.props).flat_map(|(p, m)| props::meshes(p, m.as_ref())).collect();
         let out = st.schedule_json().to_string();
@@ -201,12 +205,13 @@ impl Stage {
         Ok(m.parts.get(part).and_then(|p| p.color).map(|c| c.to_vec()).unwrap_or_default())
     }
 
-    /// An actor's part matrices at time t (its body at the nearest scene frame).
+    /// An actor's part matrices at time t: its body between the two scene frames around t, as
+    /// the exported glb plays it.
     pub fn matrices(&self, actor: usize, t: f32) -> Out<Vec<f32>> {
         let m = self.member_of(actor)?;
         let b = &self.bodies.get(actor).ok_or_else(|| err(format!("no actor {actor}")))?.2;
-        let f = ((t.max(0.0) * b.fps).round() as usize).min(b.poses.len() - 1);
-        Ok(part_matrices(&self.cast.members[m].rig, &self.bodies_of[m], &b.poses[f]))
+        let joints = transforms_at(&self.bodies_of[m], &self.skeletons[m], b, t);
+        Ok(matrices_of(&self.cast.members[m].rig, &self.bodies_of[m], &joints))
     }
 
     #[wasm_bindgen(getter)]

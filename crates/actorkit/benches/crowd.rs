@@ -2,7 +2,7 @@
 //! 64-joint skeleton, for 1, 100 and 10 000 characters on one core. Prints the median ns per
 //! character over repeated runs.
 
-use actorkit::playback::{blend_into, model_into, Locals, Track};
+use actorkit::playback::{blend_into, model_into, Locals, Skeleton, Track};
 use glam::{Quat, Vec3};
 use std::hint::black_box;
 use std::time::Instant;
@@ -31,24 +31,25 @@ fn synthetic_track(seed: f32) -> Track {
 
 fn main() {
     // A branching skeleton: a spine of 8, four limbs of 14.
-    let parent: Vec<u16> = (0..JOINTS)
+    let parent: Vec<u32> = (0..JOINTS)
         .map(|j| {
             if j == 0 {
                 0
             } else if j < 8 {
-                (j - 1) as u16
+                (j - 1) as u32
             } else {
                 let limb = (j - 8) / 14;
                 let k = (j - 8) % 14;
                 if k == 0 {
                     [7, 7, 0, 0][limb]
                 } else {
-                    (j - 1) as u16
+                    (j - 1) as u32
                 }
             }
         })
         .collect();
     let offset: Vec<Vec3> = (0..JOINTS).map(|j| Vec3::new(0.01 * (j % 3) as f32, 0.1, 0.0)).collect();
+    let skeleton = Skeleton { parent, offset };
     let (walk, run) = (synthetic_track(0.3), synthetic_track(0.7));
     println!("crowd benchmark: 64 joints, 2 clips sampled + blended + FK per character (1 core)");
     println!("{:>11} {:>16} {:>16}", "characters", "median ns/char", "best ns/char");
@@ -67,7 +68,7 @@ fn main() {
                 walk.sample_into(black_box(t), &mut a);
                 run.sample_into(black_box(t * 1.1), &mut b);
                 blend_into(&a, &b, black_box(0.4), &mut mix);
-                model_into(&parent, &offset, &mix, &mut pos, &mut rot);
+                model_into(&skeleton, &mix, &mut pos, &mut rot);
                 black_box(&pos);
             }
             per.push(t0.elapsed().as_nanos() as f64 / n as f64);

@@ -2,7 +2,12 @@
 //! structure-of-arrays (x, y, z, w in four contiguous runs per frame), so sampling and blending
 //! run as straight loops the compiler vectorises; forward kinematics over a flat parent-first
 //! joint array. Edit clips in [`crate::clip`]; bake them here to play.
+//!
+//! This is how baked motions are played: the studio's actors between their frames
+//! ([`transforms_at`]), the glb's animation channels ([`Track::of_baked`]) and the crowd benchmark.
 
+use crate::motion::bake::Baked;
+use crate::pose::{Body, Pose, Transform};
 use glam::{Quat, Vec3};
 
 /// One pose as local rotations (SoA) and the root's translation.
@@ -28,6 +33,33 @@ impl Locals {
     pub fn rotation(&self, j: usize) -> Quat {
         Quat::from_xyzw(self.x[j], self.y[j], self.z[j], self.w[j])
     }
+
+    /// A pose's local rotations (what glTF and BVH store) and root.
+    pub fn of_pose(body: &Body, pose: &Pose) -> Locals {
+        let mut l = Locals::new(body.len());
+        for j in 0..body.len() {
+            let q = body.local(j, pose.angles[j]);
+            (l.x[j], l.y[j], l.z[j], l.w[j]) = (q.x, q.y, q.z, q.w);
+        }
+        l.root = pose.root;
+        l
+    }
+}
+
+/// A flat parent-first skeleton: each joint's parent (itself for a root) and offset from it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Skeleton {
+    pub parent: Vec<u32>,
+    pub offset: Vec<Vec3>,
+}
+
+impl Skeleton {
+    pub fn of(body: &Body) -> Skeleton {
+        Skeleton {
+            parent: (0..body.len()).map(|j| body.parent[j].unwrap_or(j) as u32).collect(),
+            offset: body.offset.clone(),
+        }
+    }
 }
 
 /// A clip baked for playback: `frames × joints` rotations and one root position per frame.
@@ -50,16 +82,15 @@ impl Track {
         let mut t =
             Track { joints, fps, x: Vec::new(), y: Vec::new(), z: Vec::new(), w: Vec::new(), root: root.to_vec() };
         for f in frames {
-            let mut prev = Quat::IDENTITY;
             for (j, q) in f.iter().enumerate() {
-                // Keep each joint's consecutive frames in one hemisphere so nlerp goes the short way.
+                // Keep each joint's consecutive frames in one hemisphere so nlerp goes the short
+                // way (a first frame: the one nearest the identity).
                 let base =
                     t.x.len()
                         .checked_sub(joints)
                         .map(|b| Quat::from_xyzw(t.x[b + j], t.y[b + j], t.z[b + j], t.w[b + j]))
-                        .unwrap_or(prev);
+                        .unwrap_or(Quat::IDENTITY);
                 let q = if q.dot(base) < 0.0 { -*q } else { *q };
-                prev = q;
                 t.x.push(q.x);
                 t.y.push(q.y);
                 t.z.push(q.z);
@@ -69,8 +100,29 @@ impl Track {
         t
     }
 
+    /// A baked motion's local rotations and root travel, frame by frame.
+    pub fn of_baked(body: &Body, clip: &Baked) -> Track {
+        let frames: Vec<Vec<Quat>> =
+            clip.poses.iter().map(|p| (0..body.len()).map(|j| body.local(j, p.angles[j])).collect()).collect();
+        let root: Vec<Vec3> = clip.poses.iter().map(|p| p.root).collect();
+        Track::new(clip.fps, &frames, &root)
+    }
+
     pub fn frames(&self) -> usize {
         self.root.len()
+    }
+
+    /// The root's position at every frame.
+    pub fn roots(&self) -> &[Vec3] {
+        &self.root
+    }
+
+    /// Joint `j`'s local rotation at every frame (x, y, z, w), each next to the last's hemisphere.
+    pub fn rotations(&self, j: usize) -> impl Iterator<Item = [f32; 4]> + '_ {
+        (0..self.frames()).map(move |f| {
+            let i = f * self.joints + j;
+            [self.x[i], self.y[i], self.z[i], self.w[i]]
+        })
     }
 
     /// Samples at time `s` seconds (clamped to the track) into `out`: nlerp of the two frames
@@ -121,16 +173,34 @@ pub fn blend_into(a: &Locals, b: &Locals, wb: f32, out: &mut Locals) {
     out.root = a.root * wa + b.root * wb;
 }
 
-/// Local → model transforms for a flat, parent-first skeleton (`parent[j] < j`, root first).
-pub fn model_into(parent: &[u16], offset: &[Vec3], l: &Locals, pos: &mut [Vec3], rot: &mut [Quat]) {
-    rot[0] = l.rotation(0);
-    pos[0] = l.root;
-    for j in 1..parent.len() {
-        let p = parent[j] as usize;
-        let r = rot[p];
-        pos[j] = pos[p] + r * offset[j];
-        rot[j] = r * l.rotation(j);
+/// Local → model transforms for a flat, parent-first skeleton (`parent[j] < j`; a root, its own
+/// parent, stands at the root position).
+pub fn model_into(s: &Skeleton, l: &Locals, pos: &mut [Vec3], rot: &mut [Quat]) {
+    for j in 0..s.parent.len() {
+        let p = s.parent[j] as usize;
+        if p == j {
+            (pos[j], rot[j]) = (l.root, l.rotation(j));
+        } else {
+            let r = rot[p];
+            pos[j] = pos[p] + r * s.offset[j];
+            rot[j] = r * l.rotation(j);
+        }
     }
+}
+
+/// A baked motion's joint transforms at `seconds` (clamped to it): the two frames around that
+/// time nlerped, as a glTF player interpolates the exported channels (LINEAR), so the studio
+/// shows between frames what the glb shows.
+pub fn transforms_at(body: &Body, skeleton: &Skeleton, clip: &Baked, seconds: f32) -> Vec<Transform> {
+    let Some(last) = clip.poses.len().checked_sub(1) else { return Vec::new() };
+    let f = if seconds.is_finite() { (seconds * clip.fps).clamp(0.0, last as f32) } else { 0.0 };
+    let a = (f as usize).min(last);
+    let b = (a + 1).min(last);
+    let mut mix = Locals::new(body.len());
+    blend_into(&Locals::of_pose(body, &clip.poses[a]), &Locals::of_pose(body, &clip.poses[b]), f - a as f32, &mut mix);
+    let (mut pos, mut rot) = (vec![Vec3::ZERO; body.len()], vec![Quat::IDENTITY; body.len()]);
+    model_into(skeleton, &mix, &mut pos, &mut rot);
+    pos.into_iter().zip(rot).map(|(pos, rot)| Transform { pos, rot }).collect()
 }
 
 #[cfg(test)]
@@ -156,8 +226,38 @@ mod tests {
         let (mut pos, mut rot) = (vec![Vec3::ZERO; 2], vec![Quat::IDENTITY; 2]);
         let mut child_tip = Locals::new(2);
         t.sample_into(1.0, &mut child_tip);
-        model_into(&[0, 0], &[Vec3::ZERO, Vec3::Y], &child_tip, &mut pos, &mut rot);
+        let two = Skeleton { parent: vec![0, 0], offset: vec![Vec3::ZERO, Vec3::Y] };
+        model_into(&two, &child_tip, &mut pos, &mut rot);
         assert!((pos[1] - Vec3::new(1.0, 1.0, 0.0)).length() < 1e-6);
         assert!((rot[1] * Vec3::Y - -Vec3::X).length() < 1e-5, "the child's own +Y now points −X");
+    }
+
+    #[test]
+    fn a_baked_motion_plays_its_frames_and_the_nlerp_between_them() {
+        // The mannequin's knee bends 0 → 60° from frame 0 to frame 1 while the root moves 10 cm.
+        let m = crate::import::import(crate::import::Format::Tds, &crate::mannequin::tds_bytes(), &|_| None).unwrap();
+        let body = Body::new(&crate::rig::rig(&m, &Default::default()).unwrap());
+        let knee = body.find("knee_l").unwrap();
+        let rest = body.rest_pose();
+        let mut bent = rest.clone();
+        bent.angles[knee].bend = 60f32.to_radians();
+        bent.root.z += 0.1;
+        let clip = Baked { name: "bend".into(), fps: 30.0, poses: vec![rest.clone(), bent.clone()], contact: vec![] };
+        let s = Skeleton::of(&body);
+        for (seconds, pose) in [(0.0, &rest), (1.0 / 30.0, &bent), (5.0, &bent), (-1.0, &rest)] {
+            let (got, want) = (transforms_at(&body, &s, &clip, seconds), body.fk(pose));
+            for j in 0..body.len() {
+                assert!(got[j].pos.distance(want[j].pos) < 1e-5, "{} at {seconds} s", body.names[j]);
+                assert!(got[j].rot.angle_between(want[j].rot) < 1e-3, "{} at {seconds} s", body.names[j]);
+            }
+        }
+        // Halfway the knee has turned 30° (nlerp halfway between two turns about one axis is
+        // exact) and the root has moved 5 cm.
+        let half = transforms_at(&body, &s, &clip, 0.5 / 30.0);
+        let turn = body.fk(&rest)[knee].rot.angle_between(half[knee].rot).to_degrees();
+        assert!((turn - 30.0).abs() < 0.01, "halfway the knee has turned {turn}°, not 30°");
+        let root = body.parent.iter().position(Option::is_none).unwrap();
+        assert!((half[root].pos.z - (rest.root.z + 0.05)).abs() < 1e-5);
+        assert_eq!(Track::of_baked(&body, &clip).rotations(knee).count(), 2);
     }
 }

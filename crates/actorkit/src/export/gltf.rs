@@ -275,28 +275,19 @@ impl Doc {
     /// for the actor whose root joint is node `root`.
     fn channels(&mut self, anim: &mut Animation, body: &Body, root: usize, clip: &Baked) {
         let bin = &mut self.bin;
-        let n = clip.poses.len();
+        let track = crate::playback::Track::of_baked(body, clip);
+        let n = track.frames();
         let times: Vec<f32> = (0..n).map(|f| f as f32 / clip.fps).collect();
         let tv = bin.view(&f32_bytes(times.iter().copied()), None);
         let ta = bin.accessor(tv, 5126, n, "SCALAR", json!({"min": [times[0]], "max": [times[n - 1]]}));
-        let roots: Vec<f32> = clip.poses.iter().flat_map(|p| p.root.to_array()).collect();
-        let rv = bin.view(&f32_bytes(roots), None);
+        let rv = bin.view(&f32_bytes(track.roots().iter().flat_map(|p| p.to_array())), None);
         let ra = bin.accessor(rv, 5126, n, "VEC3", json!({}));
         anim.samplers.push(json!({"input": ta, "output": ra, "interpolation": "LINEAR"}));
         anim.channels
             .push(json!({"sampler": anim.samplers.len() - 1, "target": {"node": root, "path": "translation"}}));
         for j in 0..body.len() {
-            let mut prev = glam::Quat::IDENTITY;
-            let mut q = Vec::with_capacity(n * 4);
-            for p in &clip.poses {
-                let mut l = body.local(j, p.angles[j]);
-                if l.dot(prev) < 0.0 {
-                    l = -l; // stay in one hemisphere so players interpolate the short way
-                }
-                prev = l;
-                q.extend(l.normalize().to_array());
-            }
-            let qv = bin.view(&f32_bytes(q), None);
+            // The track keeps each joint's frames in one hemisphere, so players take the short way.
+            let qv = bin.view(&f32_bytes(track.rotations(j).flatten()), None);
             let qa = bin.accessor(qv, 5126, n, "VEC4", json!({}));
             anim.samplers.push(json!({"input": ta, "output": qa, "interpolation": "LINEAR"}));
             anim.channels

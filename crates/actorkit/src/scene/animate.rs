@@ -11,6 +11,7 @@
 use super::cycle::Cycle;
 use super::format::Action;
 use super::schedule::{ClipAt, Schedule};
+use super::state::State;
 use crate::motion::bake::{Baked, FootLock};
 use crate::motion::gait::{self, Gait, Options};
 use crate::motion::humanoid::{set_foot, solve_leg_turned, Humanoid};
@@ -321,13 +322,53 @@ impl Stepper {
         self.frame
     }
 
-    /// The next frame: the pose, placed and with its feet held, and which feet are planted.
+    /// The next frame: the pose, placed and with its feet held, and which feet are planted. The
+    /// phases: choose the gait, note a change of gait, the gait's (or clip's) pose at its phase,
+    /// the fade from the last gait, the pose placed on the ground, the feet held.
     pub fn next(&mut self, h: &Humanoid, g: &Gaits, sched: &Schedule) -> (Pose, [bool; 2]) {
         let t = self.frame as f32 / self.fps;
         let st = sched.state(t);
-        let playing = sched.clip_at(t).and_then(|at| Some((at, self.clips.get(at.clip)?.as_ref()?)));
+        let played = (sched.clip_at(t).and_then(|at| Some((at, self.clips.get(at.clip)?.as_ref()?))))
+            .map(|(at, clip)| clip_pose(h, clip, &at, st.pos, st.heading_deg));
+        let was = self.prev.as_ref().map(|p| p.0);
+        let now = self.choose(g, sched, t, &st, was, played.is_some());
+        let cycle = g.cycle(now);
+        if was != Some(now) {
+            self.change(sched, t, &st, was, now, cycle, g);
+        }
+        let (local, c) = self.keyed(g, now, cycle, &st, t, played);
+        if self.since_change == 0.0 {
+            self.begin_change(h, was, now, &local);
+        } else if let (Some((k, _)), true) = (self.stay, self.since_change >= self.fade) {
+            // The other foot is down beside it: now this one steps to its place (or, into a
+            // gait, takes up its part in it).
+            (self.since_change, self.stay, self.stepping, self.keep) = (0.0, None, Some(k), [k == 1, k == 0]);
+        }
+        let fading = self.prev.is_some() && self.since_change < self.fade;
+        let (mut local, c) = if fading { self.faded(g, now, st.travelled, local, c) } else { (local, c) };
+        self.since_change += 1.0;
+        if self.since_change > self.fade {
+            self.last_c = c;
+        }
+        let mut placed = self.placed(h, &mut local, c, &st, fading);
+        if let (Use::Mark, Some(cy)) = (now, cycle) {
+            turn_ahead(h, cy, &mut placed, self.phase, c, turn_rate(sched, t));
+        }
+        self.prev = Some((now, local));
+        self.last_placed = Some(placed.clone());
+        self.lock.hold(h, &mut placed, c);
+        self.frame += 1;
+        self.held = c;
+        (placed, c)
+    }
+
+    /// Which gait this frame: the schedule's action, a slowing run handed over to a walk at a
+    /// footfall (a foot down in both at this phase), not in a flight (a slowing run's flights
+    /// grow long, and the fade would carry one into the walk as both feet in the air): at the
+    /// last footfall before walking speed, else the first after.
+    fn choose(&self, g: &Gaits, sched: &Schedule, t: f32, st: &State, was: Option<Use>, playing: bool) -> Use {
         let now = match st.action {
-            _ if playing.is_some() => Use::Clip,
+            _ if playing => Use::Clip,
             // A segment walks at the pace of its cruise; live control at its walking speed.
             Action::Walk if st.speed <= self.run_above => {
                 Use::Walk(g.walk_for(sched.cruise_at(t).unwrap_or(self.live_walk)))
@@ -340,11 +381,6 @@ impl Stepper {
             Action::Stand if turning(sched, t) => Use::Mark,
             Action::Stand => Use::Stand,
         };
-        let was = self.prev.as_ref().map(|p| p.0);
-        // Slowing from a run to a walk, the walk takes over at a footfall (a foot down in both
-        // at this phase), not in a flight (a slowing run's flights grow long, and the fade
-        // would carry one into the walk as both feet in the air): at the last footfall before
-        // walking speed, else the first after.
         let slowing = st.action == Action::Walk && sched.state(t + 0.1).speed < st.speed - SLOWING_MPS;
         let walk_soon = slowing && st.speed <= self.run_above * WALK_SOON;
         let walk = match now {
@@ -352,36 +388,60 @@ impl Stepper {
             Use::Run if walk_soon => Some(Use::Walk(g.walk_for(st.speed))),
             _ => None,
         };
-        let now = match (was, walk) {
+        match (was, walk) {
             (Some(Use::Run), Some(w)) if shares_a_foot(g, Use::Run, w, self.run_phase(g, st.travelled)) => w,
             (Some(Use::Run), Some(_)) => Use::Run,
             (Some(Use::Walk(_)), Some(w)) => w,
             _ => now,
-        };
-        let cycle = g.cycle(now);
-        if was != Some(now) {
-            if was.is_some() {
-                self.since_change = 0.0;
-            }
-            // Walking into running or back, the gait left goes on (at the same phase) through
-            // the fade, so a foot is held where both have it down.
-            self.handover = was.filter(|w| w.travels() && now.travels()).map(|w| (w, self.phase, st.travelled));
-            (self.d0, self.t0) = (st.travelled, t);
-            // Setting off (or landing) the body is over its left foot: the left mid-stance.
-            self.u0 = match (was, cycle) {
-                (Some(w), Some(c)) if w.travels() && now.travels() => {
-                    g.cycle(w).map_or(self.phase, |old| c.matched(old, self.phase))
-                }
-                (_, Some(c)) if now != Use::Mark => c.mid_stance,
-                // Stepping round, the foot on the inside of the turn steps first: the outer
-                // one, turning out under the body, has the more room to turn (a hip turns
-                // further out than in).
-                _ if turn_rate(sched, t) > 0.0 => 0.5,
-                _ => 0.0,
-            };
         }
-        // Walking and running are paced by the ground covered, marking time and jumping by time.
-        let (local, c) = match (now, cycle) {
+    }
+
+    /// A change of gait: the fade starts, and the new gait's phase is set.
+    #[allow(clippy::too_many_arguments)]
+    fn change(
+        &mut self,
+        sched: &Schedule,
+        t: f32,
+        st: &State,
+        was: Option<Use>,
+        now: Use,
+        cycle: Option<&Cycle>,
+        g: &Gaits,
+    ) {
+        if was.is_some() {
+            self.since_change = 0.0;
+        }
+        // Walking into running or back, the gait left goes on (at the same phase) through
+        // the fade, so a foot is held where both have it down.
+        self.handover = was.filter(|w| w.travels() && now.travels()).map(|w| (w, self.phase, st.travelled));
+        (self.d0, self.t0) = (st.travelled, t);
+        // Setting off (or landing) the body is over its left foot: the left mid-stance.
+        self.u0 = match (was, cycle) {
+            (Some(w), Some(c)) if w.travels() && now.travels() => {
+                g.cycle(w).map_or(self.phase, |old| c.matched(old, self.phase))
+            }
+            (_, Some(c)) if now != Use::Mark => c.mid_stance,
+            // Stepping round, the foot on the inside of the turn steps first: the outer
+            // one, turning out under the body, has the more room to turn (a hip turns
+            // further out than in).
+            _ if turn_rate(sched, t) > 0.0 => 0.5,
+            _ => 0.0,
+        };
+    }
+
+    /// The gait's pose at its phase (walking and running are paced by the ground covered,
+    /// marking time and jumping by time), or the clip's.
+    #[allow(clippy::too_many_arguments)]
+    fn keyed(
+        &mut self,
+        g: &Gaits,
+        now: Use,
+        cycle: Option<&Cycle>,
+        st: &State,
+        t: f32,
+        played: Option<(Pose, [bool; 2])>,
+    ) -> (Pose, [bool; 2]) {
+        match (now, cycle) {
             (Use::Walk(_) | Use::Run, Some(cy)) => {
                 self.phase = self.u0 + (st.travelled - self.d0) / cy.stride.max(1e-6);
                 cy.at(self.phase)
@@ -390,39 +450,29 @@ impl Stepper {
                 self.phase = self.u0 + (t - self.t0) * cy.fps / cy.poses.len() as f32;
                 cy.at(self.phase)
             }
-            (Use::Clip, _) => match playing {
-                Some((at, clip)) => clip_pose(h, clip, &at, st.pos, st.heading_deg),
-                None => (g.stand.clone(), [true, true]),
-            },
+            (Use::Clip, _) => played.unwrap_or_else(|| (g.stand.clone(), [true, true])),
             _ => (g.stand.clone(), [true, true]),
-        };
-        if self.since_change == 0.0 {
-            self.begin_change(h, was, now, &local);
-        } else if let (Some((k, _)), true) = (self.stay, self.since_change >= self.fade) {
-            // The other foot is down beside it: now this one steps to its place (or, into a
-            // gait, takes up its part in it).
-            (self.since_change, self.stay, self.stepping, self.keep) = (0.0, None, Some(k), [k == 1, k == 0]);
         }
-        let fading = self.prev.is_some() && self.since_change < self.fade;
-        let (mut local, c) = match &self.prev {
-            Some((_, last)) if fading => {
-                let w = (self.since_change + 1.0) / (self.fade + 1.0);
-                let pose = Pose {
-                    root: last.root.lerp(local.root, w),
-                    angles: last.angles.iter().zip(&local.angles).map(|(x, y)| x.lerp(*y, w)).collect(),
-                };
-                (pose, self.fade_contacts(g, now, st.travelled, c))
-            }
-            _ => (local, c),
+    }
+
+    /// The pose blended from the last gait's over the fade, with the feet the fade keeps down.
+    fn faded(&self, g: &Gaits, now: Use, travelled: f32, local: Pose, c: [bool; 2]) -> (Pose, [bool; 2]) {
+        let Some((_, last)) = &self.prev else { return (local, c) };
+        let w = (self.since_change + 1.0) / (self.fade + 1.0);
+        let pose = Pose {
+            root: last.root.lerp(local.root, w),
+            angles: last.angles.iter().zip(&local.angles).map(|(x, y)| x.lerp(*y, w)).collect(),
         };
-        self.since_change += 1.0;
-        if self.since_change > self.fade {
-            self.last_c = c;
-        }
+        (pose, self.fade_contacts(g, now, travelled, c))
+    }
+
+    /// The pose placed where the schedule has the body, within the limits; through a fade the
+    /// foot kept down stays on the ground.
+    fn placed(&self, h: &Humanoid, local: &mut Pose, c: [bool; 2], st: &State, fading: bool) -> Pose {
         let mut placed = h.body.clamp(&place(h, local.clone(), st.pos, st.heading_deg)).0;
         if fading && self.stay.is_none() && c.contains(&true) {
-            // The foot kept down stays on the ground: blending angles alone would push it into
-            // the floor or lift it off, so the hips ride down or up with it instead.
+            // Blending angles alone would push the kept foot into the floor or lift it off, so
+            // the hips ride down or up with it instead.
             let so = h.soles(&placed);
             let low = (0..2).filter(|&k| c[k]).map(|k| so[k][0].y.min(so[k][1].y)).fold(f32::INFINITY, f32::min);
             placed.root.y += h.ground - low;
@@ -436,15 +486,7 @@ impl Stepper {
             }
             local.root.y = placed.root.y;
         }
-        if let (Use::Mark, Some(cy)) = (now, cycle) {
-            turn_ahead(h, cy, &mut placed, self.phase, c, turn_rate(sched, t));
-        }
-        self.prev = Some((now, local));
-        self.last_placed = Some(placed.clone());
-        self.lock.hold(h, &mut placed, c);
-        self.frame += 1;
-        self.held = c;
-        (placed, c)
+        placed
     }
 
     /// What a change of gait does with the feet through its fade. Setting off from standing, a
