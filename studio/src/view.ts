@@ -129,8 +129,24 @@ export class View {
   /** Builds the actor's meshes and overlays from the session's geometry and rig report. */
   setActor(s: Session, report: Report): void {
     this.root.clear();
+    const { groups, meshes, geometries, accessory, smooth, box } = this.addParts(s, report);
+    const size = Math.max(0.1, box.getSize(new THREE.Vector3()).length());
+    const overlays = { loops: [] as THREE.Object3D[], bones: [] as THREE.Object3D[], frames: [] as THREE.Object3D[], joints: [] as THREE.Object3D[] };
+    addLoops(s, groups, overlays.loops);
+    const { joints, jointPart } = addSkeleton(report, groups, size, overlays);
+    // Onion skins: the same geometry, faint, at neighbouring frames.
+    // (smooth parts' ghosts are rigid copies: the live mesh deforms in place).
+    const ghost = (color: number) => this.addGhost(geometries, smooth, color);
+    this.actor = { smooth, groups, ghosts: [ghost(0x60a0ff), ghost(0xff8060)], meshes, joints, jointPart, overlays, accessory, size };
+    this.selected = -1;
+    this.applyToggles();
+    this.frameAll();
+  }
+
+  /** One group per part (placed by its matrix), its mesh coloured as the file says; smooth parts
+   * keep their bind positions and weights for skinning. */
+  private addParts(s: Session, report: Report) {
     const n = s.part_count;
-    const jointIndex = new Map(report.joints.map((j, i) => [j.name, i]));
     const groups: THREE.Group[] = [];
     const meshes: THREE.Mesh[] = [];
     const geometries: THREE.BufferGeometry[] = [];
@@ -162,80 +178,20 @@ export class View {
       accessory.push(role === 'accessory');
       if (role !== 'scenery') box.union(g.boundingBox!);
     }
-    const size = Math.max(0.1, box.getSize(new THREE.Vector3()).length());
-    const overlays = { loops: [] as THREE.Object3D[], bones: [] as THREE.Object3D[], frames: [] as THREE.Object3D[], joints: [] as THREE.Object3D[] };
-    // Boundary loops, on the part they bound.
-    const seg = s.loop_segments();
-    const segPart = s.loop_parts();
-    for (let i = 0; i < n; i++) {
-      const pts: number[] = [];
-      segPart.forEach((p, k) => {
-        if (p === i) for (let c = 0; c < 6; c++) pts.push(seg[k * 6 + c]);
-      });
-      if (!pts.length) continue;
-      const g = new THREE.BufferGeometry();
-      g.setAttribute('position', new THREE.Float32BufferAttribute(pts, 3));
-      const lines = new THREE.LineSegments(g, new THREE.LineBasicMaterial({ color: 0x40e0ff, depthTest: false }));
-      lines.renderOrder = 2;
-      groups[i].add(lines);
-      overlays.loops.push(lines);
-    }
-    // Joints (on their own part), bones parent → joint (on the parent's part) and leaf ends.
-    const partIndex = new Map(report.parts.map((p, i) => [p.name, i]));
-    const jointPart = report.joints.map((j) => partIndex.get(j.part) ?? 0);
-    const r = size * 0.008;
-    const joints: THREE.Mesh[] = [];
-    report.joints.forEach((j, i) => {
-      const m = new THREE.Mesh(new THREE.SphereGeometry(r, 12, 8), new THREE.MeshBasicMaterial({ color: 0xffd060, depthTest: false }));
-      m.position.set(...j.position);
-      m.renderOrder = 3;
-      groups[jointPart[i]].add(m);
-      joints.push(m);
-      overlays.joints.push(m);
-      const from = j.parent !== null ? report.joints[jointIndex.get(j.parent)!] : null;
-      const boneMat = new THREE.LineBasicMaterial({ color: 0xffa040, depthTest: false });
-      if (from) {
-        const g = new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(...from.position), new THREE.Vector3(...j.position)]);
-        const line = new THREE.Line(g, boneMat);
-        line.renderOrder = 2;
-        groups[jointPart[jointIndex.get(from.name)!]].add(line);
-        overlays.bones.push(line);
-      }
-      if (j.end) {
-        const g = new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(...j.position), new THREE.Vector3(...j.end)]);
-        const line = new THREE.Line(g, boneMat);
-        line.renderOrder = 2;
-        groups[jointPart[i]].add(line);
-        overlays.bones.push(line);
-      }
-      // The joint's anatomical axes: bend red, askew green, roll blue (in its parent's frame).
-      const host = from ? groups[jointPart[jointIndex.get(from.name)!]] : groups[jointPart[i]];
-      (['bend', 'askew', 'roll'] as const).forEach((axis, k) => {
-        const d = new THREE.Vector3(...j.frame[axis]).multiplyScalar(size * 0.05);
-        const p = new THREE.Vector3(...j.position);
-        const g = new THREE.BufferGeometry().setFromPoints([p, p.clone().add(d)]);
-        const line = new THREE.Line(g, new THREE.LineBasicMaterial({ color: [0xff5050, 0x50ff50, 0x5080ff][k], depthTest: false }));
-        line.renderOrder = 2;
-        host.add(line);
-        overlays.frames.push(line);
-      });
+    return { groups, meshes, geometries, accessory, smooth, box };
+  }
+
+  /** A faint copy of every part, hidden until the onion skins are shown. */
+  private addGhost(geometries: THREE.BufferGeometry[], smooth: Smooth[], color: number): THREE.Group[] {
+    return geometries.map((g0, i) => {
+      const g = smooth.some((x) => x.part === i) ? g0.clone() : g0;
+      const group = new THREE.Group();
+      group.matrixAutoUpdate = false;
+      group.add(new THREE.Mesh(g, new THREE.MeshBasicMaterial({ color, transparent: true, opacity: 0.18, depthWrite: false })));
+      group.visible = false;
+      this.root.add(group);
+      return group;
     });
-    // Onion skins: the same geometry, faint, at neighbouring frames.
-    // (smooth parts' ghosts are rigid copies: the live mesh deforms in place).
-    const ghost = (color: number) =>
-      geometries.map((g0, i) => {
-        const g = smooth.some((x) => x.part === i) ? g0.clone() : g0;
-        const group = new THREE.Group();
-        group.matrixAutoUpdate = false;
-        group.add(new THREE.Mesh(g, new THREE.MeshBasicMaterial({ color, transparent: true, opacity: 0.18, depthWrite: false })));
-        group.visible = false;
-        this.root.add(group);
-        return group;
-      });
-    this.actor = { smooth, groups, ghosts: [ghost(0x60a0ff), ghost(0xff8060)], meshes, joints, jointPart, overlays, accessory, size };
-    this.selected = -1;
-    this.applyToggles();
-    this.frameAll();
   }
 
   /** Poses the actor: 16 floats (column-major) per part, then 16 per joint (skin matrices). */
@@ -382,4 +338,69 @@ export class View {
   get selectedJoint(): number {
     return this.selected;
   }
+}
+
+/** Boundary loops, on the part they bound. */
+function addLoops(s: Session, groups: THREE.Group[], out: THREE.Object3D[]): void {
+  const seg = s.loop_segments();
+  const segPart = s.loop_parts();
+  for (let i = 0; i < groups.length; i++) {
+    const pts: number[] = [];
+    segPart.forEach((p, k) => {
+      if (p === i) for (let c = 0; c < 6; c++) pts.push(seg[k * 6 + c]);
+    });
+    if (!pts.length) continue;
+    const g = new THREE.BufferGeometry();
+    g.setAttribute('position', new THREE.Float32BufferAttribute(pts, 3));
+    const lines = new THREE.LineSegments(g, new THREE.LineBasicMaterial({ color: 0x40e0ff, depthTest: false }));
+    lines.renderOrder = 2;
+    groups[i].add(lines);
+    out.push(lines);
+  }
+}
+
+/** Joints (on their own part), bones parent → joint (on the parent's part), leaf ends, and each
+ * joint's anatomical axes. */
+function addSkeleton(report: Report, groups: THREE.Group[], size: number, overlays: Actor['overlays']) {
+  const jointIndex = new Map(report.joints.map((j, i) => [j.name, i]));
+  const partIndex = new Map(report.parts.map((p, i) => [p.name, i]));
+  const jointPart = report.joints.map((j) => partIndex.get(j.part) ?? 0);
+  const r = size * 0.008;
+  const joints: THREE.Mesh[] = [];
+  report.joints.forEach((j, i) => {
+    const m = new THREE.Mesh(new THREE.SphereGeometry(r, 12, 8), new THREE.MeshBasicMaterial({ color: 0xffd060, depthTest: false }));
+    m.position.set(...j.position);
+    m.renderOrder = 3;
+    groups[jointPart[i]].add(m);
+    joints.push(m);
+    overlays.joints.push(m);
+    const from = j.parent !== null ? report.joints[jointIndex.get(j.parent)!] : null;
+    const boneMat = new THREE.LineBasicMaterial({ color: 0xffa040, depthTest: false });
+    if (from) {
+      const g = new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(...from.position), new THREE.Vector3(...j.position)]);
+      const line = new THREE.Line(g, boneMat);
+      line.renderOrder = 2;
+      groups[jointPart[jointIndex.get(from.name)!]].add(line);
+      overlays.bones.push(line);
+    }
+    if (j.end) {
+      const g = new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(...j.position), new THREE.Vector3(...j.end)]);
+      const line = new THREE.Line(g, boneMat);
+      line.renderOrder = 2;
+      groups[jointPart[i]].add(line);
+      overlays.bones.push(line);
+    }
+    // The joint's anatomical axes: bend red, askew green, roll blue (in its parent's frame).
+    const host = from ? groups[jointPart[jointIndex.get(from.name)!]] : groups[jointPart[i]];
+    (['bend', 'askew', 'roll'] as const).forEach((axis, k) => {
+      const d = new THREE.Vector3(...j.frame[axis]).multiplyScalar(size * 0.05);
+      const p = new THREE.Vector3(...j.position);
+      const g = new THREE.BufferGeometry().setFromPoints([p, p.clone().add(d)]);
+      const line = new THREE.Line(g, new THREE.LineBasicMaterial({ color: [0xff5050, 0x50ff50, 0x5080ff][k], depthTest: false }));
+      line.renderOrder = 2;
+      host.add(line);
+      overlays.frames.push(line);
+    });
+  });
+  return { joints, jointPart };
 }

@@ -7,8 +7,21 @@ import { wireScene } from '../scene/controls';
 import * as work from './work';
 import type { View } from '../view';
 
+/** Wires every control of the page to the app: files, pose, clips, motion, rig and keyboard. */
 export function wire(app: App): void {
-  const click = (id: string, f: () => void) => ($(id).onclick = f);
+  wireFiles(app);
+  wireScene(app);
+  wirePose(app);
+  wireClips(app);
+  wireMotion(app);
+  wireRig(app);
+  wireKeys(app);
+}
+
+const click = (id: string, f: () => void) => ($(id).onclick = f);
+
+/** Opening and dropping files, undo, exports, the mode, help. */
+function wireFiles(app: App): void {
   $<HTMLInputElement>('model-input').onchange = (e) => {
     const input = e.target as HTMLInputElement;
     if (input.files?.length) app.openFiles(input.files).finally(() => (input.value = ''));
@@ -31,8 +44,6 @@ export function wire(app: App): void {
     }
   });
   $<HTMLSelectElement>('mode').onchange = (e) => app.setMode((e.target as HTMLSelectElement).value as App['mode']);
-  wireScene(app);
-  const sc = app.scenes;
   click('export-bvh', () => work.exportClips(app, 'bvh'));
   click('work-cancel', () => app.jobs.cancel());
   click('retarget-again', () => work.retargetAgain(app));
@@ -40,6 +51,10 @@ export function wire(app: App): void {
   click('help', () => ($('help-overlay').hidden = !$('help-overlay').hidden));
   click('help-close', () => ($('help-overlay').hidden = true));
   click('frame-all', () => app.view.frameAll());
+}
+
+/** Keys, stepping, and the pose's copy, paste, mirror and root. */
+function wirePose(app: App): void {
   click('insert-key', () => app.insertKey());
   click('delete-key', () => app.deleteKey());
   click('play', () => app.play());
@@ -65,6 +80,10 @@ export function wire(app: App): void {
   ['root-x', 'root-y', 'root-z'].forEach((id, k) => ($<HTMLInputElement>(id).onchange = (e) => app.setRoot(k, Number((e.target as HTMLInputElement).value))));
   $<HTMLInputElement>('scrub').oninput = (e) => app.setFrame(Number((e.target as HTMLInputElement).value));
   $<HTMLInputElement>('frame-input').onchange = (e) => app.setFrame(Number((e.target as HTMLInputElement).value));
+}
+
+/** The clip menu, its length, rate and interpolation. */
+function wireClips(app: App): void {
   $<HTMLInputElement>('end-frame').onchange = (e) => {
     app.end = Math.max(1, app.current().last_frame, Math.round(Number((e.target as HTMLInputElement).value)) || 60);
     app.renderTimeline();
@@ -87,6 +106,10 @@ export function wire(app: App): void {
     if (app.edit(() => app.session.set_interp(app.clip, (e.target as HTMLSelectElement).value))) app.setFrame(app.frame);
   };
   $<HTMLInputElement>('fps').onchange = (e) => app.edit(() => app.session.set_fps(app.clip, Number((e.target as HTMLInputElement).value)));
+}
+
+/** Generating gaits, blends and sequences; amplitude and in-betweens. */
+function wireMotion(app: App): void {
   click('generate', () => app.generate($<HTMLSelectElement>('gait').value));
   // The blend menus are filled with the rig's motions when a rig loads (panels).
   const blendSpec = () => {
@@ -111,6 +134,10 @@ export function wire(app: App): void {
     const n = Math.max(0, Math.round(Number($<HTMLInputElement>('inbetweens').value)));
     if (app.edit(() => app.session.set_inbetweens(app.clip, n))) app.setFrame(app.frame);
   });
+}
+
+/** Rigging again (root, height, limits, units) and what the view shows. */
+function wireRig(app: App): void {
   let limits: unknown = null;
   $<HTMLInputElement>('rig-limits').onchange = async (e) => {
     const f = (e.target as HTMLInputElement).files?.[0];
@@ -141,7 +168,11 @@ export function wire(app: App): void {
   toggle('show-accessories', 'accessories');
   toggle('show-onion', 'onion');
   toggle('camera-follows', 'follow');
+}
 
+/** The keyboard: Control mode's keys first, then Scene mode's and Edit mode's shortcuts. */
+function wireKeys(app: App): void {
+  const sc = app.scenes;
   window.addEventListener('keydown', (e) => {
     // Typing into a field keeps its keys; a number box only needs digits, signs and arrows, so
     // letter shortcuts (I after typing an angle) still work from it.

@@ -82,6 +82,15 @@ export function renderPointTable(sm: SceneMode): void {
     table.innerHTML = a?.input ? `<tr><td class="muted">${a.name} replays ${a.input.length} recorded commands (ends at ${sched?.ends?.time ?? 0} s)</td></tr>` : '';
     return;
   }
+  // The actions this actor's body can take (a dog trots and gallops; a biped runs).
+  let actions = ['walk', 'run', 'mark-time', 'stand'];
+  try {
+    actions = JSON.parse(sm.stage.actions(sm.actor));
+  } catch {
+    // Not staged (a bad scene): the biped's actions.
+  }
+  // And the scene's captured clips, played along the segment or in place.
+  actions = actions.concat(Object.keys(sm.scene.clips ?? {}).map((n) => `clip:${n}`));
   const head = document.createElement('tr');
   head.innerHTML = '<th>#</th><th>at (x, z)</th><th>action</th><th>timing</th><th>time s</th><th title="average speed of the segment">avg m/s</th><th>gait</th>';
   const rows = a.path.map((p, k) => {
@@ -101,45 +110,8 @@ export function renderPointTable(sm: SceneMode): void {
       tr.append(td('0'), td(`${round(p.at[0])}, ${round(p.at[1])}`), td('start'), td(''), td('0.000'), td(''), td(''));
       return tr;
     }
-    const action = document.createElement('select');
-    action.setAttribute('data-testid', `action-${k}`);
-    // The actions this actor's body can take (a dog trots and gallops; a biped runs).
-    let actions = ['walk', 'run', 'mark-time', 'stand'];
-    try {
-      actions = JSON.parse(sm.stage.actions(sm.actor));
-    } catch {
-      // Not staged (a bad scene): the biped's actions.
-    }
-    // And the scene's captured clips, played along the segment or in place.
-    actions = actions.concat(Object.keys(sm.scene.clips ?? {}).map((n) => `clip:${n}`));
-    for (const o of actions) action.add(new Option(o, o));
-    action.value = p.action ?? 'walk';
-    action.onchange = () => sm.setAction(k, action.value as PathPoint['action']);
-    const kind = document.createElement('select');
-    kind.setAttribute('data-testid', `timing-${k}`);
-    for (const o of ['frames', 'arrive', 'speed']) kind.add(new Option(o, o));
-    kind.value = p.frames !== undefined ? 'frames' : p.arrive !== undefined ? 'arrive' : 'speed';
-    const value = Object.assign(document.createElement('input'), { type: 'number', step: 'any', value: String(p.frames ?? p.arrive ?? p.speed ?? '') });
-    value.setAttribute('data-testid', `timing-value-${k}`);
-    const setTiming = () =>
-      sm.edit((sc) => {
-        const q = sc.actors[sm.actor].path![k];
-        delete q.frames;
-        delete q.arrive;
-        delete q.speed;
-        const v = Number(value.value);
-        if (kind.value === 'frames') q.frames = Math.max(1, Math.round(v));
-        else if (kind.value === 'arrive') q.arrive = v;
-        else q.speed = v;
-      });
-    kind.onchange = () => {
-      // Switching kind keeps the schedule: the computed value becomes the new one.
-      if (s) value.value = String(kind.value === 'frames' ? Math.max(1, Math.round((s.time - (sm.prevTime(k) ?? 0)) * sm.scene.fps)) : kind.value === 'arrive' ? s.time : round(s.speed_mps, 3) || 1);
-      setTiming();
-    };
-    value.onchange = setTiming;
-    const timing = document.createElement('span');
-    timing.append(kind, value);
+    const action = actionMenu(sm, k, p, actions);
+    const timing = timingEditor(sm, k, p, s);
     const gait = td(s?.gait ?? '');
     tr.append(td(String(k)), td(`${round(p.at[0])}, ${round(p.at[1])}`), td(action), td(timing), td(s ? s.time.toFixed(3) : ''), td(s ? s.speed_mps.toFixed(2) : ''), gait);
     tr.children[4].setAttribute('data-testid', `time-${k}`);
@@ -156,6 +128,46 @@ export function renderPointTable(sm: SceneMode): void {
     return tr;
   });
   table.replaceChildren(head, ...rows, ...warn);
+}
+
+/** A path point's action menu. */
+function actionMenu(sm: SceneMode, k: number, p: PathPoint, actions: string[]): HTMLSelectElement {
+  const action = document.createElement('select');
+  action.setAttribute('data-testid', `action-${k}`);
+  for (const o of actions) action.add(new Option(o, o));
+  action.value = p.action ?? 'walk';
+  action.onchange = () => sm.setAction(k, action.value as PathPoint['action']);
+  return action;
+}
+
+/** A path point's timing: its kind (frames, arrive, speed) and value. */
+function timingEditor(sm: SceneMode, k: number, p: PathPoint, s: { time: number; speed_mps: number } | undefined): HTMLSpanElement {
+  const kind = document.createElement('select');
+  kind.setAttribute('data-testid', `timing-${k}`);
+  for (const o of ['frames', 'arrive', 'speed']) kind.add(new Option(o, o));
+  kind.value = p.frames !== undefined ? 'frames' : p.arrive !== undefined ? 'arrive' : 'speed';
+  const value = Object.assign(document.createElement('input'), { type: 'number', step: 'any', value: String(p.frames ?? p.arrive ?? p.speed ?? '') });
+  value.setAttribute('data-testid', `timing-value-${k}`);
+  const setTiming = () =>
+    sm.edit((sc) => {
+      const q = sc.actors[sm.actor].path![k];
+      delete q.frames;
+      delete q.arrive;
+      delete q.speed;
+      const v = Number(value.value);
+      if (kind.value === 'frames') q.frames = Math.max(1, Math.round(v));
+      else if (kind.value === 'arrive') q.arrive = v;
+      else q.speed = v;
+    });
+  kind.onchange = () => {
+    // Switching kind keeps the schedule: the computed value becomes the new one.
+    if (s) value.value = String(kind.value === 'frames' ? Math.max(1, Math.round((s.time - (sm.prevTime(k) ?? 0)) * sm.scene.fps)) : kind.value === 'arrive' ? s.time : round(s.speed_mps, 3) || 1);
+    setTiming();
+  };
+  value.onchange = setTiming;
+  const timing = document.createElement('span');
+  timing.append(kind, value);
+  return timing;
 }
 
 export function prevTime(sm: SceneMode, k: number): number | undefined {

@@ -54,9 +54,20 @@ impl<'a> Tokens<'a> {
     }
 }
 
+/// A BVH file: its HIERARCHY (joints, offsets, channels), then its MOTION (one line of channel
+/// values per frame).
 pub fn read(bytes: &[u8]) -> Result<Bvh> {
     let text =
         std::str::from_utf8(bytes).map_err(|e| Error::format(FMT, "not a BVH text file").at(e.valid_up_to() as u64))?;
+    let mut t = Tokens { words: words(text), at: 0 };
+    t.expect("HIERARCHY").map_err(|_| Error::format(FMT, "not a BVH file: it does not start with HIERARCHY").at(0))?;
+    let joints = hierarchy(&mut t)?;
+    let (frame_time, root, rotations) = motion(&mut t, &joints)?;
+    Ok(Bvh { joints, frame_time, root, rotations })
+}
+
+/// The text's words with their byte offsets.
+fn words(text: &str) -> Vec<(&str, usize)> {
     let mut words = Vec::new();
     let mut start = None;
     for (i, c) in text.char_indices() {
@@ -72,8 +83,11 @@ pub fn read(bytes: &[u8]) -> Result<Bvh> {
     if let Some(s) = start {
         words.push((&text[s..], s));
     }
-    let mut t = Tokens { words, at: 0 };
-    t.expect("HIERARCHY").map_err(|_| Error::format(FMT, "not a BVH file: it does not start with HIERARCHY").at(0))?;
+    words
+}
+
+/// The joints up to MOTION, parents first.
+fn hierarchy(t: &mut Tokens) -> Result<Vec<BvhJoint>> {
     let mut joints: Vec<BvhJoint> = Vec::new();
     let mut stack: Vec<usize> = Vec::new();
     loop {
@@ -118,6 +132,11 @@ pub fn read(bytes: &[u8]) -> Result<Bvh> {
     if joints.is_empty() {
         return Err(Error::format(FMT, "the hierarchy has no joints"));
     }
+    Ok(joints)
+}
+
+/// The frame time, and every frame's root position and joint rotations (the channels' order).
+fn motion(t: &mut Tokens, joints: &[BvhJoint]) -> Result<(f32, Vec<Vec3>, Vec<Vec<Quat>>)> {
     t.expect("Frames:")?;
     let frames = t.number()? as usize;
     t.expect("Frame")?;
@@ -161,5 +180,5 @@ pub fn read(bytes: &[u8]) -> Result<Bvh> {
         root.push(pos);
         rotations.push(rot);
     }
-    Ok(Bvh { joints, frame_time, root, rotations })
+    Ok((frame_time, root, rotations))
 }

@@ -226,37 +226,16 @@ fn mesh_objects(
                 continue;
             };
             let local: Vec<Vec3> = pos.map(Vec3::from_array).collect();
-            let triangles: Vec<[u32; 3]> = match reader.read_indices() {
-                Some(ix) => {
-                    let ix: Vec<u32> = ix.into_u32().collect();
-                    ix.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()
-                }
-                None => (0..local.len() as u32 / 3).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect(),
-            };
-            if let Some(bad) = triangles.iter().flatten().find(|&&i| i as usize >= local.len()) {
-                return Err(Error::format(FMT, format!("an index {bad} is out of range for {} vertices", local.len()))
-                    .in_part(&name));
-            }
+            let triangles = triangles_of(reader.read_indices(), local.len()).map_err(|e| e.in_part(&name))?;
             let skin = node.skin();
             let (positions, anchor) = match (skin, reader.read_joints(0), reader.read_weights(0)) {
                 (Some(skin), Some(js), Some(ws)) => {
                     skinned(&skin, buffers, world, &local, js, ws, node.index(), &name)?
                 }
-                _ => {
-                    let mut anchor = parent[node.index()];
-                    if !joints.is_empty() {
-                        while let Some(a) = anchor {
-                            if joints.contains(&a) {
-                                break;
-                            }
-                            anchor = parent[a];
-                        }
-                    }
-                    (
-                        local.iter().map(|p| m.transform_point3(*p)).collect(),
-                        anchor.or(parent[node.index()]).unwrap_or(node.index()),
-                    )
-                }
+                _ => (
+                    local.iter().map(|p| m.transform_point3(*p)).collect(),
+                    rigid_anchor(parent, &joints, node.index()),
+                ),
             };
             let c = prim.material().pbr_metallic_roughness().base_color_factor();
             objects.push(RawObject {
@@ -272,6 +251,37 @@ fn mesh_objects(
         }
     }
     Ok((objects, anchors))
+}
+
+/// A primitive's triangles: its indices in threes (or, without indices, its vertices), each
+/// checked against the vertex count.
+fn triangles_of(indices: Option<::gltf::mesh::util::ReadIndices<'_>>, vertices: usize) -> Result<Vec<[u32; 3]>> {
+    let triangles: Vec<[u32; 3]> = match indices {
+        Some(ix) => {
+            let ix: Vec<u32> = ix.into_u32().collect();
+            ix.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()
+        }
+        None => (0..vertices as u32 / 3).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect(),
+    };
+    if let Some(bad) = triangles.iter().flatten().find(|&&i| i as usize >= vertices) {
+        return Err(Error::format(FMT, format!("an index {bad} is out of range for {vertices} vertices")));
+    }
+    Ok(triangles)
+}
+
+/// The node that moves an unskinned mesh node: its nearest ancestor that is a skin's joint
+/// (when the file has skins), else its parent, else itself.
+fn rigid_anchor(parent: &[Option<usize>], joints: &HashSet<usize>, node: usize) -> usize {
+    let mut anchor = parent[node];
+    if !joints.is_empty() {
+        while let Some(a) = anchor {
+            if joints.contains(&a) {
+                break;
+            }
+            anchor = parent[a];
+        }
+    }
+    anchor.or(parent[node]).unwrap_or(node)
 }
 
 /// The accessor types the glTF reader can read for what we read (it panics on others): indices

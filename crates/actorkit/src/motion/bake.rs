@@ -41,6 +41,8 @@ pub(super) fn at_origin<T>(poses: &[Pose], of: impl Fn(&Pose) -> T) -> Vec<T> {
 }
 
 /// Bakes a clip. `h` is needed for planted clips (gaits); without it the keys' root is used.
+/// A planted clip's root travels with its feet (ground travel, then height), and the feet are
+/// held where they come down.
 pub fn bake(body: &Body, h: Option<&Humanoid>, clip: &Clip) -> Baked {
     let last = clip.last_frame() as usize;
     let mut poses: Vec<Pose> = (0..=last).map(|f| clip.sample(body, f as f32)).collect();
@@ -51,6 +53,19 @@ pub fn bake(body: &Body, h: Option<&Humanoid>, clip: &Clip) -> Baked {
     };
     // Sole points with the root at the origin: where the feet are relative to the root.
     let rel = at_origin(&poses, |q| h.soles(q));
+    let mut root = ground_travel(&poses, &contact, &rel);
+    root_heights(h.ground, &poses, &contact, &rel, clip.fps, &mut root);
+    for (p, r) in poses.iter_mut().zip(&root) {
+        p.root = *r;
+    }
+    lock_feet(h, &mut poses, &contact);
+    Baked { name, fps: clip.fps, poses, contact }
+}
+
+/// The root's travel over the ground: each frame it moves as the planted foot (the one down
+/// longer, when both are) moves back relative to it; with no foot down, as the keys say.
+fn ground_travel(poses: &[Pose], contact: &[Feet], rel: &[[[Vec3; 2]; 2]]) -> Vec<Vec3> {
+    let last = poses.len() - 1;
     let mut planted_for = [0usize; 2];
     let mut root = vec![poses[0].root; last + 1];
     for f in 1..=last {
@@ -78,8 +93,13 @@ pub fn bake(body: &Body, h: Option<&Humanoid>, clip: &Clip) -> Baked {
             }
         };
     }
-    // Height: the lowest planted sole point on the ground; ballistic through flights.
-    let ground = h.ground;
+    root
+}
+
+/// The root's height: the lowest planted sole point on the ground; ballistic through flights
+/// between two landings; as the keys say before the first or after the last.
+fn root_heights(ground: f32, poses: &[Pose], contact: &[Feet], rel: &[[[Vec3; 2]; 2]], fps: f32, root: &mut [Vec3]) {
+    let last = poses.len() - 1;
     let planted_y = |f: usize| -> Option<f32> {
         (0..2)
             .filter(|&k| contact[f][k])
@@ -89,41 +109,33 @@ pub fn bake(body: &Body, h: Option<&Humanoid>, clip: &Clip) -> Baked {
     };
     let mut f = 0;
     while f <= last {
-        match planted_y(f) {
-            Some(y) => {
-                root[f].y = y;
-                f += 1;
+        if let Some(y) = planted_y(f) {
+            root[f].y = y;
+            f += 1;
+            continue;
+        }
+        let a = f.checked_sub(1);
+        let mut b = f;
+        while b <= last && planted_y(b).is_none() {
+            b += 1;
+        }
+        match (a, (b <= last).then_some(b)) {
+            (Some(a), Some(b)) => {
+                let (ya, yb) = (root[a].y, planted_y(b).unwrap_or(root[a].y));
+                let span = (b - a) as f32 / fps;
+                for (i, r) in root.iter_mut().enumerate().take(b).skip(f) {
+                    let s = (i - a) as f32 / (b - a) as f32;
+                    r.y = ya + (yb - ya) * s + 0.5 * G * span * span * s * (1.0 - s);
+                }
             }
-            None => {
-                let a = f.checked_sub(1);
-                let mut b = f;
-                while b <= last && planted_y(b).is_none() {
-                    b += 1;
+            _ => {
+                for (i, r) in root.iter_mut().enumerate().take(b).skip(f) {
+                    r.y = poses[i].root.y;
                 }
-                match (a, (b <= last).then_some(b)) {
-                    (Some(a), Some(b)) => {
-                        let (ya, yb) = (root[a].y, planted_y(b).unwrap());
-                        let span = (b - a) as f32 / clip.fps;
-                        for (i, r) in root.iter_mut().enumerate().take(b).skip(f) {
-                            let s = (i - a) as f32 / (b - a) as f32;
-                            r.y = ya + (yb - ya) * s + 0.5 * G * span * span * s * (1.0 - s);
-                        }
-                    }
-                    _ => {
-                        for (i, r) in root.iter_mut().enumerate().take(b).skip(f) {
-                            r.y = poses[i].root.y;
-                        }
-                    }
-                }
-                f = b;
             }
         }
+        f = b;
     }
-    for (p, r) in poses.iter_mut().zip(&root) {
-        p.root = *r;
-    }
-    lock_feet(h, &mut poses, &contact);
-    Baked { name, fps: clip.fps, poses, contact }
 }
 
 /// Holds feet still (see [`bake`]): a planted foot — by `contact` or within 2 cm of the ground —
@@ -215,38 +227,50 @@ impl FootLock {
 
     /// Holds foot `k` where it came down, or lets it swing (lifted clear if it skims the ground).
     fn hold_foot(&mut self, h: &Humanoid, pose: &mut Pose, k: usize, contact: bool) -> Held {
-        let (ground, f) = (h.ground, self.frame);
+        let f = self.frame;
         if !contact || self.released[k].is_some_and(|at| f >= at + RESTEP) {
             self.released[k] = None;
         }
-        let planted = contact && self.released[k].is_none();
         let now = h.soles(pose)[k];
-        let lowest = now[0].y.min(now[1].y);
-        let low = lowest <= ground + stance_height(h.leg_length);
-        if !planted {
-            // Swinging: let go of the ground, fade out the last hold, and lift a foot that skims
-            // the ground (a gait made smaller) clear of it rather than drag it.
-            self.anchor[k] = [None; 2];
-            self.facing[k] = None;
-            if let Some(done) = self.fix[k].take() {
-                self.carry[k] = Some((done.0, done.1, CARRY));
-            }
-            if let Some((shift, roll, left)) = self.carry[k] {
-                let w = left as f32 / (CARRY + 1) as f32;
-                let r = pose.angles[h.legs[k].hip].roll + roll * w;
-                move_foot_turned(h, pose, k, now, shift * w, r);
-                self.carry[k] = (left > 1).then_some((shift, roll, left - 1));
-            }
-            if low || self.carry[k].is_some() {
-                lift_clear(h, pose, k, ground);
-            }
+        if !(contact && self.released[k].is_none()) {
+            self.swing(h, pose, k, now);
             return Held::Up;
         }
         self.carry[k] = None;
+        let was_held = self.anchor(h, k, now);
+        if was_held == [false, false] {
+            return Held::Down;
+        }
+        self.correct(h, pose, k, now, was_held)
+    }
+
+    /// Swinging: let go of the ground, fade out the last hold, and lift a foot that skims the
+    /// ground (a gait made smaller) clear of it rather than drag it.
+    fn swing(&mut self, h: &Humanoid, pose: &mut Pose, k: usize, now: [Vec3; 2]) {
+        let ground = h.ground;
+        let low = now[0].y.min(now[1].y) <= ground + stance_height(h.leg_length);
+        self.anchor[k] = [None; 2];
+        self.facing[k] = None;
+        if let Some(done) = self.fix[k].take() {
+            self.carry[k] = Some((done.0, done.1, CARRY));
+        }
+        if let Some((shift, roll, left)) = self.carry[k] {
+            let w = left as f32 / (CARRY + 1) as f32;
+            let r = pose.angles[h.legs[k].hip].roll + roll * w;
+            move_foot_turned(h, pose, k, now, shift * w, r);
+            self.carry[k] = (left > 1).then_some((shift, roll, left - 1));
+        }
+        if low || self.carry[k].is_some() {
+            lift_clear(h, pose, k, ground);
+        }
+    }
+
+    /// A planted foot's heel and toe anchors: those down now hold (or, off the ground, its
+    /// lowest); returns which were held already. The foot's direction is set once it is flat.
+    fn anchor(&mut self, h: &Humanoid, k: usize, now: [Vec3; 2]) -> [bool; 2] {
         let anchor = &mut self.anchor[k];
-        // Which points hold: those down now (or, for a planted foot off the ground, its lowest).
         let lowest_i = if now[0].y <= now[1].y { 0 } else { 1 };
-        let down = [0, 1].map(|i| now[i].y <= ground + stance_height(h.leg_length) || i == lowest_i);
+        let down = [0, 1].map(|i| now[i].y <= h.ground + stance_height(h.leg_length) || i == lowest_i);
         // A point that comes down while the other holds is anchored where the hold puts it,
         // not where the keys do (a long foot hands over from heel to toe without a jump).
         let still = [0, 1].map(|i| down[i] && anchor[i].is_some());
@@ -261,20 +285,21 @@ impl FootLock {
                 anchor[i] = Some(now[i] + drift);
             }
         }
-        // The foot's direction is set once it is flat (heel and toe down).
         if self.facing[k].is_none() && anchor[0].is_some() && anchor[1].is_some() {
             self.facing[k] = anchor[1].zip(anchor[0]).map(|(t, h)| t - h);
         }
-        let (anchor, dir) = (*anchor, self.facing[k]);
-        if was_held == [false, false] {
-            return Held::Down;
-        }
-        // Turning the foot about its ankle moves heel and toe as well, so correct again from
-        // where they end up; two or three passes leave well under a millimetre.
-        // A pass that makes it worse (the anchor out of the leg's reach) is undone.
+        was_held
+    }
+
+    /// Moves and turns the foot back onto its anchors. Turning the foot about its ankle moves
+    /// heel and toe as well, so correct again from where they end up; two or three passes leave
+    /// well under a millimetre. A pass that makes it worse (the anchor out of the leg's reach)
+    /// is undone.
+    fn correct(&mut self, h: &Humanoid, pose: &mut Pose, k: usize, start: [Vec3; 2], was_held: [bool; 2]) -> Held {
+        let (anchor, dir) = (self.anchor[k], self.facing[k]);
         let leg = &h.legs[k];
-        let (start, start_roll) = (now, pose.angles[leg.hip].roll);
-        let mut now = now;
+        let start_roll = pose.angles[leg.hip].roll;
+        let mut now = start;
         let (mut shift, mut turn) = foot_error(anchor, was_held, dir, now);
         for pass in 0..4 {
             if shift.length() < 2e-4 && turn.abs() < 1e-3 {

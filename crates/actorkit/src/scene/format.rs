@@ -232,8 +232,13 @@ pub fn parse(text: &str) -> crate::Result<Scene> {
     Ok(scene)
 }
 
+/// A field's error: `scene: FIELD: WHY`.
+fn bad(field: String, why: &str) -> crate::Error {
+    crate::Error::Input(format!("scene: {field}: {why}"))
+}
+
+/// The checks the types cannot make: the scene's rate, each actor, each clip and prop.
 fn validate(s: &Scene) -> crate::Result<()> {
-    let bad = |field: String, why: &str| crate::Error::Input(format!("scene: {field}: {why}"));
     if !(s.fps.is_finite() && s.fps > 0.0 && s.fps <= 1000.0) {
         return Err(bad("fps".into(), "must be a positive number of frames per second"));
     }
@@ -241,85 +246,7 @@ fn validate(s: &Scene) -> crate::Result<()> {
         return Err(bad("actors".into(), "a scene needs at least one actor"));
     }
     for (i, a) in s.actors.iter().enumerate() {
-        let f = |x: &str| format!("actors[{i}].{x}");
-        if let Some(h) = a.height {
-            if !(h.is_finite() && h > 0.0) {
-                return Err(bad(f("height"), "must be a positive number of metres"));
-            }
-        }
-        if a.heading.is_some_and(|h| !h.is_finite()) {
-            return Err(bad(f("heading"), "must be a number of degrees"));
-        }
-        match (&a.path, &a.input) {
-            (Some(_), Some(_)) => return Err(bad(f("path"), "an actor has either a path or an input, not both")),
-            (None, None) => return Err(bad(f("path"), "an actor needs a path (or a recorded input)")),
-            _ => {}
-        }
-        if a.start.is_some() && a.input.is_none() {
-            return Err(bad(
-                f("start"),
-                "only an actor with recorded input has a start (a path starts at its first point)",
-            ));
-        }
-        if a.start.is_some_and(|s| !s.iter().all(|v| v.is_finite())) {
-            return Err(bad(f("start"), "coordinates must be finite numbers"));
-        }
-        if let Some(p) = &a.path {
-            if p.len() < 2 {
-                return Err(bad(f("path"), "a path needs at least two points (where it starts and where it goes)"));
-            }
-            for (k, pt) in p.iter().enumerate() {
-                let g = |x: &str| format!("actors[{i}].path[{k}].{x}");
-                if !pt.at.iter().all(|v| v.is_finite()) {
-                    return Err(bad(g("at"), "coordinates must be finite numbers"));
-                }
-                let given =
-                    [pt.frames.is_some(), pt.arrive.is_some(), pt.speed.is_some()].iter().filter(|x| **x).count();
-                let clip = pt.action.as_ref().and_then(Act::clip);
-                if k == 0 {
-                    if pt.action.is_some() || given > 0 {
-                        return Err(bad(
-                            g("action"),
-                            "the first point is where the actor starts: it takes only \"at\"",
-                        ));
-                    }
-                    continue;
-                }
-                if pt.action.is_none() {
-                    return Err(bad(g("action"), "missing: walk, run, mark-time or stand"));
-                }
-                if let Some(name) = clip {
-                    if !s.clips.contains_key(name) {
-                        let known = s.clip_names().join(", ");
-                        let why = if known.is_empty() {
-                            format!("no clip \"{name}\": the scene's \"clips\" name none")
-                        } else {
-                            format!("no clip \"{name}\" among the scene's clips ({known})")
-                        };
-                        return Err(bad(g("action"), &why));
-                    }
-                    if given > 1 {
-                        return Err(bad(
-                            g("frames"),
-                            "give at most one of frames, arrive or speed (none: as long as the clip)",
-                        ));
-                    }
-                } else if given != 1 {
-                    return Err(bad(g("frames"), "give exactly one of frames, arrive or speed"));
-                }
-                if let Some(n) = pt.frames {
-                    if n <= 0 {
-                        return Err(bad(g("frames"), "must be a positive number of frames"));
-                    }
-                }
-                if pt.arrive.is_some_and(|t| !(t.is_finite() && t >= 0.0)) {
-                    return Err(bad(g("arrive"), "must be a time in seconds, ≥ 0"));
-                }
-                if pt.speed.is_some_and(|v| !(v.is_finite() && v > 0.0)) {
-                    return Err(bad(g("speed"), "must be a positive number of m/s"));
-                }
-            }
-        }
+        validate_actor(s, i, a)?;
     }
     for (name, file) in &s.clips {
         if name.is_empty() || file.is_empty() {
@@ -334,6 +261,86 @@ fn validate(s: &Scene) -> crate::Result<()> {
         {
             return Err(bad(format!("props[{i}].position"), "position, rotation and scale must be finite (scale > 0)"));
         }
+    }
+    Ok(())
+}
+
+/// Actor `i`: its height and heading, a path or an input (not both), and each path point.
+fn validate_actor(s: &Scene, i: usize, a: &Actor) -> crate::Result<()> {
+    let f = |x: &str| format!("actors[{i}].{x}");
+    if let Some(h) = a.height {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(bad(f("height"), "must be a positive number of metres"));
+        }
+    }
+    if a.heading.is_some_and(|h| !h.is_finite()) {
+        return Err(bad(f("heading"), "must be a number of degrees"));
+    }
+    match (&a.path, &a.input) {
+        (Some(_), Some(_)) => return Err(bad(f("path"), "an actor has either a path or an input, not both")),
+        (None, None) => return Err(bad(f("path"), "an actor needs a path (or a recorded input)")),
+        _ => {}
+    }
+    if a.start.is_some() && a.input.is_none() {
+        return Err(bad(
+            f("start"),
+            "only an actor with recorded input has a start (a path starts at its first point)",
+        ));
+    }
+    if a.start.is_some_and(|s| !s.iter().all(|v| v.is_finite())) {
+        return Err(bad(f("start"), "coordinates must be finite numbers"));
+    }
+    if let Some(p) = &a.path {
+        if p.len() < 2 {
+            return Err(bad(f("path"), "a path needs at least two points (where it starts and where it goes)"));
+        }
+        for (k, pt) in p.iter().enumerate() {
+            validate_point(s, |x: &str| format!("actors[{i}].path[{k}].{x}"), k == 0, pt)?;
+        }
+    }
+    Ok(())
+}
+
+/// One path point: finite, and (past the first) an action with exactly one of frames, arrive
+/// or speed — at most one for a clip, which may take its own length.
+fn validate_point(s: &Scene, g: impl Fn(&str) -> String, first: bool, pt: &PathPoint) -> crate::Result<()> {
+    if !pt.at.iter().all(|v| v.is_finite()) {
+        return Err(bad(g("at"), "coordinates must be finite numbers"));
+    }
+    let given = [pt.frames.is_some(), pt.arrive.is_some(), pt.speed.is_some()].iter().filter(|x| **x).count();
+    if first {
+        if pt.action.is_some() || given > 0 {
+            return Err(bad(g("action"), "the first point is where the actor starts: it takes only \"at\""));
+        }
+        return Ok(());
+    }
+    if pt.action.is_none() {
+        return Err(bad(g("action"), "missing: walk, run, mark-time or stand"));
+    }
+    if let Some(name) = pt.action.as_ref().and_then(Act::clip) {
+        if !s.clips.contains_key(name) {
+            let known = s.clip_names().join(", ");
+            let why = if known.is_empty() {
+                format!("no clip \"{name}\": the scene's \"clips\" name none")
+            } else {
+                format!("no clip \"{name}\" among the scene's clips ({known})")
+            };
+            return Err(bad(g("action"), &why));
+        }
+        if given > 1 {
+            return Err(bad(g("frames"), "give at most one of frames, arrive or speed (none: as long as the clip)"));
+        }
+    } else if given != 1 {
+        return Err(bad(g("frames"), "give exactly one of frames, arrive or speed"));
+    }
+    if pt.frames.is_some_and(|n| n <= 0) {
+        return Err(bad(g("frames"), "must be a positive number of frames"));
+    }
+    if pt.arrive.is_some_and(|t| !(t.is_finite() && t >= 0.0)) {
+        return Err(bad(g("arrive"), "must be a time in seconds, ≥ 0"));
+    }
+    if pt.speed.is_some_and(|v| !(v.is_finite() && v > 0.0)) {
+        return Err(bad(g("speed"), "must be a positive number of m/s"));
     }
     Ok(())
 }
