@@ -10,7 +10,7 @@ import { $, esc, msg, nextTask } from './dom';
 import * as panels from './edit/panels';
 import { wire } from './edit/controls';
 import { View } from './view';
-import { EMPTY_SCENE, SceneMode, type SceneFile } from './scene';
+import { EMPTY_SCENE, SceneMode, type SceneFile } from './scene/mode';
 
 const MANNEQUIN = 'mannequin.3ds';
 const ONION = 5;

@@ -70,3 +70,12 @@ impl Model {
         }
     }
 }
+
+/// One mesh of a placed prop, in scene coordinates.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PropMesh {
+    pub name: String,
+    pub positions: Vec<Vec3>,
+    pub triangles: Vec<[u32; 3]>,
+    pub color: Option<[f32; 3]>,
+}

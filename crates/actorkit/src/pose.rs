@@ -186,6 +186,24 @@ impl Body {
     }
 }
 
+/// A part's vertices posed: linear blend skinning of the bind positions by `transforms` (one per
+/// joint, from `Body::fk`, with the joints' bind positions `bind`).
+pub fn deform(rig: &Rig, part: usize, transforms: &[Transform], bind: &[Vec3]) -> Vec<Vec3> {
+    let positions = &rig.model.parts[part].positions;
+    let place = |j: usize, v: Vec3| transforms[j].pos + transforms[j].rot * (v - bind[j]);
+    match crate::rig::skin::part_weights(rig, part) {
+        Some(w) => positions
+            .iter()
+            .zip(&w)
+            .map(|(&v, inf)| (0..4).map(|i| place(inf.joints[i] as usize, v) * inf.weights[i]).sum())
+            .collect(),
+        None => match rig.parts[part].joint {
+            Some(j) => positions.iter().map(|&v| place(j, v)).collect(),
+            None => positions.clone(),
+        },
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -155,7 +155,7 @@ fn a_cylinder_leg_bent_ninety_degrees_at_its_inferred_knee_keeps_its_volume_and_
     let posed = |t: &[actorkit::pose::Transform]| -> Vec<(Vec<Vec3>, &[[u32; 3]])> {
         pieces
             .iter()
-            .map(|&i| (actorkit::rig::skin::deform(&r, i, t, &body.bind), r.model.parts[i].triangles.as_slice()))
+            .map(|&i| (actorkit::pose::deform(&r, i, t, &body.bind), r.model.parts[i].triangles.as_slice()))
             .collect()
     };
     let (v0, v1) = (volume(&posed(&rest_t)), volume(&posed(&bent_t)));

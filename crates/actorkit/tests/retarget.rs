@@ -3,8 +3,9 @@
 mod common;
 
 use actorkit::import::bvh;
+use actorkit::motion::capture_names::{read_name, Segment};
 use actorkit::motion::humanoid::Humanoid;
-use actorkit::motion::retarget::{self, read_name, Options, Segment};
+use actorkit::motion::retarget::{self, Options};
 
 fn mannequin() -> actorkit::Rig {
     let m =

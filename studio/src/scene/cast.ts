@@ -2,7 +2,7 @@
 // gaits take a third of a second and more, too long for the page; and when many actors' bodies
 // are to be made at once (a scene opened), they are animated there too. The Stage then stages
 // at once.
-import type { SceneFile, SceneMode } from '../scene';
+import type { SceneFile, SceneMode } from './mode';
 import { Cancelled } from '../work/jobs';
 import { nextTask } from '../dom';
 

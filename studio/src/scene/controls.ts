@@ -5,7 +5,7 @@
 import type { App } from '../main';
 import { $, msg } from '../dom';
 import { isModel } from '../core';
-import { EMPTY_SCENE } from '../scene';
+import { EMPTY_SCENE } from './mode';
 
 export function wireScene(app: App): void {
   const click = (id: string, f: () => void) => ($(id).onclick = f);

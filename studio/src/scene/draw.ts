@@ -1,6 +1,6 @@
 // Drawing helpers Scene and Control modes share.
 import * as THREE from 'three';
-import type { ActorState, PathPoint } from '../scene';
+import type { ActorState, PathPoint } from './mode';
 
 /** Places an actor's part groups by their matrices (16 floats each, column-major). */
 export function place(groups: THREE.Group[] | undefined, m: Float32Array): void {

@@ -1,6 +1,6 @@
 // Control mode and recording: live control from the keyboard (the core's controller, stepped
 // as the clock runs), key presses as commands, and recording the commands into the scene.
-import type { SceneMode } from '../scene';
+import type { SceneMode } from './mode';
 import { $ } from '../dom';
 import { fmt, place } from './draw';
 import { locomotionNumbers } from '../core';

@@ -1,6 +1,6 @@
 // Scene mode's panels: the actor and prop editors, the point table with the core's schedule and
 // warnings, the timeline tracks and the choice lists, drawn from the SceneMode's state.
-import type { PathPoint, SceneMode, SceneProp } from '../scene';
+import type { PathPoint, SceneMode, SceneProp } from './mode';
 import { $, round } from '../dom';
 import { locomotionNumbers } from '../core';
 import * as THREE from 'three';

@@ -98,7 +98,7 @@ pub struct SceneActor<'a> {
 /// the actor's, `A_chest`, so players bind each channel to one actor), the props' meshes (in
 /// scene coordinates) as plain meshes, and one animation, `scene`, that moves all actors on the
 /// common timeline.
-pub fn write_scene_glb(actors: &[SceneActor], props: &[crate::scene::props::PropMesh]) -> Vec<u8> {
+pub fn write_scene_glb(actors: &[SceneActor], props: &[crate::model::PropMesh]) -> Vec<u8> {
     let mut doc = Doc::default();
     let mut scene_nodes = Vec::new();
     let mut anim = Animation::default();

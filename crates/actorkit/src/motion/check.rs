@@ -424,7 +424,7 @@ fn without_a_jump_in(t: Trace) -> Trace {
 
 /// A capture's legs by what its joint names say: (thigh, calf, foot) per side.
 fn captured_legs(m: &Motion) -> Option<[(usize, usize, Option<usize>); 2]> {
-    use super::retarget::{read_name, Segment};
+    use super::capture_names::{read_name, Segment};
     let first =
         |seg: Segment, side: usize| (0..m.names.len()).find(|&j| read_name(&m.names[j]) == Some((seg, Some(side))));
     let leg = |s: usize| Some((first(Segment::Thigh, s)?, first(Segment::Shin, s)?, first(Segment::Foot, s)));

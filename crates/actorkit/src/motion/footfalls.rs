@@ -13,9 +13,9 @@
 //!   duty 0.75;
 //! - every plan: stand, mark time (the walking pattern in place) and jump.
 
-use super::gait::{smooth, Options};
 use super::legged::{solve, Legged};
 use super::locomotion::ACCEL;
+use super::shape::{smooth, Options};
 use crate::clip::{Clip, Feet, Key};
 use crate::pose::Pose;
 use crate::rig::anatomy::Side;

@@ -5,8 +5,8 @@
 //! within their limits, ballistic through a flight), the key poses, and a bisection on the swing
 //! foot's lift for the gait's peak knee flexion.
 
-use super::gait::{foot_targets, min_jerk, pitch, smooth, upper_body, Gait, Options, Spec};
 use super::humanoid::{clear_foot, set_foot, solve_leg, Humanoid, Leg};
+use super::shape::{foot_targets, min_jerk, pitch, smooth, upper_body, Gait, Options, Spec};
 use super::swing::{Swing, SwingShape, SLOW_SWING};
 use crate::clip::{Clip, Interp, Key};
 use crate::pose::Pose;

@@ -1,6 +1,7 @@
 //! Motion: gaits synthesised for a rig, baked with planted feet, edited, measured.
 
 pub mod bake;
+pub mod capture_names;
 pub mod check;
 pub mod curves;
 pub mod edit;
@@ -13,5 +14,6 @@ pub mod locomotion;
 pub mod measure;
 pub mod measure_legs;
 pub mod retarget;
+mod shape;
 pub mod spec;
 mod swing;

@@ -4,7 +4,7 @@
 //! the line between the lift-off and landing heights (the footsteps' own where the two-bone
 //! model fits the leg exactly) and kept within bounds.
 
-use super::gait::{min_jerk, smooth, Gait};
+use super::shape::{min_jerk, smooth, Gait};
 use glam::Vec3;
 
 /// The swing foot's lift above its ground path, in leg lengths: at least this much at mid-swing

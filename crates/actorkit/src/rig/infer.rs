@@ -10,7 +10,7 @@
 
 use super::anatomy::JointKind;
 use super::parts::Geo;
-use super::tree::Tree;
+use super::tree::{Piece, Tree};
 use crate::geom::{principal_axis, slice, Aabb};
 use crate::model::{Model, Part};
 use glam::Vec3;
@@ -237,16 +237,6 @@ fn arm_cuts(points: &[Vec3], top: Vec3) -> Vec<Cut> {
             share: None,
         },
     ]
-}
-
-/// What a piece cut from a whole-limb chunk is: its joint's kind and, for all pieces but the
-/// first, where on the limb's axis its joint lies (the loop of a slanted cut is off the axis).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Piece {
-    pub kind: JointKind,
-    pub at: Option<Vec3>,
-    /// A middle joint's share of the way from the joint above to the joint below.
-    pub share: Option<f32>,
 }
 
 /// Cuts the planned chunks in `model`: the first piece keeps the chunk's place, the others are

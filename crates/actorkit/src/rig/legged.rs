@@ -7,7 +7,7 @@
 //! (a spider's head against its abdomen).
 
 use super::anatomy::{JointKind, Side};
-use super::humanoid::{children, subtree, BodyPlan, Naming, Node};
+use super::nodes::{children, subtree, BodyPlan, Naming, Node};
 use glam::Vec3;
 
 /// Two parts mirror each other across the body's midline when their distances along the body

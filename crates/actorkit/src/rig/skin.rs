@@ -7,7 +7,6 @@
 //! together and the limb bends without a crack (linear blend skinning, at most 4 influences).
 
 use super::{FoundBy, Rig};
-use crate::pose::Transform;
 use glam::Vec3;
 
 /// Half-width of the blend band around an inferred joint, as a share of the shorter of the two
@@ -124,22 +123,4 @@ pub fn part_weights(rig: &Rig, part: usize) -> Option<Vec<Influence>> {
         })
         .collect();
     Some(weights)
-}
-
-/// A part's vertices posed: linear blend skinning of the bind positions by `transforms` (one per
-/// joint, from `Body::fk`, with the joints' bind positions `bind`).
-pub fn deform(rig: &Rig, part: usize, transforms: &[Transform], bind: &[Vec3]) -> Vec<Vec3> {
-    let positions = &rig.model.parts[part].positions;
-    let place = |j: usize, v: Vec3| transforms[j].pos + transforms[j].rot * (v - bind[j]);
-    match part_weights(rig, part) {
-        Some(w) => positions
-            .iter()
-            .zip(&w)
-            .map(|(&v, inf)| (0..4).map(|i| place(inf.joints[i] as usize, v) * inf.weights[i]).sum())
-            .collect(),
-        None => match rig.parts[part].joint {
-            Some(j) => positions.iter().map(|&v| place(j, v)).collect(),
-            None => positions.clone(),
-        },
-    }
 }

@@ -3,9 +3,10 @@
 //! hang from the parent the file names, else the nearest part. Then step 5 names it.
 
 use super::accessories::find_accessories;
+use super::anatomy::JointKind;
 use super::humanoid;
-use super::infer::Piece;
 use super::links::{find_links, neighbours, root_of, strength, ContactCache, Link};
+use super::nodes;
 use super::parts::Geo;
 use super::tuning::TUNING;
 use super::{FoundBy, RigOptions};
@@ -13,13 +14,23 @@ use crate::error::{Error, Result};
 use crate::model::Model;
 use glam::Vec3;
 
+/// What a piece cut from a whole-limb chunk is: its joint's kind and, for all pieces but the
+/// first, where on the limb's axis its joint lies (the loop of a slanted cut is off the axis).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Piece {
+    pub kind: JointKind,
+    pub at: Option<Vec3>,
+    /// A middle joint's share of the way from the joint above to the joint below.
+    pub share: Option<f32>,
+}
+
 pub(super) struct Tree {
     /// Body parts in parent-before-child order.
     pub order: Vec<usize>,
     pub parent: Vec<Option<usize>>,
     pub link_at: Vec<Option<(Vec3, FoundBy)>>,
     pub host: Vec<Option<usize>>,
-    pub naming: humanoid::Naming,
+    pub naming: nodes::Naming,
     pub warnings: Vec<String>,
 }
 
@@ -274,17 +285,17 @@ fn name(
     host: &[Option<usize>],
     hints: &[Option<Piece>],
     height: f32,
-) -> humanoid::Naming {
+) -> nodes::Naming {
     let n = model.parts.len();
     let index_of = |part: usize| hung.order.iter().position(|&x| x == part);
-    let nodes: Vec<humanoid::Node> = hung
+    let nodes: Vec<nodes::Node> = hung
         .order
         .iter()
         .map(|&i| {
             let joint = hung.link_at[i].map(|x| x.0).unwrap_or(geo[i].centre);
             let far = model.parts[i].positions.iter().map(|p| p.distance(joint)).fold(0.0f32, f32::max);
             let acc: Vec<Vec3> = (0..n).filter(|&a| host[a] == Some(i)).map(|a| geo[a].centre).collect();
-            humanoid::Node {
+            nodes::Node {
                 parent: hung.parent[i].and_then(index_of),
                 part_name: model.parts[i].name.clone(),
                 joint,

@@ -2,7 +2,7 @@
 //! tall is more likely 764 mm than 764 m. Used to put motions in metres (`RigOptions::metric`)
 //! and to tell the user; the rig itself keeps the file's units.
 
-use super::humanoid::BodyPlan;
+use super::nodes::BodyPlan;
 
 /// A length unit: its name and metres per unit.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -10,6 +10,7 @@ pub mod path;
 pub mod props;
 pub mod report;
 pub mod schedule;
+pub mod segment;
 pub mod sight;
 mod speeds;
 pub mod stage;

@@ -7,14 +7,7 @@ use crate::geom::box_mesh;
 use crate::Model;
 use glam::{Quat, Vec3};
 
-/// One mesh of a placed prop, in scene coordinates.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PropMesh {
-    pub name: String,
-    pub positions: Vec<Vec3>,
-    pub triangles: Vec<[u32; 3]>,
-    pub color: Option<[f32; 3]>,
-}
+pub use crate::model::PropMesh;
 
 /// The prop's model-to-scene transform of a point.
 fn place(p: &Prop, v: Vec3) -> Vec3 {

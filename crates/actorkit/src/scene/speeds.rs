@@ -3,7 +3,8 @@
 //! action the body cannot do is an error naming what it can.
 
 use super::format::Action;
-use super::schedule::{speed_ranges, Segment};
+use super::segment::Segment;
+use crate::motion::locomotion::speed_ranges;
 use crate::rig::BodyPlan;
 use crate::{Error, Result};
 

@@ -4,17 +4,17 @@
 // the JSON and draws what the Stage answers.
 import * as THREE from 'three';
 import { TransformControls } from 'three/addons/controls/TransformControls.js';
-import { Stage } from './core';
-import { History } from './history';
-import * as store from './store';
-import type { View } from './view';
-import * as panels from './scene/panels';
-import * as live from './scene/live';
-import { nextActorName } from './scene/names';
-import { $, round } from './dom';
-import { Kept, fmt, label, pathMarks, place } from './scene/draw';
-import { bodiesFirst, castFirst } from './scene/cast';
-import type { Jobs } from './work/jobs';
+import { Stage } from '../core';
+import { History } from '../history';
+import * as store from '../store';
+import type { View } from '../view';
+import * as panels from './panels';
+import * as live from './live';
+import { nextActorName } from './names';
+import { $, round } from '../dom';
+import { Kept, fmt, label, pathMarks, place } from './draw';
+import { bodiesFirst, castFirst } from './cast';
+import type { Jobs } from '../work/jobs';
 
 export interface PathPoint {
   at: [number, number];
