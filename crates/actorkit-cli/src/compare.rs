@@ -1,7 +1,8 @@
 //! `actorkit check FILE --against REF`: a motion's knee and hip curves over the gait cycle beside
 //! another's (a capture's), RMS after phase alignment, with both cadences and speeds.
 
-use actorkit::motion::check::{self, Motion};
+use actorkit::import::motion::{self, Motion};
+use actorkit::motion::check;
 use actorkit::motion::curves;
 use actorkit::motion::measure::{measure, Trace};
 use std::path::Path;
@@ -11,8 +12,8 @@ pub(crate) fn read_motion(file: &Path, actor: Option<&str>) -> Result<Motion, St
     let name = file.display().to_string();
     let bytes = std::fs::read(file).map_err(|e| format!("{name}: {e}"))?;
     match file.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
-        Some("bvh") => Ok(check::from_bvh(&actorkit::import::bvh::read(&bytes).map_err(|e| format!("{name}: {e}"))?)),
-        Some("glb") => check::from_glb_actor(&bytes, actor).map_err(|e| format!("{name}: {e}")),
+        Some("bvh") => Ok(motion::from_bvh(&actorkit::import::bvh::read(&bytes).map_err(|e| format!("{name}: {e}"))?)),
+        Some("glb") => motion::from_glb_actor(&bytes, actor).map_err(|e| format!("{name}: {e}")),
         _ => Err(format!("{name}: check reads .bvh or .glb files")),
     }
 }

@@ -159,7 +159,7 @@ fn check_reads_each_gait_back_from_the_glb_foot_by_foot() {
         let clip = footfalls::synthesize(&g, name, &gait::Options::default()).unwrap();
         let b = legged::bake(&g, &clip);
         let glb = actorkit::export::gltf::write_glb_animated(&r, std::slice::from_ref(&b));
-        let m = actorkit::motion::check::from_glb(&glb).unwrap();
+        let m = actorkit::import::motion::from_glb(&glb).unwrap();
         let c = actorkit::motion::check::check(&m, None).unwrap();
         let (legs, rep) = c.legs.expect("four legs found");
         assert_eq!(legs.len(), 4, "{name}: {legs:?}");

@@ -220,7 +220,7 @@ fn check_reads_back_what_animate_measured() {
     let h = Humanoid::new(&rig).unwrap();
     let (b, r, _) = run(&h, "walk", |_| {});
     let glb = actorkit::export::gltf::write_glb_animated(&rig, std::slice::from_ref(&b));
-    let m = actorkit::motion::check::from_glb(&glb).unwrap();
+    let m = actorkit::import::motion::from_glb(&glb).unwrap();
     let c = actorkit::motion::check::check(&m, None).unwrap();
     assert_eq!(c.violations, Some(0), "the glb carries its anatomy");
     assert!((c.report.speed_mps - r.speed_mps).abs() < 0.02, "{} vs {}", c.report.speed_mps, r.speed_mps);
@@ -228,7 +228,7 @@ fn check_reads_back_what_animate_measured() {
     assert!((c.report.knee_peak_deg[0] - r.knee_peak_deg[0]).abs() < 0.5);
     assert!(c.report.max_slip_cm <= 1.0);
     let bvh = actorkit::import::bvh::read(actorkit::export::bvh::write(&rig, &b).as_bytes()).unwrap();
-    let cb = actorkit::motion::check::check(&actorkit::motion::check::from_bvh(&bvh), Some(&h.body)).unwrap();
+    let cb = actorkit::motion::check::check(&actorkit::import::motion::from_bvh(&bvh), Some(&h.body)).unwrap();
     assert_eq!(cb.violations, Some(0));
     assert!((cb.report.knee_peak_deg[1] - r.knee_peak_deg[1]).abs() < 0.5);
 }
@@ -241,7 +241,7 @@ fn a_walk_read_back_from_its_glb_stays_in_limits() {
     let h = Humanoid::new(&rig).unwrap();
     let (b, _, _) = run(&h, "walk", |_| {});
     let glb = actorkit::export::gltf::write_glb_animated(&rig, std::slice::from_ref(&b));
-    let m = actorkit::motion::check::from_glb(&glb).unwrap();
+    let m = actorkit::import::motion::from_glb(&glb).unwrap();
     let gb = m.body.as_ref().unwrap();
     let mut beyond = Vec::new();
     for f in 0..m.local.len() {

@@ -148,7 +148,8 @@ fn a_capture_onto_robot_expressive_and_a_whole_limb_character_keeps_its_feet_and
 
 #[test]
 fn the_knee_follows_the_captured_curve_frame_by_frame() {
-    use actorkit::motion::check::{from_bvh, trace};
+    use actorkit::import::motion::from_bvh;
+    use actorkit::motion::check::trace;
     let rig = mannequin();
     for capture in ["motion/cmu_07_02_walk.bvh", "motion/cmu_07_12_walk.bvh"] {
         let Some((r, baked, _, _)) = onto(&rig, capture) else { return };

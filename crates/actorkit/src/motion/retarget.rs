@@ -9,11 +9,11 @@
 
 use super::bake::Baked;
 use super::capture_names::{read_name, Segment};
-use super::check::{from_bvh, Motion};
 use super::humanoid::{set_foot, solve_leg_turned, Humanoid};
 use super::measure::{measure, Report};
 use crate::clip::{Clip, Feet, Interp, Key};
 use crate::import::bvh::Bvh;
+use crate::import::motion::{from_bvh, Motion};
 use crate::pose::Pose;
 use crate::{Error, Result};
 use glam::{Quat, Vec3};
