@@ -2,7 +2,7 @@
 
 use actorkit::import::{self, Format};
 use actorkit::rig::{anatomy::Profile, report::report, Rig, RigOptions, Role};
-use actorkit::scene::stage::{stage_with, Cast, Loaders, Stage};
+use actorkit::scene::stage::{stage_with, Cast, Loaders, Staged};
 use clap::{Parser, Subcommand};
 
 mod animate;
@@ -353,7 +353,7 @@ fn scene_play_command(
 
 /// Reads a scene file and stages it: each actor's model rigged (paths relative to the scene file),
 /// the captured clips it plays retargeted onto it, and scheduled; each prop's model loaded.
-fn load_scene(path: &Path) -> Result<(Stage, Cast), String> {
+fn load_scene(path: &Path) -> Result<(Staged, Cast), String> {
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| format!("{name}: {e}"))?;
     let sc = actorkit::scene::format::parse(&text).map_err(|e| format!("{name}: {e}"))?;

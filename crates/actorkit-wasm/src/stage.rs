@@ -20,7 +20,7 @@ use wasm_bindgen::prelude::*;
 pub struct Stage {
     pub(crate) files: Vec<(String, Vec<u8>)>,
     pub(crate) cast: Cast,
-    staged: Option<stage::Stage>,
+    staged: Option<stage::Staged>,
     /// Each actor's body, with the scene entry (its JSON) and rate it was made for: an edit
     /// re-animates only the actors it changed (a scene of many actors would otherwise hold the
     /// page on every drag), and bodies made on another thread can be handed in.
@@ -59,7 +59,7 @@ struct LiveBody {
 }
 
 impl Stage {
-    fn staged(&self) -> Out<&stage::Stage> {
+    fn staged(&self) -> Out<&stage::Staged> {
         self.staged.as_ref().ok_or_else(|| err("no scene set"))
     }
 
@@ -89,7 +89,7 @@ impl Stage {
     }
 
     /// Stages a scene with the files given: its models, props and captured clips.
-    pub(crate) fn stage_scene(&mut self, sc: format::Scene) -> actorkit::Result<stage::Stage> {
+    pub(crate) fn stage_scene(&mut self, sc: format::Scene) -> actorkit::Result<stage::Staged> {
         let files = &self.files;
         let loaders = stage::Loaders {
             model: &mut |name| Stage::load(files, name),
@@ -99,7 +99,7 @@ impl Stage {
     }
 
     /// Every actor's body along its schedule: made again only where its scene entry changed.
-    fn bodies_for(&mut self, st: &stage::Stage, fps: f32, keys: &[String]) -> Out<Vec<(String, f32, Baked)>> {
+    fn bodies_for(&mut self, st: &stage::Staged, fps: f32, keys: &[String]) -> Out<Vec<(String, f32, Baked)>> {
         actorkit::clip::check_length(st.end(), fps).map_err(|e| err(format!("scene: too long to animate: {e}")))?;
         let mut made: Vec<(String, f32, Baked)> = Vec::with_capacity(st.schedules.len());
         let mut kept = std::mem::take(&mut self.bodies);

@@ -7,7 +7,7 @@ use actorkit::import::{bvh, import, Format};
 use actorkit::motion::humanoid::Humanoid;
 use actorkit::motion::measure::{measure, track, violations};
 use actorkit::scene::format::parse;
-use actorkit::scene::stage::{stage_with, Cast, Loaders, Stage};
+use actorkit::scene::stage::{stage_with, Cast, Loaders, Staged};
 
 const CAPTURE: &str = "motion/cmu_07_02_walk.bvh";
 
@@ -19,7 +19,7 @@ fn scene(path: &str) -> String {
 }
 
 /// Stages a scene whose one model is the default actor and whose one clip is the CMU walk.
-fn staged(text: &str, cast: &mut Cast) -> actorkit::Result<Stage> {
+fn staged(text: &str, cast: &mut Cast) -> actorkit::Result<Staged> {
     let capture = common::asset(CAPTURE).expect("checked by the caller");
     let mut model =
         |_: &str| import(Format::Tds, &actorkit::mannequin::tds_bytes(), &|_| None).map_err(|e| e.to_string());

@@ -161,7 +161,9 @@ impl Cast {
     }
 }
 
-pub struct Stage {
+/// A scene staged: its actors scheduled along their paths (or recorded input), each one's cast
+/// member, the props' meshes and the clips each plays.
+pub struct Staged {
     pub scene: Scene,
     pub schedules: Vec<Schedule>,
     /// Each actor's member of the cast.
@@ -185,13 +187,13 @@ pub fn stage(
     scene: Scene,
     cast: &mut Cast,
     load: &mut dyn FnMut(&str) -> std::result::Result<Model, String>,
-) -> Result<Stage> {
+) -> Result<Staged> {
     let mut no_captures = |f: &str| Err(format!("{f}: captured clips are not read here"));
     stage_with(scene, cast, Loaders { model: load, capture: &mut no_captures })
 }
 
 /// [`stage`] with a loader for the scene's captured clips too.
-pub fn stage_with(scene: Scene, cast: &mut Cast, load: Loaders) -> Result<Stage> {
+pub fn stage_with(scene: Scene, cast: &mut Cast, load: Loaders) -> Result<Staged> {
     let names = scene.clip_names();
     let captures = (names.iter())
         .map(|n| (load.capture)(&scene.clips[n]).map_err(|e| Error::Input(format!("scene: clips.{n}: {e}"))))
@@ -219,7 +221,7 @@ pub fn stage_with(scene: Scene, cast: &mut Cast, load: Loaders) -> Result<Stage>
             Some(f) => Some((load.model)(f).map_err(|e| Error::Input(format!("scene: props[{i}].file: {e}")))?),
         });
     }
-    Ok(Stage { scene, schedules, members, props, played })
+    Ok(Staged { scene, schedules, members, props, played })
 }
 
 /// The scene's clips an actor plays, retargeted onto its rig and baked (None for the others).
@@ -244,7 +246,7 @@ fn retargeted(
         .collect()
 }
 
-impl Stage {
+impl Staged {
     /// When the last actor finishes (s).
     pub fn end(&self) -> f32 {
         self.schedules.iter().map(|s| s.end()).fold(0.0, f32::max)
