@@ -3,7 +3,7 @@
 //! rest pose (what a viewer shows). The node tree is kept only as a hint: each object's anchor (the
 //! bone that moves it) and the object that the tree puts above it.
 
-use super::{Companion, RawObject};
+use super::{meshopt, Companion, RawObject};
 use crate::error::{Error, Result};
 use glam::{Mat4, Vec3, Vec4};
 use std::collections::{HashMap, HashSet};
@@ -12,8 +12,14 @@ const FMT: &str = "glTF";
 
 /// Extensions a file may require that change nothing the rig reads (materials, texture
 /// coordinates, lights).
-const HARMLESS_EXTENSIONS: [&str; 4] =
-    ["KHR_materials_unlit", "KHR_texture_transform", "KHR_lights_punctual", "KHR_materials_emissive_strength"];
+/// `KHR_mesh_quantization` is read: integer positions (see `positions`).
+const HARMLESS_EXTENSIONS: [&str; 5] = [
+    "KHR_materials_unlit",
+    "KHR_texture_transform",
+    "KHR_lights_punctual",
+    "KHR_materials_emissive_strength",
+    "KHR_mesh_quantization",
+];
 
 /// The file's JSON: the first chunk of a GLB (bounds-checked), or the whole text.
 fn json_chunk(bytes: &[u8]) -> Option<&[u8]> {
@@ -43,26 +49,63 @@ fn check_glb_header(bytes: &[u8]) -> Result<()> {
     }
 }
 
-/// One clear error for a file that requires an extension actorkit cannot read (a Draco- or
-/// meshopt-compressed mesh), instead of one error per accessor it leaves without data.
-fn needs_no_unknown_extension(bytes: &[u8]) -> Result<()> {
-    let Some(v) = json_chunk(bytes).and_then(|j| serde_json::from_slice::<serde_json::Value>(j).ok()) else {
+/// One clear error for a file that requires an extension actorkit cannot read (a Draco-compressed
+/// mesh: no Draco decoder builds for both native and wasm32 without C++ and JavaScript), instead of
+/// one error per accessor it leaves without data. Meshopt compression is decoded (`meshopt.rs`).
+fn needs_no_unknown_extension(doc: Option<&serde_json::Value>) -> Result<()> {
+    let Some(v) = doc else {
         return Ok(()); // the glTF reader says what is wrong with it
     };
     let required = v.get("extensionsRequired").and_then(|e| e.as_array()).cloned().unwrap_or_default();
-    let unknown: Vec<&str> =
-        required.iter().filter_map(|e| e.as_str()).filter(|e| !HARMLESS_EXTENSIONS.contains(e)).collect();
+    let unknown: Vec<&str> = required
+        .iter()
+        .filter_map(|e| e.as_str())
+        .filter(|e| !HARMLESS_EXTENSIONS.contains(e) && *e != meshopt::NAME)
+        .collect();
     if unknown.is_empty() {
         return Ok(());
     }
     Err(Error::format(
         FMT,
         format!(
-            "the file requires {} {}, which actorkit cannot read; write it again without it (e.g. `npx @gltf-transform/cli copy IN OUT` decompresses Draco and meshopt)",
+            "the file requires {} {}, which actorkit cannot read; write it again without it (e.g. `npx @gltf-transform/cli copy IN OUT` decompresses Draco)",
             if unknown.len() == 1 { "extension" } else { "extensions" },
             unknown.join(", ")
         ),
     ))
+}
+
+/// The file's bytes without the required extensions actorkit reads itself (the glTF crate
+/// refuses any it does not know): the JSON rewritten, a GLB's binary chunk kept; None when
+/// nothing needs to change.
+fn without_required(bytes: &[u8], doc: &serde_json::Value, read_here: &[&str]) -> Option<Vec<u8>> {
+    let required = doc.get("extensionsRequired").and_then(serde_json::Value::as_array)?;
+    if !required.iter().any(|e| e.as_str().is_some_and(|e| read_here.contains(&e))) {
+        return None;
+    }
+    let mut doc = doc.clone();
+    if let Some(r) = doc.get_mut("extensionsRequired").and_then(serde_json::Value::as_array_mut) {
+        r.retain(|e| !e.as_str().is_some_and(|e| read_here.contains(&e)));
+    }
+    let mut json = serde_json::to_vec(&doc).ok()?;
+    if !bytes.starts_with(b"glTF") {
+        return Some(json);
+    }
+    while json.len() % 4 != 0 {
+        json.push(b' ');
+    }
+    let old = u32::from_le_bytes(bytes.get(12..16)?.try_into().ok()?) as usize;
+    let rest = bytes.get(20usize.checked_add(old)?..)?;
+    let total = 12 + 8 + json.len() + rest.len();
+    let mut out = Vec::with_capacity(total);
+    out.extend_from_slice(b"glTF");
+    out.extend_from_slice(&2u32.to_le_bytes());
+    out.extend_from_slice(&(total as u32).to_le_bytes());
+    out.extend_from_slice(&(json.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&json);
+    out.extend_from_slice(rest);
+    Some(out)
 }
 
 /// The first few lines of a long message, and how many more there were.
@@ -83,10 +126,21 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<(Vec<RawObject>, Vec<S
     if looks_binary {
         check_glb_header(bytes)?;
     }
-    needs_no_unknown_extension(bytes)?;
-    let g = ::gltf::Gltf::from_slice(bytes).map_err(|e| Error::format(FMT, first_lines(&e.to_string())))?;
+    let json = json_chunk(bytes).and_then(|j| serde_json::from_slice::<serde_json::Value>(j).ok());
+    needs_no_unknown_extension(json.as_ref())?;
+    let compressed = match &json {
+        Some(d) => meshopt::views(d).map_err(|e| Error::format(FMT, e))?,
+        None => Vec::new(),
+    };
+    let readable = json.as_ref().and_then(|d| without_required(bytes, d, &[meshopt::NAME, "KHR_mesh_quantization"]));
+    let g = ::gltf::Gltf::from_slice(readable.as_deref().unwrap_or(bytes))
+        .map_err(|e| Error::format(FMT, first_lines(&e.to_string())))?;
     let doc = &g.document;
-    let buffers = load_buffers(&g, companion)?;
+    let fallback = json.as_ref().map(|d| meshopt::fallback_buffers(d, &compressed)).unwrap_or_default();
+    let mut buffers = load_buffers(&g, companion, &fallback)?;
+    if let Some(d) = &json {
+        meshopt::decode_into(d, &compressed, &mut buffers, bytes.len()).map_err(|e| Error::format(FMT, e))?;
+    }
     check_views_and_accessors(doc, &buffers)?;
     let nodes = scene_nodes(doc)?;
     let mut notes = Vec::new();
@@ -97,10 +151,14 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<(Vec<RawObject>, Vec<S
 
 /// Every buffer's bytes: the GLB chunk, a base64 data URI, or a companion file; each at least as
 /// long as the file says.
-fn load_buffers(g: &::gltf::Gltf, companion: Companion) -> Result<Vec<Vec<u8>>> {
+fn load_buffers(g: &::gltf::Gltf, companion: Companion, fallback: &[usize]) -> Result<Vec<Vec<u8>>> {
     let doc = &g.document;
     let mut buffers: Vec<Vec<u8>> = Vec::new();
     for b in doc.buffers() {
+        if fallback.contains(&b.index()) {
+            buffers.push(Vec::new()); // made from the decoded views
+            continue;
+        }
         let data = match b.source() {
             ::gltf::buffer::Source::Bin => g
                 .blob
@@ -221,11 +279,10 @@ fn mesh_objects(
             }
             readable_types(prim).map_err(|e| e.in_part(&name))?;
             let reader = prim.reader(|b| buffers.get(b.index()).map(|d| d.as_slice()));
-            let Some(pos) = reader.read_positions() else {
+            let Some(local) = positions(prim, buffers) else {
                 notes.push(format!("skipped \"{name}\": no POSITION"));
                 continue;
             };
-            let local: Vec<Vec3> = pos.map(Vec3::from_array).collect();
             let triangles = triangles_of(reader.read_indices(), local.len()).map_err(|e| e.in_part(&name))?;
             let skin = node.skin();
             let (positions, anchor) = match (skin, reader.read_joints(0), reader.read_weights(0)) {
@@ -284,6 +341,28 @@ fn rigid_anchor(parent: &[Option<usize>], joints: &HashSet<usize>, node: usize) 
     anchor.or(parent[node]).unwrap_or(node)
 }
 
+/// A primitive's positions as floats: stored as floats, or (`KHR_mesh_quantization`, as gltfpack
+/// writes by default) as 8- or 16-bit integers, plain or normalized, which the node's transform
+/// then scales back.
+fn positions(prim: &::gltf::Primitive, buffers: &[Vec<u8>]) -> Option<Vec<Vec3>> {
+    use ::gltf::accessor::{util::Iter, DataType as D};
+    let a = prim.get(&::gltf::Semantic::Positions)?;
+    let data = |b: ::gltf::Buffer| buffers.get(b.index()).map(|d| d.as_slice());
+    let normalized = a.normalized();
+    let scale = |max: f32| move |v: f32| if normalized { (v / max).max(-1.0) } else { v };
+    fn read<T: ::gltf::accessor::Item + Copy + Into<f32>>(it: Iter<[T; 3]>, f: impl Fn(f32) -> f32) -> Vec<Vec3> {
+        it.map(|p| Vec3::new(f(p[0].into()), f(p[1].into()), f(p[2].into()))).collect()
+    }
+    Some(match a.data_type() {
+        D::F32 => Iter::<[f32; 3]>::new(a, data)?.map(Vec3::from_array).collect(),
+        D::I8 => read(Iter::<[i8; 3]>::new(a, data)?, scale(127.0)),
+        D::U8 => read(Iter::<[u8; 3]>::new(a, data)?, scale(255.0)),
+        D::I16 => read(Iter::<[i16; 3]>::new(a, data)?, scale(32767.0)),
+        D::U16 => read(Iter::<[u16; 3]>::new(a, data)?, scale(65535.0)),
+        D::U32 => return None,
+    })
+}
+
 /// The accessor types the glTF reader can read for what we read (it panics on others): indices
 /// unsigned integer scalars, positions float vectors of 3, joints unsigned vectors of 4, weights
 /// float or normalised unsigned vectors of 4.
@@ -308,7 +387,8 @@ fn readable_types(prim: &::gltf::Primitive) -> Result<()> {
     }
     for (semantic, a) in prim.attributes() {
         let ok = match semantic {
-            Semantic::Positions => a.data_type() == D::F32 && a.dimensions() == N::Vec3,
+            // Floats, or integers as KHR_mesh_quantization allows (see `positions`).
+            Semantic::Positions => a.dimensions() == N::Vec3 && a.data_type() != D::U32,
             Semantic::Joints(_) => matches!(a.data_type(), D::U8 | D::U16) && a.dimensions() == N::Vec4,
             Semantic::Weights(_) => matches!(a.data_type(), D::F32 | D::U8 | D::U16) && a.dimensions() == N::Vec4,
             _ => true,

@@ -5,6 +5,7 @@
 pub mod bvh;
 pub mod deepmimic;
 pub mod gltf;
+pub mod meshopt;
 pub mod motion;
 pub mod obj;
 pub mod tds;
