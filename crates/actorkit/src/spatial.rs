@@ -49,6 +49,11 @@ impl Stack {
 /// et al. use β = 2 for a first-order expansion: errors well under the 0.5 the inside test needs).
 const FAR: f64 = 2.0;
 
+/// The inside test's first look: dipoles from this many cluster radii, and how far from ½ its
+/// answer must be to stand (nearer, the number is taken again at [`FAR`]).
+const QUICK_FAR: f64 = 1.5;
+const QUICK_MARGIN: f64 = 0.3;
+
 #[derive(Debug, Clone)]
 struct Node {
     bounds: Aabb,
@@ -57,7 +62,7 @@ struct Node {
     count: u32,
     /// Half the sum of the triangles' (b − a) × (c − a): the cluster's area vector.
     area: DVec3,
-    /// Area-weighted centre of the triangles and the largest distance from it to a corner.
+    /// Area-weighted centre of the triangles and the largest distance from it to a triangle corner.
     centre: DVec3,
     radius: f64,
 }
@@ -185,9 +190,58 @@ impl<'a> TriangleTree<'a> {
         }
     }
 
+    /// Whether any of the surface lies within `most` of `p` (strictly): the search stops at the
+    /// first triangle that does, so near a surface it costs less than the closest distance.
+    pub fn within(&self, p: Vec3, most: f32) -> bool {
+        if self.nodes.is_empty() {
+            return false;
+        }
+        let box_d2 = |b: &Aabb| (b.min - p).max(p - b.max).max(Vec3::ZERO).length_squared();
+        let r2 = most * most;
+        let mut stack = Stack::new(0);
+        while let Some(i) = stack.pop() {
+            let n = &self.nodes[i];
+            if box_d2(&n.bounds) >= r2 {
+                continue;
+            }
+            if Self::is_leaf(n) {
+                for &t in &self.tris[n.start as usize..(n.start + n.count) as usize] {
+                    let [a, b, c] = self.corners(&self.triangles[t as usize]);
+                    if closest_on_triangle(p, a, b, c).distance_squared(p) < r2 {
+                        return true;
+                    }
+                }
+            } else {
+                // Nearer child last, so it is searched first.
+                let (l, r) = (n.start as usize, n.start as usize + 1);
+                let (dl, dr) = (box_d2(&self.nodes[l].bounds), box_d2(&self.nodes[r].bounds));
+                let (far, near) = if dl < dr { (r, l) } else { (l, r) };
+                stack.push(far);
+                stack.push(near);
+            }
+        }
+        false
+    }
+
+    /// Whether `p` is inside the surface (winding number over ½). A first look takes clusters as
+    /// dipoles nearer in ([`QUICK_FAR`] radii), which costs fewer exact triangles; only when it
+    /// comes out within [`QUICK_MARGIN`] of ½ is the number taken again at [`FAR`].
+    pub fn encloses(&self, p: Vec3) -> bool {
+        let w = self.winding_number_at(p, QUICK_FAR);
+        if (w - 0.5).abs() > QUICK_MARGIN {
+            return w > 0.5;
+        }
+        self.winding_number(p) > 0.5
+    }
+
     /// Generalised winding number of the surface around `p` (≈1 inside a closed surface, ≈0
     /// outside), with far clusters as dipoles.
     pub fn winding_number(&self, p: Vec3) -> f64 {
+        self.winding_number_at(p, FAR)
+    }
+
+    /// [`TriangleTree::winding_number`] with clusters `far` radii away taken as dipoles.
+    fn winding_number_at(&self, p: Vec3, far_radii: f64) -> f64 {
         if self.nodes.is_empty() {
             return 0.0;
         }
@@ -201,7 +255,7 @@ impl<'a> TriangleTree<'a> {
             let r2 = d.length_squared();
             // Past the budget of exact triangles (a degenerate soup where every cluster is
             // near), every cluster counts as its dipole: the cost stays bounded.
-            let far = r2 > FAR * FAR * n.radius * n.radius || exact >= EXACT_BUDGET;
+            let far = r2 > far_radii * far_radii * n.radius * n.radius || exact >= EXACT_BUDGET;
             if far && r2 > 0.0 {
                 w += n.area.dot(d) / (r2 * r2.sqrt());
             } else if Self::is_leaf(n) {
@@ -264,6 +318,24 @@ mod tests {
             assert_eq!(fast > 0.5, exact > 0.5, "{q}");
         }
         assert!((tree.winding_number(Vec3::ZERO) - 1.0).abs() < 0.05, "{}", tree.winding_number(Vec3::ZERO));
+    }
+
+    #[test]
+    fn nearness_and_inside_answer_as_distance_and_the_exact_winding_number_do() {
+        let (p, t) = sphere(3);
+        let tree = TriangleTree::new(&p, &t);
+        // Points on rays out of the centre, from deep inside to well outside, some a hair off
+        // the surface (where the quick look is least sure).
+        for k in 0..200 {
+            let dir = Vec3::new((k as f32 * 0.7).sin(), (k as f32 * 1.3).cos(), (k as f32 * 0.37).sin()).normalize();
+            let q = dir * (0.2 + 0.01 * k as f32);
+            let d = tree.distance(q);
+            for r in [0.01, 0.05, 0.3] {
+                assert_eq!(tree.within(q, r), d < r, "{q} at {d} within {r}");
+            }
+            assert_eq!(tree.encloses(q), winding_number(q, &p, &t) > 0.5, "{q}");
+        }
+        assert!(!TriangleTree::new(&[], &[]).within(Vec3::ZERO, 1.0));
     }
 
     #[test]

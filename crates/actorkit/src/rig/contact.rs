@@ -73,6 +73,12 @@ pub fn sample_surface(positions: &[Vec3], triangles: &[[u32; 3]], spacing: f32, 
     out
 }
 
+/// The closest approach of `samples` to `to`, under `most` (else `most`): each search reaches
+/// only as far as the closest found so far, so most samples cost a few box tests.
+fn closest(samples: &[(Vec3, bool)], to: &Surface, most: f32) -> f32 {
+    samples.iter().fold(most, |best, (p, _)| best.min(to.tree.distance_within(*p, best)))
+}
+
 /// How two parts meet.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Contact {
@@ -90,39 +96,32 @@ pub struct Contact {
 
 /// Finds the contact between two surfaces if they come within `reach` of each other.
 /// `tolerance` is how far past the closest approach a sample may lie and still count as touching.
-/// Cost: the samples near the overlap, each one closest-distance and one winding-number query
-/// through the other part's [`TriangleTree`] (logarithmic in its triangles).
+/// Cost: the samples near the overlap, each one inside test and one nearness test through the
+/// other part's [`TriangleTree`] (logarithmic in its triangles); parts apart first find their
+/// gap, each sample searching only as far as the closest approach found so far.
 pub fn contact(a: &Surface, b: &Surface, reach: f32, tolerance: f32) -> Option<Contact> {
     let zone = a.bounds.intersection(&b.bounds).expand(reach);
     if zone.is_empty() {
         return None;
     }
-    // Distance of each sample near the zone to the other surface; 0 when inside it.
-    // Which samples near the zone lie inside the other part; if any do, the gap is 0 and only
-    // samples within the tolerance of the other surface can join the region.
+    // Which samples near the zone lie inside the other part; if any do, the gap is 0.
     let inside = |from: &Surface, to: &Surface| -> Vec<(Vec3, bool)> {
-        from.samples
-            .iter()
-            .filter(|p| zone.contains(**p))
-            .map(|&p| (p, to.bounds.contains(p) && to.tree.winding_number(p) > 0.5))
+        (from.samples.iter().filter(|p| zone.contains(**p)))
+            .map(|&p| (p, to.bounds.contains(p) && to.tree.encloses(p)))
             .collect()
     };
     let (ia, ib) = (inside(a, b), inside(b, a));
     let touching = ia.iter().chain(&ib).any(|x| x.1);
-    // Beyond this a sample can be neither the gap nor in the region.
-    let most = if touching { tolerance } else { reach + tolerance };
-    let measure = |samples: Vec<(Vec3, bool)>, to: &Surface| -> Vec<(Vec3, f32, bool)> {
-        samples.into_iter().map(|(p, i)| (p, if i { 0.0 } else { to.tree.distance_within(p, most) }, i)).collect()
-    };
-    let da = measure(ia, b);
-    let db = measure(ib, a);
-    let gap = da.iter().chain(db.iter()).map(|x| x.1).fold(f32::INFINITY, f32::min);
+    let gap = if touching { 0.0 } else { closest(&ib, a, closest(&ia, b, reach + tolerance)) };
     if gap > reach {
         return None;
     }
+    // The region: samples inside the other part or within the tolerance past the gap.
     let limit = gap + tolerance;
-    let region = |d: &[(Vec3, f32, bool)]| -> Vec<Vec3> { d.iter().filter(|x| x.1 <= limit).map(|x| x.0).collect() };
-    let (ra, rb) = (region(&da), region(&db));
+    let region = |s: &[(Vec3, bool)], to: &Surface| -> Vec<Vec3> {
+        s.iter().filter(|(p, i)| *i || to.tree.within(*p, limit)).map(|x| x.0).collect()
+    };
+    let (ra, rb) = (region(&ia, b), region(&ib, a));
     let all: Vec<Vec3> = ra.iter().chain(rb.iter()).copied().collect();
     if all.is_empty() {
         return None;
@@ -130,13 +129,13 @@ pub fn contact(a: &Surface, b: &Surface, reach: f32, tolerance: f32) -> Option<C
     let centre = (all.iter().map(|p| p.as_dvec3()).sum::<DVec3>() / all.len() as f64).as_vec3();
     let share = |r: &[Vec3], s: &Surface| r.len() as f32 / s.samples.len().max(1) as f32;
     let inside =
-        |d: &[(Vec3, f32, bool)], s: &Surface| d.iter().filter(|x| x.2).count() as f32 / s.samples.len().max(1) as f32;
+        |d: &[(Vec3, bool)], s: &Surface| d.iter().filter(|x| x.1).count() as f32 / s.samples.len().max(1) as f32;
     let extent = |r: &[Vec3]| Aabb::of(r.iter().copied()).diagonal();
     Some(Contact {
         gap,
         centre,
         share: [share(&ra, a), share(&rb, b)],
-        inside: [inside(&da, b), inside(&db, a)],
+        inside: [inside(&ia, b), inside(&ib, a)],
         extent: [extent(&ra), extent(&rb)],
     })
 }
