@@ -193,11 +193,26 @@ impl<'a> TriangleTree<'a> {
     /// Whether any of the surface lies within `most` of `p` (strictly): the search stops at the
     /// first triangle that does, so near a surface it costs less than the closest distance.
     pub fn within(&self, p: Vec3, most: f32) -> bool {
+        let mut no_hint = u32::MAX;
+        self.within_from(p, most, &mut no_hint)
+    }
+
+    /// [`TriangleTree::within`] trying the triangle `hint` first (the one that answered for a
+    /// point nearby, as consecutive samples of a surface are); `hint` becomes the one that
+    /// answers this time.
+    pub fn within_from(&self, p: Vec3, most: f32, hint: &mut u32) -> bool {
         if self.nodes.is_empty() {
             return false;
         }
-        let box_d2 = |b: &Aabb| (b.min - p).max(p - b.max).max(Vec3::ZERO).length_squared();
         let r2 = most * most;
+        let near = |t: u32| {
+            let [a, b, c] = self.corners(&self.triangles[t as usize]);
+            closest_on_triangle(p, a, b, c).distance_squared(p) < r2
+        };
+        if (*hint as usize) < self.triangles.len() && near(*hint) {
+            return true;
+        }
+        let box_d2 = |b: &Aabb| (b.min - p).max(p - b.max).max(Vec3::ZERO).length_squared();
         let mut stack = Stack::new(0);
         while let Some(i) = stack.pop() {
             let n = &self.nodes[i];
@@ -206,8 +221,8 @@ impl<'a> TriangleTree<'a> {
             }
             if Self::is_leaf(n) {
                 for &t in &self.tris[n.start as usize..(n.start + n.count) as usize] {
-                    let [a, b, c] = self.corners(&self.triangles[t as usize]);
-                    if closest_on_triangle(p, a, b, c).distance_squared(p) < r2 {
+                    if near(t) {
+                        *hint = t;
                         return true;
                     }
                 }

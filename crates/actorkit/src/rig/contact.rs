@@ -119,7 +119,8 @@ pub fn contact(a: &Surface, b: &Surface, reach: f32, tolerance: f32) -> Option<C
     // The region: samples inside the other part or within the tolerance past the gap.
     let limit = gap + tolerance;
     let region = |s: &[(Vec3, bool)], to: &Surface| -> Vec<Vec3> {
-        s.iter().filter(|(p, i)| *i || to.tree.within(*p, limit)).map(|x| x.0).collect()
+        let mut hint = u32::MAX;
+        s.iter().filter(|(p, i)| *i || to.tree.within_from(*p, limit, &mut hint)).map(|x| x.0).collect()
     };
     let (ra, rb) = (region(&ia, b), region(&ib, a));
     let all: Vec<Vec3> = ra.iter().chain(rb.iter()).copied().collect();
