@@ -50,8 +50,10 @@ impl Stack {
 const FAR: f64 = 2.0;
 
 /// The inside test's first look: dipoles from this many cluster radii, and how far from ½ its
-/// answer must be to stand (nearer, the number is taken again at [`FAR`]).
-const QUICK_FAR: f64 = 1.5;
+/// answer must be to stand (nearer, the number is taken again at [`FAR`]). Set so that every model
+/// in ../shared/assets rigs exactly as with [`FAR`] alone (the flamingo in 74 ms instead of 128;
+/// 1.0 saves little more), and tested against the exact number near a box's faces and edges.
+const QUICK_FAR: f64 = 1.2;
 const QUICK_MARGIN: f64 = 0.3;
 
 #[derive(Debug, Clone)]
@@ -349,6 +351,17 @@ mod tests {
                 assert_eq!(tree.within(q, r), d < r, "{q} at {d} within {r}");
             }
             assert_eq!(tree.encloses(q), winding_number(q, &p, &t) > 0.5, "{q}");
+        }
+        // A box subdivided into long flat faces (where dipoles are least like their triangles),
+        // sampled just inside and outside its faces, edges and corners.
+        let (bp, bt) = box_mesh(Vec3::ZERO, Vec3::new(2.0, 0.5, 1.0));
+        let (bp, bt) = subdivide(&bp, &bt);
+        let (bp, bt) = subdivide(&bp, &bt);
+        let boxed = TriangleTree::new(&bp, &bt);
+        for k in 0..2000 {
+            let f = |m: f32| ((k as f32 * m).sin() * 0.5 + 0.5) * 1.2 - 0.1;
+            let q = Vec3::new(f(0.731) * 2.0, f(1.173) * 0.5, f(0.377));
+            assert_eq!(boxed.encloses(q), winding_number(q, &bp, &bt) > 0.5, "{q}");
         }
         assert!(!TriangleTree::new(&[], &[]).within(Vec3::ZERO, 1.0));
     }
