@@ -242,23 +242,28 @@ impl<'a> TriangleTree<'a> {
 
     /// Whether `p` is inside the surface (winding number over ½). A first look takes clusters as
     /// dipoles nearer in ([`QUICK_FAR`] radii), which costs fewer exact triangles; only when it
-    /// comes out within [`QUICK_MARGIN`] of ½ is the number taken again at [`FAR`].
-    pub fn encloses(&self, p: Vec3) -> bool {
-        let w = self.winding_number_at(p, QUICK_FAR);
+    /// comes out within [`QUICK_MARGIN`] of ½ is the number taken again at [`FAR`]. `budget` is
+    /// the exact triangles left to the caller's whole task (see [`TriangleTree::winding_number`]).
+    pub fn encloses(&self, p: Vec3, budget: &mut usize) -> bool {
+        let w = self.winding_number_at(p, QUICK_FAR, budget);
         if (w - 0.5).abs() > QUICK_MARGIN {
             return w > 0.5;
         }
-        self.winding_number(p) > 0.5
+        self.winding_number_at(p, FAR, budget) > 0.5
     }
 
     /// Generalised winding number of the surface around `p` (≈1 inside a closed surface, ≈0
     /// outside), with far clusters as dipoles.
     pub fn winding_number(&self, p: Vec3) -> f64 {
-        self.winding_number_at(p, FAR)
+        let mut unlimited = usize::MAX;
+        self.winding_number_at(p, FAR, &mut unlimited)
     }
 
-    /// [`TriangleTree::winding_number`] with clusters `far` radii away taken as dipoles.
-    fn winding_number_at(&self, p: Vec3, far_radii: f64) -> f64 {
+    /// [`TriangleTree::winding_number`] with clusters `far` radii away taken as dipoles, and at
+    /// most `budget` triangles counted exactly (taken off it): past it every cluster is its
+    /// dipole, so a task of many queries on a degenerate soup (every cluster near every point)
+    /// stays bounded as a whole, not only per query.
+    fn winding_number_at(&self, p: Vec3, far_radii: f64, budget: &mut usize) -> f64 {
         if self.nodes.is_empty() {
             return 0.0;
         }
@@ -272,7 +277,7 @@ impl<'a> TriangleTree<'a> {
             let r2 = d.length_squared();
             // Past the budget of exact triangles (a degenerate soup where every cluster is
             // near), every cluster counts as its dipole: the cost stays bounded.
-            let far = r2 > far_radii * far_radii * n.radius * n.radius || exact >= EXACT_BUDGET;
+            let far = r2 > far_radii * far_radii * n.radius * n.radius || exact >= EXACT_BUDGET.min(*budget);
             if far && r2 > 0.0 {
                 w += n.area.dot(d) / (r2 * r2.sqrt());
             } else if Self::is_leaf(n) {
@@ -286,6 +291,7 @@ impl<'a> TriangleTree<'a> {
                 stack.push(n.start as usize + 1);
             }
         }
+        *budget -= exact.min(*budget);
         w / (4.0 * std::f64::consts::PI)
     }
 }
@@ -350,7 +356,7 @@ mod tests {
             for r in [0.01, 0.05, 0.3] {
                 assert_eq!(tree.within(q, r), d < r, "{q} at {d} within {r}");
             }
-            assert_eq!(tree.encloses(q), winding_number(q, &p, &t) > 0.5, "{q}");
+            assert_eq!(tree.encloses(q, &mut { usize::MAX }), winding_number(q, &p, &t) > 0.5, "{q}");
         }
         // A box subdivided into long flat faces (where dipoles are least like their triangles),
         // sampled just inside and outside its faces, edges and corners.
@@ -361,9 +367,25 @@ mod tests {
         for k in 0..2000 {
             let f = |m: f32| ((k as f32 * m).sin() * 0.5 + 0.5) * 1.2 - 0.1;
             let q = Vec3::new(f(0.731) * 2.0, f(1.173) * 0.5, f(0.377));
-            assert_eq!(boxed.encloses(q), winding_number(q, &bp, &bt) > 0.5, "{q}");
+            assert_eq!(boxed.encloses(q, &mut { usize::MAX }), winding_number(q, &bp, &bt) > 0.5, "{q}");
         }
         assert!(!TriangleTree::new(&[], &[]).within(Vec3::ZERO, 1.0));
+    }
+
+    #[test]
+    fn a_task_s_budget_of_exact_triangles_bounds_its_inside_tests() {
+        let (p, t) = sphere(3);
+        let tree = TriangleTree::new(&p, &t);
+        // Points just off the surface ask for many exact triangles each; 100 in all are allowed.
+        let mut budget = 100;
+        for k in 0..50 {
+            let q = Vec3::new((k as f32 * 0.7).sin(), (k as f32 * 1.3).cos(), 0.3).normalize() * 1.02;
+            assert!(!tree.encloses(q, &mut budget), "{q} is outside");
+        }
+        assert_eq!(budget, 0, "the budget is spent, not overdrawn");
+        // Past it every cluster is a dipole: rough near the surface, still right far from it.
+        assert!(!tree.encloses(Vec3::splat(3.0), &mut budget));
+        assert_eq!(budget, 0);
     }
 
     #[test]

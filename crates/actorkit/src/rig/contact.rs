@@ -95,19 +95,20 @@ pub struct Contact {
 }
 
 /// Finds the contact between two surfaces if they come within `reach` of each other.
-/// `tolerance` is how far past the closest approach a sample may lie and still count as touching.
+/// `tolerance` is how far past the closest approach a sample may lie and still count as touching;
+/// `budget` bounds the exact triangles the inside tests may still take (the rig's, all pairs).
 /// Cost: the samples near the overlap, each one inside test and one nearness test through the
 /// other part's [`TriangleTree`] (logarithmic in its triangles); parts apart first find their
 /// gap, each sample searching only as far as the closest approach found so far.
-pub fn contact(a: &Surface, b: &Surface, reach: f32, tolerance: f32) -> Option<Contact> {
+pub fn contact(a: &Surface, b: &Surface, reach: f32, tolerance: f32, budget: &mut usize) -> Option<Contact> {
     let zone = a.bounds.intersection(&b.bounds).expand(reach);
     if zone.is_empty() {
         return None;
     }
     // Which samples near the zone lie inside the other part; if any do, the gap is 0.
-    let inside = |from: &Surface, to: &Surface| -> Vec<(Vec3, bool)> {
+    let mut inside = |from: &Surface, to: &Surface| -> Vec<(Vec3, bool)> {
         (from.samples.iter().filter(|p| zone.contains(**p)))
-            .map(|&p| (p, to.bounds.contains(p) && to.tree.encloses(p)))
+            .map(|&p| (p, to.bounds.contains(p) && to.tree.encloses(p, budget)))
             .collect()
     };
     let (ia, ib) = (inside(a, b), inside(b, a));
@@ -180,7 +181,7 @@ mod tests {
         let (pb, tb) = cube(Vec3::new(0.5, 1.0, 0.2), Vec3::new(0.9, 1.4, 0.6));
         let a = Surface::new(&pa, &ta, 0.02, 1_000_000);
         let b = Surface::new(&pb, &tb, 0.02, 1_000_000);
-        let c = contact(&a, &b, 0.05, 0.01).expect("they touch");
+        let c = contact(&a, &b, 0.05, 0.01, &mut { usize::MAX }).expect("they touch");
         assert!(c.gap < 1e-6);
         assert!(c.centre.distance(Vec3::new(0.7, 1.0, 0.4)) < 0.01, "{}", c.centre);
         // The small box touches with one of its six faces.
@@ -193,7 +194,7 @@ mod tests {
         let (pb, tb) = cube(Vec3::new(0.8, 0.3, 0.3), Vec3::new(1.6, 0.7, 0.7));
         let a = Surface::new(&pa, &ta, 0.02, 1_000_000);
         let b = Surface::new(&pb, &tb, 0.02, 1_000_000);
-        let c = contact(&a, &b, 0.05, 0.01).expect("they overlap");
+        let c = contact(&a, &b, 0.05, 0.01, &mut { usize::MAX }).expect("they overlap");
         assert_eq!(c.gap, 0.0);
         // The overlap is x 0.8..1.0, y and z 0.3..0.7: its centre (0.9, 0.5, 0.5).
         assert!(c.centre.distance(Vec3::new(0.9, 0.5, 0.5)) < 0.02, "{}", c.centre);
@@ -206,9 +207,31 @@ mod tests {
         let (pb, tb) = cube(Vec3::new(1.2, 0.0, 0.0), Vec3::new(2.0, 1.0, 1.0));
         let a = Surface::new(&pa, &ta, 0.05, 1_000_000);
         let b = Surface::new(&pb, &tb, 0.05, 1_000_000);
-        assert!(contact(&a, &b, 0.1, 0.01).is_none());
-        let near = contact(&a, &b, 0.3, 0.01).expect("within reach");
+        assert!(contact(&a, &b, 0.1, 0.01, &mut { usize::MAX }).is_none());
+        let near = contact(&a, &b, 0.3, 0.01, &mut { usize::MAX }).expect("within reach");
         assert!((near.gap - 0.2).abs() < 0.03, "{}", near.gap);
         assert!((near.centre.x - 1.1).abs() < 0.03, "{}", near.centre);
+    }
+
+    #[test]
+    fn a_degenerate_soup_spends_its_budget_and_no_more() {
+        // Found by fuzzing (OBJ): a cow's parts made into overlapping soups of long slivers,
+        // where every cluster is near every sample, took 16 M exact triangles (0.6 s). Two such
+        // soups here: the contact still comes out, within the budget given.
+        let soup = |seed: f32| -> (Vec<Vec3>, Vec<[u32; 3]>) {
+            let p: Vec<Vec3> = (0..600)
+                .map(|i| {
+                    let f = i as f32 + seed;
+                    Vec3::new((f * 0.37).sin(), (f * 1.91).cos(), (f * 0.73).sin()) * 0.5 + Vec3::splat(0.5)
+                })
+                .collect();
+            (p, (0..200u32).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect())
+        };
+        let ((pa, ta), (pb, tb)) = (soup(0.0), soup(0.5));
+        let (a, b) = (Surface::new(&pa, &ta, 0.02, 1000), Surface::new(&pb, &tb, 0.02, 1000));
+        let mut budget = 20_000;
+        let c = contact(&a, &b, 0.05, 0.01, &mut budget).expect("the soups overlap");
+        assert_eq!(budget, 0, "they would take more");
+        assert!(c.share[0] > 0.0 && c.share[1] > 0.0, "{c:?}");
     }
 }

@@ -108,6 +108,13 @@ fn loop_links(geo: &[Geo], body: &[usize], height: f32, comp: &mut [usize]) -> (
     (links, loop_used)
 }
 
+/// The exact triangles the contacts' inside tests may take, all pairs together: this many per
+/// triangle of the body, and at least the floor. Real models use a tenth of it (the flamingo,
+/// 12.9 k triangles: about 1 M); a degenerate soup (every cluster near every sample: a fuzzed cow
+/// took 16 M, 0.6 s) then gets dipoles only, and its time stays bounded by its size.
+const INSIDE_WORK_PER_TRIANGLE: usize = 256;
+const INSIDE_WORK_FLOOR: usize = 1 << 20;
+
 /// Contacts between parts in different groups of `comp` whose bounds lie within reach.
 fn contact_links(
     model: &Model,
@@ -123,6 +130,8 @@ fn contact_links(
     let mut surfaces: Vec<Option<Surface>> = (0..n).map(|_| None).collect();
     let mut axes: Vec<Option<LongAxis>> = vec![None; n];
     let mut links = Vec::new();
+    let triangles: usize = body.iter().map(|&i| model.parts[i].triangles.len()).sum();
+    let mut budget = INSIDE_WORK_PER_TRIANGLE.saturating_mul(triangles).saturating_add(INSIDE_WORK_FLOOR);
     for (ai, &a) in body.iter().enumerate() {
         for &b in &body[ai + 1..] {
             if root_of(comp, a) == root_of(comp, b) || geo[a].bounds.distance(&geo[b].bounds) > reach {
@@ -139,7 +148,7 @@ fn contact_links(
                 let (Some(sa), Some(sb)) = (&surfaces[a], &surfaces[b]) else {
                     continue;
                 };
-                cache.pairs.insert(key, contact(sa, sb, reach, TUNING.contact_tolerance * height));
+                cache.pairs.insert(key, contact(sa, sb, reach, TUNING.contact_tolerance * height, &mut budget));
             }
             let Some(Some(c)) = cache.pairs.get(&key).cloned() else { continue };
             for i in [a, b] {
