@@ -160,31 +160,11 @@ impl<'a> TriangleTree<'a> {
     /// Distance from `p` to the surface if it is under `most`, else ∞: only the part of the
     /// hierarchy within `most` is searched, so far points cost a few box tests.
     pub fn distance_within(&self, p: Vec3, most: f32) -> f32 {
-        if self.nodes.is_empty() {
-            return f32::INFINITY;
-        }
-        let box_d2 = |b: &Aabb| (b.min - p).max(p - b.max).max(Vec3::ZERO).length_squared();
         let mut best = most * most;
-        let mut stack = Stack::new(0);
-        while let Some(i) = stack.pop() {
-            let n = &self.nodes[i];
-            if box_d2(&n.bounds) >= best {
-                continue;
-            }
-            if Self::is_leaf(n) {
-                for &t in &self.tris[n.start as usize..(n.start + n.count) as usize] {
-                    let [a, b, c] = self.corners(&self.triangles[t as usize]);
-                    best = best.min(closest_on_triangle(p, a, b, c).distance_squared(p));
-                }
-            } else {
-                // Nearer child last, so it is searched first.
-                let (l, r) = (n.start as usize, n.start as usize + 1);
-                let (dl, dr) = (box_d2(&self.nodes[l].bounds), box_d2(&self.nodes[r].bounds));
-                let (far, near) = if dl < dr { (r, l) } else { (l, r) };
-                stack.push(far);
-                stack.push(near);
-            }
-        }
+        self.search(p, &mut best, |_, d2, best| {
+            *best = best.min(d2);
+            false
+        });
         if best < most * most {
             best.sqrt()
         } else {
@@ -203,28 +183,41 @@ impl<'a> TriangleTree<'a> {
     /// point nearby, as consecutive samples of a surface are); `hint` becomes the one that
     /// answers this time.
     pub fn within_from(&self, p: Vec3, most: f32, hint: &mut u32) -> bool {
+        let mut r2 = most * most;
+        if (*hint as usize) < self.triangles.len() && self.distance2(p, *hint) < r2 {
+            return true;
+        }
+        self.search(p, &mut r2, |t, d2, r2| {
+            let near = d2 < *r2;
+            if near {
+                *hint = t;
+            }
+            near
+        })
+    }
+
+    fn distance2(&self, p: Vec3, t: u32) -> f32 {
+        let [a, b, c] = self.corners(&self.triangles[t as usize]);
+        closest_on_triangle(p, a, b, c).distance_squared(p)
+    }
+
+    /// Branch and bound over the nodes nearer `p` than √`bound`, the nearer child first: `visit`
+    /// sees each triangle reached with its squared distance, may lower the bound, and ends the
+    /// search by answering true (then so does this).
+    fn search(&self, p: Vec3, bound: &mut f32, mut visit: impl FnMut(u32, f32, &mut f32) -> bool) -> bool {
         if self.nodes.is_empty() {
             return false;
-        }
-        let r2 = most * most;
-        let near = |t: u32| {
-            let [a, b, c] = self.corners(&self.triangles[t as usize]);
-            closest_on_triangle(p, a, b, c).distance_squared(p) < r2
-        };
-        if (*hint as usize) < self.triangles.len() && near(*hint) {
-            return true;
         }
         let box_d2 = |b: &Aabb| (b.min - p).max(p - b.max).max(Vec3::ZERO).length_squared();
         let mut stack = Stack::new(0);
         while let Some(i) = stack.pop() {
             let n = &self.nodes[i];
-            if box_d2(&n.bounds) >= r2 {
+            if box_d2(&n.bounds) >= *bound {
                 continue;
             }
             if Self::is_leaf(n) {
                 for &t in &self.tris[n.start as usize..(n.start + n.count) as usize] {
-                    if near(t) {
-                        *hint = t;
+                    if visit(t, self.distance2(p, t), bound) {
                         return true;
                     }
                 }

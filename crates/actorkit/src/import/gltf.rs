@@ -75,37 +75,14 @@ fn needs_no_unknown_extension(doc: Option<&serde_json::Value>) -> Result<()> {
     ))
 }
 
-/// The file's bytes without the required extensions actorkit reads itself (the glTF crate
-/// refuses any it does not know): the JSON rewritten, a GLB's binary chunk kept; None when
-/// nothing needs to change.
-fn without_required(bytes: &[u8], doc: &serde_json::Value, read_here: &[&str]) -> Option<Vec<u8>> {
-    let required = doc.get("extensionsRequired").and_then(serde_json::Value::as_array)?;
-    if !required.iter().any(|e| e.as_str().is_some_and(|e| read_here.contains(&e))) {
-        return None;
-    }
-    let mut doc = doc.clone();
-    if let Some(r) = doc.get_mut("extensionsRequired").and_then(serde_json::Value::as_array_mut) {
-        r.retain(|e| !e.as_str().is_some_and(|e| read_here.contains(&e)));
-    }
-    let mut json = serde_json::to_vec(&doc).ok()?;
-    if !bytes.starts_with(b"glTF") {
-        return Some(json);
-    }
-    while json.len() % 4 != 0 {
-        json.push(b' ');
-    }
-    let old = u32::from_le_bytes(bytes.get(12..16)?.try_into().ok()?) as usize;
-    let rest = bytes.get(20usize.checked_add(old)?..)?;
-    let total = 12 + 8 + json.len() + rest.len();
-    let mut out = Vec::with_capacity(total);
-    out.extend_from_slice(b"glTF");
-    out.extend_from_slice(&2u32.to_le_bytes());
-    out.extend_from_slice(&(total as u32).to_le_bytes());
-    out.extend_from_slice(&(json.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"JSON");
-    out.extend_from_slice(&json);
-    out.extend_from_slice(rest);
-    Some(out)
+/// The file as the glTF crate reads it, with the required extensions actorkit reads itself taken
+/// off the list first (the crate refuses any it does not know).
+fn parse(bytes: &[u8], read_here: &[&str]) -> Result<::gltf::Gltf> {
+    let bad = |e: ::gltf::Error| Error::format(FMT, first_lines(&e.to_string()));
+    let g = ::gltf::Gltf::from_slice_without_validation(bytes).map_err(bad)?;
+    let mut root = g.document.into_json();
+    root.extensions_required.retain(|e| !read_here.contains(&e.as_str()));
+    Ok(::gltf::Gltf { document: ::gltf::Document::from_json(root).map_err(bad)?, blob: g.blob })
 }
 
 /// The first few lines of a long message, and how many more there were.
@@ -132,9 +109,7 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<(Vec<RawObject>, Vec<S
         Some(d) => meshopt::views(d).map_err(|e| Error::format(FMT, e))?,
         None => Vec::new(),
     };
-    let readable = json.as_ref().and_then(|d| without_required(bytes, d, &[meshopt::NAME, "KHR_mesh_quantization"]));
-    let g = ::gltf::Gltf::from_slice(readable.as_deref().unwrap_or(bytes))
-        .map_err(|e| Error::format(FMT, first_lines(&e.to_string())))?;
+    let g = parse(bytes, &[meshopt::NAME, "KHR_mesh_quantization"])?;
     let doc = &g.document;
     let fallback = json.as_ref().map(|d| meshopt::fallback_buffers(d, &compressed)).unwrap_or_default();
     let mut buffers = load_buffers(&g, companion, &fallback)?;
