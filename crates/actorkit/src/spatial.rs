@@ -64,7 +64,8 @@ struct Node {
     count: u32,
     /// Half the sum of the triangles' (b − a) × (c − a): the cluster's area vector.
     area: DVec3,
-    /// Area-weighted centre of the triangles and the largest distance from it to a triangle corner.
+    /// Area-weighted centre of the triangles and the largest distance from it to a corner of
+    /// their box.
     centre: DVec3,
     radius: f64,
 }

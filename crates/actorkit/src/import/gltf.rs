@@ -12,14 +12,12 @@ const FMT: &str = "glTF";
 
 /// Extensions a file may require that change nothing the rig reads (materials, texture
 /// coordinates, lights).
-/// `KHR_mesh_quantization` is read: integer positions (see `positions`).
-const HARMLESS_EXTENSIONS: [&str; 5] = [
-    "KHR_materials_unlit",
-    "KHR_texture_transform",
-    "KHR_lights_punctual",
-    "KHR_materials_emissive_strength",
-    "KHR_mesh_quantization",
-];
+const HARMLESS_EXTENSIONS: [&str; 4] =
+    ["KHR_materials_unlit", "KHR_texture_transform", "KHR_lights_punctual", "KHR_materials_emissive_strength"];
+
+/// Extensions read here, not by the glTF crate: meshopt-compressed views (`meshopt.rs`) and
+/// integer positions (`positions`).
+const READ_HERE: [&str; 2] = [meshopt::NAME, "KHR_mesh_quantization"];
 
 /// The file's JSON: the first chunk of a GLB (bounds-checked), or the whole text.
 fn json_chunk(bytes: &[u8]) -> Option<&[u8]> {
@@ -60,7 +58,7 @@ fn needs_no_unknown_extension(doc: Option<&serde_json::Value>) -> Result<()> {
     let unknown: Vec<&str> = required
         .iter()
         .filter_map(|e| e.as_str())
-        .filter(|e| !HARMLESS_EXTENSIONS.contains(e) && *e != meshopt::NAME)
+        .filter(|e| !HARMLESS_EXTENSIONS.contains(e) && !READ_HERE.contains(e))
         .collect();
     if unknown.is_empty() {
         return Ok(());
@@ -75,13 +73,13 @@ fn needs_no_unknown_extension(doc: Option<&serde_json::Value>) -> Result<()> {
     ))
 }
 
-/// The file as the glTF crate reads it, with the required extensions actorkit reads itself taken
-/// off the list first (the crate refuses any it does not know).
-fn parse(bytes: &[u8], read_here: &[&str]) -> Result<::gltf::Gltf> {
+/// The file as the glTF crate reads it, with the required extensions read here ([`READ_HERE`])
+/// taken off the list first (the crate refuses any it does not know).
+fn parse(bytes: &[u8]) -> Result<::gltf::Gltf> {
     let bad = |e: ::gltf::Error| Error::format(FMT, first_lines(&e.to_string()));
     let g = ::gltf::Gltf::from_slice_without_validation(bytes).map_err(bad)?;
     let mut root = g.document.into_json();
-    root.extensions_required.retain(|e| !read_here.contains(&e.as_str()));
+    root.extensions_required.retain(|e| !READ_HERE.contains(&e.as_str()));
     Ok(::gltf::Gltf { document: ::gltf::Document::from_json(root).map_err(bad)?, blob: g.blob })
 }
 
@@ -109,7 +107,7 @@ pub fn read(bytes: &[u8], companion: Companion) -> Result<(Vec<RawObject>, Vec<S
         Some(d) => meshopt::views(d).map_err(|e| Error::format(FMT, e))?,
         None => Vec::new(),
     };
-    let g = parse(bytes, &[meshopt::NAME, "KHR_mesh_quantization"])?;
+    let g = parse(bytes)?;
     let doc = &g.document;
     let fallback = json.as_ref().map(|d| meshopt::fallback_buffers(d, &compressed)).unwrap_or_default();
     let mut buffers = load_buffers(&g, companion, &fallback)?;

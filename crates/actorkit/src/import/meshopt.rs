@@ -88,16 +88,14 @@ pub fn fallback_buffers(doc: &Value, compressed: &[(usize, View)]) -> Vec<usize>
     let buffers = doc.get("buffers").and_then(Value::as_array).map(Vec::as_slice).unwrap_or_default();
     let views = doc.get("bufferViews").and_then(Value::as_array).map(Vec::as_slice).unwrap_or_default();
     let parent = |i: usize| views.get(i).and_then(|v| v.get("buffer")).and_then(Value::as_u64).map(|b| b as usize);
-    let mut out: Vec<usize> = (0..buffers.len())
+    (0..buffers.len())
         .filter(|&b| {
             let marked = buffers[b].get("extensions").and_then(|e| e.get(NAME)).and_then(|e| e.get("fallback"));
             let no_data = buffers[b].get("uri").is_none() && b > 0;
             marked.and_then(Value::as_bool) == Some(true)
                 || (no_data && compressed.iter().any(|(i, _)| parent(*i) == Some(b)))
         })
-        .collect();
-    out.dedup();
-    out
+        .collect()
 }
 
 /// Decodes every compressed view into its place in its (fallback) buffer, which grows to hold

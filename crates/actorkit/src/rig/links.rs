@@ -109,8 +109,8 @@ fn loop_links(geo: &[Geo], body: &[usize], height: f32, comp: &mut [usize]) -> (
 }
 
 /// The exact triangles the contacts' inside tests may take, all pairs together: this many per
-/// triangle of the body, and at least the floor. Real models use a tenth of it (the flamingo,
-/// 12.9 k triangles: about 1 M); a degenerate soup (every cluster near every sample: a fuzzed cow
+/// triangle of the body, and at least the floor. The models of ../shared/assets use at most a
+/// third of it (RobotExpressive: 0.66 M of 1.9 M); a degenerate soup (every cluster near every sample: a fuzzed cow
 /// took 16 M, 0.6 s) then gets dipoles only, and its time stays bounded by its size.
 const INSIDE_WORK_PER_TRIANGLE: usize = 256;
 const INSIDE_WORK_FLOOR: usize = 1 << 20;
