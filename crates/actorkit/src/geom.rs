@@ -1,5 +1,6 @@
 //! Small geometric helpers shared by the stages.
 
+use crate::four::SolidAngles;
 use glam::{DVec3, Vec3};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -127,26 +128,15 @@ pub fn closest_on_triangle(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
     a + ab * v + ac * w
 }
 
-/// Signed solid angle of triangle abc seen from p (Van Oosterom & Strackee), in steradians. In
-/// single precision: winding numbers only need to tell 1 from 0, and `atan2f` costs half the
-/// double one (the rig's inside tests spend a quarter of their time here).
-pub fn solid_angle(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> f64 {
-    let (a, b, c) = (a - p, b - p, c - p);
-    let (la, lb, lc) = (a.length(), b.length(), c.length());
-    let num = a.dot(b.cross(c));
-    let den = la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;
-    2.0 * libm::atan2f(num, den) as f64
-}
-
 /// Generalised winding number of a triangle surface around `p`: ≈1 inside a closed surface,
 /// ≈0 outside, and a graceful in-between for surfaces with holes (Jacobson et al. 2013).
 pub fn winding_number(p: Vec3, positions: &[Vec3], triangles: &[[u32; 3]]) -> f64 {
-    let mut w = 0.0;
+    let mut angles = SolidAngles::default();
     for t in triangles {
         let [a, b, c] = t.map(|i| positions[i as usize]);
-        w += solid_angle(p, a, b, c);
+        angles.add(p, a, b, c);
     }
-    w / (4.0 * std::f64::consts::PI)
+    angles.total() / (4.0 * std::f64::consts::PI)
 }
 
 /// Principal axis (largest variance) of a point set, by power iteration on its covariance.

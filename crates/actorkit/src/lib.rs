@@ -6,6 +6,7 @@
 pub mod clip;
 pub mod error;
 pub mod export;
+pub mod four;
 pub mod geom;
 pub mod import;
 pub mod mannequin;

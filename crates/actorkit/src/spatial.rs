@@ -5,7 +5,8 @@
 //! centre), near ones exactly (`geom::solid_angle`). Building is O(n log n) in the triangles; a
 //! query visits O(log n) nodes on well-spread surfaces.
 
-use crate::geom::{closest_on_triangle, solid_angle, Aabb};
+use crate::four::{Four, SolidAngles};
+use crate::geom::Aabb;
 use glam::{DVec3, Vec3};
 
 /// Triangles per leaf.
@@ -56,6 +57,19 @@ const FAR: f64 = 2.0;
 const QUICK_FAR: f64 = 1.2;
 const QUICK_MARGIN: f64 = 0.3;
 
+/// At most this many leaves are gathered for a group of points ([`TriangleTree::gather`]); past
+/// it each point searches the tree on its own.
+const GATHER: usize = 64;
+
+/// The leaves of a tree near a group of query points (a box around them): the group walks the
+/// tree once, then each point looks at these leaves only.
+#[derive(Debug, Default)]
+pub struct Gathered {
+    leaves: Vec<u32>,
+    /// More than [`GATHER`] leaves were near: each point searches the whole tree.
+    overflow: bool,
+}
+
 #[derive(Debug, Clone)]
 struct Node {
     bounds: Aabb,
@@ -68,6 +82,8 @@ struct Node {
     /// their box.
     centre: DVec3,
     radius: f64,
+    /// A leaf's corners in `packs`.
+    pack: u32,
 }
 
 /// The hierarchy over a surface it borrows.
@@ -77,18 +93,39 @@ pub struct TriangleTree<'a> {
     triangles: &'a [[u32; 3]],
     nodes: Vec<Node>,
     tris: Vec<u32>,
+    /// Each leaf's corners four lanes wide, for the winding number's exact triangles.
+    packs: Vec<Four>,
 }
 
 impl<'a> TriangleTree<'a> {
     pub fn new(positions: &'a [Vec3], triangles: &'a [[u32; 3]]) -> Self {
-        let mut t =
-            TriangleTree { positions, triangles, nodes: Vec::new(), tris: (0..triangles.len() as u32).collect() };
+        let mut t = TriangleTree {
+            positions,
+            triangles,
+            nodes: Vec::new(),
+            tris: (0..triangles.len() as u32).collect(),
+            packs: Vec::new(),
+        };
         if !triangles.is_empty() {
             let centroids: Vec<Vec3> = triangles.iter().map(|tri| t.corners(tri).iter().sum::<Vec3>() / 3.0).collect();
             t.nodes.push(t.node(0, triangles.len()));
             t.split(0, &centroids);
+            t.pack_leaves();
         }
         t
+    }
+
+    /// Fills `packs`, one for each leaf, and points the leaf at it.
+    fn pack_leaves(&mut self) {
+        for i in 0..self.nodes.len() {
+            let n = &self.nodes[i];
+            if Self::is_leaf(n) {
+                let tris = &self.tris[n.start as usize..(n.start + n.count) as usize];
+                let corners: Vec<[Vec3; 3]> = tris.iter().map(|&t| self.corners(&self.triangles[t as usize])).collect();
+                self.nodes[i].pack = self.packs.len() as u32;
+                self.packs.push(Four::new(&corners));
+            }
+        }
     }
 
     fn corners(&self, t: &[u32; 3]) -> [Vec3; 3] {
@@ -114,7 +151,7 @@ impl<'a> TriangleTree<'a> {
             .map(|k| Vec3::new([lo.x, hi.x][k & 1], [lo.y, hi.y][(k >> 1) & 1], [lo.z, hi.z][k >> 2]))
             .map(|c| c.as_dvec3().distance(centre))
             .fold(0.0, f64::max);
-        Node { bounds, start: start as u32, count: count as u32, area, centre, radius }
+        Node { bounds, start: start as u32, count: count as u32, area, centre, radius, pack: u32::MAX }
     }
 
     /// Splits node `i` at the median centroid along its longest axis until leaves are small.
@@ -180,36 +217,110 @@ impl<'a> TriangleTree<'a> {
         self.within_from(p, most, &mut no_hint)
     }
 
-    /// [`TriangleTree::within`] trying the triangle `hint` first (the one that answered for a
-    /// point nearby, as consecutive samples of a surface are); `hint` becomes the one that
-    /// answers this time.
+    /// [`TriangleTree::within`] trying the leaf `hint` first (the one that answered for a point
+    /// nearby, as consecutive samples of a surface are; `u32::MAX` for none); `hint` becomes the
+    /// one that answers this time.
     pub fn within_from(&self, p: Vec3, most: f32, hint: &mut u32) -> bool {
         let mut r2 = most * most;
-        if (*hint as usize) < self.triangles.len() && self.distance2(p, *hint) < r2 {
+        if self.hint_within(p, r2, *hint) {
             return true;
         }
-        self.search(p, &mut r2, |t, d2, r2| {
+        self.search(p, &mut r2, |leaf, d2, r2| {
             let near = d2 < *r2;
             if near {
-                *hint = t;
+                *hint = leaf as u32;
             }
             near
         })
     }
 
-    fn distance2(&self, p: Vec3, t: u32) -> f32 {
-        let [a, b, c] = self.corners(&self.triangles[t as usize]);
-        closest_on_triangle(p, a, b, c).distance_squared(p)
+    /// Whether leaf `hint` (if one) holds a triangle nearer `p` than √`r2`.
+    fn hint_within(&self, p: Vec3, r2: f32, hint: u32) -> bool {
+        let Some(n) = self.nodes.get(hint as usize).filter(|n| Self::is_leaf(n)) else { return false };
+        self.leaf_distance2(p, n) < r2
+    }
+
+    /// Squared distance from `p` to the nearest triangle of leaf `n`.
+    fn leaf_distance2(&self, p: Vec3, n: &Node) -> f32 {
+        self.packs[n.pack as usize].distance2(p).min_element()
+    }
+
+    /// Gathers into `near` the leaves nearer the box `around` than `most` (every leaf that can
+    /// hold a triangle within `most` of a point in the box).
+    pub fn gather(&self, around: &Aabb, most: f32, near: &mut Gathered) {
+        near.leaves.clear();
+        near.overflow = false;
+        if self.nodes.is_empty() {
+            return;
+        }
+        let bound = most * most;
+        let mut stack = Stack::new(0);
+        while let Some(i) = stack.pop() {
+            let n = &self.nodes[i];
+            let gap = (n.bounds.min - around.max).max(around.min - n.bounds.max).max(Vec3::ZERO);
+            if gap.length_squared() >= bound {
+                continue;
+            }
+            if !Self::is_leaf(n) {
+                stack.push(n.start as usize);
+                stack.push(n.start as usize + 1);
+            } else if near.leaves.len() == GATHER {
+                near.overflow = true;
+                return;
+            } else {
+                near.leaves.push(i as u32);
+            }
+        }
+    }
+
+    /// [`TriangleTree::distance_within`] for a point inside the box `near` was gathered around
+    /// (with a `most` no larger than the gathering's): the same answer from the gathered leaves.
+    pub fn distance_within_gathered(&self, p: Vec3, most: f32, near: &Gathered) -> f32 {
+        if near.overflow {
+            return self.distance_within(p, most);
+        }
+        let mut best = most * most;
+        for &leaf in &near.leaves {
+            let n = &self.nodes[leaf as usize];
+            if box_distance2(&n.bounds, p) < best {
+                best = best.min(self.leaf_distance2(p, n));
+            }
+        }
+        if best < most * most {
+            best.sqrt()
+        } else {
+            f32::INFINITY
+        }
+    }
+
+    /// [`TriangleTree::within_from`] for a point inside the box `near` was gathered around (with
+    /// a `most` no larger than the gathering's): the same answer from the gathered leaves.
+    pub fn within_gathered(&self, p: Vec3, most: f32, near: &Gathered, hint: &mut u32) -> bool {
+        if near.overflow {
+            return self.within_from(p, most, hint);
+        }
+        let r2 = most * most;
+        if self.hint_within(p, r2, *hint) {
+            return true;
+        }
+        for &leaf in &near.leaves {
+            let n = &self.nodes[leaf as usize];
+            if box_distance2(&n.bounds, p) < r2 && self.leaf_distance2(p, n) < r2 {
+                *hint = leaf;
+                return true;
+            }
+        }
+        false
     }
 
     /// Branch and bound over the nodes nearer `p` than √`bound`, the nearer child first: `visit`
-    /// sees each triangle reached with its squared distance, may lower the bound, and ends the
-    /// search by answering true (then so does this).
-    fn search(&self, p: Vec3, bound: &mut f32, mut visit: impl FnMut(u32, f32, &mut f32) -> bool) -> bool {
+    /// sees each leaf reached with the squared distance to its nearest triangle, may lower the
+    /// bound, and ends the search by answering true (then so does this).
+    fn search(&self, p: Vec3, bound: &mut f32, mut visit: impl FnMut(usize, f32, &mut f32) -> bool) -> bool {
         if self.nodes.is_empty() {
             return false;
         }
-        let box_d2 = |b: &Aabb| (b.min - p).max(p - b.max).max(Vec3::ZERO).length_squared();
+        let box_d2 = |b: &Aabb| box_distance2(b, p);
         let mut stack = Stack::new(0);
         while let Some(i) = stack.pop() {
             let n = &self.nodes[i];
@@ -217,10 +328,8 @@ impl<'a> TriangleTree<'a> {
                 continue;
             }
             if Self::is_leaf(n) {
-                for &t in &self.tris[n.start as usize..(n.start + n.count) as usize] {
-                    if visit(t, self.distance2(p, t), bound) {
-                        return true;
-                    }
+                if visit(i, self.leaf_distance2(p, n), bound) {
+                    return true;
                 }
             } else {
                 // Nearer child last, so it is searched first.
@@ -262,7 +371,7 @@ impl<'a> TriangleTree<'a> {
             return 0.0;
         }
         let q = p.as_dvec3();
-        let mut w = 0.0;
+        let (mut w, mut angles) = (0.0, SolidAngles::default());
         let mut exact = 0usize;
         let mut stack = Stack::new(0);
         while let Some(i) = stack.pop() {
@@ -275,25 +384,27 @@ impl<'a> TriangleTree<'a> {
             if far && r2 > 0.0 {
                 w += n.area.dot(d) / (r2 * r2.sqrt());
             } else if Self::is_leaf(n) {
-                for &t in &self.tris[n.start as usize..(n.start + n.count) as usize] {
-                    let [a, b, c] = self.corners(&self.triangles[t as usize]);
-                    w += solid_angle(p, a, b, c);
-                    exact += 1;
-                }
+                angles.add_four(p, &self.packs[n.pack as usize]);
+                exact += n.count as usize;
             } else {
                 stack.push(n.start as usize);
                 stack.push(n.start as usize + 1);
             }
         }
         *budget -= exact.min(*budget);
-        w / (4.0 * std::f64::consts::PI)
+        (w + angles.total()) / (4.0 * std::f64::consts::PI)
     }
+}
+
+/// Squared distance from `p` to the box `b` (0 inside it).
+fn box_distance2(b: &Aabb, p: Vec3) -> f32 {
+    (b.min - p).max(p - b.max).max(Vec3::ZERO).length_squared()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geom::{box_mesh, subdivide, winding_number};
+    use crate::geom::{box_mesh, closest_on_triangle, subdivide, winding_number};
 
     fn sphere(level: usize) -> (Vec<Vec3>, Vec<[u32; 3]>) {
         let (mut p, mut t) = box_mesh(Vec3::splat(-1.0), Vec3::ONE);

@@ -5,7 +5,7 @@
 //! region's centre.
 
 use crate::geom::Aabb;
-use crate::spatial::TriangleTree;
+use crate::spatial::{Gathered, TriangleTree};
 use glam::{DVec3, Vec3};
 
 /// A part's surface for contact queries.
@@ -73,10 +73,34 @@ pub fn sample_surface(positions: &[Vec3], triangles: &[[u32; 3]], spacing: f32, 
     out
 }
 
-/// The closest approach of `samples` to `to`, under `most` (else `most`): each search reaches
-/// only as far as the closest found so far, so most samples cost a few box tests.
+/// Samples asking the other part's tree together: consecutive samples of a surface lie close
+/// together, so one walk gathers the leaves near all of them.
+const GROUP: usize = 16;
+
+/// The closest approach of `samples` to `to`, under `most` (else `most`): each group of samples
+/// gathers the leaves within the closest approach found so far, so groups apart cost a few box
+/// tests and the rest look at a few leaves.
 fn closest(samples: &[(Vec3, bool)], to: &Surface, most: f32) -> f32 {
-    samples.iter().fold(most, |best, (p, _)| best.min(to.tree.distance_within(*p, best)))
+    let mut near = Gathered::default();
+    samples.chunks(GROUP).fold(most, |best, group| {
+        to.tree.gather(&Aabb::of(group.iter().map(|x| x.0)), best, &mut near);
+        group.iter().fold(best, |best, (p, _)| best.min(to.tree.distance_within_gathered(*p, best, &near)))
+    })
+}
+
+/// The samples inside the other part (marked) or within `limit` of it, by groups as in
+/// [`closest`].
+fn near_or_inside(samples: &[(Vec3, bool)], to: &Surface, limit: f32) -> Vec<Vec3> {
+    let (mut hint, mut near, mut out) = (u32::MAX, Gathered::default(), Vec::new());
+    for group in samples.chunks(GROUP) {
+        if group.iter().any(|x| !x.1) {
+            to.tree.gather(&Aabb::of(group.iter().map(|x| x.0)), limit, &mut near);
+        }
+        out.extend(
+            group.iter().filter(|(p, i)| *i || to.tree.within_gathered(*p, limit, &near, &mut hint)).map(|x| x.0),
+        );
+    }
+    out
 }
 
 /// How two parts meet.
@@ -119,11 +143,7 @@ pub fn contact(a: &Surface, b: &Surface, reach: f32, tolerance: f32, budget: &mu
     }
     // The region: samples inside the other part or within the tolerance past the gap.
     let limit = gap + tolerance;
-    let region = |s: &[(Vec3, bool)], to: &Surface| -> Vec<Vec3> {
-        let mut hint = u32::MAX;
-        s.iter().filter(|(p, i)| *i || to.tree.within_from(*p, limit, &mut hint)).map(|x| x.0).collect()
-    };
-    let (ra, rb) = (region(&ia, b), region(&ib, a));
+    let (ra, rb) = (near_or_inside(&ia, b, limit), near_or_inside(&ib, a, limit));
     let all: Vec<Vec3> = ra.iter().chain(rb.iter()).copied().collect();
     if all.is_empty() {
         return None;
