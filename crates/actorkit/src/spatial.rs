@@ -9,8 +9,9 @@ use crate::four::{Four, SolidAngles};
 use crate::geom::Aabb;
 use glam::{DVec3, Vec3};
 
-/// Triangles per leaf.
+/// Triangles per leaf: at most the four lanes of a [`Four`].
 const LEAF: usize = 4;
+const _: () = assert!(LEAF <= 4);
 
 /// A winding-number query evaluates at most this many triangles exactly; well-formed surfaces
 /// need far fewer (every model in ../shared/assets rigs the same with it), a degenerate soup
@@ -99,31 +100,36 @@ pub struct TriangleTree<'a> {
 
 impl<'a> TriangleTree<'a> {
     pub fn new(positions: &'a [Vec3], triangles: &'a [[u32; 3]]) -> Self {
-        let mut t = TriangleTree {
-            positions,
-            triangles,
-            nodes: Vec::new(),
-            tris: (0..triangles.len() as u32).collect(),
-            packs: Vec::new(),
-        };
+        let mut t = TriangleTree { positions, triangles, nodes: Vec::new(), tris: Vec::new(), packs: Vec::new() };
         if !triangles.is_empty() {
-            let centroids: Vec<Vec3> = triangles.iter().map(|tri| t.corners(tri).iter().sum::<Vec3>() / 3.0).collect();
-            t.nodes.push(t.node(0, triangles.len()));
-            t.split(0, &centroids);
+            let mut items: Vec<Item> = (0..triangles.len() as u32).map(|i| t.item(i)).collect();
+            t.nodes.push(node_over(&items, 0, items.len()));
+            t.split(0, &mut items);
+            t.tris = items.iter().map(|it| it.t).collect();
+            t.dipoles();
             t.pack_leaves();
         }
         t
     }
 
+    fn item(&self, t: u32) -> Item {
+        let corners = self.corners(&self.triangles[t as usize]);
+        Item { t, centroid: corners.iter().sum::<Vec3>() / 3.0, bounds: Aabb::of(corners) }
+    }
+
     /// Fills `packs`, one for each leaf, and points the leaf at it.
     fn pack_leaves(&mut self) {
+        self.packs.reserve(self.nodes.len() / 2 + 1);
         for i in 0..self.nodes.len() {
             let n = &self.nodes[i];
             if Self::is_leaf(n) {
                 let tris = &self.tris[n.start as usize..(n.start + n.count) as usize];
-                let corners: Vec<[Vec3; 3]> = tris.iter().map(|&t| self.corners(&self.triangles[t as usize])).collect();
+                let mut corners = [[Vec3::ZERO; 3]; LEAF];
+                for (c, &t) in corners.iter_mut().zip(tris) {
+                    *c = self.corners(&self.triangles[t as usize]);
+                }
                 self.nodes[i].pack = self.packs.len() as u32;
-                self.packs.push(Four::new(&corners));
+                self.packs.push(Four::new(&corners[..tris.len()]));
             }
         }
     }
@@ -132,31 +138,47 @@ impl<'a> TriangleTree<'a> {
         t.map(|i| self.positions[i as usize])
     }
 
-    /// A leaf node over `tris[start..start + count]` with its bounds and dipole.
-    fn node(&self, start: usize, count: usize) -> Node {
-        let mut bounds = Aabb::EMPTY;
-        let (mut area, mut weighted, mut total) = (DVec3::ZERO, DVec3::ZERO, 0.0f64);
-        for &t in &self.tris[start..start + count] {
-            let [a, b, c] = self.corners(&self.triangles[t as usize]);
-            bounds = bounds.union(&Aabb::of([a, b, c]));
-            let n = (b - a).as_dvec3().cross((c - a).as_dvec3()) * 0.5;
-            let w = n.length();
-            area += n;
-            weighted += (a + b + c).as_dvec3() / 3.0 * w;
-            total += w;
+    /// Every node's dipole, leaves from their triangles and inner nodes from their children
+    /// (children come after their parent in `nodes`, so a backward pass has them ready): each
+    /// triangle's area is computed once, not once a level.
+    fn dipoles(&mut self) {
+        // Per node: the area-weighted sum of triangle centres and the total area.
+        let mut sums = vec![(DVec3::ZERO, 0.0f64); self.nodes.len()];
+        for i in (0..self.nodes.len()).rev() {
+            let n = &self.nodes[i];
+            let (area, weighted, total) = if Self::is_leaf(n) {
+                let (mut area, mut weighted, mut total) = (DVec3::ZERO, DVec3::ZERO, 0.0f64);
+                for &t in &self.tris[n.start as usize..(n.start + n.count) as usize] {
+                    let [a, b, c] = self.corners(&self.triangles[t as usize]);
+                    let n = (b - a).as_dvec3().cross((c - a).as_dvec3()) * 0.5;
+                    let w = n.length();
+                    area += n;
+                    weighted += (a + b + c).as_dvec3() / 3.0 * w;
+                    total += w;
+                }
+                (area, weighted, total)
+            } else {
+                let (l, r) = (n.start as usize, n.start as usize + 1);
+                (self.nodes[l].area + self.nodes[r].area, sums[l].0 + sums[r].0, sums[l].1 + sums[r].1)
+            };
+            sums[i] = (weighted, total);
+            let bounds = n.bounds;
+            let centre = if total > 0.0 { weighted / total } else { bounds.center().as_dvec3() };
+            let (lo, hi) = (bounds.min, bounds.max);
+            let radius = (0..8)
+                .map(|k| Vec3::new([lo.x, hi.x][k & 1], [lo.y, hi.y][(k >> 1) & 1], [lo.z, hi.z][k >> 2]))
+                .map(|c| c.as_dvec3().distance(centre))
+                .fold(0.0, f64::max);
+            let n = &mut self.nodes[i];
+            (n.area, n.centre, n.radius) = (area, centre, radius);
         }
-        let centre = if total > 0.0 { weighted / total } else { bounds.center().as_dvec3() };
-        let (lo, hi) = (bounds.min, bounds.max);
-        let radius = (0..8)
-            .map(|k| Vec3::new([lo.x, hi.x][k & 1], [lo.y, hi.y][(k >> 1) & 1], [lo.z, hi.z][k >> 2]))
-            .map(|c| c.as_dvec3().distance(centre))
-            .fold(0.0, f64::max);
-        Node { bounds, start: start as u32, count: count as u32, area, centre, radius, pack: u32::MAX }
     }
 
     /// Splits node `i` at the median centroid along its longest axis until leaves are small.
     /// Iterative (an explicit stack), so a degenerate surface cannot overflow the call stack.
-    fn split(&mut self, root: usize, centroids: &[Vec3]) {
+    /// Works on `items` (the triangles with their centroids and boxes, in tree order), so each
+    /// level reads them in sequence rather than through the vertex indices.
+    fn split(&mut self, root: usize, items: &mut [Item]) {
         let mut stack = vec![root];
         while let Some(i) = stack.pop() {
             let (start, count) = (self.nodes[i].start as usize, self.nodes[i].count as usize);
@@ -172,11 +194,10 @@ impl<'a> TriangleTree<'a> {
                 2
             };
             let half = count / 2;
-            self.tris[start..start + count].select_nth_unstable_by(half, |&a, &b| {
-                centroids[a as usize][axis].total_cmp(&centroids[b as usize][axis])
-            });
+            items[start..start + count]
+                .select_nth_unstable_by(half, |a, b| a.centroid[axis].total_cmp(&b.centroid[axis]));
             let left = self.nodes.len();
-            let (l, r) = (self.node(start, half), self.node(start + half, count - half));
+            let (l, r) = (node_over(items, start, half), node_over(items, start + half, count - half));
             self.nodes.push(l);
             self.nodes.push(r);
             self.nodes[i].start = left as u32;
@@ -394,6 +415,21 @@ impl<'a> TriangleTree<'a> {
         *budget -= exact.min(*budget);
         (w + angles.total()) / (4.0 * std::f64::consts::PI)
     }
+}
+
+/// A triangle while the tree is built: its index, centroid and box.
+struct Item {
+    t: u32,
+    centroid: Vec3,
+    bounds: Aabb,
+}
+
+/// A node over `items[start..start + count]` with its bounds (its dipole comes later, from
+/// [`TriangleTree::dipoles`]).
+fn node_over(items: &[Item], start: usize, count: usize) -> Node {
+    let bounds = items[start..start + count].iter().fold(Aabb::EMPTY, |b, it| b.union(&it.bounds));
+    let (area, centre, radius) = (DVec3::ZERO, DVec3::ZERO, 0.0);
+    Node { bounds, start: start as u32, count: count as u32, area, centre, radius, pack: u32::MAX }
 }
 
 /// Squared distance from `p` to the box `b` (0 inside it).
