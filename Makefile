@@ -4,7 +4,7 @@ CARGO ?= cargo
 BIN := target/release/actorkit
 JS := tests/js
 
-.PHONY: run test build lint corpus fuzz bench wasm-check wasm-tools js-deps studio studio-deps chromium fmt-check clean
+.PHONY: run test build lint corpus fuzz bench wasm-check wasm-tools js-deps studio studio-deps chromium blender fmt-check clean
 
 WASM_BINDGEN_VERSION := 0.2.130
 WASM := target/wasm32-unknown-unknown/release/actorkit_wasm.wasm
@@ -26,10 +26,11 @@ run: build studio
 	$(BIN) scene play examples/reconstruction.json --out out/reconstruction.glb --report out/reconstruction.csv
 	$(BIN) studio --dir studio/dist --port $(PORT) --host $(HOST)
 
-test: build fmt-check lint wasm-check js-deps studio chromium
+test: build fmt-check lint wasm-check js-deps studio chromium blender
 	$(CARGO) test --release --workspace
 	cd $(JS) && node --test
 	cd studio && npx vitest run
+	$(BPY) tests/blender/import_glb.py
 
 fmt-check:
 	$(CARGO) fmt --all -- --check
@@ -67,6 +68,17 @@ studio: studio/dist/index.html
 chromium:
 	@test -x /usr/bin/chromium || { $$( [ "$$(id -u)" = 0 ] || echo sudo ) apt-get update -q && \
 	  $$( [ "$$(id -u)" = 0 ] || echo sudo ) apt-get install -y -q chromium; }
+
+# Blender as a Python module (bpy 4.2, for Python 3.11), to import the glb files we write.
+BPY_VERSION := 4.2.0
+BPY := target/bpy/bin/python
+blender: $(BPY)
+
+$(BPY):
+	@python3 -c 'import sys; sys.exit(sys.version_info[:2] != (3, 11))' || \
+	  { echo "Blender's bpy $(BPY_VERSION) needs Python 3.11 as python3"; exit 1; }
+	rm -rf target/bpy && python3 -m venv target/bpy
+	target/bpy/bin/pip install -q --disable-pip-version-check bpy==$(BPY_VERSION)
 
 js-deps: $(JS)/node_modules/.package-lock.json
 
