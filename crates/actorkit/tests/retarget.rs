@@ -187,11 +187,19 @@ fn a_map_matches_what_the_names_do_not_say() {
     let b = bvh::read(text.as_bytes()).unwrap();
     let rig = mannequin();
     let h = Humanoid::new(&rig).unwrap();
-    let Err(e) = retarget::retarget(&h, &b, &Options::default()) else { panic!("a leg without its calf retargets") };
-    assert!(e.to_string().contains("legs were not recognised"), "{e}");
-    let map = vec![("knee_l".to_string(), "Bone7".to_string())];
-    let r = retarget::retarget(&h, &b, &Options { map, ..Default::default() }).unwrap();
+    // The names miss a calf: the skeleton's shape finds it.
+    let r = retarget::retarget(&h, &b, &Options::default()).unwrap();
     assert!(r.mapping.pairs.contains(&("knee_l".into(), "Bone7".into())), "{:?}", r.mapping.pairs);
+    // A map overrules both: the knee follows the share bone beside the calf.
+    let map = vec![("knee_l".to_string(), "Bone8".to_string())];
+    let r = retarget::retarget(&h, &b, &Options { map, ..Default::default() }).unwrap();
+    assert!(r.mapping.pairs.contains(&("knee_l".into(), "Bone8".into())), "{:?}", r.mapping.pairs);
+    // A capture with no legs to find, by name or by shape: one clear error.
+    let armless = "HIERARCHY\nROOT a\n{\n OFFSET 0 1 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n JOINT b\n {\n  OFFSET 0 0.5 0\n  CHANNELS 3 Zrotation Yrotation Xrotation\n  End Site\n  {\n   OFFSET 0 0.2 0\n  }\n }\n}\nMOTION\nFrames: 2\nFrame Time: 0.0333\n0 1 0 0 0 0 0 0 0\n0 1 0 0 0 0 0 0 0\n";
+    let Err(e) = retarget::retarget(&h, &bvh::read(armless.as_bytes()).unwrap(), &Options::default()) else {
+        panic!("a capture without legs retargets")
+    };
+    assert!(e.to_string().contains("legs were not recognised"), "{e}");
     for (rig_joint, capture, want) in [
         ("knee_l", "Nothing", "the capture has no joint \"Nothing\""),
         ("kneecap", "Bone7", "the rig has no joint \"kneecap\""),
@@ -233,4 +241,57 @@ fn a_captured_clip_blends_with_a_walk_and_is_entered_from_one() {
         panic!("an unknown clip")
     };
     assert!(e.to_string().contains("no clip \"nothing\""), "{e}");
+}
+
+/// Issue #14's mapping by topology: the CMU walks with every joint renamed `j0`, `j1`, … read by
+/// the skeleton's shape (legs reaching the ground, the spine climbing, arms reaching sideways,
+/// sides from where the feet point) as by the names, and retarget to the same clip.
+#[test]
+fn a_capture_with_meaningless_names_is_read_by_its_shape_as_by_its_names() {
+    use actorkit::motion::capture_shape::shape_of_motion;
+    let h = Humanoid::new(&mannequin()).unwrap();
+    for capture in ["motion/cmu_07_02_walk.bvh", "motion/cmu_07_12_walk.bvh"] {
+        let Some(bytes) = common::asset(capture) else { return };
+        let named = bvh::read(&bytes).unwrap();
+        let shape = shape_of_motion(&actorkit::import::motion::from_bvh(&named));
+        let mut said = 0;
+        // The joint that starts each limb segment (the first so labelled down the hierarchy,
+        // as the retarget takes it): by shape the one the names say. (The trunk's labels differ
+        // in detail: by shape the root is the pelvis; the retarget below takes the same from both.)
+        let by_name: Vec<_> = named.joints.iter().map(|j| read_name(&j.name)).collect();
+        let first = |l: &[Option<(Segment, Option<usize>)>], seg: Segment, side: usize| {
+            l.iter().position(|x| *x == Some((seg, Some(side))))
+        };
+        use Segment::*;
+        for seg in [Thigh, Shin, Foot, UpperArm, Forearm, Hand] {
+            for side in 0..2 {
+                let want = first(&by_name, seg, side);
+                assert!(want.is_some(), "{capture}: {seg:?} {side} by name");
+                assert_eq!(first(&shape, seg, side), want, "{capture}: {seg:?} side {side}");
+            }
+        }
+        let mut anonymous = named.clone();
+        anonymous.joints.iter_mut().enumerate().for_each(|(i, j)| j.name = format!("j{i}"));
+        let (a, b) = (retarget::retarget(&h, &named, &Options::default()).unwrap(), {
+            retarget::retarget(&h, &anonymous, &Options::default()).unwrap()
+        });
+        let index = |n: &str, bvh: &bvh::Bvh| bvh.joints.iter().position(|j| j.name == n).unwrap();
+        let pairs = |r: &retarget::Retargeted, bvh: &bvh::Bvh| -> Vec<(String, usize)> {
+            r.mapping.pairs.iter().map(|(rig, c)| (rig.clone(), index(c, bvh))).collect()
+        };
+        assert_eq!(pairs(&a, &named), pairs(&b, &anonymous), "{capture}");
+        // The same clip, up to a toe read at its share bone (the same place) and the head at
+        // the face's root bone (the same place, the same turns).
+        assert_eq!(a.clip.keys.len(), b.clip.keys.len(), "{capture}");
+        let mut worst = 0.0f32;
+        for (x, y) in a.clip.keys.iter().zip(&b.clip.keys) {
+            assert_eq!(x.frame, y.frame);
+            assert!(x.pose.root.distance(y.pose.root) < 1e-3, "{capture} frame {}", x.frame);
+            for (p, q) in x.pose.angles.iter().zip(&y.pose.angles) {
+                worst = worst.max((p.bend - q.bend).abs()).max((p.askew - q.askew).abs()).max((p.roll - q.roll).abs());
+            }
+        }
+        println!("{capture}: by shape within {:.3}° of by name", worst.to_degrees());
+        assert!(worst.to_degrees() < 0.5, "{capture}: {:.2}° apart", worst.to_degrees());
+    }
 }

@@ -20,7 +20,7 @@ pub struct Motion {
     pub rot: Vec<Vec<Quat>>,
     pub local: Vec<Vec<Quat>>,
     pub bind: Vec<Vec3>,
-    /// Per joint: an end point (bind, world) and sole points (bind, world) where the file says.
+    /// Per joint: an end point (in the bind pose) and sole points (bind, world) where the file says.
     pub end: Vec<Option<Vec3>>,
     pub sole: Vec<Option<[Vec3; 2]>>,
     /// The anatomy, when the file carries it.

@@ -152,11 +152,11 @@ fn without_a_jump_in(t: Trace) -> Trace {
     t
 }
 
-/// A capture's legs by what its joint names say: (thigh, calf, foot) per side.
+/// A capture's legs by what its joint names say, else by its shape: (thigh, calf, foot) per side.
 fn captured_legs(m: &Motion) -> Option<[(usize, usize, Option<usize>); 2]> {
-    use super::capture_names::{read_name, Segment};
-    let first =
-        |seg: Segment, side: usize| (0..m.names.len()).find(|&j| read_name(&m.names[j]) == Some((seg, Some(side))));
+    use super::capture_names::Segment;
+    let l = super::capture_shape::labels_of_motion(m);
+    let first = |seg: Segment, side: usize| (0..l.len()).find(|&j| l[j] == Some((seg, Some(side))));
     let leg = |s: usize| Some((first(Segment::Thigh, s)?, first(Segment::Shin, s)?, first(Segment::Foot, s)));
     Some([leg(0)?, leg(1)?])
 }

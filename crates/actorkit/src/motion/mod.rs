@@ -2,6 +2,7 @@
 
 pub mod bake;
 pub mod capture_names;
+pub mod capture_shape;
 pub mod check;
 pub mod curves;
 pub mod edit;

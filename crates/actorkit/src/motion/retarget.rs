@@ -8,7 +8,8 @@
 //! skating is gone.
 
 use super::bake::Baked;
-use super::capture_names::{read_name, Segment};
+use super::capture_names::Segment;
+use super::capture_shape::labels_of_motion;
 use super::humanoid::{set_foot, solve_leg_turned, Humanoid};
 use super::measure::{measure, Report};
 use crate::clip::{Clip, Feet, Interp, Key};
@@ -37,10 +38,10 @@ struct Found {
 const LIMB: [Segment; 7] =
     [Segment::UpperArm, Segment::Forearm, Segment::Hand, Segment::Thigh, Segment::Shin, Segment::Foot, Segment::Toe];
 
-fn find(b: &Bvh, h: &Humanoid, map: &[(String, String)]) -> Result<Found> {
+fn find(b: &Bvh, m: &Motion, h: &Humanoid, map: &[(String, String)]) -> Result<Found> {
     let mut f = Found { limb: [[None; 7]; 2], pelvis: 0, chest: None, neck: None, head: None };
-    for (j, joint) in b.joints.iter().enumerate() {
-        match read_name(&joint.name) {
+    for (j, label) in labels_of_motion(m).into_iter().enumerate() {
+        match label {
             Some((seg, Some(side))) => {
                 let k = LIMB.iter().position(|s| *s == seg).expect("limb segments are listed");
                 f.limb[side][k].get_or_insert(j);
@@ -61,7 +62,7 @@ fn find(b: &Bvh, h: &Humanoid, map: &[(String, String)]) -> Result<Found> {
     let legs = [3, 4, 5].iter().all(|&k| f.limb[0][k].is_some() && f.limb[1][k].is_some());
     if !legs {
         return Err(Error::Input(
-            "the capture's legs were not recognised by their names (thigh / upleg / femur, calf / leg / tibia, foot)"
+            "the capture's legs were not recognised by their names (thigh / upleg / femur, calf / leg / tibia, foot) nor by its shape (two chains reaching the ground)"
                 .into(),
         ));
     }
@@ -150,8 +151,8 @@ pub fn retarget(h: &Humanoid, b: &Bvh, o: &Options) -> Result<Retargeted> {
     if b.rotations.is_empty() {
         return Err(Error::Input("the capture has no frames".into()));
     }
-    let found = find(b, h, &o.map)?;
     let m = from_bvh(b);
+    let found = find(b, &m, h, &o.map)?;
     let skipped_t_pose = o.frames.is_none() && m.world.len() > 2 && is_t_pose(&found, &m.world[0]);
     let (a, z) = o.frames.unwrap_or((usize::from(skipped_t_pose), m.world.len() - 1));
     if a > z || z >= m.world.len() {

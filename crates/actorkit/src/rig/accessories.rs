@@ -1,7 +1,7 @@
 //! Rig step 3, accessories: small parts that sit on or inside a larger part (eyes, glasses, a
 //! crest of hair, fangs) ride on it instead of hanging from it as bones.
 
-use super::links::{link_between, neighbours, strength, Link};
+use super::links::{strength, Link};
 use super::parts::Geo;
 use super::tuning::TUNING;
 use std::collections::HashSet;
@@ -25,8 +25,10 @@ pub(super) fn find_accessories(
     reach: f32,
 ) -> Vec<Option<usize>> {
     let n = geo.len();
+    let by_part = links_by_part(links, n);
+    let all = Live { links, by_part: &by_part, host: &[] };
     let core = body.iter().copied().max_by(|&a, &b| {
-        neighbours(a, links).len().cmp(&neighbours(b, links).len()).then(geo[a].area.total_cmp(&geo[b].area))
+        all.neighbours(a).len().cmp(&all.neighbours(b).len()).then(geo[a].area.total_cmp(&geo[b].area))
     });
     let mut host: Vec<Option<usize>> = vec![None; n];
     let mut order: Vec<usize> = body
@@ -36,11 +38,59 @@ pub(super) fn find_accessories(
         .collect();
     order.sort_by(|&a, &b| geo[a].area.total_cmp(&geo[b].area));
     for i in order {
-        let live: Vec<Link> = links.iter().filter(|l| host[l.a].is_none() && host[l.b].is_none()).cloned().collect();
-        host[i] = best_host(i, geo, &live, core, reach);
+        host[i] = best_host(i, geo, &Live { links, by_part: &by_part, host: &host }, core, reach);
     }
     settle(&mut host);
     host
+}
+
+/// The links still live — neither end an accessory yet — part by part: each part's links in the
+/// order of the whole list, so ties fall as they would over it. (A list of all live links for
+/// every part and every question took a mutated model of 80 parts within reach of each other
+/// 0.3 s.)
+struct Live<'a> {
+    links: &'a [Link],
+    /// Each part's links, as indices into `links`.
+    by_part: &'a [Vec<usize>],
+    /// Accessories so far (none: every link is live).
+    host: &'a [Option<usize>],
+}
+
+fn links_by_part(links: &[Link], parts: usize) -> Vec<Vec<usize>> {
+    let mut by_part = vec![Vec::new(); parts];
+    for (k, l) in links.iter().enumerate() {
+        by_part[l.a].push(k);
+        if l.b != l.a {
+            by_part[l.b].push(k);
+        }
+    }
+    by_part
+}
+
+impl<'a> Live<'a> {
+    /// Part `i`'s live links.
+    fn of(&self, i: usize) -> impl Iterator<Item = &'a Link> + '_ {
+        let links = self.links;
+        let live = |l: &&Link| {
+            self.host.get(l.a).is_none_or(|h| h.is_none()) && self.host.get(l.b).is_none_or(|h| h.is_none())
+        };
+        self.by_part[i].iter().map(move |&k| &links[k]).filter(live)
+    }
+
+    /// The parts linked to `i`, sorted, each once.
+    fn neighbours(&self, i: usize) -> Vec<usize> {
+        let mut nb: Vec<usize> = self.of(i).map(|l| if l.a == i { l.b } else { l.a }).collect();
+        nb.sort();
+        nb.dedup();
+        nb
+    }
+
+    /// The tightest live link between `a` and `b`.
+    fn between(&self, a: usize, b: usize) -> Option<&'a Link> {
+        self.of(a)
+            .filter(|l| (l.a == a && l.b == b) || (l.a == b && l.b == a))
+            .max_by(|x, y| x.cost.total_cmp(&y.cost).reverse())
+    }
 }
 
 /// A hairline gap (a share of the smaller part's size) still counts as touching.
@@ -51,16 +101,12 @@ fn touch(geo: &[Geo], l: &Link) -> bool {
 }
 
 /// The host part `i` is an accessory of among the `live` links (the one it covers most), if any.
-fn best_host(i: usize, geo: &[Geo], live: &[Link], core: Option<usize>, reach: f32) -> Option<usize> {
-    let nbrs = neighbours(i, live);
+fn best_host(i: usize, geo: &[Geo], live: &Live, core: Option<usize>, reach: f32) -> Option<usize> {
+    let nbrs = live.neighbours(i);
     // Touching neighbours: a boundary link or a contact with at most a hairline gap.
-    let touching: Vec<usize> = live
-        .iter()
-        .filter(|l| (l.a == i || l.b == i) && touch(geo, l))
-        .map(|l| if l.a == i { l.b } else { l.a })
-        .collect();
+    let touching: Vec<usize> = live.of(i).filter(|l| touch(geo, l)).map(|l| if l.a == i { l.b } else { l.a }).collect();
     let mut best: Option<(f32, usize)> = None;
-    for l in live {
+    for l in live.of(i) {
         let Some(c) = &l.contact else { continue };
         let (h, k) = if l.a == i {
             (l.b, 0)
@@ -94,9 +140,8 @@ fn best_host(i: usize, geo: &[Geo], live: &[Link], core: Option<usize>, reach: f
         // host at least as firmly as to this part (an arm holds to its shoulder ball, not the chest).
         let anchors_other = nbrs.iter().any(|&o| {
             o != h && {
-                let via_me =
-                    link_between(i, o, live).filter(|l| touch(geo, l)).map(|l| strength(l, reach)).unwrap_or(0.0);
-                let via_host = link_between(h, o, live).map(|l| strength(l, reach)).unwrap_or(0.0);
+                let via_me = live.between(i, o).filter(|l| touch(geo, l)).map(|l| strength(l, reach)).unwrap_or(0.0);
+                let via_host = live.between(h, o).map(|l| strength(l, reach)).unwrap_or(0.0);
                 via_me > via_host
             }
         });
@@ -127,18 +172,19 @@ fn settle(host: &mut [Option<usize>]) {
     }
 }
 
-/// Whether every part in `nbrs` still reaches `host` through the links when part `gone` is removed.
-fn still_connected(gone: usize, host: usize, nbrs: &[usize], links: &[Link]) -> bool {
-    let mut seen = vec![host];
-    let mut k = 0;
-    while k < seen.len() {
-        let x = seen[k];
-        for y in neighbours(x, links) {
-            if y != gone && !seen.contains(&y) {
-                seen.push(y);
+/// Whether every part in `nbrs` still reaches `host` through the live links when part `gone` is
+/// removed.
+fn still_connected(gone: usize, host: usize, nbrs: &[usize], live: &Live) -> bool {
+    let mut seen = vec![false; live.by_part.len()];
+    let mut queue = vec![host];
+    seen[host] = true;
+    while let Some(x) = queue.pop() {
+        for y in live.neighbours(x) {
+            if y != gone && !seen[y] {
+                seen[y] = true;
+                queue.push(y);
             }
         }
-        k += 1;
     }
-    nbrs.iter().all(|v| seen.contains(v))
+    nbrs.iter().all(|&v| seen[v])
 }

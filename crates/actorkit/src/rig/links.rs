@@ -210,14 +210,6 @@ pub(super) fn endness((a, lo, hi, elongated): LongAxis, p: Vec3) -> f32 {
     (2.0 * t - 1.0).abs()
 }
 
-/// The tightest link between parts `a` and `b`, if any.
-pub(super) fn link_between(a: usize, b: usize, links: &[Link]) -> Option<&Link> {
-    links
-        .iter()
-        .filter(|l| (l.a == a && l.b == b) || (l.a == b && l.b == a))
-        .max_by(|x, y| x.cost.total_cmp(&y.cost).reverse())
-}
-
 /// The parts linked to `i`, sorted, each once.
 pub(super) fn neighbours(i: usize, links: &[Link]) -> Vec<usize> {
     let mut nb: Vec<usize> = links
