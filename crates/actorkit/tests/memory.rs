@@ -95,3 +95,34 @@ fn reading_takes_at_most_200_bytes_a_triangle() {
     println!("{n} triangles: OBJ read peak {peak} bytes, {:.0} a triangle", peak as f64 / n as f64);
     assert!(peak <= PER_TRIANGLE * n + CONSTANT, "{n} triangles took {peak} bytes");
 }
+
+/// Found by fuzzing (glTF: a mutated RobotExpressive whose corrupted vertex made it 150 m tall,
+/// so every part lay within reach of every other; 11 s under the fuzzer): a crowd of separate
+/// triangles, each its own part, one corner far away. Each part meets at most its 64 nearest,
+/// the contacts share one allowance of work, and the accessories look up each part's own links:
+/// the rig ends, every joint with a bounded number of children.
+#[test]
+fn a_crowd_of_tiny_parts_within_reach_of_each_other_meets_only_its_nearest() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let parts: Vec<Part> = (0..1500)
+        .map(|i| {
+            let f = i as f32;
+            let c = Vec3::new((f * 0.37).sin(), (f * 1.91).cos(), (f * 0.73).sin()) * 0.5;
+            let far = if i == 0 { Vec3::new(0.0, 40.0, 0.0) } else { c + Vec3::Y * 0.05 };
+            let positions = vec![c, c + Vec3::X * 0.05, far];
+            Part {
+                name: format!("t{i}"),
+                object: format!("t{i}"),
+                positions,
+                triangles: vec![[0, 1, 2]],
+                ..Default::default()
+            }
+        })
+        .collect();
+    let rig = rig_owned(Model { parts, notes: vec![] }, &RigOptions::default()).expect("rigs");
+    let joints = &rig.skeleton.joints;
+    let most = (0..joints.len()).map(|j| joints.iter().filter(|k| k.parent == Some(j)).count()).max().unwrap();
+    println!("{} joints, at most {most} children", joints.len());
+    assert!(joints.len() > 100, "{} joints", joints.len());
+    assert!(most <= 65, "a joint with {most} children");
+}

@@ -178,13 +178,19 @@ fn still_connected(gone: usize, host: usize, nbrs: &[usize], live: &Live) -> boo
     let mut seen = vec![false; live.by_part.len()];
     let mut queue = vec![host];
     seen[host] = true;
+    // Done as soon as every neighbour is reached (usually through the host's own links).
+    let mut missing = nbrs.iter().filter(|&&v| v != host).count();
     while let Some(x) = queue.pop() {
+        if missing == 0 {
+            return true;
+        }
         for y in live.neighbours(x) {
             if y != gone && !seen[y] {
                 seen[y] = true;
+                missing -= usize::from(nbrs.contains(&y));
                 queue.push(y);
             }
         }
     }
-    nbrs.iter().all(|&v| seen[v])
+    missing == 0
 }

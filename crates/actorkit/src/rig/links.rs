@@ -115,6 +115,26 @@ fn loop_links(geo: &[Geo], body: &[usize], height: f32, comp: &mut [usize]) -> (
 const INSIDE_WORK_PER_TRIANGLE: usize = 256;
 const INSIDE_WORK_FLOOR: usize = 1 << 20;
 
+/// All parts' surface samples together: at most this many per triangle of the body, or the floor
+/// (each part keeps its own `sample_budget` below it; ../shared/assets needs at most 33 k, the
+/// floor holds every part's full budget up to a thousand parts). A model of many tiny parts
+/// (10 000 one-triangle chunks) would otherwise hold a thousand samples for each triangle.
+const SAMPLES_PER_TRIANGLE: usize = 64;
+const SAMPLES_FLOOR: usize = 1 << 20;
+
+/// The samples all contacts may visit together (a pair visits both parts' samples at most): per
+/// triangle of the body, or the floor (the assets visit at most 93 k). When parts crowd within
+/// reach of each other — a corrupted vertex far away makes the reach as large as the model —
+/// the pairs past it are left unlinked, and the rig's time stays bounded by its size.
+const CONTACT_WORK_PER_TRIANGLE: usize = 16;
+const CONTACT_WORK_FLOOR: usize = 1 << 22;
+
+/// A pair is measured only when each part is among the other's this-many nearest within reach
+/// (by their boxes): a real part meets a handful (RobotExpressive's most crowded has 31 within reach);
+/// a crowd of thousands of chunks would otherwise meet every other, and the steps after the
+/// contacts (accessories, the tree) weigh every link.
+const NEAREST: usize = 64;
+
 /// Contacts between parts in different groups of `comp` whose bounds lie within reach.
 fn contact_links(
     model: &Model,
@@ -132,9 +152,16 @@ fn contact_links(
     let mut links = Vec::new();
     let triangles: usize = body.iter().map(|&i| model.parts[i].triangles.len()).sum();
     let mut budget = INSIDE_WORK_PER_TRIANGLE.saturating_mul(triangles).saturating_add(INSIDE_WORK_FLOOR);
+    let mut work = CONTACT_WORK_PER_TRIANGLE.saturating_mul(triangles).saturating_add(CONTACT_WORK_FLOOR);
+    let samples = SAMPLES_PER_TRIANGLE.saturating_mul(triangles).max(SAMPLES_FLOOR);
+    let per_part = TUNING.sample_budget.min(samples / body.len().max(1)).max(1);
+    let near = nearest_within(geo, body, reach);
     for (ai, &a) in body.iter().enumerate() {
         for &b in &body[ai + 1..] {
-            if root_of(comp, a) == root_of(comp, b) || geo[a].bounds.distance(&geo[b].bounds) > reach {
+            if root_of(comp, a) == root_of(comp, b)
+                || near[a].binary_search(&b).is_err()
+                || near[b].binary_search(&a).is_err()
+            {
                 continue;
             }
             let key = (a.min(b), a.max(b));
@@ -142,12 +169,17 @@ fn contact_links(
                 for i in [a, b] {
                     if surfaces[i].is_none() {
                         let p = &model.parts[i];
-                        surfaces[i] = Some(Surface::new(&p.positions, &p.triangles, spacing, TUNING.sample_budget));
+                        surfaces[i] = Some(Surface::new(&p.positions, &p.triangles, spacing, per_part));
                     }
                 }
                 let (Some(sa), Some(sb)) = (&surfaces[a], &surfaces[b]) else {
                     continue;
                 };
+                let visits = sa.samples.len() + sb.samples.len();
+                if visits > work {
+                    continue; // past the work allowed (not kept: the cache stays one entry a pair measured)
+                }
+                work -= visits;
                 cache.pairs.insert(key, contact(sa, sb, reach, TUNING.contact_tolerance * height, &mut budget));
             }
             let Some(Some(c)) = cache.pairs.get(&key).cloned() else { continue };
@@ -162,6 +194,24 @@ fn contact_links(
         }
     }
     links
+}
+
+/// For each body part, the (at most [`NEAREST`]) other body parts whose boxes lie within reach of
+/// its own, nearest first; sorted by index for lookups.
+fn nearest_within(geo: &[Geo], body: &[usize], reach: f32) -> Vec<Vec<usize>> {
+    let mut near = vec![Vec::new(); geo.len()];
+    for &a in body {
+        let mut within: Vec<(f32, usize)> = body
+            .iter()
+            .filter(|&&b| b != a)
+            .map(|&b| (geo[a].bounds.distance(&geo[b].bounds), b))
+            .filter(|(d, _)| *d <= reach)
+            .collect();
+        within.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+        near[a] = within.into_iter().take(NEAREST).map(|x| x.1).collect();
+        near[a].sort_unstable();
+    }
+    near
 }
 
 /// How firmly a link holds two parts together: coinciding loops most; a contact by the share of
