@@ -121,4 +121,7 @@ for _model, _smooth in MODELS:
 
 if __name__ == "__main__":
     result = unittest.main(argv=[sys.argv[0], "-v"], exit=False).result
-    sys.exit(0 if result.wasSuccessful() else 1)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    # Straight out: bpy 4.2 can crash while the interpreter tears its module down.
+    os._exit(0 if result.wasSuccessful() else 1)
