@@ -136,6 +136,11 @@ fn best_host(i: usize, geo: &[Geo], live: &Live, core: Option<usize>, reach: f32
             && geo[i].area < TUNING.detail_area * geo[h].area
             && diag < TUNING.detail_size * geo[h].bounds.diagonal()
             && Some(h) != core;
+        // Only a better share than the best so far can change the answer: the checks below
+        // (a search through the links) are for those.
+        if best.is_some_and(|b| c.share[k] <= b.0) || !(contained || covered || sits || detail) {
+            continue;
+        }
         // Removing the part must not cut anything loose: every other neighbour must hold to the
         // host at least as firmly as to this part (an arm holds to its shoulder ball, not the chest).
         let anchors_other = nbrs.iter().any(|&o| {
@@ -184,7 +189,7 @@ fn still_connected(gone: usize, host: usize, nbrs: &[usize], live: &Live) -> boo
         if missing == 0 {
             return true;
         }
-        for y in live.neighbours(x) {
+        for y in live.of(x).map(|l| if l.a == x { l.b } else { l.a }) {
             if y != gone && !seen[y] {
                 seen[y] = true;
                 missing -= usize::from(nbrs.contains(&y));
