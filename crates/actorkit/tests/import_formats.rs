@@ -154,3 +154,18 @@ fn a_gltf_with_float_indices_is_refused_not_a_panic() {
     let e = import(Format::Gltf, &text, &|_| Some(bin.clone())).unwrap_err().to_string();
     assert!(e.contains("(indices) is I16 Scalar, which glTF does not allow there"), "{e}");
 }
+
+#[test]
+fn a_gltf_whose_position_names_no_accessor_is_refused_not_a_panic() {
+    // Found by fuzzing: the glTF crate's validation looked up a primitive's POSITION accessor
+    // before checking it exists, and panicked on one past the end.
+    let glb = mannequin_glb();
+    let (mut json, bin) = glb_parts(&glb);
+    let count = json["accessors"].as_array().unwrap().len();
+    json["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = count.into();
+    json["buffers"][0]["uri"] = "mannequin.bin".into();
+    let text = serde_json::to_vec(&json).unwrap();
+    let e = import(Format::Gltf, &text, &|_| Some(bin.clone())).unwrap_err().to_string();
+    let want = format!("meshes[0].primitives[0].attributes.POSITION: accessor {count} does not exist");
+    assert!(e.contains(&want), "{e}");
+}

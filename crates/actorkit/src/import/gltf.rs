@@ -80,7 +80,31 @@ fn parse(bytes: &[u8]) -> Result<::gltf::Gltf> {
     let g = ::gltf::Gltf::from_slice_without_validation(bytes).map_err(bad)?;
     let mut root = g.document.into_json();
     root.extensions_required.retain(|e| !READ_HERE.contains(&e.as_str()));
+    positions_exist(&root)?;
     Ok(::gltf::Gltf { document: ::gltf::Document::from_json(root).map_err(bad)?, blob: g.blob })
+}
+
+/// Every primitive's POSITION names an accessor that exists: the glTF crate's validation
+/// (gltf-json 1.4.1) looks that accessor up before checking the index, and panics on one past
+/// the end (found by fuzzing).
+fn positions_exist(root: &::gltf::json::Root) -> Result<()> {
+    use ::gltf::json::validation::Checked;
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, prim) in mesh.primitives.iter().enumerate() {
+            let position = prim.attributes.get(&Checked::Valid(::gltf::json::mesh::Semantic::Positions));
+            if let Some(i) = position.filter(|i| i.value() >= root.accessors.len()) {
+                return Err(Error::format(
+                    FMT,
+                    format!(
+                        "meshes[{m}].primitives[{p}].attributes.POSITION: accessor {} does not exist ({} accessors)",
+                        i.value(),
+                        root.accessors.len()
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The first few lines of a long message, and how many more there were.
