@@ -1,7 +1,8 @@
 //! Four triangles at a time, for the leaves of the spatial tree (`spatial`): their corners in
-//! four lanes ([`Four`]), and the running sum of solid angles the winding number adds them into
-//! ([`SolidAngles`]). The lanes do each triangle's arithmetic in the same operations as one
-//! triangle alone, so the answers are the same bits, a few vector instructions for four.
+//! four lanes ([`Four`]), their distances from a point without branches, and the running sum of
+//! solid angles the winding number adds them into ([`SolidAngles`]). A solid angle in the lanes
+//! takes the same operations as one triangle alone, so the same bits, a few vector instructions
+//! for four.
 
 use glam::{BVec4A, Vec3, Vec4};
 

@@ -44,7 +44,8 @@ fn peak_of<T>(f: impl FnOnce() -> T) -> (T, usize) {
 }
 
 const PER_TRIANGLE: usize = 200;
-const CONSTANT: usize = 4 << 20;
+/// The rig's fixed allowance: up to a million surface samples (12 MB) whatever the model.
+const CONSTANT: usize = 16 << 20;
 
 /// `parts` closed boxes in a chain, each 2 cm into the next, subdivided `levels` times.
 fn chain_of_boxes(parts: usize, levels: usize) -> Model {
@@ -100,7 +101,7 @@ fn reading_takes_at_most_200_bytes_a_triangle() {
 /// so every part lay within reach of every other; 11 s under the fuzzer): a crowd of separate
 /// triangles, each its own part, one corner far away. Each part meets at most its 64 nearest,
 /// the contacts share one allowance of work, and the accessories look up each part's own links:
-/// the rig ends, every joint with a bounded number of children.
+/// the rig ends within the memory allowed, every joint with a bounded number of children.
 #[test]
 fn a_crowd_of_tiny_parts_within_reach_of_each_other_meets_only_its_nearest() {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
@@ -119,7 +120,13 @@ fn a_crowd_of_tiny_parts_within_reach_of_each_other_meets_only_its_nearest() {
             }
         })
         .collect();
-    let rig = rig_owned(Model { parts, notes: vec![] }, &RigOptions::default()).expect("rigs");
+    let model = Model { parts, notes: vec![] };
+    let n = model.triangle_count();
+    let (rig, peak) = peak_of(|| rig_owned(model, &RigOptions::default()).expect("rigs"));
+    println!("{n} one-triangle parts: rig peak {peak} bytes");
+    // Found with it: each part's list of nearest kept the allocation of all its candidates
+    // (64 MB here, and growing with the square of the parts).
+    assert!(peak <= PER_TRIANGLE * n + CONSTANT, "{n} triangles took {peak} bytes");
     let joints = &rig.skeleton.joints;
     let most = (0..joints.len()).map(|j| joints.iter().filter(|k| k.parent == Some(j)).count()).max().unwrap();
     println!("{} joints, at most {most} children", joints.len());

@@ -128,6 +128,9 @@ const SAMPLES_FLOOR: usize = 1 << 20;
 /// the pairs past it are left unlinked, and the rig's time stays bounded by its size.
 const CONTACT_WORK_PER_TRIANGLE: usize = 16;
 const CONTACT_WORK_FLOOR: usize = 1 << 22;
+/// A pair costs at least this many visits: a link and its contact take about 100 bytes, so the
+/// links stay within the memory allowed per triangle however few samples tiny parts have.
+const PAIR_VISITS: usize = 64;
 
 /// A pair is measured only when each part is among the other's this-many nearest within reach
 /// (by their boxes): a real part meets a handful (RobotExpressive's most crowded has 31 within reach);
@@ -175,7 +178,7 @@ fn contact_links(
                 let (Some(sa), Some(sb)) = (&surfaces[a], &surfaces[b]) else {
                     continue;
                 };
-                let visits = sa.samples.len() + sb.samples.len();
+                let visits = (sa.samples.len() + sb.samples.len()).max(PAIR_VISITS);
                 if visits > work {
                     continue; // past the work allowed (not kept: the cache stays one entry a pair measured)
                 }
@@ -208,7 +211,9 @@ fn nearest_within(geo: &[Geo], body: &[usize], reach: f32) -> Vec<Vec<usize>> {
             .filter(|(d, _)| *d <= reach)
             .collect();
         within.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
-        near[a] = within.into_iter().take(NEAREST).map(|x| x.1).collect();
+        // From a borrowed slice: collected from `within` itself, each list would keep its
+        // whole allocation (a part's every candidate, for each part).
+        near[a] = within[..within.len().min(NEAREST)].iter().map(|x| x.1).collect();
         near[a].sort_unstable();
     }
     near
