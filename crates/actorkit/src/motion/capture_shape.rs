@@ -1,8 +1,8 @@
 //! What a capture's skeleton says when its names do not (issue #14: joints named `j12`, or in a
 //! language the name table does not know): the segments found by the hierarchy and the rest
 //! pose's geometry. The legs are the two chains that reach lowest, apart above the knees; the
-//! spine is the chain that climbs highest from the root, its top the head; the arms are the two
-//! chains off the spine that reach farthest sideways. In a limb, the thigh and shin (upper arm
+//! spine is the chain that climbs highest from the root, its top the head; the arms are the
+//! chains off the spine, one each side, that end farthest from where they leave it. In a limb, the thigh and shin (upper arm
 //! and forearm) are the two consecutive bones longest together — a short hip or collarbone bone
 //! before them, a foot and toes (a hand and fingers) after. The side comes from where the feet
 //! point: the actor's left is up × forward, +X when it faces +Z (Y up, as BVH files are).
@@ -41,22 +41,23 @@ pub fn labels(rest: &Rest) -> Labels {
 /// [`labels`] of a capture, its skeleton as it stands in its first frame (a BVH's offsets alone
 /// need not be a pose: exporters may leave their rest rotations out of them), else at bind.
 pub fn labels_of_motion(m: &Motion) -> Labels {
-    let (at, end) = first_frame(m);
-    labels(&Rest { names: &m.names, parent: &m.parent, at: &at, end: &end })
+    in_first_frame(m, labels)
 }
 
 /// [`by_shape`] of a capture, as [`labels_of_motion`] stands it.
 pub fn shape_of_motion(m: &Motion) -> Labels {
-    let (at, end) = first_frame(m);
-    by_shape(&Rest { names: &m.names, parent: &m.parent, at: &at, end: &end })
+    in_first_frame(m, by_shape)
 }
 
-/// Joint and end positions in the first frame: each end turned with its joint.
-fn first_frame(m: &Motion) -> (Vec<Vec3>, Vec<Option<Vec3>>) {
-    let (Some(at), Some(rot)) = (m.world.first(), m.rot.first()) else { return (m.bind.clone(), m.end.clone()) };
-    let end =
+/// `read` of the capture's skeleton in its first frame: joints where they stand, each end turned
+/// with its joint.
+fn in_first_frame(m: &Motion, read: fn(&Rest) -> Labels) -> Labels {
+    let (Some(at), Some(rot)) = (m.world.first(), m.rot.first()) else {
+        return read(&Rest { names: &m.names, parent: &m.parent, at: &m.bind, end: &m.end });
+    };
+    let end: Vec<Option<Vec3>> =
         (0..m.names.len()).map(|j| Some(at[j] + rot[j] * (m.end.get(j).copied().flatten()? - m.bind[j]))).collect();
-    (at.clone(), end)
+    read(&Rest { names: &m.names, parent: &m.parent, at, end: &end })
 }
 
 fn has_legs(l: &Labels) -> bool {
@@ -135,12 +136,13 @@ impl<'a> Shape<'a> {
         }
         let mut s = Shape { rest, children, lowest: (0..n).collect(), highest: (0..n).collect() };
         for j in (0..n).rev() {
-            for &c in &s.children[j].clone() {
+            for k in 0..s.children[j].len() {
+                let c = s.children[j][k];
                 let (lo, hi) = (s.lowest[c], s.highest[c]);
-                if s.children[j].first() == Some(&c) || s.reach(lo).y < s.reach(s.lowest[j]).y {
+                if k == 0 || s.reach(lo).y < s.reach(s.lowest[j]).y {
                     s.lowest[j] = lo;
                 }
-                if s.children[j].first() == Some(&c) || s.reach(hi).y > s.reach(s.highest[j]).y {
+                if k == 0 || s.reach(hi).y > s.reach(s.highest[j]).y {
                     s.highest[j] = hi;
                 }
             }

@@ -116,14 +116,15 @@ const INSIDE_WORK_PER_TRIANGLE: usize = 256;
 const INSIDE_WORK_FLOOR: usize = 1 << 20;
 
 /// All parts' surface samples together: at most this many per triangle of the body, or the floor
-/// (each part keeps its own `sample_budget` below it; ../shared/assets needs at most 33 k, the
-/// floor holds every part's full budget up to a thousand parts). A model of many tiny parts
+/// (each part keeps its own `sample_budget` below it; the floor holds every part's full budget
+/// up to a thousand parts, and the assets have at most 46 body parts). A model of many tiny parts
 /// (10 000 one-triangle chunks) would otherwise hold a thousand samples for each triangle.
 const SAMPLES_PER_TRIANGLE: usize = 64;
 const SAMPLES_FLOOR: usize = 1 << 20;
 
 /// The samples all contacts may visit together (a pair visits both parts' samples at most): per
-/// triangle of the body, or the floor (the assets visit at most 93 k). When parts crowd within
+/// triangle of the body, or the floor (4 M; the assets' pairs, 208 at most, visit under 2000
+/// samples each). When parts crowd within
 /// reach of each other — a corrupted vertex far away makes the reach as large as the model —
 /// the pairs past it are left unlinked, and the rig's time stays bounded by its size.
 const CONTACT_WORK_PER_TRIANGLE: usize = 16;
