@@ -6,7 +6,7 @@
 //! the keys' travel and follows a ballistic arc. A second planted foot is held where it is by the leg
 //! solver (foot locking), so edits that change the legs never make a foot slide.
 
-use super::humanoid::{clear_foot, set_foot, solve_leg_turned, Humanoid};
+use super::humanoid::{cheapest_lift, clear_foot, set_foot, solve_leg_turned, Humanoid};
 use super::locomotion::{stance_height, swing_clearance};
 use crate::clip::{Clip, Feet};
 use crate::pose::{Body, Pose};
@@ -261,7 +261,7 @@ impl FootLock {
             self.carry[k] = (left > 1).then_some((shift, roll, left - 1));
         }
         if low || self.carry[k].is_some() {
-            lift_clear(h, pose, k, ground);
+            lift_swinging(h, pose, k, ground);
         }
     }
 
@@ -358,6 +358,16 @@ const LANDING_DRIFT: f32 = 0.01;
 
 /// How far (m) a held foot may stay from its anchor before it counts as out of reach.
 const UNREACHABLE: f32 = 0.0015;
+
+/// Lifts swinging foot `k` clear of the stance threshold by the least bend of the hip or the
+/// knee where that is enough (a captured foot skimming the floor at the end of its swing keeps
+/// the capture's knee: the thigh swings a few degrees higher), else as [`clear_foot`] does.
+fn lift_swinging(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32) {
+    match cheapest_lift(h, pose, k, ground + swing_clearance(h.leg_length)) {
+        Some(p) => *pose = p,
+        None => lift_clear(h, pose, k, ground),
+    }
+}
 
 /// Lifts foot `k` clear of the stance threshold (see [`clear_foot`]).
 fn lift_clear(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32) {

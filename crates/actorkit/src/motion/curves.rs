@@ -20,25 +20,6 @@ pub struct Curves {
     pub cycle_s: f32,
 }
 
-/// A stance or a swing shorter than this (s) is a touch or a bounce, not a step.
-const SHORTEST_PHASE_S: f32 = 0.1;
-
-/// Strikes of foot `k`: the frames where its lowest sole point comes down to the ground (within
-/// the stance height) and stays down, after a swing; touches and bounces shorter than
-/// [`SHORTEST_PHASE_S`] do not count.
-fn strikes(t: &Trace, k: usize) -> Vec<usize> {
-    let frames = t.root.len();
-    let low = |f: usize| t.sole[k][f].iter().map(|p| p.y).fold(f32::INFINITY, f32::min);
-    let ground = super::measure::ground_of(t);
-    let near = super::locomotion::stance_height(super::measure::leg_of(t));
-    let down: Vec<bool> = (0..frames).map(|f| low(f) <= ground + near).collect();
-    let n = ((SHORTEST_PHASE_S * t.fps).round() as usize).max(1);
-    let held = |from: usize, to: usize, v: bool| (from..to.min(frames)).all(|f| down[f] == v);
-    (n..frames.saturating_sub(n))
-        .filter(|&f| down[f] && !down[f - 1] && held(f, f + n, true) && held(f - n, f, false))
-        .collect()
-}
-
 /// The knee's flexion (°) at frame `f` of leg `k`.
 fn knee(t: &Trace, k: usize, f: usize) -> f32 {
     let (th, sh) = (t.knee[k][f] - t.hip[k][f], t.ankle[k][f] - t.knee[k][f]);
@@ -60,7 +41,9 @@ pub fn of(t: &Trace) -> Option<Curves> {
     let frames = t.root.len();
     let d = t.root[frames - 1] - t.root[0];
     let ahead = Vec3::new(d.x, 0.0, d.z).normalize_or(Vec3::Z);
-    let mut all: Vec<(usize, usize)> = (0..2).flat_map(|k| strikes(t, k).into_iter().map(move |f| (f, k))).collect();
+    let ground = super::measure::ground_of(t);
+    let mut all: Vec<(usize, usize)> =
+        (0..2).flat_map(|k| super::measure::strikes(t, &ground, k).into_iter().map(move |f| (f, k))).collect();
     all.sort();
     let steps: Vec<(usize, usize, usize)> =
         all.windows(2).filter(|w| w[0].1 != w[1].1 && w[1].0 > w[0].0).map(|w| (w[0].0, w[1].0, w[0].1)).collect();

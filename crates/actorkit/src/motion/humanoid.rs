@@ -219,6 +219,57 @@ pub fn set_foot(h: &Humanoid, pose: &mut Pose, leg: &Leg, sole_dir: Vec3) {
     pose.angles[ankle] = Angles { bend: a.bend, askew: 0.0, roll: 0.0 };
 }
 
+/// The most (rad) [`cheapest_lift`] bends the hip or the knee.
+const CHEAP_LIFT: f32 = 0.2;
+
+/// Foot `k` lifted until its lowest sole point is at `height` by the least extra bend of one
+/// joint, the sole kept as it points; none if that does not clear within [`CHEAP_LIFT`]. A leg
+/// reaching forward clears its heel with a few degrees at the hip, where lifting its ankle
+/// straight up bends the nearly straight knee by many; a leg behind clears its toe at the knee.
+pub fn cheapest_lift(h: &Humanoid, pose: &Pose, k: usize, height: f32) -> Option<Pose> {
+    let leg = &h.legs[k];
+    let sole = h.soles(pose)[k];
+    let dir = (sole[1] - sole[0]).normalize_or_zero();
+    let bent = |j: usize, by: f32| {
+        let mut p = pose.clone();
+        p.angles[j].bend += by;
+        set_foot(h, &mut p, leg, dir);
+        h.body.clamp(&p).0
+    };
+    let clears = |p: &Pose| h.soles(p)[k].iter().all(|q| q.y >= height);
+    let least = |j: usize| -> Option<(f32, Pose)> {
+        let most = bent(j, CHEAP_LIFT);
+        if !clears(&most) {
+            return None;
+        }
+        let (mut lo, mut hi, mut best) = (0.0, CHEAP_LIFT, most);
+        for _ in 0..10 {
+            let mid = 0.5 * (lo + hi);
+            let p = bent(j, mid);
+            if clears(&p) {
+                (hi, best) = (mid, p);
+            } else {
+                lo = mid;
+            }
+        }
+        Some((hi, best))
+    };
+    // A foot under the hip (stepping on the spot) is lifted straight up, as [`clear_foot`] does.
+    let hip = h.body.world(pose, leg.hip).pos;
+    let ahead = |p: Vec3| Vec3::new(dir.x, 0.0, dir.z).normalize_or_zero().dot(p - hip) / h.leg_length;
+    if ahead(sole[0]) > AWAY_FROM_HIP {
+        least(leg.hip).map(|x| x.1)
+    } else if ahead(sole[1]) < -AWAY_FROM_HIP {
+        least(leg.knee).map(|x| x.1)
+    } else {
+        None
+    }
+}
+
+/// A heel this far ahead of its hip (in leg lengths) is a leg reaching forward, a toe as far
+/// behind one a leg pushing off.
+const AWAY_FROM_HIP: f32 = 0.15;
+
 /// Raises foot `k` until its lowest sole point is `clear` above `ground`, keeping the hip's
 /// roll and, where the ankle allows, the sole's direction. Straight up, or, where that only
 /// tips the toe further down — the ankle at its limit, the knee bending, the shank tilting back:

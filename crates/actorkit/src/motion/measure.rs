@@ -2,8 +2,9 @@
 //! peak knee flexion, cadence, speed, and joint-limit violations.
 //!
 //! Ground: the height the feet stand on — the lowest sole point of a frame, taken at its tenth
-//! percentile over the motion, so one foot poking through the floor does not move the ground
-//! (how deep a foot goes below it is measured too: sink). Stance: frames where the foot's lowest
+//! percentile over the second around each frame, so one foot poking through the floor does not
+//! move the ground and a capture's sloping floor is followed (how deep a foot goes below it is
+//! measured too: sink). Stance: frames where the foot's lowest
 //! sole point is within 2 cm of the ground. Slip: the horizontal path a sole point travels while it stays in
 //! contact, the worst point of the stance — so a foot rolling heel to toe does not slip, a foot
 //! sliding does. Knee flexion: the angle between thigh (hip → knee) and shank (knee → ankle).
@@ -96,18 +97,115 @@ pub(crate) fn leg_of(t: &Trace) -> f32 {
     h.distance(*k) + k.distance(*a) + (a.y - low)
 }
 
-/// The ground under a motion: the tenth percentile of each frame's lowest sole point.
-pub(crate) fn ground_of(t: &Trace) -> f32 {
-    let frames = t.root.len();
-    let mut lows: Vec<f32> = (0..frames)
-        .map(|f| t.sole.iter().flat_map(|foot| foot.get(f)).flatten().map(|p| p.y).fold(f32::INFINITY, f32::min))
-        .filter(|y| y.is_finite())
-        .collect();
-    if lows.is_empty() {
-        return 0.0;
+/// The ground a motion stands on: a plane, for a lab's floor may tilt (the shared CMU walks
+/// climb 7 cm over their 3–4 m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Ground {
+    height: f32,
+    /// Rise per unit of x and of z, about `centre` (x, z).
+    slope: [f32; 2],
+    centre: [f32; 2],
+}
+
+impl Ground {
+    /// The ground's height under `p`.
+    pub(crate) fn at(&self, p: Vec3) -> f32 {
+        self.height + self.slope[0] * (p.x - self.centre[0]) + self.slope[1] * (p.z - self.centre[1])
     }
-    lows.sort_by(f32::total_cmp);
-    lows[lows.len() / 10]
+}
+
+/// The frames the ground is fitted to, by their height over the plane so far: from this share of
+/// them up (feet poking through the floor are left out: a flicker at every toe-off is a tenth of
+/// a walk's frames)...
+const GROUND_FROM: f32 = 0.15;
+/// ...to this share (a walk has a foot down in every frame, a run in most; a jump's flight and
+/// the swings are left out).
+const GROUND_TO: f32 = 0.55;
+/// The share of frames whose lowest foot point the ground is then set under.
+const GROUND_LEVEL: f32 = 0.1;
+/// A slope is only read from feet spread further than this (in leg lengths): feet on the spot
+/// say nothing of a tilt.
+const GROUND_SPREAD: f32 = 0.25;
+/// The steepest floor read (rise per metre run); anything steeper is the motion, not the floor.
+const STEEPEST_GROUND: f32 = 0.05;
+
+/// The ground under a motion from its lowest sole point in each frame.
+pub(crate) fn ground_of(t: &Trace) -> Ground {
+    let lows: Vec<Vec3> = (0..t.root.len())
+        .filter_map(|f| {
+            t.sole.iter().flat_map(|foot| foot.get(f)).flatten().copied().min_by(|a, b| a.y.total_cmp(&b.y))
+        })
+        .collect();
+    fit_ground(&lows, leg_of(t))
+}
+
+/// A plane fitted to `lows` (each frame's lowest foot point) from [`GROUND_FROM`] to
+/// [`GROUND_TO`] of them by height: least squares, the slope held toward level unless the points
+/// spread over more than [`GROUND_SPREAD`] legs `leg` long, refitted to the points so placed
+/// over the last fit.
+pub(crate) fn fit_ground(lows: &[Vec3], leg: f32) -> Ground {
+    let lows: Vec<Vec3> = lows.iter().copied().filter(|p| p.is_finite()).collect();
+    let level = |h: f32| Ground { height: h, slope: [0.0; 2], centre: [0.0; 2] };
+    if lows.is_empty() {
+        return level(0.0);
+    }
+    let mut ground = level(lows.iter().map(|p| p.y).fold(f32::INFINITY, f32::min));
+    let n = lows.len();
+    let to = ((n as f32 * GROUND_TO).ceil() as usize).clamp(1, n);
+    let from = ((n as f32 * GROUND_FROM) as usize).min(to - 1);
+    let mut order: Vec<(f32, Vec3)> = Vec::with_capacity(n);
+    for _ in 0..4 {
+        order.clear();
+        order.extend(lows.iter().map(|&p| (p.y - ground.at(p), p)));
+        order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        ground = plane_through(order[from..to].iter().map(|x| x.1), GROUND_SPREAD * leg.max(1e-6));
+    }
+    // The plane raised or lowered to where the feet stand, not the mean of their lows.
+    let mut over: Vec<f32> = lows.iter().map(|&p| p.y - ground.at(p)).collect();
+    let level = ((n as f32 * GROUND_LEVEL) as usize).min(n - 1);
+    ground.height += *over.select_nth_unstable_by(level, f32::total_cmp).1;
+    ground
+}
+
+/// The least-squares plane y = h + s·(x, z) through `points`, its slope damped as if every
+/// point had a neighbour `spread` away level with it.
+fn plane_through(points: impl Iterator<Item = Vec3> + Clone, spread: f32) -> Ground {
+    let n = points.clone().count().max(1) as f32;
+    let mean = points.clone().fold(Vec3::ZERO, |a, p| a + p) / n;
+    let (mut xx, mut xz, mut zz, mut xy, mut zy) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for p in points {
+        let d = p - mean;
+        (xx, xz, zz, xy, zy) = (xx + d.x * d.x, xz + d.x * d.z, zz + d.z * d.z, xy + d.x * d.y, zy + d.z * d.y);
+    }
+    let damp = n * spread * spread;
+    let (a, b, c) = (xx + damp, xz, zz + damp);
+    let det = a * c - b * b;
+    let slope = if det > 0.0 { [(c * xy - b * zy) / det, (a * zy - b * xy) / det] } else { [0.0; 2] };
+    let steep = (slope[0] * slope[0] + slope[1] * slope[1]).sqrt();
+    let k = if steep > STEEPEST_GROUND { STEEPEST_GROUND / steep } else { 1.0 };
+    Ground { height: mean.y, slope: [slope[0] * k, slope[1] * k], centre: [mean.x, mean.z] }
+}
+
+/// How high the lowest of `sole`'s points is over the ground (m; negative below it).
+fn above(ground: &Ground, sole: &[Vec3]) -> f32 {
+    sole.iter().map(|p| p.y - ground.at(*p)).fold(f32::INFINITY, f32::min)
+}
+
+/// A stance or a swing shorter than this (s) is a touch or a bounce, not a step.
+const SHORTEST_PHASE_S: f32 = 0.1;
+
+/// Strikes of foot `k`: the frames where its lowest sole point comes down to the ground (within
+/// the stance height) and stays down, after a swing; touches and bounces shorter than
+/// [`SHORTEST_PHASE_S`] do not count.
+pub(crate) fn strikes(t: &Trace, ground: &Ground, k: usize) -> Vec<usize> {
+    let frames = t.root.len();
+    let near = super::locomotion::stance_height(leg_of(t));
+    let down: Vec<bool> = (0..frames).map(|f| above(ground, &t.sole[k][f]) <= near).collect();
+    let n = ((SHORTEST_PHASE_S * t.fps).round() as usize).max(1);
+    let held = |from: usize, to: usize, v: bool| (from..to.min(frames)).all(|f| down[f] == v);
+    (n..frames.saturating_sub(n))
+        .filter(|&f| down[f] && !down[f - 1] && held(f, f + n, true) && held(f - n, f, false))
+        .collect()
 }
 
 pub fn measure(t: &Trace) -> Report {
@@ -115,19 +213,18 @@ pub fn measure(t: &Trace) -> Report {
     let mut r = Report::default();
     let ground = ground_of(t);
     let contact = super::locomotion::stance_height(leg_of(t));
-    let deepest = t.sole.iter().flatten().flatten().map(|p| p.y).fold(f32::INFINITY, f32::min);
-    r.sink_cm = ((ground - deepest) * 100.0).max(0.0);
+    r.sink_cm = t.sole.iter().flatten().map(|s| -above(&ground, s) * 100.0).fold(0.0, f32::max);
     let mut strikes: Vec<(usize, usize)> = Vec::new(); // (frame, foot)
     for k in 0..2 {
-        let low = |f: usize| t.sole[k][f].iter().map(|p| p.y).fold(f32::INFINITY, f32::min);
+        let low = |f: usize| above(&ground, &t.sole[k][f]);
         let mut f = 0;
         while f < frames {
-            if low(f) > ground + contact {
+            if low(f) > contact {
                 f += 1;
                 continue;
             }
             let start = f;
-            while f < frames && low(f) <= ground + contact {
+            while f < frames && low(f) <= contact {
                 f += 1;
             }
             // [start, f) is one stance.
@@ -137,17 +234,15 @@ pub fn measure(t: &Trace) -> Report {
                 let mut path = 0.0;
                 for g in start + 1..f {
                     let (a, b) = (t.sole[k][g - 1][i], t.sole[k][g][i]);
-                    if a.y <= ground + contact && b.y <= ground + contact {
+                    if a.y - ground.at(a) <= contact && b.y - ground.at(b) <= contact {
                         path += Vec3::new(b.x - a.x, 0.0, b.z - a.z).length();
                     }
                 }
                 worst = worst.max(path);
             }
             r.slip_cm[k].push(worst * 100.0);
-            if start > 0 {
-                strikes.push((start, k));
-            }
         }
+        strikes.extend(self::strikes(t, &ground, k).into_iter().map(|f| (f, k)));
         for f in 0..frames {
             let (th, sh) = (t.knee[k][f] - t.hip[k][f], t.ankle[k][f] - t.knee[k][f]);
             let a = crate::geom::acos(th.normalize_or_zero().dot(sh.normalize_or_zero()).clamp(-1.0, 1.0)).to_degrees();

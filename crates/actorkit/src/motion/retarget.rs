@@ -10,8 +10,8 @@
 use super::bake::Baked;
 use super::capture_names::Segment;
 use super::capture_shape::labels_of_motion;
-use super::humanoid::{set_foot, solve_leg_turned, Humanoid};
-use super::measure::{measure, Report};
+use super::humanoid::{cheapest_lift, set_foot, solve_leg_turned, Humanoid};
+use super::measure::{measure, Ground, Report};
 use crate::clip::{Clip, Feet, Interp, Key};
 use crate::import::bvh::Bvh;
 use crate::import::motion::{from_bvh, Motion};
@@ -171,25 +171,39 @@ pub fn retarget(h: &Humanoid, b: &Bvh, o: &Options) -> Result<Retargeted> {
     let reference = &m.world[0];
     let mut frame = Reference::new(&found, reference, &m.rot[0], h);
     frame.foot = [0, 1].map(|s| flat_foot(&found, reference, &m.world[a..=z], frame.align, s));
-    let mut contact = contacts(&found, &m, frame.leg);
+    let ground = capture_ground(&found, &m, frame.leg);
+    let mut contact = contacts(&found, &m, (a, z), &ground, frame.leg);
     debounce(&mut contact, (CONTACT.shortest_s * m.fps).round().max(1.0) as usize);
     let mut clip = Clip::new("capture", m.fps);
     clip.interp = Interp::Linear;
     clip.planted = true;
-    let mut clamps = 0;
     let start = frame.align * reference[found.pelvis];
     let root_at_start = frame.align * m.world[a][found.pelvis];
-    for (k, f) in (a..=z).enumerate() {
-        let w: Vec<Vec3> = m.world[f].iter().map(|p| frame.align * *p).collect();
-        let rot: Vec<Quat> = m.rot[f].iter().map(|q| frame.align * *q).collect();
-        let mut pose = pose_of(h, &found, &frame, &w, &rot);
-        let travel = frame.scale * (w[found.pelvis] - root_at_start);
-        let up = frame.scale * (w[found.pelvis].y - start.y);
-        pose.root =
-            h.body.bind[0] + if o.in_place { Vec3::new(0.0, up, 0.0) } else { Vec3::new(travel.x, up, travel.z) };
-        let (clamped, moved) = h.body.clamp(&pose);
+    let mut poses: Vec<Pose> = (a..=z)
+        .map(|f| {
+            let w: Vec<Vec3> = m.world[f].iter().map(|p| frame.align * *p).collect();
+            let rot: Vec<Quat> = m.rot[f].iter().map(|q| frame.align * *q).collect();
+            let mut pose = pose_of(h, &found, &frame, &w, &rot);
+            let travel = frame.scale * (w[found.pelvis] - root_at_start);
+            // Height above the capture's ground, which may slope: the rig's is level.
+            let rise = ground.at(m.world[f][found.pelvis]) - ground.at(reference[found.pelvis]);
+            let up = frame.scale * (w[found.pelvis].y - start.y - rise);
+            pose.root =
+                h.body.bind[0] + if o.in_place { Vec3::new(0.0, up, 0.0) } else { Vec3::new(travel.x, up, travel.z) };
+            pose
+        })
+        .collect();
+    stand_on_ground(h, &mut poses, &contact);
+    for pose in &mut poses {
+        for s in 0..2 {
+            keep_sole_above_ground(h, pose, s);
+        }
+    }
+    let mut clamps = 0;
+    for (k, pose) in poses.iter_mut().enumerate() {
+        let (clamped, moved) = h.body.clamp(pose);
         clamps += moved.len();
-        clip.keys.push(Key { frame: k as u32, pose: clamped, contact: contact[f] });
+        clip.keys.push(Key { frame: k as u32, pose: clamped, contact: contact[k] });
     }
     let every_frame = clip.keys.len();
     let clip = super::edit::reduce_keys(&clip, KEEP_WITHIN_DEG.to_radians(), KEEP_WITHIN_LEG * h.leg_length);
@@ -267,8 +281,70 @@ fn is_t_pose(f: &Found, w: &[Vec3]) -> bool {
 }
 
 /// The rig's pose for one frame of the capture (`w`, `rot`: its joints' world positions and
-/// rotations, turned to face +Z).
+/// rotations, turned to face +Z). Where a thigh goes further than the rig's hip allows (GB
+/// 10000-88 allows 15° of extension and of adduction, less than many people walk with), the
+/// pelvis turns by what is missing, as people's pelvis and lower back do — tipped forward for
+/// a trailing thigh, dropped on one side for a stance leg under the body: the thighs keep
+/// their lines and the feet their places, the chest its turn.
 fn pose_of(h: &Humanoid, f: &Found, r: &Reference, w: &[Vec3], rot: &[Quat]) -> Pose {
+    let plain = pose_turned(h, f, r, w, rot, Quat::IDENTITY);
+    let (tilt, lean) = hips_beyond(h, &plain);
+    if tilt <= 0.0 && lean <= 0.0 {
+        return plain;
+    }
+    let (l, rr) = (w[f.limb[0][3].unwrap()], w[f.limb[1][3].unwrap()]);
+    let left = Vec3::new(l.x - rr.x, 0.0, l.z - rr.z).normalize_or(Vec3::X);
+    let forward = left.cross(Vec3::Y);
+    let tip = Quat::from_axis_angle(left, tilt.min(MOST_PELVIS_TURN));
+    let leans: &[f32] = if lean > 0.0 { &[1.0, -1.0] } else { &[0.0] };
+    let mut best = (hips_excess(h, &plain), plain);
+    for &side in leans {
+        let turn = Quat::from_axis_angle(forward, side * lean.min(MOST_PELVIS_TURN)) * tip;
+        let pose = pose_turned(h, f, r, w, rot, turn);
+        let e = hips_excess(h, &pose);
+        if e < best.0 {
+            best = (e, pose);
+        }
+    }
+    best.1
+}
+
+/// The most (rad) the pelvis is turned for the thighs.
+const MOST_PELVIS_TURN: f32 = 0.35;
+/// The pelvis turns to leave the hips this far (rad) inside their limits, room for the bake
+/// holding the feet.
+const HIP_ROOM: f32 = 0.035;
+
+/// How far (rad) the hips go past their limits, less [`HIP_ROOM`]: extension (the worse
+/// hip's), and adduction or abduction.
+fn hips_beyond(h: &Humanoid, pose: &Pose) -> (f32, f32) {
+    use crate::rig::anatomy::Axis;
+    let (mut tilt, mut lean) = (0.0f32, 0.0f32);
+    for leg in &h.legs {
+        let (limits, a) = (&h.body.limits[leg.hip], pose.angles[leg.hip]);
+        tilt = tilt.max(limits.range(Axis::Bend)[0] + HIP_ROOM - a.bend);
+        let [lo, hi] = limits.range(Axis::Askew);
+        lean = lean.max(lo + HIP_ROOM - a.askew).max(a.askew - (hi - HIP_ROOM));
+    }
+    (tilt.max(0.0), lean.max(0.0))
+}
+
+/// Both hips' excess over their limits (rad).
+fn hips_excess(h: &Humanoid, pose: &Pose) -> f32 {
+    h.legs.iter().map(|l| h.body.limits[l.hip].excess(pose.angles[l.hip])).sum()
+}
+
+/// [`pose_of`] with the capture's pelvis turned by `turn` (world).
+fn pose_turned(h: &Humanoid, f: &Found, r: &Reference, w: &[Vec3], rot: &[Quat], turn: Quat) -> Pose {
+    let turned: Vec<Quat>;
+    let rot = if turn != Quat::IDENTITY {
+        let mut all = rot.to_vec();
+        all[f.pelvis] = turn * rot[f.pelvis];
+        turned = all;
+        &turned[..]
+    } else {
+        rot
+    };
     let b = &h.body;
     let mut pose = b.rest_pose();
     // The trunk turns as the capture's has turned since its reference frame: the rig's joints
@@ -324,10 +400,18 @@ fn leg(h: &Humanoid, f: &Found, r: &Reference, w: &[Vec3], pose: &mut Pose, s: u
     let rig_hip = h.body.world(pose, leg.hip).pos;
     let target = rig_hip + r.scale * (ankle - hip);
     let knee_at = rig_hip + r.scale * (knee - hip);
-    // The hip's roll that puts the knee nearest the capture's (coarse, then fine).
+    let rest_sole = Vec3::new(leg.toe.x - leg.heel.x, 0.0, leg.toe.z - leg.heel.z).normalize_or(Vec3::Z);
+    let turned = Quat::from_rotation_arc(r.foot[s], foot_dir(f, w, s)) * rest_sole;
+    let heading = |v: Vec3| Vec3::new(v.x, 0.0, v.z).normalize_or_zero();
+    // The hip's roll that puts the knee nearest the capture's and the foot pointing as its foot
+    // does (coarse, then fine): a straight knee is as near whatever the roll, and the foot then
+    // tells which way the leg faces.
     let miss = |roll: f32, p: &mut Pose| {
         solve_leg_turned(h, p, &leg, target, roll);
-        h.body.world(p, leg.knee).pos.distance(knee_at)
+        set_foot(h, p, &leg, turned);
+        let sole = h.soles(p)[s];
+        let facing = heading(sole[1] - sole[0]).distance(heading(turned));
+        h.body.world(p, leg.knee).pos.distance(knee_at) + FOOT_HEADING_WEIGHT * leg.shank * facing
     };
     let mut best = (f32::INFINITY, 0.0);
     for step in [12.0f32, 3.0, 0.75, 0.19, 0.05] {
@@ -342,30 +426,110 @@ fn leg(h: &Humanoid, f: &Found, r: &Reference, w: &[Vec3], pose: &mut Pose, s: u
         }
     }
     solve_leg_turned(h, pose, &leg, target, best.1);
-    let rest_sole = Vec3::new(leg.toe.x - leg.heel.x, 0.0, leg.toe.z - leg.heel.z).normalize_or(Vec3::Z);
-    let turned = Quat::from_rotation_arc(r.foot[s], foot_dir(f, w, s)) * rest_sole;
     set_foot(h, pose, &leg, turned);
 }
 
-/// Per capture frame, which feet are down: a foot point (ankle or toe) near the capture's
-/// ground and slow.
-fn contacts(f: &Found, m: &Motion, leg: f32) -> Vec<Feet> {
-    let points =
-        |s: usize, w: &[Vec3]| -> Vec<Vec3> { [f.limb[s][5], f.limb[s][6]].iter().flatten().map(|&j| w[j]).collect() };
-    let lows: Vec<f32> = m.world.iter().flat_map(|w| (0..2).flat_map(move |s| points(s, w)).map(|p| p.y)).collect();
-    let mut sorted = lows.clone();
-    sorted.sort_by(f32::total_cmp);
-    let ground = sorted.get(sorted.len() / 50).copied().unwrap_or(0.0); // 2nd percentile: robust to a stray frame
-    let n = m.world.len();
-    (0..n)
+/// How much a foot pointing off the capture's counts against the knee's miss, per shank length
+/// and unit of heading difference (about a radian): a tenth.
+const FOOT_HEADING_WEIGHT: f32 = 0.1;
+
+/// The capture's ground (its units): a lab's floor may tilt (the shared CMU walks climb 7 cm).
+fn capture_ground(f: &Found, m: &Motion, leg: f32) -> Ground {
+    let lows: Vec<Vec3> = (m.world.iter())
+        .filter_map(|w| (0..2).flat_map(|s| foot_points(f, s, w)).min_by(|a, b| a.y.total_cmp(&b.y)))
+        .collect();
+    super::measure::fit_ground(&lows, leg)
+}
+
+/// Foot `s`'s points in the capture: its ankle and toe.
+fn foot_points(f: &Found, s: usize, w: &[Vec3]) -> Vec<Vec3> {
+    [f.limb[s][5], f.limb[s][6]].iter().flatten().map(|&j| w[j]).collect()
+}
+
+/// Moves every pose up or down by one height so that the rig's planted feet stand on its ground
+/// (the median over the frames with one foot down): the capture's joints are not its soles (a
+/// toe joint sits above the floor), and its first frame, the reference of heights, may have the
+/// knees bent.
+fn stand_on_ground(h: &Humanoid, poses: &mut [Pose], contact: &[Feet]) {
+    let mut heights: Vec<f32> = (poses.iter().zip(contact))
+        .filter_map(|(p, c)| {
+            let k = match c.pair() {
+                [true, false] => 0,
+                [false, true] => 1,
+                _ => return None,
+            };
+            let sole = h.soles(p)[k];
+            Some(sole[0].y.min(sole[1].y) - h.ground)
+        })
+        .collect();
+    if heights.is_empty() {
+        return;
+    }
+    let mid = heights.len() / 2;
+    let up = *heights.select_nth_unstable_by(mid, f32::total_cmp).1;
+    for p in poses {
+        p.root.y -= up;
+    }
+}
+
+/// The steepest a sole is tipped (rad) to keep it above the ground.
+const MOST_TIP: f32 = 1.0;
+
+/// Tips foot `s` by the least angle that keeps its heel and toe above the ground. A person's toes
+/// bend as the heel rises, and the rig's foot is one rigid piece reaching past the capture's toe
+/// joint: turned as the capture's is at push-off, its toe would dig into the floor.
+fn keep_sole_above_ground(h: &Humanoid, pose: &mut Pose, s: usize) {
+    let leg = h.legs[s].clone();
+    if leg.ankle.is_none() {
+        return;
+    }
+    let sole = h.soles(pose)[s];
+    let (heel, toe) = (sole[0], sole[1]);
+    if heel.y.min(toe.y) >= h.ground {
+        return;
+    }
+    let dir = (toe - heel).normalize_or_zero();
+    let side = dir.cross(Vec3::Y).normalize_or_zero();
+    if side == Vec3::ZERO {
+        return;
+    }
+    // Toe down: tip it up (about the sole's side axis); heel down: the other way.
+    let sign = if toe.y < heel.y { 1.0 } else { -1.0 };
+    let lowest_at = |angle: f32| -> (f32, Pose) {
+        let mut p = pose.clone();
+        set_foot(h, &mut p, &leg, Quat::from_axis_angle(side, sign * angle) * dir);
+        // As it will be played: an ankle past its limit is clamped back.
+        let p = h.body.clamp(&p).0;
+        let sole = h.soles(&p)[s];
+        (sole[0].y.min(sole[1].y), p)
+    };
+    // The first tip, degree by degree, that lifts both clear; where none does (the ankle
+    // itself too low: a long foot at push-off), the least bend of the hip or the knee that does.
+    let steps = (MOST_TIP / TIP_STEP).ceil() as usize;
+    if let Some(p) = (1..=steps).map(|i| lowest_at(i as f32 * TIP_STEP)).find(|(y, _)| *y >= h.ground) {
+        *pose = p.1;
+    } else if let Some(p) = cheapest_lift(h, pose, s, h.ground) {
+        *pose = p;
+    }
+}
+
+/// The step (rad) a sole is tipped by, looking for the least tip that keeps it clear.
+const TIP_STEP: f32 = 0.0175;
+
+/// Per capture frame of `a..=z`, which feet are down: a foot point (ankle or toe) near the
+/// capture's ground under that frame and slow (its speed read within `a..=z`: a T-pose left out
+/// before them stands elsewhere).
+fn contacts(f: &Found, m: &Motion, (a, z): (usize, usize), ground: &Ground, leg: f32) -> Vec<Feet> {
+    (a..=z)
         .map(|i| {
-            let (i0, i1) = (i.saturating_sub(1), (i + 1).min(n - 1));
+            let (i0, i1) = (i.saturating_sub(1).max(a), (i + 1).min(z));
             let dt = (i1 - i0).max(1) as f32 / m.fps;
             let down = [0, 1].map(|s| {
-                let (now, a, b) = (points(s, &m.world[i]), points(s, &m.world[i0]), points(s, &m.world[i1]));
+                let points = |g: usize| foot_points(f, s, &m.world[g]);
+                let (now, a, b) = (points(i), points(i0), points(i1));
                 now.iter().zip(a.iter().zip(&b)).any(|(p, (pa, pb))| {
                     let v = Vec3::new(pb.x - pa.x, 0.0, pb.z - pa.z).length() / dt;
-                    p.y - ground < CONTACT.height * leg && v < CONTACT.speed * leg
+                    p.y - ground.at(*p) < CONTACT.height * leg && v < CONTACT.speed * leg
                 })
             });
             Feet::from(down)
