@@ -169,12 +169,22 @@ fn the_knee_follows_the_captured_curve_frame_by_frame() {
             let sq: f32 = (0..n).map(|f| (knee(&ours, k, f) - knee(&theirs, k, f + offset)).powi(2)).sum();
             let rms = (sq / n as f32).sqrt();
             println!("{capture} leg {k}: knee RMS {rms:.1}° frame by frame");
-            // Today 2.7–4.4° (6.9–9.5° before the pelvis took up what the hips' limits leave
-            // out, the soles stayed above the floor and a skimming swing foot was lifted at the
-            // hip or the knee, whichever bends less); the aim is 3°. What is left: a
-            // stance foot the bake holds out of the hip's reach lets go and steps again.
-            assert!(rms < 5.0, "{capture} leg {k}: knee RMS {rms:.1}° frame by frame");
+            // Today 2.7–3.4° (6.9–9.5° before the pelvis took up what the hips' limits leave
+            // out, the soles stayed above the floor, a skimming swing foot was lifted at the hip
+            // or the knee, whichever bends less, and the body moved toward a lone stance foot out
+            // of the hip's reach instead of the foot letting go); the aim is 3°.
+            assert!(rms < 4.0, "{capture} leg {k}: knee RMS {rms:.1}° frame by frame");
         }
+        // As `check --against` compares them: the curves over the gait cycle, phase aligned
+        // (today knee 3.1–3.9°, hip 2.5–3.2°), and the cadence (within 1.5 %).
+        use actorkit::motion::curves;
+        let (a, c) = (curves::of(&ours).unwrap(), curves::of(&theirs).unwrap());
+        let cmp = curves::compare(&a, &c);
+        println!("{capture}: {cmp:?}");
+        assert!(cmp.knee_rms.iter().all(|r| *r < 4.5) && cmp.hip_rms.iter().all(|r| *r < 4.0), "{capture}: {cmp:?}");
+        let (m, source) = (actorkit::motion::measure::measure(&ours), actorkit::motion::measure::measure(&theirs));
+        let off = (m.cadence_spm / source.cadence_spm - 1.0).abs();
+        assert!(off < 0.02, "{capture}: cadence {} against {}", m.cadence_spm, source.cadence_spm);
     }
 }
 
@@ -259,7 +269,6 @@ fn a_capture_with_meaningless_names_is_read_by_its_shape_as_by_its_names() {
         let Some(bytes) = common::asset(capture) else { return };
         let named = bvh::read(&bytes).unwrap();
         let shape = shape_of_motion(&actorkit::import::motion::from_bvh(&named));
-        let mut said = 0;
         // The joint that starts each limb segment (the first so labelled down the hierarchy,
         // as the retarget takes it): by shape the one the names say. (The trunk's labels differ
         // in detail: by shape the root is the pelvis; the retarget below takes the same from both.)

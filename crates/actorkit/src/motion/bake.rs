@@ -174,24 +174,53 @@ pub struct FootLock {
     early: [bool; 2],
     /// The last frame's sole points as keyed.
     keyed: Option<[[Vec3; 2]; 2]>,
+    /// How far the body has been moved off its keyed path (horizontally) to keep a lone planted
+    /// foot within its leg's reach; it fades back as soon as the feet allow.
+    body_shift: Vec3,
+    /// What a foot held out of reach still missed of its anchors (see [`FootLock::correct`]).
+    short: [Vec3; 2],
+    /// The body keeps to a scheduled track (a scene's): it is not moved toward a lone foot.
+    on_track: bool,
 }
 
 impl FootLock {
+    /// A lock for a body that keeps to a scheduled track: a lone foot out of reach lets go.
+    pub fn on_track() -> FootLock {
+        FootLock { on_track: true, ..Default::default() }
+    }
+
     /// Holds the feet of the next frame's pose, planted as `contact` says.
     pub fn hold(&mut self, h: &Humanoid, pose: &mut Pose, contact: [bool; 2]) {
-        let keyed = pose.clone();
-        let (low, landing) = self.landing(h, &keyed);
+        let (low, landing) = self.landing(h, pose);
         // A foot set down early stays down while its keys keep it at the ground.
         self.early = [0, 1].map(|k| self.early[k] && !contact[k] && low[k]);
         let contact = [0, 1].map(|k| contact[k] || self.early[k]);
+        let unshifted = pose.clone();
         let before = self.clone();
-        let mut held = self.hold_feet(h, pose, contact);
+        let mut held = self.hold_shifted(h, pose, &unshifted, contact);
+        let keyed = shifted(&unshifted, self.body_shift);
+        // A lone planted foot out of reach: the body moves toward it (the capture's pelvis,
+        // say, further over a foot than the rig's hip reaches) instead of the foot letting go.
+        let lone = |k: usize| held[k] == Held::OutOfReach && held[1 - k] == Held::Up && !landing[1 - k];
+        let within =
+            |k: usize| !self.on_track && (self.body_shift + self.short[k]).length() <= MOST_BODY_SHIFT * h.leg_length;
+        if let Some(k) = (0..2).find(|&k| lone(k) && within(k)) {
+            let mut moved = keyed.clone();
+            let mut lock = self.clone();
+            lock.body_shift += self.short[k];
+            moved.root += self.short[k];
+            let again = lock.hold_feet(h, &mut moved, contact);
+            if again[k] == Held::Down {
+                (*pose, *self, held) = (moved, lock, again);
+            }
+        }
         // A foot out of reach (or turned as far as its hip turns) lets go. If the other is in
         // the air but about to land, it lands now, so that one foot stays on the ground (no hop).
         if let Some(k) = (0..2).find(|&k| held[k] == Held::OutOfReach && held[1 - k] == Held::Up && landing[1 - k]) {
             (*pose, *self) = (keyed, before);
             self.early[1 - k] = true;
-            held = self.hold_feet(h, pose, [contact[0] || k == 1, contact[1] || k == 0]);
+            let contact = [contact[0] || k == 1, contact[1] || k == 0];
+            held = self.hold_shifted(h, pose, &unshifted, contact);
         }
         for k in 0..2 {
             if held[k] == Held::OutOfReach {
@@ -200,6 +229,25 @@ impl FootLock {
             }
         }
         self.frame += 1;
+    }
+
+    /// [`FootLock::hold_feet`] with the body moved off its keyed path as before (`keyed`), or
+    /// a little less where the feet stay within reach that way: the move fades out.
+    fn hold_shifted(&mut self, h: &Humanoid, pose: &mut Pose, keyed: &Pose, contact: [bool; 2]) -> [Held; 2] {
+        let shift = self.body_shift;
+        if shift != Vec3::ZERO {
+            let fade = (BODY_SHIFT_FADE * h.leg_length).min(shift.length());
+            let less = shift - shift.normalize_or_zero() * fade;
+            let (mut p, mut lock) = (shifted(keyed, less), self.clone());
+            lock.body_shift = less;
+            let held = lock.hold_feet(h, &mut p, contact);
+            if !held.contains(&Held::OutOfReach) {
+                (*pose, *self) = (p, lock);
+                return held;
+            }
+        }
+        *pose = shifted(keyed, shift);
+        self.hold_feet(h, pose, contact)
     }
 
     /// Which feet the pose keys just over the ground, and which of those are landing: no longer
@@ -318,6 +366,7 @@ impl FootLock {
         }
         let moved = (now[0] + now[1] - start[0] - start[1]) * 0.5;
         self.fix[k] = Some((Vec3::new(moved.x, 0.0, moved.z), pose.angles[leg.hip].roll - start_roll));
+        self.short[k] = shift;
         if shift.length() > UNREACHABLE || turn.abs() > UNTURNABLE {
             // Out of reach: it lets go now (see `hold`), lifting clear rather than dragging
             // where it stands.
@@ -336,6 +385,20 @@ enum Held {
     Down,
     /// Held as near its anchor as the leg reaches, but not there: it lets go.
     OutOfReach,
+}
+
+/// The furthest (leg lengths) the body moves off its keyed path toward a lone foot out of
+/// reach; further, the foot lets go (a scene's body keeps to its track).
+const MOST_BODY_SHIFT: f32 = 0.05;
+
+/// How fast (leg lengths a frame) the body's move toward a lone foot out of reach fades.
+const BODY_SHIFT_FADE: f32 = 0.002;
+
+/// `pose` with its root moved by `by`.
+fn shifted(pose: &Pose, by: Vec3) -> Pose {
+    let mut p = pose.clone();
+    p.root += by;
+    p
 }
 
 /// How far (rad) a held foot may stay turned from its direction (the hip's roll at its limit)

@@ -307,7 +307,7 @@ impl Stepper {
             t0: 0.0,
             u0: 0.0,
             phase: 0.0,
-            lock: FootLock::default(),
+            lock: FootLock::on_track(),
             clips: Vec::new(),
         }
     }
