@@ -1,10 +1,10 @@
 //! Measurements of a motion (`actorkit check`): per foot the horizontal slip during each stance,
 //! peak knee flexion, cadence, speed, and joint-limit violations.
 //!
-//! Ground: the height the feet stand on — the lowest sole point of a frame, taken at its tenth
-//! percentile over the second around each frame, so one foot poking through the floor does not
-//! move the ground and a capture's sloping floor is followed (how deep a foot goes below it is
-//! measured too: sink). Stance: frames where the foot's lowest
+//! Ground: what the feet stand on — a plane fitted to each frame's lowest sole point (a
+//! capture's lab floor may tilt), set under their tenth percentile, so one foot poking through
+//! the floor does not move it (how deep a foot goes below it is measured too: sink). Stance:
+//! frames where the foot's lowest
 //! sole point is within 2 cm of the ground. Slip: the horizontal path a sole point travels while it stays in
 //! contact, the worst point of the stance — so a foot rolling heel to toe does not slip, a foot
 //! sliding does. Knee flexion: the angle between thigh (hip → knee) and shank (knee → ankle).
@@ -126,7 +126,10 @@ const GROUND_LEVEL: f32 = 0.1;
 /// A slope is only read from feet spread further than this (in leg lengths): feet on the spot
 /// say nothing of a tilt.
 const GROUND_SPREAD: f32 = 0.25;
-/// The steepest floor read (rise per metre run); anything steeper is the motion, not the floor.
+/// Fits, each to the frames the last one placed in the band (from a level floor under the
+/// lowest, the band moves onto a tilted one).
+const GROUND_FITS: usize = 4;
+/// The steepest floor read (rise over run); anything steeper is the motion, not the floor.
 const STEEPEST_GROUND: f32 = 0.05;
 
 /// The ground under a motion from its lowest sole point in each frame.
@@ -154,7 +157,7 @@ pub(crate) fn fit_ground(lows: &[Vec3], leg: f32) -> Ground {
     let to = ((n as f32 * GROUND_TO).ceil() as usize).clamp(1, n);
     let from = ((n as f32 * GROUND_FROM) as usize).min(to - 1);
     let mut order: Vec<(f32, Vec3)> = Vec::with_capacity(n);
-    for _ in 0..4 {
+    for _ in 0..GROUND_FITS {
         order.clear();
         order.extend(lows.iter().map(|&p| (p.y - ground.at(p), p)));
         order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
@@ -291,4 +294,44 @@ pub fn track(h: &super::humanoid::Humanoid, baked: &super::bake::Baked) -> Trace
 pub fn violations(body: &crate::pose::Body, poses: &[crate::pose::Pose]) -> usize {
     let tol = 0.5f32.to_radians();
     poses.iter().map(|p| (1..body.len()).filter(|&j| body.limits[j].excess(p.angles[j]) > tol).count()).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_tilted_floor_is_read_under_the_feet_past_flights_and_dips() {
+        // A walk 4 m along +z on a floor rising 2 cm a metre: most frames a foot on it, every
+        // fifth in the air 10 cm up, every tenth 3 cm through it.
+        let lows: Vec<Vec3> = (0..200)
+            .map(|i| {
+                let z = i as f32 * 0.02;
+                let off = if i % 10 == 3 {
+                    -0.03
+                } else if i % 5 == 0 {
+                    0.1
+                } else {
+                    0.0
+                };
+                Vec3::new(0.1, 0.02 * z + off, z)
+            })
+            .collect();
+        let g = fit_ground(&lows, 0.9);
+        // The slope within a tenth (1.79 cm a metre: held toward level over the band of frames
+        // fitted, which spans part of the walk only).
+        assert!((g.slope[1] - 0.02).abs() < 2.5e-3 && g.slope[0].abs() < 1e-3, "{g:?}");
+        // Under the tenth percentile: the dips (a tenth of the frames) are below it, the feet on
+        // it within 1 cm over the 4 m (8 mm at the far end, from the slope held low), half the
+        // stance height.
+        for z in [0.0, 2.0, 4.0] {
+            let at = g.at(Vec3::new(0.1, 0.0, z));
+            assert!((at - 0.02 * z).abs() < 0.01, "at z {z}: {at}");
+        }
+        // Feet on the spot say nothing of a tilt.
+        let still: Vec<Vec3> =
+            (0..100).map(|i| Vec3::new(0.0, 0.001 * (i % 7) as f32, 0.01 * (i % 3) as f32)).collect();
+        let g = fit_ground(&still, 0.9);
+        assert!(g.slope[0].abs() < 0.01 && g.slope[1].abs() < 0.01, "{g:?}");
+    }
 }
