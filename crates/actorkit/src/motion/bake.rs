@@ -201,7 +201,10 @@ impl FootLock {
         let keyed = shifted(&unshifted, self.body_shift);
         // A lone planted foot out of reach: the body moves toward it (the capture's pelvis,
         // say, further over a foot than the rig's hip reaches) instead of the foot letting go.
-        let lone = |k: usize| held[k] == Held::OutOfReach && held[1 - k] == Held::Up && !landing[1 - k];
+        // (A foot with a sole to stand on: a peg of a foot, heel and toe in one point, turns
+        // on the spot and is let go as before.)
+        let soled = |k: usize| h.legs[k].heel.distance(h.legs[k].toe) > SOLE_FOR_SHIFT * h.leg_length;
+        let lone = |k: usize| held[k] == Held::OutOfReach && held[1 - k] == Held::Up && !landing[1 - k] && soled(k);
         let within =
             |k: usize| !self.on_track && (self.body_shift + self.short[k]).length() <= MOST_BODY_SHIFT * h.leg_length;
         if let Some(k) = (0..2).find(|&k| lone(k) && within(k)) {
@@ -390,6 +393,9 @@ enum Held {
 /// The furthest (leg lengths) the body moves off its keyed path toward a lone foot out of
 /// reach; further, the foot lets go (a scene's body keeps to its track).
 const MOST_BODY_SHIFT: f32 = 0.05;
+
+/// A sole at least this long (in leg lengths) holds the body's move toward it.
+const SOLE_FOR_SHIFT: f32 = 0.1;
 
 /// How fast (leg lengths a frame) the body's move toward a lone foot out of reach fades.
 const BODY_SHIFT_FADE: f32 = 0.002;
