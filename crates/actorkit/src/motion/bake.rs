@@ -321,7 +321,11 @@ impl FootLock {
     fn anchor(&mut self, h: &Humanoid, k: usize, now: [Vec3; 2]) -> [bool; 2] {
         let anchor = &mut self.anchor[k];
         let lowest_i = if now[0].y <= now[1].y { 0 } else { 1 };
-        let down = [0, 1].map(|i| now[i].y <= h.ground + stance_height(h.leg_length) || i == lowest_i);
+        // A point held stays held until it rises half as high again: a heel hovering at the
+        // threshold would be let go and caught frame after frame, the foot shifting each time
+        // by what that point's hold had corrected.
+        let near = |i: usize| stance_height(h.leg_length) * if anchor[i].is_some() { RELEASE_OVER } else { 1.0 };
+        let down = [0, 1].map(|i| now[i].y <= h.ground + near(i) || i == lowest_i);
         // A point that comes down while the other holds is anchored where the hold puts it,
         // not where the keys do (a long foot hands over from heel to toe without a jump).
         let still = [0, 1].map(|i| down[i] && anchor[i].is_some());
@@ -406,6 +410,9 @@ fn shifted(pose: &Pose, by: Vec3) -> Pose {
     p.root += by;
     p
 }
+
+/// A held sole point lets go above this many stance heights.
+const RELEASE_OVER: f32 = 1.5;
 
 /// How far (rad) a held foot may stay turned from its direction (the hip's roll at its limit)
 /// before it lets go.
