@@ -163,6 +163,30 @@ impl Body {
         t
     }
 
+    /// [`Body::world`] of joint `j` from `above`'s world transform, already known (`above` an
+    /// ancestor of `j`, else the whole chain): the same numbers, the chain above left out — a
+    /// leg solver moving only the leg asks for its joints many times.
+    pub fn world_from(&self, pose: &Pose, j: usize, (above, at): (usize, Transform)) -> Transform {
+        let mut chain = [0usize; 32];
+        let (mut n, mut k) = (0, j);
+        while k != above {
+            match self.parent[k] {
+                Some(p) if n < chain.len() => {
+                    chain[n] = k;
+                    n += 1;
+                    k = p;
+                }
+                _ => return self.world(pose, j),
+            }
+        }
+        let mut t = at;
+        for &k in chain[..n].iter().rev() {
+            let l = self.local(k, pose.angles[k]);
+            t = Transform { pos: t.pos + t.rot * self.offset[k], rot: t.rot * l };
+        }
+        t
+    }
+
     /// The rotation that maps joint `j`'s neutral axes to world in a posed skeleton.
     pub fn neutral(&self, t: &[Transform], j: usize) -> Quat {
         t[j].rot * self.rest_world[j]

@@ -1,7 +1,7 @@
 //! What the gaits need to know of a humanoid rig: its legs (hip, knee, ankle, the sole points that
 //! touch the ground), arms, spine; and a two-bone leg solver in anatomical angles.
 
-use crate::pose::{Body, Pose};
+use crate::pose::{Body, Pose, Transform};
 use crate::rig::anatomy::{Angles, JointKind, Side};
 use crate::rig::Rig;
 use crate::{Error, Result};
@@ -152,13 +152,16 @@ pub fn solve_leg_turned(h: &Humanoid, pose: &mut Pose, leg: &Leg, target: Vec3, 
     // The analytic solve treats thigh and shank as straight bones; chunks between them (a shin
     // guard) or a turned hip can put the end point off that line, so correct the aim a few times.
     let mut aim = target;
+    // The joints above the hip do not move here: their chain is read once.
+    let parent = h.body.parent[leg.hip].expect("a hip has a parent");
+    let above = (parent, h.body.world(pose, parent));
     for _ in 0..8 {
-        solve_leg_once(h, pose, leg, aim);
+        solve_leg_once(h, pose, leg, aim, above);
         pose.angles[leg.hip].roll = roll;
         let got = match leg.ankle {
-            Some(a) => h.body.world(pose, a).pos,
+            Some(a) => h.body.world_from(pose, a, above).pos,
             None => {
-                let t = h.body.world(pose, leg.sole_joint);
+                let t = h.body.world_from(pose, leg.sole_joint, above);
                 t.pos + t.rot * (leg.heel - h.body.bind[leg.sole_joint])
             }
         };
@@ -170,16 +173,16 @@ pub fn solve_leg_turned(h: &Humanoid, pose: &mut Pose, leg: &Leg, target: Vec3, 
     }
 }
 
-fn solve_leg_once(h: &Humanoid, pose: &mut Pose, leg: &Leg, target: Vec3) {
+/// One analytic solve; `above` is the hip's parent and its world transform.
+fn solve_leg_once(h: &Humanoid, pose: &mut Pose, leg: &Leg, target: Vec3, above: (usize, Transform)) {
     let b = &h.body;
     // The hip's parent frame decides the leg's plane: its lateral axis is the knee's hinge.
     pose.angles[leg.hip] = Angles::default();
     pose.angles[leg.knee] = Angles::default();
-    let parent = b.parent[leg.hip].expect("a hip has a parent");
-    let above = b.world(pose, parent);
-    let up = above.rot * b.rest_world[parent];
+    let (parent, at) = above;
+    let up = at.rot * b.rest_world[parent];
     let (lateral, forward) = (up * Vec3::X, up * Vec3::Z);
-    let hip = b.world(pose, leg.hip).pos;
+    let hip = b.world_from(pose, leg.hip, above).pos;
     // Swing the leg's plane sideways about the forward axis until it holds the target (askew).
     let down = lateral.cross(forward);
     let raw = target - hip;

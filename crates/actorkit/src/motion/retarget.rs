@@ -311,8 +311,7 @@ fn pose_of(h: &Humanoid, f: &Found, r: &Reference, w: &[Vec3], rot: &[Quat]) -> 
 
 /// The most (rad) the pelvis is turned for the thighs.
 const MOST_PELVIS_TURN: f32 = 0.35;
-/// The pelvis turns to leave the hips this far (rad) inside their limits, room for the bake
-/// holding the feet.
+/// The pelvis turns to leave the hips this far (rad) inside their limits, room for the bake.
 const HIP_ROOM: f32 = 0.035;
 
 /// How far (rad) the hips go past their limits, less [`HIP_ROOM`]: extension (the worse
@@ -405,13 +404,16 @@ fn leg(h: &Humanoid, f: &Found, r: &Reference, w: &[Vec3], pose: &mut Pose, s: u
     let heading = |v: Vec3| Vec3::new(v.x, 0.0, v.z).normalize_or_zero();
     // The hip's roll that puts the knee nearest the capture's and the foot pointing as its foot
     // does (coarse, then fine): a straight knee is as near whatever the roll, and the foot then
-    // tells which way the leg faces.
+    // tells which way the leg faces. Only the leg moves: the chain above it is read once.
+    let parent = h.body.parent[leg.hip].expect("a hip has a parent");
+    let above = (parent, h.body.world(pose, parent));
     let miss = |roll: f32, p: &mut Pose| {
         solve_leg_turned(h, p, &leg, target, roll);
         set_foot(h, p, &leg, turned);
-        let sole = h.soles(p)[s];
-        let facing = heading(sole[1] - sole[0]).distance(heading(turned));
-        h.body.world(p, leg.knee).pos.distance(knee_at) + FOOT_HEADING_WEIGHT * leg.shank * facing
+        let foot = h.body.world_from(p, leg.sole_joint, above);
+        let place = |q: Vec3| foot.pos + foot.rot * (q - h.body.bind[leg.sole_joint]);
+        let facing = heading(place(leg.toe) - place(leg.heel)).distance(heading(turned));
+        h.body.world_from(p, leg.knee, above).pos.distance(knee_at) + FOOT_HEADING_WEIGHT * leg.shank * facing
     };
     let mut best = (f32::INFINITY, 0.0);
     for step in [12.0f32, 3.0, 0.75, 0.19, 0.05] {
@@ -517,8 +519,7 @@ fn keep_sole_above_ground(h: &Humanoid, pose: &mut Pose, s: usize) {
 const TIP_STEP: f32 = 0.0175;
 
 /// Per capture frame of `a..=z`, which feet are down: a foot point (ankle or toe) near the
-/// capture's ground under that frame and slow (its speed read within `a..=z`: a T-pose left out
-/// before them stands elsewhere).
+/// capture's ground and slow (read within `a..=z`: a T-pose left out stands elsewhere).
 fn contacts(f: &Found, m: &Motion, (a, z): (usize, usize), ground: &Ground, leg: f32) -> Vec<Feet> {
     (a..=z)
         .map(|i| {
