@@ -198,7 +198,6 @@ impl FootLock {
         let unshifted = pose.clone();
         let before = self.clone();
         let mut held = self.hold_shifted(h, pose, &unshifted, contact);
-        let keyed = shifted(&unshifted, self.body_shift);
         // A lone planted foot out of reach: the body moves toward it (the capture's pelvis,
         // say, further over a foot than the rig's hip reaches) instead of the foot letting go.
         // (A foot with a sole to stand on: a peg of a foot, heel and toe in one point, turns
@@ -208,7 +207,7 @@ impl FootLock {
         let within =
             |k: usize| !self.on_track && (self.body_shift + self.short[k]).length() <= MOST_BODY_SHIFT * h.leg_length;
         if let Some(k) = (0..2).find(|&k| lone(k) && within(k)) {
-            let mut moved = keyed.clone();
+            let mut moved = shifted(&unshifted, self.body_shift);
             let mut lock = self.clone();
             lock.body_shift += self.short[k];
             moved.root += self.short[k];
@@ -220,7 +219,7 @@ impl FootLock {
         // A foot out of reach (or turned as far as its hip turns) lets go. If the other is in
         // the air but about to land, it lands now, so that one foot stays on the ground (no hop).
         if let Some(k) = (0..2).find(|&k| held[k] == Held::OutOfReach && held[1 - k] == Held::Up && landing[1 - k]) {
-            (*pose, *self) = (keyed, before);
+            *self = before;
             self.early[1 - k] = true;
             let contact = [contact[0] || k == 1, contact[1] || k == 0];
             held = self.hold_shifted(h, pose, &unshifted, contact);
