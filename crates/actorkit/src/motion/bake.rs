@@ -248,7 +248,8 @@ impl FootLock {
                 return held;
             }
         }
-        *pose = shifted(keyed, shift);
+        pose.clone_from(keyed);
+        pose.root += shift;
         self.hold_feet(h, pose, contact)
     }
 

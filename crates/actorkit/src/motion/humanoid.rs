@@ -149,12 +149,24 @@ pub fn solve_leg(h: &Humanoid, pose: &mut Pose, leg: &Leg, target: Vec3) {
 /// [`solve_leg`] with the leg turned `roll` radians about the thigh (hip roll), which turns the
 /// foot's toes in or out.
 pub fn solve_leg_turned(h: &Humanoid, pose: &mut Pose, leg: &Leg, target: Vec3, roll: f32) {
-    // The analytic solve treats thigh and shank as straight bones; chunks between them (a shin
-    // guard) or a turned hip can put the end point off that line, so correct the aim a few times.
-    let mut aim = target;
     // The joints above the hip do not move here: their chain is read once.
     let parent = h.body.parent[leg.hip].expect("a hip has a parent");
     let above = (parent, h.body.world(pose, parent));
+    solve_leg_turned_from(h, pose, leg, target, roll, above);
+}
+
+/// [`solve_leg_turned`] with the hip's parent and its world transform known (`above`).
+pub fn solve_leg_turned_from(
+    h: &Humanoid,
+    pose: &mut Pose,
+    leg: &Leg,
+    target: Vec3,
+    roll: f32,
+    above: (usize, Transform),
+) {
+    // The analytic solve treats thigh and shank as straight bones; chunks between them (a shin
+    // guard) or a turned hip can put the end point off that line, so correct the aim a few times.
+    let mut aim = target;
     for _ in 0..8 {
         solve_leg_once(h, pose, leg, aim, above);
         pose.angles[leg.hip].roll = roll;

@@ -10,7 +10,7 @@
 use super::bake::Baked;
 use super::capture_names::Segment;
 use super::capture_shape::labels_of_motion;
-use super::humanoid::{cheapest_lift, set_foot, solve_leg_turned, Humanoid};
+use super::humanoid::{cheapest_lift, set_foot, solve_leg_turned, solve_leg_turned_from, Humanoid};
 use super::measure::{measure, Ground, Report};
 use crate::clip::{Clip, Feet, Interp, Key};
 use crate::import::bvh::Bvh;
@@ -408,7 +408,7 @@ fn leg(h: &Humanoid, f: &Found, r: &Reference, w: &[Vec3], pose: &mut Pose, s: u
     let parent = h.body.parent[leg.hip].expect("a hip has a parent");
     let above = (parent, h.body.world(pose, parent));
     let miss = |roll: f32, p: &mut Pose| {
-        solve_leg_turned(h, p, &leg, target, roll);
+        solve_leg_turned_from(h, p, &leg, target, roll, above);
         set_foot(h, p, &leg, turned);
         let foot = h.body.world_from(p, leg.sole_joint, above);
         let place = |q: Vec3| foot.pos + foot.rot * (q - h.body.bind[leg.sole_joint]);
