@@ -6,7 +6,7 @@
 //! the keys' travel and follows a ballistic arc. A second planted foot is held where it is by the leg
 //! solver (foot locking), so edits that change the legs never make a foot slide.
 
-use super::humanoid::{cheapest_lift, clear_foot, set_foot, solve_leg_turned, Humanoid};
+use super::humanoid::{cheapest_lift, clear_foot, set_foot, solve_leg_turned, tip_clear, Humanoid};
 use super::locomotion::{stance_height, swing_clearance};
 use crate::clip::{Clip, Feet};
 use crate::pose::{Body, Pose};
@@ -207,13 +207,25 @@ impl FootLock {
         let within =
             |k: usize| !self.on_track && (self.body_shift + self.short[k]).length() <= MOST_BODY_SHIFT * h.leg_length;
         if let Some(k) = (0..2).find(|&k| lone(k) && within(k)) {
-            let mut moved = shifted(&unshifted, self.body_shift);
+            // By what the foot misses, again while that gets it nearer: the hip at a limit
+            // takes up only part of each move.
             let mut lock = self.clone();
-            lock.body_shift += self.short[k];
-            moved.root += self.short[k];
-            let again = lock.hold_feet(h, &mut moved, contact);
-            if again[k] == Held::Down {
-                (*pose, *self, held) = (moved, lock, again);
+            for _ in 0..SHIFT_TRIES {
+                let mut next = lock.clone();
+                next.body_shift += lock.short[k];
+                if next.body_shift.length() > MOST_BODY_SHIFT * h.leg_length {
+                    break;
+                }
+                let mut moved = shifted(&unshifted, next.body_shift);
+                let again = next.hold_feet(h, &mut moved, contact);
+                if again[k] == Held::Down {
+                    (*pose, *self, held) = (moved, next, again);
+                    break;
+                }
+                if next.short[k].length() >= lock.short[k].length() {
+                    break;
+                }
+                lock = next;
             }
         }
         // A foot out of reach (or turned as far as its hip turns) lets go. If the other is in
@@ -292,7 +304,18 @@ impl FootLock {
         if was_held == [false, false] {
             return Held::Down;
         }
-        self.correct(h, pose, k, now, was_held)
+        let held = self.correct(h, pose, k, now, was_held);
+        // A point that came down while the other held is anchored where the hold put it: the
+        // keys' foot may be turned off the held direction, and the point's place moved by the
+        // other's drift alone would be off by that turn (a heel 1 cm to the side, pulling the
+        // foot half way there while both hold).
+        let after = h.soles(pose)[k];
+        for i in (0..2).filter(|&i| !was_held[i]) {
+            if let Some(a) = self.anchor[k][i].as_mut() {
+                *a = after[i];
+            }
+        }
+        held
     }
 
     /// Swinging: let go of the ground, fade out the last hold, and lift a foot that skims the
@@ -398,6 +421,9 @@ enum Held {
 /// reach; further, the foot lets go (a scene's body keeps to its track).
 const MOST_BODY_SHIFT: f32 = 0.05;
 
+/// How many moves toward a lone foot out of reach are tried in a frame.
+const SHIFT_TRIES: usize = 3;
+
 /// A sole at least this long (in leg lengths) holds the body's move toward it.
 const SOLE_FOR_SHIFT: f32 = 0.1;
 
@@ -435,11 +461,21 @@ const LANDING_DRIFT: f32 = 0.01;
 /// How far (m) a held foot may stay from its anchor before it counts as out of reach.
 const UNREACHABLE: f32 = 0.0015;
 
-/// Lifts swinging foot `k` clear of the stance threshold by the least bend of the hip or the
-/// knee where that is enough (a captured foot skimming the floor at the end of its swing keeps
-/// the capture's knee: the thigh swings a few degrees higher), else as [`clear_foot`] does.
+/// Lifts swinging foot `k` clear of the stance threshold: tipped at the ankle where that is
+/// enough ([`tip_clear`]), else also by the least bend of the hip or the knee (a captured foot
+/// skimming the floor at the end of its swing keeps the capture's knee: the thigh swings a few
+/// degrees higher), else as [`clear_foot`] does.
 fn lift_swinging(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32) {
-    match cheapest_lift(h, pose, k, ground + swing_clearance(h.leg_length)) {
+    let height = ground + swing_clearance(h.leg_length);
+    let sole = h.soles(pose)[k];
+    if sole[1].y < sole[0].y {
+        let (tipped, clear) = tip_clear(h, pose, k, height);
+        *pose = tipped;
+        if clear {
+            return;
+        }
+    }
+    match cheapest_lift(h, pose, k, height) {
         Some(p) => *pose = p,
         None => lift_clear(h, pose, k, ground),
     }

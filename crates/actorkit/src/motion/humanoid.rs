@@ -234,6 +234,62 @@ pub fn set_foot(h: &Humanoid, pose: &mut Pose, leg: &Leg, sole_dir: Vec3) {
     pose.angles[ankle] = Angles { bend: a.bend, askew: 0.0, roll: 0.0 };
 }
 
+/// Foot `k` tipped at the ankle, within its limits, by the least angle that brings its lowest
+/// sole point up to `height` — toe up where the toe is lowest, down where the heel is — else as
+/// far as tipping raises it; and whether it got there. People clear a low toe in swing by
+/// lifting it at the ankle, before the knee or the hip bends any further; a rigid foot reaching
+/// past the capture's toe joint needs it at push-off too.
+pub fn tip_clear(h: &Humanoid, pose: &Pose, k: usize, height: f32) -> (Pose, bool) {
+    let lowest = |p: &Pose| {
+        let s = h.soles(p)[k];
+        s[0].y.min(s[1].y)
+    };
+    let start = lowest(pose);
+    let Some(ankle) = h.legs[k].ankle.filter(|_| start < height) else { return (pose.clone(), start >= height) };
+    let mut best = (start, None);
+    // One way raises the lowest point, the other lowers it at once; a step that gains nothing
+    // has passed the flat sole or met the ankle's limit.
+    let tipped = |by: f32| {
+        let mut p = pose.clone();
+        p.angles[ankle].bend += by;
+        h.body.clamp(&p).0
+    };
+    for sign in [1.0, -1.0] {
+        let mut last = start;
+        for i in 1..=(MOST_TIP / TIP_STEP).ceil() as usize {
+            let p = tipped(sign * i as f32 * TIP_STEP);
+            let y = lowest(&p);
+            if y >= height {
+                // The least tip between this step and the last (bisection): a step's worth
+                // more would turn with any small change in the ground.
+                let (mut lo, mut hi, mut best) = ((i - 1) as f32 * TIP_STEP, i as f32 * TIP_STEP, p);
+                for _ in 0..6 {
+                    let mid = 0.5 * (lo + hi);
+                    let q = tipped(sign * mid);
+                    if lowest(&q) >= height {
+                        (hi, best) = (mid, q);
+                    } else {
+                        lo = mid;
+                    }
+                }
+                return (best, true);
+            }
+            if y <= last + 1e-6 {
+                break;
+            }
+            last = y;
+            if y > best.0 {
+                best = (y, Some(p));
+            }
+        }
+    }
+    (best.1.unwrap_or_else(|| pose.clone()), false)
+}
+
+/// The most (rad) [`tip_clear`] tips a foot, and its step.
+const MOST_TIP: f32 = 1.0;
+const TIP_STEP: f32 = 0.0175;
+
 /// The most (rad) [`cheapest_lift`] bends the hip or the knee.
 const CHEAP_LIFT: f32 = 0.2;
 

@@ -1,6 +1,7 @@
 //! Motion: gaits synthesised for a rig, baked with planted feet, edited, measured.
 
 pub mod bake;
+mod capture_contacts;
 pub mod capture_names;
 pub mod capture_shape;
 pub mod check;

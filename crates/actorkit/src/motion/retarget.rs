@@ -8,10 +8,11 @@
 //! skating is gone.
 
 use super::bake::Baked;
+use super::capture_contacts;
 use super::capture_names::Segment;
 use super::capture_shape::labels_of_motion;
-use super::humanoid::{cheapest_lift, set_foot, solve_leg_turned, solve_leg_turned_from, Humanoid};
-use super::measure::{measure, Ground, Report};
+use super::humanoid::{cheapest_lift, set_foot, solve_leg_turned, solve_leg_turned_from, tip_clear, Humanoid};
+use super::measure::{measure, Report};
 use crate::clip::{Clip, Feet, Interp, Key};
 use crate::import::bvh::Bvh;
 use crate::import::motion::{from_bvh, Motion};
@@ -134,17 +135,6 @@ pub const KEEP_WITHIN_DEG: f32 = 0.5;
 /// ... and the root within this fraction of the leg length.
 const KEEP_WITHIN_LEG: f32 = 0.005;
 
-/// Tuned numbers of contact detection (fractions of the capture's leg length, seconds).
-struct ContactRule {
-    /// A foot point this close above the capture's ground is down ...
-    height: f32,
-    /// ... when it moves slower than this (leg lengths per second);
-    speed: f32,
-    /// a stance or a swing shorter than this is noise (a flicker at heel strike).
-    shortest_s: f32,
-}
-const CONTACT: ContactRule = ContactRule { height: 0.06, speed: 0.9, shortest_s: 0.05 };
-
 /// Retargets a capture onto a humanoid rig (a clip with a key every frame, feet marked down
 /// where the capture's are; bake it to plant them).
 pub fn retarget(h: &Humanoid, b: &Bvh, o: &Options) -> Result<Retargeted> {
@@ -171,26 +161,25 @@ pub fn retarget(h: &Humanoid, b: &Bvh, o: &Options) -> Result<Retargeted> {
     let reference = &m.world[0];
     let mut frame = Reference::new(&found, reference, &m.rot[0], h);
     frame.foot = [0, 1].map(|s| flat_foot(&found, reference, &m.world[a..=z], frame.align, s));
-    let ground = capture_ground(&found, &m, frame.leg);
-    let mut contact = contacts(&found, &m, (a, z), &ground, frame.leg);
-    debounce(&mut contact, (CONTACT.shortest_s * m.fps).round().max(1.0) as usize);
+    let feet = [0, 1].map(|s| [found.limb[s][5], found.limb[s][6]].into_iter().flatten().collect());
+    let ground = capture_contacts::ground(&feet, &m, frame.leg);
+    let contact = capture_contacts::contacts(&feet, &m, (a, z), &ground, frame.leg);
     let mut clip = Clip::new("capture", m.fps);
     clip.interp = Interp::Linear;
     clip.planted = true;
     let start = frame.align * reference[found.pelvis];
     let root_at_start = frame.align * m.world[a][found.pelvis];
+    let hips_at_rest = hips_middle(h, &h.body.rest_pose());
     let mut poses: Vec<Pose> = (a..=z)
         .map(|f| {
             let w: Vec<Vec3> = m.world[f].iter().map(|p| frame.align * *p).collect();
             let rot: Vec<Quat> = m.rot[f].iter().map(|q| frame.align * *q).collect();
-            let mut pose = pose_of(h, &found, &frame, &w, &rot);
             let travel = frame.scale * (w[found.pelvis] - root_at_start);
             // Height above the capture's ground, which may slope: the rig's is level.
             let rise = ground.at(m.world[f][found.pelvis]) - ground.at(reference[found.pelvis]);
             let up = frame.scale * (w[found.pelvis].y - start.y - rise);
-            pose.root =
-                h.body.bind[0] + if o.in_place { Vec3::new(0.0, up, 0.0) } else { Vec3::new(travel.x, up, travel.z) };
-            pose
+            let moved = if o.in_place { Vec3::new(0.0, up, 0.0) } else { Vec3::new(travel.x, up, travel.z) };
+            pose_of(h, &found, &frame, &w, &rot, hips_at_rest + moved)
         })
         .collect();
     stand_on_ground(h, &mut poses, &contact);
@@ -227,6 +216,9 @@ struct Reference {
     /// The capture's leg length (its units).
     leg: f32,
     foot: [Vec3; 2],
+    /// How much higher the left hip is than the right: the capture's (its units), the rig's at rest.
+    hips_rise: f32,
+    rig_hips_rise: f32,
 }
 
 impl Reference {
@@ -240,7 +232,9 @@ impl Reference {
         let foot = [0, 1].map(|s| foot_dir(f, &wa, s));
         let rot = rot.iter().map(|q| align * *q).collect();
         let rig_rest = h.body.fk(&h.body.rest_pose()).iter().map(|t| t.rot).collect();
-        Reference { align, rot, rig_rest, scale: rig_leg / leg.max(1e-6), leg, foot }
+        let hips_rise = lateral.y;
+        let rig_hips_rise = h.body.bind[h.legs[0].hip].y - h.body.bind[h.legs[1].hip].y;
+        Reference { align, rot, rig_rest, scale: rig_leg / leg.max(1e-6), leg, foot, hips_rise, rig_hips_rise }
     }
 }
 
@@ -286,27 +280,59 @@ fn is_t_pose(f: &Found, w: &[Vec3]) -> bool {
 /// pelvis turns by what is missing, as people's pelvis and lower back do — tipped forward for
 /// a trailing thigh, dropped on one side for a stance leg under the body: the thighs keep
 /// their lines and the feet their places, the chest its turn.
-fn pose_of(h: &Humanoid, f: &Found, r: &Reference, w: &[Vec3], rot: &[Quat]) -> Pose {
-    let plain = pose_turned(h, f, r, w, rot, Quat::IDENTITY);
+///
+/// The capture's pelvis moves the rig's hips (their middle goes to `hips_at`), not its root:
+/// a rig's root may be its chest (RobotExpressive's, 0.8 m above its hips), which the trunk's
+/// lean would swing the hips about.
+fn pose_of(h: &Humanoid, f: &Found, r: &Reference, w: &[Vec3], rot: &[Quat], hips_at: Vec3) -> Pose {
+    let (l, rr) = (w[f.limb[0][3].unwrap()], w[f.limb[1][3].unwrap()]);
+    let left = Vec3::new(l.x - rr.x, 0.0, l.z - rr.z).normalize_or(Vec3::X);
+    let forward = left.cross(Vec3::Y);
+    let level = level_hips(h, f, r, rot, l.y - rr.y, forward);
+    let mut plain = pose_turned(h, f, r, w, rot, level);
+    plain.root += hips_at - hips_middle(h, &plain);
     let (tilt, lean) = hips_beyond(h, &plain);
     if tilt <= 0.0 && lean <= 0.0 {
         return plain;
     }
-    let (l, rr) = (w[f.limb[0][3].unwrap()], w[f.limb[1][3].unwrap()]);
-    let left = Vec3::new(l.x - rr.x, 0.0, l.z - rr.z).normalize_or(Vec3::X);
-    let forward = left.cross(Vec3::Y);
     let tip = Quat::from_axis_angle(left, tilt.min(MOST_PELVIS_TURN));
     let leans: &[f32] = if lean > 0.0 { &[1.0, -1.0] } else { &[0.0] };
+    // The pelvis turns about the hip over the lower foot: that foot stays where the capture's
+    // is (a pelvis dropped about the root would lower it by the hip's width — 6 cm on
+    // RobotExpressive's wide hips), the other side's hip goes down or up.
+    let stance = usize::from(w[f.limb[1][5].unwrap()].y < w[f.limb[0][5].unwrap()].y);
+    let pivot = |p: &Pose| h.body.world(p, h.legs[stance].hip).pos;
+    let at = pivot(&plain);
     let mut best = (hips_excess(h, &plain), plain);
     for &side in leans {
-        let turn = Quat::from_axis_angle(forward, side * lean.min(MOST_PELVIS_TURN)) * tip;
-        let pose = pose_turned(h, f, r, w, rot, turn);
+        let turn = Quat::from_axis_angle(forward, side * lean.min(MOST_PELVIS_TURN)) * tip * level;
+        let mut pose = pose_turned(h, f, r, w, rot, turn);
+        pose.root += at - pivot(&pose);
         let e = hips_excess(h, &pose);
         if e < best.0 {
             best = (e, pose);
         }
     }
     best.1
+}
+
+/// The turn of the capture's pelvis about `forward` that raises the rig's left hip over its
+/// right by what the capture's has risen since its reference frame (`rise`, left over right),
+/// scaled: a pelvis dropping 5° drops a hip 3 cm on a person, but 6 on RobotExpressive, whose
+/// hips are 1.3 m apart (4 at the capture's scale) — and the foot under it with it, into the
+/// floor.
+fn level_hips(h: &Humanoid, f: &Found, r: &Reference, rot: &[Quat], rise: f32, forward: Vec3) -> Quat {
+    let trunk = trunk_turned(h, f, r, rot, Quat::IDENTITY);
+    let [a, b] = [0, 1].map(|s| h.body.world(&trunk, h.legs[s].hip).pos);
+    let width = a.distance(b).max(1e-6);
+    let slope = |y: f32| crate::geom::asin((y / width).clamp(-1.0, 1.0));
+    let want = r.rig_hips_rise + r.scale * (rise - r.hips_rise);
+    Quat::from_axis_angle(forward, slope(want) - slope(a.y - b.y))
+}
+
+/// The middle of the rig's hips.
+fn hips_middle(h: &Humanoid, pose: &Pose) -> Vec3 {
+    0.5 * (h.body.world(pose, h.legs[0].hip).pos + h.body.world(pose, h.legs[1].hip).pos)
 }
 
 /// The most (rad) the pelvis is turned for the thighs.
@@ -335,6 +361,25 @@ fn hips_excess(h: &Humanoid, pose: &Pose) -> f32 {
 
 /// [`pose_of`] with the capture's pelvis turned by `turn` (world).
 fn pose_turned(h: &Humanoid, f: &Found, r: &Reference, w: &[Vec3], rot: &[Quat], turn: Quat) -> Pose {
+    let mut pose = trunk_turned(h, f, r, rot, turn);
+    for s in 0..2 {
+        leg(h, f, r, w, &mut pose, s);
+        if let Some(arm) = &h.arms[s] {
+            let [sh, el, wr] = [0, 1, 2].map(|k| f.limb[s][k].map(|j| w[j]));
+            if let (Some(sh), Some(el)) = (sh, el) {
+                point(h, &mut pose, arm.shoulder, el - sh);
+                if let (Some(elbow), Some(wr)) = (arm.elbow, wr) {
+                    point(h, &mut pose, elbow, wr - el);
+                }
+            }
+        }
+    }
+    pose
+}
+
+/// The rig's rest pose with its trunk turned as the capture's, its pelvis turned by `turn`
+/// (world).
+fn trunk_turned(h: &Humanoid, f: &Found, r: &Reference, rot: &[Quat], turn: Quat) -> Pose {
     let turned: Vec<Quat>;
     let rot = if turn != Quat::IDENTITY {
         let mut all = rot.to_vec();
@@ -358,18 +403,6 @@ fn pose_turned(h: &Humanoid, f: &Found, r: &Reference, w: &[Vec3], rot: &[Quat],
     }
     if let (Some(neck), Some(c)) = (h.neck, f.head.or(f.neck)) {
         turn_as(h, r, &mut pose, neck, c, rot);
-    }
-    for s in 0..2 {
-        leg(h, f, r, w, &mut pose, s);
-        if let Some(arm) = &h.arms[s] {
-            let [sh, el, wr] = [0, 1, 2].map(|k| f.limb[s][k].map(|j| w[j]));
-            if let (Some(sh), Some(el)) = (sh, el) {
-                point(h, &mut pose, arm.shoulder, el - sh);
-                if let (Some(elbow), Some(wr)) = (arm.elbow, wr) {
-                    point(h, &mut pose, elbow, wr - el);
-                }
-            }
-        }
     }
     pose
 }
@@ -435,19 +468,6 @@ fn leg(h: &Humanoid, f: &Found, r: &Reference, w: &[Vec3], pose: &mut Pose, s: u
 /// and unit of heading difference (about a radian): a tenth.
 const FOOT_HEADING_WEIGHT: f32 = 0.1;
 
-/// The capture's ground (its units): a lab's floor may tilt (the shared CMU walks climb 7 cm).
-fn capture_ground(f: &Found, m: &Motion, leg: f32) -> Ground {
-    let lows: Vec<Vec3> = (m.world.iter())
-        .filter_map(|w| (0..2).flat_map(|s| foot_points(f, s, w)).min_by(|a, b| a.y.total_cmp(&b.y)))
-        .collect();
-    super::measure::fit_ground(&lows, leg)
-}
-
-/// Foot `s`'s points in the capture: its ankle and toe.
-fn foot_points(f: &Found, s: usize, w: &[Vec3]) -> Vec<Vec3> {
-    [f.limb[s][5], f.limb[s][6]].iter().flatten().map(|&j| w[j]).collect()
-}
-
 /// Moves every pose up or down by one height so that the rig's planted feet stand on its ground
 /// (the median over the frames with one foot down): the capture's joints are not its soles (a
 /// toe joint sits above the floor), and its first frame, the reference of heights, may have the
@@ -474,93 +494,16 @@ fn stand_on_ground(h: &Humanoid, poses: &mut [Pose], contact: &[Feet]) {
     }
 }
 
-/// The steepest a sole is tipped (rad) to keep it above the ground.
-const MOST_TIP: f32 = 1.0;
-
-/// Tips foot `s` by the least angle that keeps its heel and toe above the ground. A person's toes
-/// bend as the heel rises, and the rig's foot is one rigid piece reaching past the capture's toe
-/// joint: turned as the capture's is at push-off, its toe would dig into the floor.
+/// Tips foot `s` by the least angle that keeps its heel and toe above the ground, else lifts it
+/// by the least bend of the hip or the knee (see [`tip_clear`]). A person's toes bend as the
+/// heel rises, and the rig's foot is one rigid piece reaching past the capture's toe joint:
+/// turned as the capture's is at push-off, its toe would dig into the floor.
 fn keep_sole_above_ground(h: &Humanoid, pose: &mut Pose, s: usize) {
-    let leg = h.legs[s].clone();
-    if leg.ankle.is_none() {
+    if h.legs[s].ankle.is_none() {
         return;
     }
-    let sole = h.soles(pose)[s];
-    let (heel, toe) = (sole[0], sole[1]);
-    if heel.y.min(toe.y) >= h.ground {
-        return;
-    }
-    let dir = (toe - heel).normalize_or_zero();
-    let side = dir.cross(Vec3::Y).normalize_or_zero();
-    if side == Vec3::ZERO {
-        return;
-    }
-    // Toe down: tip it up (about the sole's side axis); heel down: the other way.
-    let sign = if toe.y < heel.y { 1.0 } else { -1.0 };
-    let lowest_at = |angle: f32| -> (f32, Pose) {
-        let mut p = pose.clone();
-        set_foot(h, &mut p, &leg, Quat::from_axis_angle(side, sign * angle) * dir);
-        // As it will be played: an ankle past its limit is clamped back.
-        let p = h.body.clamp(&p).0;
-        let sole = h.soles(&p)[s];
-        (sole[0].y.min(sole[1].y), p)
-    };
-    // The first tip, degree by degree, that lifts both clear; where none does (the ankle
-    // itself too low: a long foot at push-off), the least bend of the hip or the knee that does.
-    let steps = (MOST_TIP / TIP_STEP).ceil() as usize;
-    if let Some(p) = (1..=steps).map(|i| lowest_at(i as f32 * TIP_STEP)).find(|(y, _)| *y >= h.ground) {
-        *pose = p.1;
-    } else if let Some(p) = cheapest_lift(h, pose, s, h.ground) {
-        *pose = p;
-    }
-}
-
-/// The step (rad) a sole is tipped by, looking for the least tip that keeps it clear.
-const TIP_STEP: f32 = 0.0175;
-
-/// Per capture frame of `a..=z`, which feet are down: a foot point (ankle or toe) near the
-/// capture's ground and slow (read within `a..=z`: a T-pose left out stands elsewhere).
-fn contacts(f: &Found, m: &Motion, (a, z): (usize, usize), ground: &Ground, leg: f32) -> Vec<Feet> {
-    (a..=z)
-        .map(|i| {
-            let (i0, i1) = (i.saturating_sub(1).max(a), (i + 1).min(z));
-            let dt = (i1 - i0).max(1) as f32 / m.fps;
-            let down = [0, 1].map(|s| {
-                let points = |g: usize| foot_points(f, s, &m.world[g]);
-                let (now, a, b) = (points(i), points(i0), points(i1));
-                now.iter().zip(a.iter().zip(&b)).any(|(p, (pa, pb))| {
-                    let v = Vec3::new(pb.x - pa.x, 0.0, pb.z - pa.z).length() / dt;
-                    p.y - ground.at(*p) < CONTACT.height * leg && v < CONTACT.speed * leg
-                })
-            });
-            Feet::from(down)
-        })
-        .collect()
-}
-
-/// Per foot, stances and swings shorter than `n` frames taken for noise: gaps filled, blips dropped.
-fn debounce(contact: &mut [Feet], n: usize) {
-    for s in 0..2 {
-        for want in [true, false] {
-            // Runs of !want shorter than n between two runs of want become want.
-            let mut i = 0;
-            while i < contact.len() {
-                if contact[i][s] == want {
-                    i += 1;
-                    continue;
-                }
-                let start = i;
-                while i < contact.len() && contact[i][s] != want {
-                    i += 1;
-                }
-                if start > 0 && i < contact.len() && i - start < n {
-                    for c in &mut contact[start..i] {
-                        *c = c.with(s, want);
-                    }
-                }
-            }
-        }
-    }
+    let (tipped, clear) = tip_clear(h, pose, s, h.ground);
+    *pose = if clear { tipped } else { cheapest_lift(h, &tipped, s, h.ground).unwrap_or(tipped) };
 }
 
 fn mapping(h: &Humanoid, b: &Bvh, f: &Found) -> Mapping {
