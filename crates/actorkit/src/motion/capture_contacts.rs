@@ -21,9 +21,6 @@ struct ContactRule {
 }
 const CONTACT: ContactRule = ContactRule { height: 0.06, speed: 0.9, shortest_s: 0.05 };
 
-/// Retargets a capture onto a humanoid rig (a clip with a key every frame, feet marked down
-/// where the capture's are; bake it to plant them).
-
 /// The capture's ground (its units): a lab's floor may tilt (the shared CMU walks climb 7 cm).
 pub(super) fn ground(feet: &FootJoints, m: &Motion, leg: f32) -> Ground {
     let lows: Vec<Vec3> = (m.world.iter())
