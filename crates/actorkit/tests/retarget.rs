@@ -146,6 +146,58 @@ fn a_capture_onto_robot_expressive_and_a_whole_limb_character_keeps_its_feet_and
     }
 }
 
+/// Knee flexion (°) of leg `k` at frame `f` of a trace, as the measurements read it.
+fn knee_at(t: &actorkit::motion::measure::Trace, k: usize, f: usize) -> f32 {
+    let (a, b) = (t.knee[k][f] - t.hip[k][f], t.ankle[k][f] - t.knee[k][f]);
+    a.normalize().dot(b.normalize()).clamp(-1.0, 1.0).acos().to_degrees()
+}
+
+/// Per leg, the RMS (°) between our knee and the capture's over the frames where none of the
+/// leg's joints is at a limit (where `at_limit` says a clamp was not needed), and how many
+/// frames those are.
+fn knee_rms_unclamped(
+    h: &Humanoid,
+    r: &retarget::Retargeted,
+    baked: &actorkit::motion::bake::Baked,
+    b: &bvh::Bvh,
+) -> [(f32, usize); 2] {
+    use actorkit::motion::measure::{at_a_limit, track};
+    let theirs = actorkit::motion::check::trace(&actorkit::import::motion::from_bvh(b)).unwrap();
+    let ours = track(h, baked);
+    // Frame f of ours is frame f + first of the capture's trace (which lost a T-pose frame 0 too).
+    let offset = r.frames.0 - usize::from(theirs.root.len() < b.rotations.len());
+    [0, 1].map(|k| {
+        let l = &h.legs[k];
+        let joints: Vec<usize> = [Some(l.hip), Some(l.knee), l.ankle].into_iter().flatten().collect();
+        let free: Vec<usize> =
+            (0..ours.root.len()).filter(|&f| !at_a_limit(&h.body, &baked.poses[f], &joints)).collect();
+        let sq: f32 = free.iter().map(|&f| (knee_at(&ours, k, f) - knee_at(&theirs, k, f + offset)).powi(2)).sum();
+        ((sq / free.len().max(1) as f32).sqrt(), free.len())
+    })
+}
+
+#[test]
+fn onto_robot_expressive_the_knee_follows_the_capture_where_no_limit_decides() {
+    // RobotExpressive's foot is one rigid piece reaching 0.70 m (66 % of its leg) ahead of its
+    // ankle, with a person's ankle limits: at push-off and in early swing its toe can only be
+    // kept out of the floor at the ankle's limit and with more knee (97° against 48° at the
+    // worst), and in terminal stance, held on its far toe, the knee bends 10° more than the
+    // capture's. Over the frames no limit decides, today 2.5–8.2° RMS (all frames: 7.4–17°).
+    let Some(bytes) = common::asset("gltf/RobotExpressive.glb") else { return };
+    let m = actorkit::import::import(actorkit::import::Format::Gltf, &bytes, &|_| None).unwrap();
+    let rig = actorkit::rig::rig(&m, &actorkit::rig::RigOptions { metric: true, ..Default::default() }).unwrap();
+    let h = Humanoid::new(&rig).unwrap();
+    for capture in ["motion/cmu_07_02_walk.bvh", "motion/cmu_07_12_walk.bvh"] {
+        let Some((r, baked, _, _)) = onto(&rig, capture) else { return };
+        let b = bvh::read(&common::asset(capture).unwrap()).unwrap();
+        for (k, (rms, frames)) in knee_rms_unclamped(&h, &r, &baked, &b).into_iter().enumerate() {
+            println!("{capture} leg {k}: knee RMS {rms:.1}° over {frames} of {} frames", baked.poses.len());
+            assert!(frames * 4 >= baked.poses.len() * 3, "{capture} leg {k}: {frames} frames free of limits");
+            assert!(rms < 9.0, "{capture} leg {k}: knee RMS {rms:.1}° where no limit decides");
+        }
+    }
+}
+
 #[test]
 fn the_knee_follows_the_captured_curve_frame_by_frame() {
     use actorkit::import::motion::from_bvh;
@@ -160,28 +212,25 @@ fn the_knee_follows_the_captured_curve_frame_by_frame() {
         // Frame f of ours is frame f + first of the capture's trace (which lost a T-pose frame 0 too).
         let skip = usize::from(theirs.root.len() < b.rotations.len());
         let offset = r.frames.0 - skip;
-        let knee = |t: &actorkit::motion::measure::Trace, k: usize, f: usize| {
-            let (a, b) = (t.knee[k][f] - t.hip[k][f], t.ankle[k][f] - t.knee[k][f]);
-            a.normalize().dot(b.normalize()).clamp(-1.0, 1.0).acos().to_degrees()
-        };
         for k in 0..2 {
             let n = ours.root.len();
-            let sq: f32 = (0..n).map(|f| (knee(&ours, k, f) - knee(&theirs, k, f + offset)).powi(2)).sum();
+            let sq: f32 = (0..n).map(|f| (knee_at(&ours, k, f) - knee_at(&theirs, k, f + offset)).powi(2)).sum();
             let rms = (sq / n as f32).sqrt();
             println!("{capture} leg {k}: knee RMS {rms:.1}° frame by frame");
-            // Today 2.7–3.4° (6.9–9.5° before the pelvis took up what the hips' limits leave
-            // out, the soles stayed above the floor, a skimming swing foot was lifted at the hip
-            // or the knee, whichever bends less, and the body moved toward a lone stance foot out
-            // of the hip's reach instead of the foot letting go); the aim is 3°.
-            assert!(rms < 4.0, "{capture} leg {k}: knee RMS {rms:.1}° frame by frame");
+            // Today 1.7–2.4° (6.9–9.5° before the pelvis took up what the hips' limits leave
+            // out, the soles stayed above the floor, a skimming swing foot was lifted at the
+            // ankle, the hip or the knee, whichever bends least, and the body moved toward a
+            // lone stance foot out of the hip's reach instead of the foot letting go); the
+            // issue's aim is 3°.
+            assert!(rms < 3.0, "{capture} leg {k}: knee RMS {rms:.1}° frame by frame");
         }
         // As `check --against` compares them: the curves over the gait cycle, phase aligned
-        // (today knee 3.1–3.9°, hip 2.5–3.2°), and the cadence (within 1.5 %).
+        // (today knee 2.3–3.0°, hip 2.5–3.2°), and the cadence (within 1.5 %).
         use actorkit::motion::curves;
         let (a, c) = (curves::of(&ours).unwrap(), curves::of(&theirs).unwrap());
         let cmp = curves::compare(&a, &c);
         println!("{capture}: {cmp:?}");
-        assert!(cmp.knee_rms.iter().all(|r| *r < 4.5) && cmp.hip_rms.iter().all(|r| *r < 4.0), "{capture}: {cmp:?}");
+        assert!(cmp.knee_rms.iter().all(|r| *r < 3.3) && cmp.hip_rms.iter().all(|r| *r < 3.5), "{capture}: {cmp:?}");
         let (m, source) = (actorkit::motion::measure::measure(&ours), actorkit::motion::measure::measure(&theirs));
         let off = (m.cadence_spm / source.cadence_spm - 1.0).abs();
         assert!(off < 0.02, "{capture}: cadence {} against {}", m.cadence_spm, source.cadence_spm);

@@ -296,6 +296,19 @@ pub fn violations(body: &crate::pose::Body, poses: &[crate::pose::Pose]) -> usiz
     poses.iter().map(|p| (1..body.len()).filter(|&j| body.limits[j].excess(p.angles[j]) > tol).count()).sum()
 }
 
+/// Whether any of `joints` sits within 0.5° of one of its limits in `pose`: there the limits,
+/// not the motion, decided the angle (a retargeted frame a clamp was needed for).
+pub fn at_a_limit(body: &crate::pose::Body, pose: &crate::pose::Pose, joints: &[usize]) -> bool {
+    use crate::rig::anatomy::Axis;
+    let tol = 0.5f32.to_radians();
+    joints.iter().any(|&j| {
+        Axis::ALL.iter().any(|&axis| {
+            let ([lo, hi], v) = (body.limits[j].range(axis), pose.angles[j].get(axis));
+            hi > lo && (v - lo < tol || hi - v < tol)
+        })
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
