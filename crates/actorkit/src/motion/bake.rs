@@ -461,15 +461,16 @@ const LANDING_DRIFT: f32 = 0.01;
 /// How far (m) a held foot may stay from its anchor before it counts as out of reach.
 const UNREACHABLE: f32 = 0.0015;
 
-/// Lifts swinging foot `k` clear of the stance threshold: tipped at the ankle where that is
-/// enough ([`tip_clear`]), else also by the least bend of the hip or the knee (a captured foot
-/// skimming the floor at the end of its swing keeps the capture's knee: the thigh swings a few
-/// degrees higher), else as [`clear_foot`] does.
+/// Lifts swinging foot `k` clear of the stance threshold: a toe pointing down tipped back at
+/// the ankle, at most to neutral, where that is enough ([`tip_clear`]: people's ankle comes back
+/// to neutral in early swing), else by the least bend of the hip or the knee where that is
+/// enough (a captured foot skimming the floor at the end of its swing keeps the capture's knee:
+/// the thigh swings a few degrees higher), else as [`clear_foot`] does.
 fn lift_swinging(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32) {
     let height = ground + swing_clearance(h.leg_length);
     let sole = h.soles(pose)[k];
-    if sole[1].y < sole[0].y {
-        let (tipped, clear) = tip_clear(h, pose, k, height);
+    if let Some(a) = h.legs[k].ankle.filter(|&a| sole[1].y < sole[0].y && pose.angles[a].bend > 0.0) {
+        let (tipped, clear) = tip_clear(h, pose, k, height, [0.0, pose.angles[a].bend]);
         *pose = tipped;
         if clear {
             return;

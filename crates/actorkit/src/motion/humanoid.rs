@@ -239,7 +239,9 @@ pub fn set_foot(h: &Humanoid, pose: &mut Pose, leg: &Leg, sole_dir: Vec3) {
 /// far as tipping raises it; and whether it got there. People clear a low toe in swing by
 /// lifting it at the ankle, before the knee or the hip bends any further; a rigid foot reaching
 /// past the capture's toe joint needs it at push-off too.
-pub fn tip_clear(h: &Humanoid, pose: &Pose, k: usize, height: f32) -> (Pose, bool) {
+///
+/// `bends`: where the ankle's bend may end (within its limits as well).
+pub fn tip_clear(h: &Humanoid, pose: &Pose, k: usize, height: f32, bends: [f32; 2]) -> (Pose, bool) {
     let lowest = |p: &Pose| {
         let s = h.soles(p)[k];
         s[0].y.min(s[1].y)
@@ -251,7 +253,7 @@ pub fn tip_clear(h: &Humanoid, pose: &Pose, k: usize, height: f32) -> (Pose, boo
     // has passed the flat sole or met the ankle's limit.
     let tipped = |by: f32| {
         let mut p = pose.clone();
-        p.angles[ankle].bend += by;
+        p.angles[ankle].bend = (p.angles[ankle].bend + by).clamp(bends[0], bends[1]);
         h.body.clamp(&p).0
     };
     for sign in [1.0, -1.0] {

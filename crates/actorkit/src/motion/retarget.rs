@@ -12,6 +12,7 @@ use super::capture_contacts;
 use super::capture_names::Segment;
 use super::capture_shape::labels_of_motion;
 use super::humanoid::{cheapest_lift, set_foot, solve_leg_turned, solve_leg_turned_from, tip_clear, Humanoid};
+use super::locomotion::swing_clearance;
 use super::measure::{measure, Report};
 use crate::clip::{Clip, Feet, Interp, Key};
 use crate::import::bvh::Bvh;
@@ -183,9 +184,9 @@ pub fn retarget(h: &Humanoid, b: &Bvh, o: &Options) -> Result<Retargeted> {
         })
         .collect();
     stand_on_ground(h, &mut poses, &contact);
-    for pose in &mut poses {
+    for (pose, c) in poses.iter_mut().zip(&contact) {
         for s in 0..2 {
-            keep_sole_above_ground(h, pose, s);
+            keep_sole_above_ground(h, pose, s, !c[s]);
         }
     }
     let mut clamps = 0;
@@ -497,13 +498,18 @@ fn stand_on_ground(h: &Humanoid, poses: &mut [Pose], contact: &[Feet]) {
 /// Tips foot `s` by the least angle that keeps its heel and toe above the ground, else lifts it
 /// by the least bend of the hip or the knee (see [`tip_clear`]). A person's toes bend as the
 /// heel rises, and the rig's foot is one rigid piece reaching past the capture's toe joint:
-/// turned as the capture's is at push-off, its toe would dig into the floor.
-fn keep_sole_above_ground(h: &Humanoid, pose: &mut Pose, s: usize) {
+/// turned as the capture's is at push-off, its toe would dig into the floor. A swinging foot's
+/// low toe is tipped up clear of the floor as the bake would lift it (people clear their toes
+/// at the ankle in early swing; the bake would bend the knee), so the knee stays the capture's.
+fn keep_sole_above_ground(h: &Humanoid, pose: &mut Pose, s: usize, swinging: bool) {
     if h.legs[s].ankle.is_none() {
         return;
     }
-    let (tipped, clear) = tip_clear(h, pose, s, h.ground);
-    *pose = if clear { tipped } else { cheapest_lift(h, &tipped, s, h.ground).unwrap_or(tipped) };
+    let sole = h.soles(pose)[s];
+    let toe_low = sole[1].y < sole[0].y;
+    let height = h.ground + if swinging && toe_low { swing_clearance(h.leg_length) } else { 0.0 };
+    let (tipped, clear) = tip_clear(h, pose, s, height, [f32::NEG_INFINITY, f32::INFINITY]);
+    *pose = if clear { tipped } else { cheapest_lift(h, &tipped, s, height).unwrap_or(tipped) };
 }
 
 fn mapping(h: &Humanoid, b: &Bvh, f: &Found) -> Mapping {
