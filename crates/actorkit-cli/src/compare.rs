@@ -1,5 +1,5 @@
-//! `actorkit check FILE --against REF`: a motion's knee and hip curves over the gait cycle beside
-//! another's (a capture's), RMS after phase alignment, with both cadences and speeds.
+//! `actorkit check FILE --against REF`: a motion's knee, hip and ankle curves over the gait cycle
+//! beside another's (a capture's), RMS after phase alignment, with both cadences and speeds.
 
 use actorkit::import::motion::{self, Motion};
 use actorkit::motion::check;
@@ -46,6 +46,7 @@ pub(crate) fn against(file: &Path, m: &Motion, reference: &Path) -> Result<(serd
         "against": reference.display().to_string(),
         "knee_rms_deg": {"left": c.knee_rms[0], "right": c.knee_rms[1]},
         "hip_rms_deg": {"left": c.hip_rms[0], "right": c.hip_rms[1]},
+        "ankle_rms_deg": c.ankle_rms.map(|a| serde_json::json!({"left": a[0], "right": a[1]})),
         "phase_shift": c.shift as f32 / curves::PHASES as f32,
         "cycles": [ca.cycles, cb.cycles],
         "cycle_s": [ca.cycle_s, cb.cycle_s],
@@ -53,8 +54,9 @@ pub(crate) fn against(file: &Path, m: &Motion, reference: &Path) -> Result<(serd
         "speed_mps": [ma.speed_mps, mb.speed_mps],
         "curves": {"motion": curves_json(&ca, 0), "against": curves_json(&cb, c.shift)},
     });
+    let ankle = c.ankle_rms.map_or(String::new(), |a| format!(", ankle RMS {:.1}° / {:.1}°", a[0], a[1]));
     let text = format!(
-        "against {}: knee RMS {:.1}° / {:.1}°, hip RMS {:.1}° / {:.1}° (left / right, phase shifted {:.0} %)\ncycle {:.2} s vs {:.2} s ({} and {} cycles), cadence {:.1} vs {:.1} steps/min, speed {:.2} vs {:.2} m/s\n",
+        "against {}: knee RMS {:.1}° / {:.1}°, hip RMS {:.1}° / {:.1}°{ankle} (left / right, phase shifted {:.0} %)\ncycle {:.2} s vs {:.2} s ({} and {} cycles), cadence {:.1} vs {:.1} steps/min, speed {:.2} vs {:.2} m/s\n",
         reference.display(),
         c.knee_rms[0],
         c.knee_rms[1],
@@ -73,12 +75,13 @@ pub(crate) fn against(file: &Path, m: &Motion, reference: &Path) -> Result<(serd
     Ok((v, text))
 }
 
-/// A motion's knee and hip curves (degrees per phase, left and right), read from `shift` phases
-/// on (the reference's, so both line up).
+/// A motion's knee, hip and ankle curves (degrees per phase, left and right), read from `shift`
+/// phases on (the reference's, so both line up).
 fn curves_json(c: &curves::Curves, shift: usize) -> serde_json::Value {
     let at = |v: &[f32]| -> Vec<f32> { (0..curves::PHASES).map(|i| v[(i + shift) % curves::PHASES]).collect() };
     serde_json::json!({
         "knee_deg": {"left": at(&c.knee[0]), "right": at(&c.knee[1])},
         "hip_deg": {"left": at(&c.hip[0]), "right": at(&c.hip[1])},
+        "ankle_deg": c.ankle.as_ref().map(|a| serde_json::json!({"left": at(&a[0]), "right": at(&a[1])})),
     })
 }
