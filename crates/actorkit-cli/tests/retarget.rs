@@ -136,7 +136,7 @@ fn check_against_a_capture_compares_the_knee_and_hip_curves() {
 }
 
 /// #13's targets, against the DeepMimic walk (a loop of a person walking at 0.98 m/s): the
-/// default actor's walk within 8° RMS at the knee and the hip (today 7.0 / 7.6° and 5.3 / 6.5°;
+/// default actor's walk within 8° RMS at the knee and the hip (today 6.7 / 7.0° and 5.2 / 6.4°;
 /// before its stance knee straightened, 16–18° at the knee).
 #[test]
 fn the_default_walk_is_within_eight_degrees_of_a_captured_walk() {
@@ -147,6 +147,12 @@ fn the_default_walk_is_within_eight_degrees_of_a_captured_walk() {
         let knee = c["knee_rms_deg"][side].as_f64().unwrap();
         let hip = c["hip_rms_deg"][side].as_f64().unwrap();
         assert!(knee <= 8.0 && hip <= 8.0, "{side}: knee {knee}°, hip {hip}° RMS");
+        // The ankle (the shank's lean plus the foot's pitch from flat): today 19.2° / 19.8°,
+        // issue #13's 10° not met. At push-off the walk's foot is 25–33° dorsiflexed where the
+        // capture's is 8–19° plantarflexed (its rear foot ≈ 60° up, the toes bent; the rig's
+        // rigid foot rolls 25°), and in late swing it hangs 8–11° plantarflexed against ≈ 2°.
+        let ankle = c["ankle_rms_deg"][side].as_f64().unwrap();
+        assert!((10.0..21.0).contains(&ankle), "{side}: ankle {ankle}° RMS");
     }
     // The clip read as the loop it is (repeated): about 95 steps/min at 0.98 m/s.
     let (cadence, speed) = (c["cadence_spm"][1].as_f64().unwrap(), c["speed_mps"][1].as_f64().unwrap());

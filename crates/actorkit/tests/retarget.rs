@@ -231,6 +231,9 @@ fn the_knee_follows_the_captured_curve_frame_by_frame() {
         let cmp = curves::compare(&a, &c);
         println!("{capture}: {cmp:?}");
         assert!(cmp.knee_rms.iter().all(|r| *r < 3.5) && cmp.hip_rms.iter().all(|r| *r < 3.5), "{capture}: {cmp:?}");
+        // The ankle follows less closely (today 8.8–12.2°): the rig's foot is one rigid piece
+        // reaching past the capture's toe joint, tipped up where its toe would meet the floor.
+        assert!(cmp.ankle_rms.unwrap().iter().all(|r| *r < 14.0), "{capture}: {cmp:?}");
         let (m, source) = (actorkit::motion::measure::measure(&ours), actorkit::motion::measure::measure(&theirs));
         let off = (m.cadence_spm / source.cadence_spm - 1.0).abs();
         assert!(off < 0.02, "{capture}: cadence {} against {}", m.cadence_spm, source.cadence_spm);
