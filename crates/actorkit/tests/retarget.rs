@@ -190,6 +190,15 @@ fn onto_robot_expressive_the_knee_follows_the_capture_where_no_limit_decides() {
     for capture in ["motion/cmu_07_02_walk.bvh", "motion/cmu_07_12_walk.bvh"] {
         let Some((r, baked, _, _)) = onto(&rig, capture) else { return };
         let b = bvh::read(&common::asset(capture).unwrap()).unwrap();
+        // The capture's cadence as `check` reads it (at a person's size; scaled to a 4.46 m
+        // giant, the 2 cm stance rule found no step in 07_12).
+        let theirs = actorkit::motion::check::trace(&actorkit::import::motion::from_bvh(&b)).unwrap();
+        let cadence = actorkit::motion::measure::measure(&theirs).cadence_spm;
+        assert!(
+            (r.source.cadence_spm / cadence - 1.0).abs() < 0.01,
+            "{capture}: {} against {cadence}",
+            r.source.cadence_spm
+        );
         for (k, (rms, frames)) in knee_rms_unclamped(&h, &r, &baked, &b).into_iter().enumerate() {
             println!("{capture} leg {k}: knee RMS {rms:.1}° over {frames} of {} frames", baked.poses.len());
             assert!(frames * 4 >= baked.poses.len() * 3, "{capture} leg {k}: {frames} frames free of limits");

@@ -199,9 +199,14 @@ pub fn retarget(h: &Humanoid, b: &Bvh, o: &Options) -> Result<Retargeted> {
     let clip = super::edit::reduce_keys(&clip, KEEP_WITHIN_DEG.to_radians(), KEEP_WITHIN_LEG * h.leg_length);
     let mapping = mapping(h, b, &found);
     // The capture's legs (as matched) measured as `check` reads them, at the rig's size, over
-    // the frames used.
+    // the frames used; its cadence at a person's size: steps do not change with size, but the
+    // 2 cm stance rule does not grow with a giant's legs, whose scaled capture's feet hover
+    // higher (RobotExpressive's, 4.46 m tall, found no step in CMU 07_12).
     let legs = [0, 1].map(|s| (found.limb[s][3].unwrap(), found.limb[s][4].unwrap(), found.limb[s][5]));
-    let source = measure(&super::check::legs_trace(&m, legs).frames(a, z).scaled(frame.scale));
+    let capture = super::check::legs_trace(&m, legs).frames(a, z);
+    let person = super::locomotion::REFERENCE_LEG / super::measure::leg_of(&capture).max(1e-6);
+    let mut source = measure(&capture.clone().scaled(frame.scale));
+    source.cadence_spm = measure(&capture.scaled(person)).cadence_spm;
     Ok(Retargeted { clip, every_frame, mapping, clamps, frames: (a, z), skipped_t_pose, source })
 }
 
