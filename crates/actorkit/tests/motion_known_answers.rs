@@ -133,3 +133,34 @@ fn a_blend_of_two_key_poses_is_their_weighted_mean_per_axis() {
     }
     assert!(edit::blend(&h.body, &[(&a, 0.5), (&b, 0.6)]).unwrap_err().to_string().contains("add up to 100 %"));
 }
+
+#[test]
+fn a_toe_pointed_into_the_floor_is_tipped_back_by_the_least_angle() {
+    use actorkit::motion::humanoid::tip_clear;
+    let h = mannequin();
+    let ankle = h.legs[0].ankle.unwrap();
+    let lowest = |p: &Pose| {
+        let s = h.soles(p)[0];
+        s[0].y.min(s[1].y)
+    };
+    // Standing, the sole flat on the ground; the toe then pointed 15° down, into the floor.
+    let rest = h.body.rest_pose();
+    let flat = lowest(&rest);
+    let mut pointed = rest.clone();
+    pointed.angles[ankle].bend += 15f32.to_radians();
+    assert!(lowest(&pointed) < flat - 0.02, "the toe goes {} m into the floor", flat - lowest(&pointed));
+    // Back to the ground: the ankle returns to where the sole is flat, to a fraction of a degree.
+    let any = [f32::NEG_INFINITY, f32::INFINITY];
+    let (back, clear) = tip_clear(&h, &pointed, 0, flat - 1e-4, any);
+    assert!(clear);
+    let left = (back.angles[ankle].bend - rest.angles[ankle].bend).to_degrees();
+    assert!(left.abs() < 0.5, "{left}° from flat");
+    // Held at 5° of plantarflexion at the least: as far as that goes, and not clear.
+    let floor = rest.angles[ankle].bend + 5f32.to_radians();
+    let (partly, clear) = tip_clear(&h, &pointed, 0, flat - 1e-4, [floor, f32::INFINITY]);
+    assert!(!clear && (partly.angles[ankle].bend - floor).abs() < 1e-4);
+    assert!(lowest(&partly) > lowest(&pointed) && lowest(&partly) < flat);
+    // A foot already clear is left as it is.
+    let (same, clear) = tip_clear(&h, &rest, 0, flat - 0.01, any);
+    assert!(clear && same == rest);
+}
