@@ -75,7 +75,7 @@ fn main() {
         "joints(i)",
         "plan",
         "legs",
-        "walk: worst slip, violations (many legs: each gait, cm/violations); the CMU walk retargeted: slip, violations, knee peak (capture's)"
+        "walk: worst slip, violations, the knee's fastest turn (many legs: each gait, cm/violations); the CMU walk retargeted: slip, violations, knee peak (capture's)"
     );
     // The CMU walk, retargeted onto every biped that walks.
     let capture =
@@ -114,8 +114,9 @@ fn main() {
                             let m = measure::measure(&measure::track(&h, &b));
                             let v = measure::violations(&h.body, &b.poses);
                             format!(
-                                "{:.2} cm, {v}{}",
+                                "{:.2} cm, {v}, knee ≤ {:.0}°/s{}",
                                 m.max_slip_cm,
+                                m.knee_speed_dps[0].max(m.knee_speed_dps[1]),
                                 capture.as_ref().map(|c| captured(&h, c)).unwrap_or_default()
                             )
                         }

@@ -427,8 +427,16 @@ fn schedule_text(
 
 pub(crate) fn measurement_text(r: &actorkit::motion::measure::Report, violations: Option<usize>) -> String {
     format!(
-        "foot slip: worst {:.2} cm over {} stances; deepest sole {:.2} cm below the ground\npeak knee flexion: left {:.1}°, right {:.1}°\ncadence {:.1} steps/min, speed {:.2} m/s\nlimit violations: {}\n",
-        r.max_slip_cm, r.stances, r.sink_cm, r.knee_peak_deg[0], r.knee_peak_deg[1], r.cadence_spm, r.speed_mps,
+        "foot slip: worst {:.2} cm over {} stances; deepest sole {:.2} cm below the ground\npeak knee flexion: left {:.1}°, right {:.1}°; fastest {:.0} / {:.0}°/s\ncadence {:.1} steps/min, speed {:.2} m/s\nlimit violations: {}\n",
+        r.max_slip_cm,
+        r.stances,
+        r.sink_cm,
+        r.knee_peak_deg[0],
+        r.knee_peak_deg[1],
+        r.knee_speed_dps[0],
+        r.knee_speed_dps[1],
+        r.cadence_spm,
+        r.speed_mps,
         violations.map(|v| v.to_string()).unwrap_or_else(|| "unknown (no anatomy: pass --rig MODEL)".into())
     )
 }

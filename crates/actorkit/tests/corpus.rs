@@ -63,6 +63,12 @@ fn whole_limb_humanoids_get_knees_and_elbows_and_walk() {
         let m = measure::measure(&measure::track(&h, &b));
         assert!(m.max_slip_cm <= 1.0, "{file}: slip {} cm", m.max_slip_cm);
         assert!(m.stances >= 6 && m.speed_mps > 0.2, "{file}: {} stances at {} m/s", m.stances, m.speed_mps);
+        // The knee's fastest turn: today 2527–3979°/s, where the CMU walks' peak at 570–1150 and
+        // the default actor's at 800. These feet are longer than a third of the leg (the orc's
+        // longer than the leg): at toe-off the ankle meets its limit, the foot tips steeper,
+        // the knee bends to keep its toe down, and the first frames of the swing jerk.
+        let fastest = m.knee_speed_dps[0].max(m.knee_speed_dps[1]);
+        assert!(fastest < 4500.0, "{file}: the knee turns {fastest}°/s");
         assert_eq!(measure::violations(&h.body, &b.poses), 0, "{file}");
     }
 }

@@ -61,6 +61,9 @@ pub struct Report {
     pub slip_cm: [Vec<f32>; 2],
     pub max_slip_cm: f32,
     pub knee_peak_deg: [f32; 2],
+    /// The knee's fastest change of flexion from one frame to the next (°/s): the shared CMU
+    /// walks' knees turn at most 570–1150°/s (at 60 frames/s), a jerk shows far above that.
+    pub knee_speed_dps: [f32; 2],
     pub cadence_spm: f32,
     pub speed_mps: f32,
     pub stances: usize,
@@ -76,6 +79,7 @@ impl Report {
         serde_json::json!({
             "slip_cm": {"left": slips(0), "right": slips(1), "max": round(self.max_slip_cm)},
             "knee_peak_deg": {"left": round(self.knee_peak_deg[0]), "right": round(self.knee_peak_deg[1])},
+            "knee_speed_dps": {"left": round(self.knee_speed_dps[0]), "right": round(self.knee_speed_dps[1])},
             "cadence_spm": round(self.cadence_spm),
             "speed_mps": round(self.speed_mps),
             "stances": self.stances,
@@ -246,10 +250,14 @@ pub fn measure(t: &Trace) -> Report {
             r.slip_cm[k].push(worst * 100.0);
         }
         strikes.extend(self::strikes(t, &ground, k).into_iter().map(|f| (f, k)));
+        let mut last = None;
         for f in 0..frames {
             let (th, sh) = (t.knee[k][f] - t.hip[k][f], t.ankle[k][f] - t.knee[k][f]);
             let a = crate::geom::acos(th.normalize_or_zero().dot(sh.normalize_or_zero()).clamp(-1.0, 1.0)).to_degrees();
             r.knee_peak_deg[k] = r.knee_peak_deg[k].max(a);
+            if let Some(b) = last.replace(a) {
+                r.knee_speed_dps[k] = r.knee_speed_dps[k].max((a - b).abs() * t.fps);
+            }
         }
     }
     r.stances = r.slip_cm[0].len() + r.slip_cm[1].len();
@@ -312,6 +320,27 @@ pub fn at_a_limit(body: &crate::pose::Body, pose: &crate::pose::Pose, joints: &[
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_knee_s_fastest_turn_is_its_largest_change_in_a_frame() {
+        // A knee bending 2° a frame at 30 fps (60°/s), with one jump of 10° more at frame 15.
+        let mut t = Trace { fps: 30.0, ..Default::default() };
+        for f in 0..31 {
+            let a = (2.0 * f as f32 + if f >= 15 { 10.0 } else { 0.0 }).to_radians();
+            let (hip, knee) = (Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.0, 0.5, 0.0));
+            let ankle = knee + 0.5 * Vec3::new(0.0, -a.cos(), -a.sin());
+            t.root.push(hip);
+            for k in 0..2 {
+                t.hip[k].push(hip);
+                t.knee[k].push(knee);
+                t.ankle[k].push(ankle);
+                t.sole[k].push(vec![ankle]);
+            }
+        }
+        let r = measure(&t);
+        assert!((r.knee_speed_dps[0] - 360.0).abs() < 1.0, "{:?}", r.knee_speed_dps);
+        assert!((r.knee_peak_deg[0] - 70.0).abs() < 0.1, "{:?}", r.knee_peak_deg);
+    }
 
     #[test]
     fn a_tilted_floor_is_read_under_the_feet_past_flights_and_dips() {
