@@ -65,8 +65,8 @@ fn whole_limb_humanoids_get_knees_and_elbows_and_walk() {
         assert!(m.stances >= 6 && m.speed_mps > 0.2, "{file}: {} stances at {} m/s", m.stances, m.speed_mps);
         // The knee's fastest turn: today 2527–3979°/s, where the CMU walks' peak at 570–1150 and
         // the default actor's at 800. These feet are longer than a third of the leg (the orc's
-        // longer than the leg): at toe-off the ankle meets its limit, the foot tips steeper,
-        // the knee bends to keep its toe down, and the first frames of the swing jerk.
+        // longer than the leg) and the ankle is at its limit when the toe roll begins: placing
+        // the foot on its toe then bends the knee 32° → 110° in a frame (docs/motion.md).
         let fastest = m.knee_speed_dps[0].max(m.knee_speed_dps[1]);
         assert!(fastest < 4500.0, "{file}: the knee turns {fastest}°/s");
         assert_eq!(measure::violations(&h.body, &b.poses), 0, "{file}");
