@@ -245,12 +245,16 @@ fn check_command(
     json: bool,
 ) -> Result<(), String> {
     let name = file.display().to_string();
-    let motion = compare::read_motion(&file, actor.as_deref())?;
+    let mut motion = compare::read_motion(&file, actor.as_deref())?;
     let body = match &rig {
         Some(r) => {
             let m = load_model(r)?;
-            let rg =
-                actorkit::rig::rig_owned(m, &RigOptions::default()).map_err(|e| format!("{}: {e}", r.display()))?;
+            // In metres, as `animate` and `retarget` rig it: the rig's soles go onto a BVH.
+            let rg = actorkit::rig::rig_owned(m, &RigOptions { metric: true, ..Default::default() })
+                .map_err(|e| format!("{}: {e}", r.display()))?;
+            if let Ok(h) = actorkit::motion::humanoid::Humanoid::new(&rg) {
+                actorkit::motion::check::soles_from_rig(&mut motion, &h);
+            }
             Some(actorkit::pose::Body::new(&rg))
         }
         None => None,

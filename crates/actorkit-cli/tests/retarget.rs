@@ -203,3 +203,37 @@ fn robot_expressive_walks_near_a_captured_walk() {
         assert!(knee <= 17.0 && hip <= 17.0, "{side}: knee {knee}°, hip {hip}° RMS");
     }
 }
+
+/// A retargeted capture written as BVH and read back by `check --rig`: the rig gives the file its
+/// heels and toes (a BVH carries neither), so `check` finds the strikes and stances where the
+/// retarget measured them, and compares the curves as the core's tests do. Without `--rig` it
+/// reads the ankle and its end site: other stances (today 1.40 cm of slip against 0.37) and
+/// other steps (hip 3.8° / 3.9° against 3.0° / 2.9°).
+#[test]
+fn check_with_the_rig_reads_a_retargeted_bvh_as_the_retarget_measured_it() {
+    let Some(walk) = capture("cmu_07_12_walk.bvh") else { return };
+    let (model, out) = (root().join("examples/mannequin.3ds"), temp("retarget-check").join("walk.bvh"));
+    let o =
+        bin().arg("retarget").arg(&walk).arg("--to").arg(&model).arg("--out").arg(&out).arg("--json").output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let made: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let check = |rig: bool| -> serde_json::Value {
+        let mut c = bin();
+        c.arg("check").arg(&out).arg("--against").arg(&walk).arg("--json");
+        if rig {
+            c.arg("--rig").arg(&model);
+        }
+        let o = c.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let slip = |v: &serde_json::Value| v["measurements"]["slip_cm"]["max"].as_f64().unwrap();
+    let (with, without) = (check(true), check(false));
+    assert!((slip(&with) - slip(&made)).abs() < 0.02, "{} against {}", slip(&with), slip(&made));
+    assert!(slip(&without) > slip(&with) + 0.5, "{} / {}", slip(&without), slip(&with));
+    for side in ["left", "right"] {
+        let hip = with["comparison"]["hip_rms_deg"][side].as_f64().unwrap();
+        let knee = with["comparison"]["knee_rms_deg"][side].as_f64().unwrap();
+        assert!(hip < 3.5 && knee < 3.5, "{side}: knee {knee}°, hip {hip}°");
+    }
+}

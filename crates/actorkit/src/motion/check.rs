@@ -79,6 +79,25 @@ pub fn check(m: &Motion, body: Option<&Body>) -> Result<Checked> {
     Ok(Checked { report: measure(&trace(m)?), legs: None, frames: m.world.len(), fps: m.fps, violations })
 }
 
+/// Gives a motion written from this rig (a BVH by actorkit: the rig's joint names, its bind pose
+/// as the rest) the rig's heel and toe as sole points, which a BVH cannot carry: `check --rig`
+/// then finds the strikes where the measurements at export did, at the heel, not at the ankle
+/// and its end site. Returns how many feet got them.
+pub fn soles_from_rig(m: &mut Motion, h: &super::humanoid::Humanoid) -> usize {
+    let mut given = 0;
+    for leg in &h.legs {
+        let name = &h.body.names[leg.sole_joint];
+        let Some(j) = m.names.iter().position(|n| n == name) else { continue };
+        if m.sole[j].is_some() {
+            continue;
+        }
+        let at = |p: Vec3| m.bind[j] + (p - h.body.bind[leg.sole_joint]);
+        m.sole[j] = Some([at(leg.heel), at(leg.toe)]);
+        given += 1;
+    }
+    given
+}
+
 /// A biped's legs in motion as the measurements take them: by actorkit's joint names (hip_l,
 /// knee_l, ankle_l, …), else by what a capture's names say (thigh, calf, foot: CMU, Mixamo,
 /// iClone, Biovision, 3ds Max Biped); in metres (a capture in centimetres or inches is scaled by
