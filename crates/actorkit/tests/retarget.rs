@@ -160,9 +160,9 @@ fn knee_rms_unclamped(
     r: &retarget::Retargeted,
     baked: &actorkit::motion::bake::Baked,
     b: &bvh::Bvh,
+    theirs: &actorkit::motion::measure::Trace,
 ) -> [(f32, usize); 2] {
     use actorkit::motion::measure::{at_a_limit, track};
-    let theirs = actorkit::motion::check::trace(&actorkit::import::motion::from_bvh(b)).unwrap();
     let ours = track(h, baked);
     // Frame f of ours is frame f + first of the capture's trace (which lost a T-pose frame 0 too).
     let offset = r.frames.0 - usize::from(theirs.root.len() < b.rotations.len());
@@ -171,7 +171,7 @@ fn knee_rms_unclamped(
         let joints: Vec<usize> = [Some(l.hip), Some(l.knee), l.ankle].into_iter().flatten().collect();
         let free: Vec<usize> =
             (0..ours.root.len()).filter(|&f| !at_a_limit(&h.body, &baked.poses[f], &joints)).collect();
-        let sq: f32 = free.iter().map(|&f| (knee_at(&ours, k, f) - knee_at(&theirs, k, f + offset)).powi(2)).sum();
+        let sq: f32 = free.iter().map(|&f| (knee_at(&ours, k, f) - knee_at(theirs, k, f + offset)).powi(2)).sum();
         ((sq / free.len().max(1) as f32).sqrt(), free.len())
     })
 }
@@ -199,7 +199,7 @@ fn onto_robot_expressive_the_knee_follows_the_capture_where_no_limit_decides() {
             "{capture}: {} against {cadence}",
             r.source.cadence_spm
         );
-        for (k, (rms, frames)) in knee_rms_unclamped(&h, &r, &baked, &b).into_iter().enumerate() {
+        for (k, (rms, frames)) in knee_rms_unclamped(&h, &r, &baked, &b, &theirs).into_iter().enumerate() {
             println!("{capture} leg {k}: knee RMS {rms:.1}° over {frames} of {} frames", baked.poses.len());
             assert!(frames * 4 >= baked.poses.len() * 3, "{capture} leg {k}: {frames} frames free of limits");
             assert!(rms < 11.0, "{capture} leg {k}: knee RMS {rms:.1}° where no limit decides");

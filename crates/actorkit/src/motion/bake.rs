@@ -468,8 +468,8 @@ const UNREACHABLE: f32 = 0.0015;
 /// the thigh swings a few degrees higher), else as [`clear_foot`] does.
 fn lift_swinging(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32) {
     let height = ground + swing_clearance(h.leg_length);
-    let sole = h.soles(pose)[k];
-    if let Some(a) = h.legs[k].ankle.filter(|&a| sole[1].y < sole[0].y && pose.angles[a].bend > 0.0) {
+    let [heel, toe] = h.sole(pose, k);
+    if let Some(a) = h.legs[k].ankle.filter(|&a| toe.y < heel.y && pose.angles[a].bend > 0.0) {
         let (tipped, clear) = tip_clear(h, pose, k, height, [0.0, pose.angles[a].bend]);
         *pose = tipped;
         if clear {

@@ -60,12 +60,21 @@ fn find(body: &Body, kind: JointKind, side: Side) -> Option<usize> {
 impl Humanoid {
     /// Sole points (heel, toe) of each foot, world, for a pose.
     pub fn soles(&self, pose: &Pose) -> [[Vec3; 2]; 2] {
-        [0, 1].map(|k| {
-            let leg = &self.legs[k];
-            let t = self.body.world(pose, leg.sole_joint);
-            let place = |p: Vec3| t.pos + t.rot * (p - self.body.bind[leg.sole_joint]);
-            [place(leg.heel), place(leg.toe)]
-        })
+        [0, 1].map(|k| self.sole(pose, k))
+    }
+
+    /// Sole points (heel, toe) of foot `k`, world, for a pose.
+    pub fn sole(&self, pose: &Pose, k: usize) -> [Vec3; 2] {
+        let leg = &self.legs[k];
+        let t = self.body.world(pose, leg.sole_joint);
+        let place = |p: Vec3| t.pos + t.rot * (p - self.body.bind[leg.sole_joint]);
+        [place(leg.heel), place(leg.toe)]
+    }
+
+    /// The height of foot `k`'s lower sole point, for a pose.
+    pub fn lowest_sole(&self, pose: &Pose, k: usize) -> f32 {
+        let [heel, toe] = self.sole(pose, k);
+        heel.y.min(toe.y)
     }
 
     /// Reads the legs, arms and spine of a humanoid rig; any other rig gets a clear error.
@@ -242,10 +251,7 @@ pub fn set_foot(h: &Humanoid, pose: &mut Pose, leg: &Leg, sole_dir: Vec3) {
 ///
 /// `bends`: where the ankle's bend may end (within its limits as well).
 pub fn tip_clear(h: &Humanoid, pose: &Pose, k: usize, height: f32, bends: [f32; 2]) -> (Pose, bool) {
-    let lowest = |p: &Pose| {
-        let s = h.soles(p)[k];
-        s[0].y.min(s[1].y)
-    };
+    let lowest = |p: &Pose| h.lowest_sole(p, k);
     let start = lowest(pose);
     let Some(ankle) = h.legs[k].ankle.filter(|_| start < height) else { return (pose.clone(), start >= height) };
     let mut best = (start, None);
@@ -301,7 +307,7 @@ const CHEAP_LIFT: f32 = 0.2;
 /// straight up bends the nearly straight knee by many; a leg behind clears its toe at the knee.
 pub fn cheapest_lift(h: &Humanoid, pose: &Pose, k: usize, height: f32) -> Option<Pose> {
     let leg = &h.legs[k];
-    let sole = h.soles(pose)[k];
+    let sole = h.sole(pose, k);
     let dir = (sole[1] - sole[0]).normalize_or_zero();
     let bent = |j: usize, by: f32| {
         let mut p = pose.clone();
@@ -309,7 +315,7 @@ pub fn cheapest_lift(h: &Humanoid, pose: &Pose, k: usize, height: f32) -> Option
         set_foot(h, &mut p, leg, dir);
         h.body.clamp(&p).0
     };
-    let clears = |p: &Pose| h.soles(p)[k].iter().all(|q| q.y >= height);
+    let clears = |p: &Pose| h.lowest_sole(p, k) >= height;
     let least = |j: usize| -> Option<(f32, Pose)> {
         let most = bent(j, CHEAP_LIFT);
         if !clears(&most) {
@@ -350,12 +356,12 @@ const AWAY_FROM_HIP: f32 = 0.15;
 /// at most a third of the leg; if neither way clears, straight up by the gap, repeatedly.
 pub fn clear_foot(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32, clear: f32) {
     let leg = h.legs[k].clone();
-    let lowest = |p: &Pose| h.soles(p)[k].iter().map(|q| q.y).fold(f32::INFINITY, f32::min);
+    let lowest = |p: &Pose| h.lowest_sole(p, k);
     let gap = ground + clear - lowest(pose);
     if gap <= 0.0 {
         return;
     }
-    let sole = h.soles(pose)[k];
+    let sole = h.sole(pose, k);
     let dir = (sole[1] - sole[0]).normalize_or_zero();
     let roll = pose.angles[leg.hip].roll;
     // `from` with its ankle (or heel), at `end`, moved by `by`.
@@ -420,7 +426,7 @@ pub fn clear_foot(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32, clear: f
         if gap <= 0.0 {
             break;
         }
-        let end = leg.ankle.map(|a| h.body.world(pose, a).pos).unwrap_or_else(|| h.soles(pose)[k][0]);
+        let end = leg.ankle.map(|a| h.body.world(pose, a).pos).unwrap_or_else(|| h.sole(pose, k)[0]);
         let up = moved_from(pose, end, Vec3::Y * gap);
         if lowest(&up) <= lowest(pose) {
             break;

@@ -510,8 +510,8 @@ fn keep_sole_above_ground(h: &Humanoid, pose: &mut Pose, s: usize, swinging: boo
     if h.legs[s].ankle.is_none() {
         return;
     }
-    let sole = h.soles(pose)[s];
-    let toe_low = sole[1].y < sole[0].y;
+    let [heel, toe] = h.sole(pose, s);
+    let toe_low = toe.y < heel.y;
     let height = h.ground + if swinging && toe_low { swing_clearance(h.leg_length) } else { 0.0 };
     let (tipped, clear) = tip_clear(h, pose, s, height, [f32::NEG_INFINITY, f32::INFINITY]);
     *pose = if clear { tipped } else { cheapest_lift(h, &tipped, s, height).unwrap_or(tipped) };
