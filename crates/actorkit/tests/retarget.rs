@@ -154,14 +154,14 @@ fn knee_at(t: &actorkit::motion::measure::Trace, k: usize, f: usize) -> f32 {
 
 /// Per leg, the RMS (°) between our knee and the capture's over the frames where none of the
 /// leg's joints is at a limit (where `at_limit` says a clamp was not needed), and how many
-/// frames those are.
+/// frames those are; and the RMS over all frames.
 fn knee_rms_unclamped(
     h: &Humanoid,
     r: &retarget::Retargeted,
     baked: &actorkit::motion::bake::Baked,
     b: &bvh::Bvh,
     theirs: &actorkit::motion::measure::Trace,
-) -> [(f32, usize); 2] {
+) -> [(f32, usize, f32); 2] {
     use actorkit::motion::measure::{at_a_limit, track};
     let ours = track(h, baked);
     // Frame f of ours is frame f + first of the capture's trace (which lost a T-pose frame 0 too).
@@ -171,8 +171,12 @@ fn knee_rms_unclamped(
         let joints: Vec<usize> = [Some(l.hip), Some(l.knee), l.ankle].into_iter().flatten().collect();
         let free: Vec<usize> =
             (0..ours.root.len()).filter(|&f| !at_a_limit(&h.body, &baked.poses[f], &joints)).collect();
-        let sq: f32 = free.iter().map(|&f| (knee_at(&ours, k, f) - knee_at(theirs, k, f + offset)).powi(2)).sum();
-        ((sq / free.len().max(1) as f32).sqrt(), free.len())
+        let rms = |frames: &mut dyn Iterator<Item = usize>| {
+            let sq: Vec<f32> =
+                frames.map(|f| (knee_at(&ours, k, f) - knee_at(theirs, k, f + offset)).powi(2)).collect();
+            (sq.iter().sum::<f32>() / sq.len().max(1) as f32).sqrt()
+        };
+        (rms(&mut free.iter().copied()), free.len(), rms(&mut (0..ours.root.len())))
     })
 }
 
@@ -180,9 +184,10 @@ fn knee_rms_unclamped(
 fn onto_robot_expressive_the_knee_follows_the_capture_where_no_limit_decides() {
     // RobotExpressive's foot is one rigid piece reaching 0.70 m (66 % of its leg) ahead of its
     // ankle, with a person's ankle limits: at push-off and in early swing its toe can only be
-    // kept out of the floor at the ankle's limit and with more knee (97° against 48° at the
-    // worst), and in terminal stance, held on its far toe, the knee bends 10° more than the
-    // capture's. Over the frames no limit decides, today 3.5–10.2° RMS (all frames: 9.6–17.8°).
+    // kept out of the floor at the ankle's limit and by swinging hip and knee further (one way
+    // for each swing, the least bend), and in terminal stance, held on its far toe, the knee
+    // bends more than the capture's. Over the frames no limit decides, today 3.0–7.0° RMS; over
+    // all frames 3.1–9.7° (17.8° before the swings were lifted by hip and knee together).
     let Some(bytes) = common::asset("gltf/RobotExpressive.glb") else { return };
     let m = actorkit::import::import(actorkit::import::Format::Gltf, &bytes, &|_| None).unwrap();
     let rig = actorkit::rig::rig(&m, &actorkit::rig::RigOptions { metric: true, ..Default::default() }).unwrap();
@@ -199,10 +204,12 @@ fn onto_robot_expressive_the_knee_follows_the_capture_where_no_limit_decides() {
             "{capture}: {} against {cadence}",
             r.source.cadence_spm
         );
-        for (k, (rms, frames)) in knee_rms_unclamped(&h, &r, &baked, &b, &theirs).into_iter().enumerate() {
-            println!("{capture} leg {k}: knee RMS {rms:.1}° over {frames} of {} frames", baked.poses.len());
-            assert!(frames * 4 >= baked.poses.len() * 3, "{capture} leg {k}: {frames} frames free of limits");
-            assert!(rms < 11.0, "{capture} leg {k}: knee RMS {rms:.1}° where no limit decides");
+        for (k, (rms, frames, all)) in knee_rms_unclamped(&h, &r, &baked, &b, &theirs).into_iter().enumerate() {
+            let n = baked.poses.len();
+            println!("{capture} leg {k}: knee RMS {rms:.1}° over {frames} of {n} frames, {all:.1}° over all");
+            assert!(frames * 10 >= n * 7, "{capture} leg {k}: {frames} frames free of limits");
+            assert!(rms < 8.0, "{capture} leg {k}: knee RMS {rms:.1}° where no limit decides");
+            assert!(all < 10.5, "{capture} leg {k}: knee RMS {all:.1}° over all frames");
         }
     }
 }
@@ -226,7 +233,7 @@ fn the_knee_follows_the_captured_curve_frame_by_frame() {
             let sq: f32 = (0..n).map(|f| (knee_at(&ours, k, f) - knee_at(&theirs, k, f + offset)).powi(2)).sum();
             let rms = (sq / n as f32).sqrt();
             println!("{capture} leg {k}: knee RMS {rms:.1}° frame by frame");
-            // Today 1.9–2.8° (6.9–9.5° before the pelvis took up what the hips' limits leave
+            // Today 1.7–2.4° (6.9–9.5° before the pelvis took up what the hips' limits leave
             // out, the soles stayed above the floor, a swinging toe was tipped up at the
             // ankle (a skimming foot else lifted at the hip or the knee), the body moved toward a
             // lone stance foot out of the hip's reach instead of the foot letting go, and the
@@ -234,13 +241,13 @@ fn the_knee_follows_the_captured_curve_frame_by_frame() {
             assert!(rms < 3.0, "{capture} leg {k}: knee RMS {rms:.1}° frame by frame");
         }
         // As `check --against` compares them: the curves over the gait cycle, phase aligned
-        // (today knee 2.5–3.3°, hip 2.5–3.2°), and the cadence (within 1.5 %).
+        // (today knee 2.4–3.0°, hip 2.5–3.2°), and the cadence (within 1.5 %).
         use actorkit::motion::curves;
         let (a, c) = (curves::of(&ours).unwrap(), curves::of(&theirs).unwrap());
         let cmp = curves::compare(&a, &c);
         println!("{capture}: {cmp:?}");
-        assert!(cmp.knee_rms.iter().all(|r| *r < 3.5) && cmp.hip_rms.iter().all(|r| *r < 3.5), "{capture}: {cmp:?}");
-        // The ankle follows less closely (today 8.8–12.2°): the rig's foot is one rigid piece
+        assert!(cmp.knee_rms.iter().all(|r| *r < 3.0) && cmp.hip_rms.iter().all(|r| *r < 3.5), "{capture}: {cmp:?}");
+        // The ankle follows less closely (today 9.3–13.5°): the rig's foot is one rigid piece
         // reaching past the capture's toe joint, tipped up where its toe would meet the floor.
         assert!(cmp.ankle_rms.unwrap().iter().all(|r| *r < 14.0), "{capture}: {cmp:?}");
         let (m, source) = (actorkit::motion::measure::measure(&ours), actorkit::motion::measure::measure(&theirs));

@@ -51,15 +51,21 @@ pub fn bake(body: &Body, h: Option<&Humanoid>, clip: &Clip) -> Baked {
     let Some(h) = h.filter(|_| clip.planted) else {
         return Baked { name, fps: clip.fps, poses, contact };
     };
-    // Sole points with the root at the origin: where the feet are relative to the root.
-    let rel = at_origin(&poses, |q| h.soles(q));
-    let mut root = ground_travel(&poses, &contact, &rel);
-    root_heights(h.ground, &poses, &contact, &rel, clip.fps, &mut root);
+    let root = planted_roots(h, &poses, &contact, clip.fps);
     for (p, r) in poses.iter_mut().zip(&root) {
         p.root = *r;
     }
     lock_feet(h, &mut poses, &contact);
     Baked { name, fps: clip.fps, poses, contact }
+}
+
+/// Where the bake puts the root of a planted clip's poses: ground travel, then height.
+pub(super) fn planted_roots(h: &Humanoid, poses: &[Pose], contact: &[Feet], fps: f32) -> Vec<Vec3> {
+    // Sole points with the root at the origin: where the feet are relative to the root.
+    let rel = at_origin(poses, |q| h.soles(q));
+    let mut root = ground_travel(poses, contact, &rel);
+    root_heights(h.ground, poses, contact, &rel, fps, &mut root);
+    root
 }
 
 /// The root's travel over the ground: each frame it moves as the planted foot (the one down

@@ -294,6 +294,65 @@ pub fn tip_clear(h: &Humanoid, pose: &Pose, k: usize, height: f32, bends: [f32; 
     (best.1.unwrap_or_else(|| pose.clone()), false)
 }
 
+/// Any bend of the ankle within its limits (for [`tip_clear`]).
+pub const TIP_ANYWHERE: [f32; 2] = [f32::NEG_INFINITY, f32::INFINITY];
+
+/// How many ways of bending hip and knee together [`bend_clear`] is offered (round the circle).
+pub const BEND_WAYS: usize = 16;
+
+/// The `i`th of the [`BEND_WAYS`] (rad): hip bend by its cosine, knee bend by its sine.
+pub fn bend_way(i: usize) -> f32 {
+    i as f32 * std::f32::consts::TAU / BEND_WAYS as f32
+}
+
+/// The most (rad) [`bend_clear`] bends, the step it looks in, and how many times it then
+/// halves the step about the best.
+const MOST_BEND_CLEAR: f32 = 1.0;
+const BEND_CLEAR_STEP: f32 = 0.05;
+const BEND_CLEAR_REFINE: usize = 4;
+
+/// Foot `k` raised until its lowest sole point is at `height` by bending hip and knee together
+/// by `r` — the hip by r·cos `way`, the knee by r·sin `way` (either may straighten) — and then
+/// tipping the ankle within `bends` the least that reaches ([`tip_clear`]): the `r` that changes
+/// the leg least (the root of the bend and the tip squared and summed, rad), with that change;
+/// none if no bend up to [`MOST_BEND_CLEAR`] clears. A long foot hanging from an ankle at its limit
+/// (RobotExpressive's, a whole-limb boot) is not lifted by the knee alone: bending it tips the
+/// toe further down, and the hip must swing the shank upright. The caller keeps one way over a
+/// swing, so the leg does not snap from one way to another between frames.
+pub fn bend_clear(h: &Humanoid, pose: &Pose, k: usize, height: f32, way: f32, bends: [f32; 2]) -> Option<(f32, Pose)> {
+    let leg = &h.legs[k];
+    let ankle_at = |p: &Pose| leg.ankle.map_or(0.0, |a| p.angles[a].bend);
+    let bent = |r: f32| {
+        let mut p = pose.clone();
+        p.angles[leg.hip].bend += r * way.cos();
+        p.angles[leg.knee].bend += r * way.sin();
+        let (p, clear) = tip_clear(h, &h.body.clamp(&p).0, k, height, bends);
+        let tip = ankle_at(&p) - ankle_at(pose);
+        (p, clear, r * r + tip * tip)
+    };
+    // The least cost over steps of the bend, then about the best step, halving.
+    let mut best: Option<(f32, f32, Pose)> = None;
+    let consider = |r: f32, best: &mut Option<(f32, f32, Pose)>| {
+        let (p, clear, cost) = bent(r);
+        if clear && best.as_ref().is_none_or(|b| cost < b.0) {
+            *best = Some((cost, r, p));
+        }
+    };
+    let steps = (MOST_BEND_CLEAR / BEND_CLEAR_STEP).round() as usize;
+    for i in 1..=steps {
+        consider(i as f32 * BEND_CLEAR_STEP, &mut best);
+    }
+    let mut step = BEND_CLEAR_STEP;
+    for _ in 0..BEND_CLEAR_REFINE {
+        step *= 0.5;
+        let Some(r) = best.as_ref().map(|b| b.1) else { break };
+        for r in [r - step, r + step] {
+            consider(r, &mut best);
+        }
+    }
+    best.map(|(cost, _, p)| (cost.sqrt(), p))
+}
+
 /// The most (rad) [`tip_clear`] tips a foot, and its step.
 const MOST_TIP: f32 = 1.0;
 const TIP_STEP: f32 = 0.0175;

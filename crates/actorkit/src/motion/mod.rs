@@ -2,6 +2,7 @@
 
 pub mod bake;
 mod capture_contacts;
+mod capture_ground;
 pub mod capture_names;
 pub mod capture_shape;
 pub mod check;

@@ -9,12 +9,12 @@
 
 use super::bake::Baked;
 use super::capture_contacts;
+use super::capture_ground;
 use super::capture_names::Segment;
 use super::capture_shape::labels_of_motion;
-use super::humanoid::{cheapest_lift, set_foot, solve_leg_turned, solve_leg_turned_from, tip_clear, Humanoid};
-use super::locomotion::swing_clearance;
+use super::humanoid::{set_foot, solve_leg_turned, solve_leg_turned_from, Humanoid};
 use super::measure::{measure, Report};
-use crate::clip::{Clip, Feet, Interp, Key};
+use crate::clip::{Clip, Interp, Key};
 use crate::import::bvh::Bvh;
 use crate::import::motion::{from_bvh, Motion};
 use crate::pose::Pose;
@@ -183,12 +183,7 @@ pub fn retarget(h: &Humanoid, b: &Bvh, o: &Options) -> Result<Retargeted> {
             pose_of(h, &found, &frame, &w, &rot, hips_at_rest + moved)
         })
         .collect();
-    stand_on_ground(h, &mut poses, &contact);
-    for (pose, c) in poses.iter_mut().zip(&contact) {
-        for s in 0..2 {
-            keep_sole_above_ground(h, pose, s, !c[s]);
-        }
-    }
+    capture_ground::put_on_ground(h, &mut poses, &contact, m.fps);
     let mut clamps = 0;
     for (k, pose) in poses.iter_mut().enumerate() {
         let (clamped, moved) = h.body.clamp(pose);
@@ -473,49 +468,6 @@ fn leg(h: &Humanoid, f: &Found, r: &Reference, w: &[Vec3], pose: &mut Pose, s: u
 /// How much a foot pointing off the capture's counts against the knee's miss, per shank length
 /// and unit of heading difference (about a radian): a tenth.
 const FOOT_HEADING_WEIGHT: f32 = 0.1;
-
-/// Moves every pose up or down by one height so that the rig's planted feet stand on its ground
-/// (the median over the frames with one foot down): the capture's joints are not its soles (a
-/// toe joint sits above the floor), and its first frame, the reference of heights, may have the
-/// knees bent.
-fn stand_on_ground(h: &Humanoid, poses: &mut [Pose], contact: &[Feet]) {
-    let mut heights: Vec<f32> = (poses.iter().zip(contact))
-        .filter_map(|(p, c)| {
-            let k = match c.pair() {
-                [true, false] => 0,
-                [false, true] => 1,
-                _ => return None,
-            };
-            let sole = h.soles(p)[k];
-            Some(sole[0].y.min(sole[1].y) - h.ground)
-        })
-        .collect();
-    if heights.is_empty() {
-        return;
-    }
-    let mid = heights.len() / 2;
-    let up = *heights.select_nth_unstable_by(mid, f32::total_cmp).1;
-    for p in poses {
-        p.root.y -= up;
-    }
-}
-
-/// Tips foot `s` by the least angle that keeps its heel and toe above the ground, else lifts it
-/// by the least bend of the hip or the knee (see [`tip_clear`]). A person's toes bend as the
-/// heel rises, and the rig's foot is one rigid piece reaching past the capture's toe joint:
-/// turned as the capture's is at push-off, its toe would dig into the floor. A swinging foot's
-/// low toe is tipped up clear of the floor as the bake would lift it (people clear their toes
-/// at the ankle in early swing; the bake would bend the knee), so the knee stays the capture's.
-fn keep_sole_above_ground(h: &Humanoid, pose: &mut Pose, s: usize, swinging: bool) {
-    if h.legs[s].ankle.is_none() {
-        return;
-    }
-    let [heel, toe] = h.sole(pose, s);
-    let toe_low = toe.y < heel.y;
-    let height = h.ground + if swinging && toe_low { swing_clearance(h.leg_length) } else { 0.0 };
-    let (tipped, clear) = tip_clear(h, pose, s, height, [f32::NEG_INFINITY, f32::INFINITY]);
-    *pose = if clear { tipped } else { cheapest_lift(h, &tipped, s, height).unwrap_or(tipped) };
-}
 
 fn mapping(h: &Humanoid, b: &Bvh, f: &Found) -> Mapping {
     let name = |j: usize| b.joints[j].name.clone();
