@@ -233,15 +233,17 @@ fn the_knee_follows_the_captured_curve_frame_by_frame() {
             let sq: f32 = (0..n).map(|f| (knee_at(&ours, k, f) - knee_at(&theirs, k, f + offset)).powi(2)).sum();
             let rms = (sq / n as f32).sqrt();
             println!("{capture} leg {k}: knee RMS {rms:.1}° frame by frame");
-            // Today 1.7–2.4° (6.9–9.5° before the pelvis took up what the hips' limits leave
+            // Today 1.3–2.2° (6.9–9.5° before the pelvis took up what the hips' limits leave
             // out, the soles stayed above the floor, a swinging toe was tipped up at the
             // ankle (a skimming foot else lifted at the hip or the knee), the body moved toward a
-            // lone stance foot out of the hip's reach instead of the foot letting go, and the
-            // capture's pelvis moved the rig's hips); the aim is 3°.
-            assert!(rms < 3.0, "{capture} leg {k}: knee RMS {rms:.1}° frame by frame");
+            // lone stance foot out of the hip's reach instead of the foot letting go, the
+            // capture's pelvis moved the rig's hips, the swings were cleared at the heights the
+            // bake gives, and a foot let go was lifted by the least change of the leg); the
+            // issue's aim is 3°.
+            assert!(rms < 2.5, "{capture} leg {k}: knee RMS {rms:.1}° frame by frame");
         }
         // As `check --against` compares them: the curves over the gait cycle, phase aligned
-        // (today knee 2.4–3.0°, hip 2.5–3.2°), and the cadence (within 1.5 %).
+        // (today knee 1.8–3.0°, hip 2.5–3.2°), and the cadence (within 1.5 %).
         use actorkit::motion::curves;
         let (a, c) = (curves::of(&ours).unwrap(), curves::of(&theirs).unwrap());
         let cmp = curves::compare(&a, &c);

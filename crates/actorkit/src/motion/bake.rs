@@ -6,7 +6,10 @@
 //! the keys' travel and follows a ballistic arc. A second planted foot is held where it is by the leg
 //! solver (foot locking), so edits that change the legs never make a foot slide.
 
-use super::humanoid::{cheapest_lift, clear_foot, set_foot, solve_leg_turned, tip_clear, Humanoid};
+use super::humanoid::{
+    bend_clear, bend_way, cheapest_lift, clear_foot, set_foot, solve_leg_turned, tip_clear, Humanoid, BEND_WAYS,
+    TIP_ANYWHERE,
+};
 use super::locomotion::{stance_height, swing_clearance};
 use crate::clip::{Clip, Feet};
 use crate::pose::{Body, Pose};
@@ -245,7 +248,7 @@ impl FootLock {
         for k in 0..2 {
             if held[k] == Held::OutOfReach {
                 self.released[k] = Some(self.frame);
-                lift_clear(h, pose, k, h.ground);
+                lift_released(h, pose, k);
             }
         }
         self.frame += 1;
@@ -484,13 +487,47 @@ fn lift_swinging(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32) {
     }
     match cheapest_lift(h, pose, k, height) {
         Some(p) => *pose = p,
-        None => lift_clear(h, pose, k, ground),
+        None => clear_foot(h, pose, k, ground, swing_clearance(h.leg_length)),
     }
 }
 
-/// Lifts foot `k` clear of the stance threshold (see [`clear_foot`]).
-fn lift_clear(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32) {
-    clear_foot(h, pose, k, ground, swing_clearance(h.leg_length));
+/// Lifts a foot let go (`k`) clear of the stance threshold, whichever changes it less (see
+/// [`leg_change`]): as [`clear_foot`] does (straight up, or up and forward), or the hip and the
+/// knee bent together (the best of the [`BEND_WAYS`]) and the ankle tipped, as [`bend_clear`]
+/// finds. A foot let go on the spot (turning) goes straight up; one let go out of reach in late
+/// stance, the ankle at its limit, swings on (on RobotExpressive, straight up took the knee from
+/// 22° to 87° in a frame, the capture's at 21°).
+fn lift_released(h: &Humanoid, pose: &mut Pose, k: usize) {
+    let height = h.ground + swing_clearance(h.leg_length);
+    if h.lowest_sole(pose, k) >= height {
+        return;
+    }
+    let mut up = pose.clone();
+    clear_foot(h, &mut up, k, h.ground, swing_clearance(h.leg_length));
+    let bent = (0..BEND_WAYS)
+        .filter_map(|i| bend_clear(h, pose, k, height, bend_way(i), TIP_ANYWHERE))
+        .min_by(|a, b| a.0.total_cmp(&b.0));
+    *pose = match bent {
+        Some((_, bent)) if leg_change(h, k, pose, &bent) < leg_change(h, k, pose, &up) => bent,
+        _ => up,
+    };
+}
+
+/// How much leg `k` changes from `was` to `now`: how far its heel and toe move, plus its
+/// joints' turn (rad, their angles' root sum of squares) times the leg's length — a knee
+/// snapping up and a foot flung forward both count.
+fn leg_change(h: &Humanoid, k: usize, was: &Pose, now: &Pose) -> f32 {
+    let l = &h.legs[k];
+    let moved: f32 = h.sole(now, k).iter().zip(h.sole(was, k)).map(|(a, b)| a.distance(b)).sum();
+    let turn: f32 = [Some(l.hip), Some(l.knee), l.ankle]
+        .into_iter()
+        .flatten()
+        .map(|j| {
+            let (a, b) = (now.angles[j], was.angles[j]);
+            (a.bend - b.bend).powi(2) + (a.askew - b.askew).powi(2) + (a.roll - b.roll).powi(2)
+        })
+        .sum();
+    moved + h.leg_length * turn.sqrt()
 }
 
 /// How far a held foot is from its anchors: the mean horizontal drift of the held sole points,
