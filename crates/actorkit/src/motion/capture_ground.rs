@@ -108,13 +108,22 @@ fn lift_swing(h: &Humanoid, poses: &mut [Pose], s: usize, targets: &[f32]) {
     if needy.is_empty() {
         return;
     }
-    let plan = |way: f32| {
-        let lifts: Vec<Option<(f32, Pose)>> =
-            needy.iter().map(|&f| bend_clear(h, &poses[f], s, targets[f], way, TIP_ANYWHERE)).collect();
-        let cost = lifts.iter().map(|l| l.as_ref().map_or(UNCLEARED, |(r, _)| r * r)).sum::<f32>();
-        (cost, lifts)
-    };
-    let best = (0..BEND_WAYS).map(|i| plan(bend_way(i))).min_by(|a, b| a.0.total_cmp(&b.0));
+    // Each way's lifts and their cost, given up once past the best way's so far.
+    let mut best: Option<(f32, Vec<Option<(f32, Pose)>>)> = None;
+    for i in 0..BEND_WAYS {
+        let (mut cost, mut lifts) = (0.0, Vec::with_capacity(needy.len()));
+        for &f in &needy {
+            let lift = bend_clear(h, &poses[f], s, targets[f], bend_way(i), TIP_ANYWHERE);
+            cost += lift.as_ref().map_or(UNCLEARED, |(r, _)| r * r);
+            lifts.push(lift);
+            if best.as_ref().is_some_and(|b| cost >= b.0) {
+                break;
+            }
+        }
+        if best.as_ref().is_none_or(|b| cost < b.0) {
+            best = Some((cost, lifts));
+        }
+    }
     for (&f, lift) in needy.iter().zip(best.map(|b| b.1).unwrap_or_default()) {
         if let Some((_, p)) = lift {
             poses[f] = p;

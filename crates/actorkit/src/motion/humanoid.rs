@@ -340,7 +340,12 @@ pub fn bend_clear(h: &Humanoid, pose: &Pose, k: usize, height: f32, way: f32, be
     };
     let steps = (MOST_BEND_CLEAR / BEND_CLEAR_STEP).round() as usize;
     for i in 1..=steps {
-        consider(i as f32 * BEND_CLEAR_STEP, &mut best);
+        let r = i as f32 * BEND_CLEAR_STEP;
+        // A bend costs its square at the least: past the best cost, no bend does better.
+        if best.as_ref().is_some_and(|b| r * r >= b.0) {
+            break;
+        }
+        consider(r, &mut best);
     }
     let mut step = BEND_CLEAR_STEP;
     for _ in 0..BEND_CLEAR_REFINE {
