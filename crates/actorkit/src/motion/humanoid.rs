@@ -324,8 +324,8 @@ pub fn bend_clear(h: &Humanoid, pose: &Pose, k: usize, height: f32, way: f32, be
     let ankle_at = |p: &Pose| leg.ankle.map_or(0.0, |a| p.angles[a].bend);
     let bent = |r: f32| {
         let mut p = pose.clone();
-        p.angles[leg.hip].bend += r * way.cos();
-        p.angles[leg.knee].bend += r * way.sin();
+        p.angles[leg.hip].bend += r * crate::geom::cos(way);
+        p.angles[leg.knee].bend += r * crate::geom::sin(way);
         let (p, clear) = tip_clear(h, &h.body.clamp(&p).0, k, height, bends);
         let tip = ankle_at(&p) - ankle_at(pose);
         (p, clear, r * r + tip * tip)
