@@ -256,6 +256,14 @@ fn the_knee_follows_the_captured_curve_frame_by_frame() {
         let (m, source) = (actorkit::motion::measure::measure(&ours), actorkit::motion::measure::measure(&theirs));
         let off = (m.cadence_spm / source.cadence_spm - 1.0).abs();
         assert!(off < 0.02, "{capture}: cadence {} against {}", m.cadence_spm, source.cadence_spm);
+        // The knee turns no faster than the capture's (either knee's fastest), give or take: a
+        // lift that snapped it (straight up from a foot let go, 30° in a frame: 1816°/s) shows
+        // here. Today 882 / 805°/s against 934 (walk), 1330 / 1006 against 1146 (brisk walk).
+        let theirs = source.knee_speed_dps[0].max(source.knee_speed_dps[1]);
+        for (k, ours) in m.knee_speed_dps.into_iter().enumerate() {
+            println!("{capture} leg {k}: the knee's fastest turn {ours:.0}°/s, the capture's {theirs:.0}°/s");
+            assert!(ours < 1.25 * theirs, "{capture} leg {k}: knee at {ours:.0}°/s, the capture's at {theirs:.0}°/s");
+        }
     }
 }
 
