@@ -117,13 +117,17 @@ fn reduced_keys_give_every_frame_back_within_half_a_degree() {
 
 #[test]
 fn a_capture_onto_robot_expressive_and_a_whole_limb_character_keeps_its_feet_and_its_limits() {
-    // RobotExpressive (chunks per segment) and the platformer character (whole-limb chunks, its
-    // knees inferred), both rigged in metres as `retarget` rigs them.
-    // (The brisk walk 07_12 onto the platformer character drags a foot 31 cm: its short legs
-    // cannot reach the scaled strides; left out until they can.)
+    // RobotExpressive (chunks per segment), the platformer character and the graveyard
+    // skeleton (whole-limb chunks, their knees inferred), all rigged in metres as `retarget`
+    // rigs them. (The platformer's right foot slipped 5.2 cm on the brisk walk 07_12 until its
+    // swings were cleared at the bake's heights and the bake's lifts took the least change of
+    // the leg: today 0.44 cm. The orc, whose feet are longer than its legs, still slips 2.2 cm
+    // there, its stance foot let go out of reach and caught again.)
+    let both = &["motion/cmu_07_02_walk.bvh", "motion/cmu_07_12_walk.bvh"][..];
     let cases = [
-        ("gltf/RobotExpressive.glb", &["motion/cmu_07_02_walk.bvh", "motion/cmu_07_12_walk.bvh"][..]),
-        ("corpus/kenney_platformer_character.glb", &["motion/cmu_07_02_walk.bvh"][..]),
+        ("gltf/RobotExpressive.glb", both),
+        ("corpus/kenney_platformer_character.glb", both),
+        ("corpus/kenney_graveyard_skeleton.glb", both),
     ];
     for (model, captures) in cases {
         let Some(bytes) = common::asset(model) else { return };
