@@ -248,7 +248,7 @@ impl FootLock {
         for k in 0..2 {
             if held[k] == Held::OutOfReach {
                 self.released[k] = Some(self.frame);
-                lift_least(h, pose, k, h.ground, LET_GO_TURN_WEIGHT);
+                lift_let_go(h, pose, k);
             }
         }
         self.frame += 1;
@@ -474,8 +474,9 @@ const UNREACHABLE: f32 = 0.0015;
 /// the ankle, at most to neutral, where that is enough ([`tip_clear`]: people's ankle comes back
 /// to neutral in early swing), else by the least bend of the hip or the knee where that is
 /// enough (a captured foot skimming the floor at the end of its swing keeps the capture's knee:
-/// the thigh swings a few degrees higher), else by the least change of the leg
-/// ([`lift_least`]).
+/// the thigh swings a few degrees higher), else as [`clear_foot`] does. (Weighing that against
+/// bending hip and knee together, as a foot let go is lifted, took a scene's bodies 15 times as
+/// long: [`lift_let_go`].)
 fn lift_swinging(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32) {
     let height = ground + swing_clearance(h.leg_length);
     let [heel, toe] = h.sole(pose, k);
@@ -488,39 +489,52 @@ fn lift_swinging(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32) {
     }
     match cheapest_lift(h, pose, k, height) {
         Some(p) => *pose = p,
-        None => lift_least(h, pose, k, ground, SWING_TURN_WEIGHT),
+        None => clear_foot(h, pose, k, ground, swing_clearance(h.leg_length)),
     }
 }
 
-/// Lifts foot `k` clear of the stance threshold over `ground`, whichever changes the leg less
-/// (see [`leg_change`], the joints' turn weighed by `turn_weight`): as [`clear_foot`] does (straight up, or up and forward), or the hip
-/// and the knee bent together (the best of the [`BEND_WAYS`]) and the ankle tipped, as
-/// [`bend_clear`] finds. A foot under its hip (stepping on the spot, turning) goes straight up;
-/// a long foot
-/// hanging from an ankle at its limit swings on (on RobotExpressive, straight up took the knee
-/// from 22° to 87° in a frame, the capture's at 21°).
-fn lift_least(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32, turn_weight: f32) {
-    let height = ground + swing_clearance(h.leg_length);
+/// Lifts a foot let go (`k`) clear of the stance threshold, whichever changes the leg less
+/// (see [`leg_change`]): as [`clear_foot`] does (straight up, or up and forward), or the hip and
+/// the knee bent together (the best of the [`BEND_WAYS`]) and the ankle tipped, as
+/// [`bend_clear`] finds. A foot let go on the spot goes straight up; one let go in late stance,
+/// a long foot hanging from an ankle at its limit, swings on (on RobotExpressive, straight up
+/// took the knee from 22° to 87° in a frame, the capture's at 21°).
+fn lift_let_go(h: &Humanoid, pose: &mut Pose, k: usize) {
+    let height = h.ground + swing_clearance(h.leg_length);
     if h.lowest_sole(pose, k) >= height {
         return;
     }
     let mut up = pose.clone();
-    clear_foot(h, &mut up, k, ground, swing_clearance(h.leg_length));
+    clear_foot(h, &mut up, k, h.ground, swing_clearance(h.leg_length));
+    // Straight up turns no joint much: no bend does better by enough to look for (and a gait's
+    // small lifts stay cheap).
+    if most_turn(h, k, pose, &up) < SNAP_TURN {
+        *pose = up;
+        return;
+    }
     let bent = (0..BEND_WAYS)
         .filter_map(|i| bend_clear(h, pose, k, height, bend_way(i), TIP_ANYWHERE))
         .min_by(|a, b| a.0.total_cmp(&b.0));
     *pose = match bent {
-        Some((_, bent)) if leg_change(h, k, pose, &bent, turn_weight) < leg_change(h, k, pose, &up, turn_weight) => {
-            bent
-        }
+        Some((_, bent)) if leg_change(h, k, pose, &bent) < leg_change(h, k, pose, &up) => bent,
         _ => up,
     };
 }
 
+/// The most any of leg `k`'s joints turns from `was` to `now`, about any axis (rad).
+fn most_turn(h: &Humanoid, k: usize, was: &Pose, now: &Pose) -> f32 {
+    let l = &h.legs[k];
+    let turn = |j: usize| {
+        let (a, b) = (now.angles[j], was.angles[j]);
+        (a.bend - b.bend).abs().max((a.askew - b.askew).abs()).max((a.roll - b.roll).abs())
+    };
+    [Some(l.hip), Some(l.knee), l.ankle].into_iter().flatten().map(turn).fold(0.0, f32::max)
+}
+
 /// How much leg `k` changes from `was` to `now`: how far its heel and toe move, plus its
-/// joints' turn (rad, their angles' root sum of squares) times the leg's length and
-/// `turn_weight` — a knee snapping up and a foot flung forward both count.
-fn leg_change(h: &Humanoid, k: usize, was: &Pose, now: &Pose, turn_weight: f32) -> f32 {
+/// joints' turn (rad, their angles' root sum of squares) times the leg's length — a knee
+/// snapping up and a foot flung forward both count.
+fn leg_change(h: &Humanoid, k: usize, was: &Pose, now: &Pose) -> f32 {
     let l = &h.legs[k];
     let moved: f32 = h.sole(now, k).iter().zip(h.sole(was, k)).map(|(a, b)| a.distance(b)).sum();
     let turn: f32 = [Some(l.hip), Some(l.knee), l.ankle]
@@ -531,17 +545,13 @@ fn leg_change(h: &Humanoid, k: usize, was: &Pose, now: &Pose, turn_weight: f32) 
             (a.bend - b.bend).powi(2) + (a.askew - b.askew).powi(2) + (a.roll - b.roll).powi(2)
         })
         .sum();
-    moved + turn_weight * h.leg_length * turn.sqrt()
+    moved + h.leg_length * turn.sqrt()
 }
 
-/// How much a radian of a let-go foot's joints counts against its sole's travel (in leg
-/// lengths, see [`leg_change`]): a foot leaving the ground in mid-stance should neither snap the
-/// knee nor be flung.
-const LET_GO_TURN_WEIGHT: f32 = 1.0;
-/// The same for a swinging foot the bake lifts: a quarter, for a swinging foot moves anyway
-/// and one stepping on the spot should lift straight up (turning on the spot, a sole point's
-/// acceleration went from 5.5 to 11.6 cm/frame² with a weight of 1).
-const SWING_TURN_WEIGHT: f32 = 0.25;
+/// A lift straight up that turns no joint of the leg further than this (rad) is taken as it is
+/// by [`lift_let_go`]; one that snaps a joint further is weighed against bending hip and knee
+/// (the search is what costs: a scene's bodies took 2.4 times as long with it as without).
+const SNAP_TURN: f32 = 0.2;
 
 /// How far a held foot is from its anchors: the mean horizontal drift of the held sole points,
 /// and the yaw (rad) by which the hip must roll the leg back so the foot keeps `facing`.

@@ -54,6 +54,7 @@ fn stand_on_ground(h: &Humanoid, poses: &mut [Pose], contact: &[Feet]) {
 /// turned as the capture's is at push-off, its toe would dig into the floor. A swinging foot's
 /// low toe is tipped up clear of the floor as the bake would lift it (people clear their toes
 /// at the ankle in early swing; the bake would bend the knee), so the knee stays the capture's.
+/// `sink`: how far the bake will lower the body at this frame (heights are kept above that).
 fn keep_sole_above_ground(h: &Humanoid, pose: &mut Pose, s: usize, swinging: bool, sink: f32) {
     if h.legs[s].ankle.is_none() {
         return;
@@ -97,11 +98,11 @@ fn clear_swings(h: &Humanoid, poses: &mut [Pose], contact: &[Feet], fps: f32) {
 }
 
 /// What a frame of a swing that one way of bending cannot clear counts, against the sum of the
-/// squared bends (rad²) of those it can.
+/// squared bends and tips (rad², see [`bend_clear`]) of those it can.
 const UNCLEARED: f32 = 100.0;
 
 /// One swing of foot `s` (`poses`), each frame's lowest sole point brought up to its target by
-/// [`bend_clear`], all frames one way: the way whose bends, squared and summed, are least. A
+/// [`bend_clear`], all frames one way: the way whose changes, squared and summed, are least. A
 /// frame no way clears is left to the bake.
 fn lift_swing(h: &Humanoid, poses: &mut [Pose], s: usize, targets: &[f32]) {
     let needy: Vec<usize> = (0..poses.len()).filter(|&f| h.lowest_sole(&poses[f], s) < targets[f]).collect();
