@@ -175,7 +175,7 @@ fn a_foot_is_lifted_by_the_least_bend_of_hip_and_knee_the_way_asked() {
     let (flat, height) = (lowest(&rest), lowest(&rest) + 0.03);
     // The ankle held: the knee alone (way 90°) bends by r, the hip not at all.
     let held = [rest.angles[ankle].bend; 2];
-    let (r, lifted) = bend_clear(&h, &rest, 0, height, std::f32::consts::FRAC_PI_2, held).unwrap();
+    let (r, lifted) = bend_clear(&h, &rest, 0, height, std::f32::consts::FRAC_PI_2, held, f32::INFINITY).unwrap();
     assert!(lowest(&lifted) >= height - 1e-4, "{} below {height}", lowest(&lifted));
     assert!((lifted.angles[knee].bend - rest.angles[knee].bend - r).abs() < 1e-4);
     assert!((lifted.angles[hip].bend - rest.angles[hip].bend).abs() < 1e-5);
@@ -185,10 +185,12 @@ fn a_foot_is_lifted_by_the_least_bend_of_hip_and_knee_the_way_asked() {
     assert!(lowest(&less) < height, "{}° of knee is enough", (r - 1f32.to_radians()).to_degrees());
     // The hip alone (way 0) swings the straight leg forward: 3 cm up at the sole is about
     // acos(1 − 0.03 / leg) of hip.
-    let (r, by_hip) = bend_clear(&h, &rest, 0, height, 0.0, held).unwrap();
+    let (r, by_hip) = bend_clear(&h, &rest, 0, height, 0.0, held, f32::INFINITY).unwrap();
     let expected = (1.0 - 0.03 / h.leg_length).acos();
     assert!((r - expected).abs() < 0.1, "{r} rad of hip, against about {expected}");
     assert!((by_hip.angles[knee].bend - rest.angles[knee].bend).abs() < 1e-5);
     // A metre up is out of reach of a radian's bend.
-    assert!(bend_clear(&h, &rest, 0, flat + 1.0, std::f32::consts::FRAC_PI_2, held).is_none());
+    assert!(bend_clear(&h, &rest, 0, flat + 1.0, std::f32::consts::FRAC_PI_2, held, f32::INFINITY).is_none());
+    // Nor is a lift asked to cost less than it does.
+    assert!(bend_clear(&h, &rest, 0, height, 0.0, held, 0.5 * r).is_none());
 }

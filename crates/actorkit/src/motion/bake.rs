@@ -512,9 +512,15 @@ fn lift_let_go(h: &Humanoid, pose: &mut Pose, k: usize) {
         *pose = up;
         return;
     }
-    let bent = (0..BEND_WAYS)
-        .filter_map(|i| bend_clear(h, pose, k, height, bend_way(i), TIP_ANYWHERE))
-        .min_by(|a, b| a.0.total_cmp(&b.0));
+    // A bend changing the leg more than straight up does is not looked for (its joints' turn
+    // alone, times the leg's length, would be more), nor one changing it more than a better way.
+    let mut most = leg_change(h, k, pose, &up) / h.leg_length;
+    let mut bent = None;
+    for i in 0..BEND_WAYS {
+        if let Some((c, p)) = bend_clear(h, pose, k, height, bend_way(i), TIP_ANYWHERE, most) {
+            (most, bent) = (c, Some((c, p)));
+        }
+    }
     *pose = match bent {
         Some((_, bent)) if leg_change(h, k, pose, &bent) < leg_change(h, k, pose, &up) => bent,
         _ => up,
@@ -550,7 +556,7 @@ fn leg_change(h: &Humanoid, k: usize, was: &Pose, now: &Pose) -> f32 {
 
 /// A lift straight up that turns no joint of the leg further than this (rad) is taken as it is
 /// by [`lift_let_go`]; one that snaps a joint further is weighed against bending hip and knee
-/// (the search is what costs: a scene's bodies took 2.4 times as long with it as without).
+/// (the search is what costs: with it a scene's bodies take 1.6 times as long as without).
 const SNAP_TURN: f32 = 0.2;
 
 /// How far a held foot is from its anchors: the mean horizontal drift of the held sole points,

@@ -114,7 +114,7 @@ fn lift_swing(h: &Humanoid, poses: &mut [Pose], s: usize, targets: &[f32]) {
     for i in 0..BEND_WAYS {
         let (mut cost, mut lifts) = (0.0, Vec::with_capacity(needy.len()));
         for &f in &needy {
-            let lift = bend_clear(h, &poses[f], s, targets[f], bend_way(i), TIP_ANYWHERE);
+            let lift = bend_clear(h, &poses[f], s, targets[f], bend_way(i), TIP_ANYWHERE, f32::INFINITY);
             cost += lift.as_ref().map_or(UNCLEARED, |(r, _)| r * r);
             lifts.push(lift);
             if best.as_ref().is_some_and(|b| cost >= b.0) {

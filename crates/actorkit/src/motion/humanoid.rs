@@ -315,11 +315,19 @@ const BEND_CLEAR_REFINE: usize = 4;
 /// by `r` — the hip by r·cos `way`, the knee by r·sin `way` (either may straighten) — and then
 /// tipping the ankle within `bends` the least that reaches ([`tip_clear`]): the `r` that changes
 /// the leg least (the root of the bend and the tip squared and summed, rad), with that change;
-/// none if no bend up to [`MOST_BEND_CLEAR`] clears. A long foot hanging from an ankle at its limit
+/// none if no bend up to [`MOST_BEND_CLEAR`] clears for a change under `most` (rad). A long foot hanging from an ankle at its limit
 /// (RobotExpressive's, a whole-limb boot) is not lifted by the knee alone: bending it tips the
 /// toe further down, and the hip must swing the shank upright. The caller keeps one way over a
 /// swing, so the leg does not snap from one way to another between frames.
-pub fn bend_clear(h: &Humanoid, pose: &Pose, k: usize, height: f32, way: f32, bends: [f32; 2]) -> Option<(f32, Pose)> {
+pub fn bend_clear(
+    h: &Humanoid,
+    pose: &Pose,
+    k: usize,
+    height: f32,
+    way: f32,
+    bends: [f32; 2],
+    most: f32,
+) -> Option<(f32, Pose)> {
     let leg = &h.legs[k];
     let ankle_at = |p: &Pose| leg.ankle.map_or(0.0, |a| p.angles[a].bend);
     let bent = |r: f32| {
@@ -334,11 +342,11 @@ pub fn bend_clear(h: &Humanoid, pose: &Pose, k: usize, height: f32, way: f32, be
     let mut best: Option<(f32, f32, Pose)> = None;
     let consider = |r: f32, best: &mut Option<(f32, f32, Pose)>| {
         let (p, clear, cost) = bent(r);
-        if clear && best.as_ref().is_none_or(|b| cost < b.0) {
+        if clear && cost < most * most && best.as_ref().is_none_or(|b| cost < b.0) {
             *best = Some((cost, r, p));
         }
     };
-    let steps = (MOST_BEND_CLEAR / BEND_CLEAR_STEP).round() as usize;
+    let steps = (MOST_BEND_CLEAR.min(most) / BEND_CLEAR_STEP).ceil() as usize;
     for i in 1..=steps {
         let r = i as f32 * BEND_CLEAR_STEP;
         // A bend costs its square at the least: past the best cost, no bend does better.
