@@ -6,10 +6,7 @@
 //! the keys' travel and follows a ballistic arc. A second planted foot is held where it is by the leg
 //! solver (foot locking), so edits that change the legs never make a foot slide.
 
-use super::humanoid::{
-    bend_clear, bend_way, cheapest_lift, clear_foot, set_foot, solve_leg_turned, tip_clear, Humanoid, BEND_WAYS,
-    TIP_ANYWHERE,
-};
+use super::humanoid::{cheapest_lift, clear_foot, lift_least, set_foot, solve_leg_turned, tip_clear, Humanoid};
 use super::locomotion::{stance_height, swing_clearance};
 use crate::clip::{Clip, Feet};
 use crate::pose::{Body, Pose};
@@ -248,7 +245,7 @@ impl FootLock {
         for k in 0..2 {
             if held[k] == Held::OutOfReach {
                 self.released[k] = Some(self.frame);
-                lift_let_go(h, pose, k);
+                lift_least(h, pose, k, h.ground, swing_clearance(h.leg_length));
             }
         }
         self.frame += 1;
@@ -476,7 +473,7 @@ const UNREACHABLE: f32 = 0.0015;
 /// enough (a captured foot skimming the floor at the end of its swing keeps the capture's knee:
 /// the thigh swings a few degrees higher), else as [`clear_foot`] does. (Weighing that against
 /// bending hip and knee together, as a foot let go is lifted, took a scene's bodies 15 times as
-/// long: [`lift_let_go`].)
+/// long: [`lift_least`].)
 fn lift_swinging(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32) {
     let height = ground + swing_clearance(h.leg_length);
     let [heel, toe] = h.sole(pose, k);
@@ -492,72 +489,6 @@ fn lift_swinging(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32) {
         None => clear_foot(h, pose, k, ground, swing_clearance(h.leg_length)),
     }
 }
-
-/// Lifts a foot let go (`k`) clear of the stance threshold, whichever changes the leg less
-/// (see [`leg_change`]): as [`clear_foot`] does (straight up, or up and forward), or the hip and
-/// the knee bent together (the best of the [`BEND_WAYS`]) and the ankle tipped, as
-/// [`bend_clear`] finds. A foot let go on the spot goes straight up; one let go in late stance,
-/// a long foot hanging from an ankle at its limit, swings on (on RobotExpressive, straight up
-/// took the knee from 22° to 87° in a frame, the capture's at 21°).
-fn lift_let_go(h: &Humanoid, pose: &mut Pose, k: usize) {
-    let height = h.ground + swing_clearance(h.leg_length);
-    if h.lowest_sole(pose, k) >= height {
-        return;
-    }
-    let mut up = pose.clone();
-    clear_foot(h, &mut up, k, h.ground, swing_clearance(h.leg_length));
-    // Straight up turns no joint much: no bend does better by enough to look for (and a gait's
-    // small lifts stay cheap).
-    if most_turn(h, k, pose, &up) < SNAP_TURN {
-        *pose = up;
-        return;
-    }
-    // A bend changing the leg more than straight up does is not looked for (its joints' turn
-    // alone, times the leg's length, would be more), nor one changing it more than a better way.
-    let mut most = leg_change(h, k, pose, &up) / h.leg_length;
-    let mut bent = None;
-    for i in 0..BEND_WAYS {
-        if let Some((c, p)) = bend_clear(h, pose, k, height, bend_way(i), TIP_ANYWHERE, most) {
-            (most, bent) = (c, Some((c, p)));
-        }
-    }
-    *pose = match bent {
-        Some((_, bent)) if leg_change(h, k, pose, &bent) < leg_change(h, k, pose, &up) => bent,
-        _ => up,
-    };
-}
-
-/// The most any of leg `k`'s joints turns from `was` to `now`, about any axis (rad).
-fn most_turn(h: &Humanoid, k: usize, was: &Pose, now: &Pose) -> f32 {
-    let l = &h.legs[k];
-    let turn = |j: usize| {
-        let (a, b) = (now.angles[j], was.angles[j]);
-        (a.bend - b.bend).abs().max((a.askew - b.askew).abs()).max((a.roll - b.roll).abs())
-    };
-    [Some(l.hip), Some(l.knee), l.ankle].into_iter().flatten().map(turn).fold(0.0, f32::max)
-}
-
-/// How much leg `k` changes from `was` to `now`: how far its heel and toe move, plus its
-/// joints' turn (rad, their angles' root sum of squares) times the leg's length — a knee
-/// snapping up and a foot flung forward both count.
-fn leg_change(h: &Humanoid, k: usize, was: &Pose, now: &Pose) -> f32 {
-    let l = &h.legs[k];
-    let moved: f32 = h.sole(now, k).iter().zip(h.sole(was, k)).map(|(a, b)| a.distance(b)).sum();
-    let turn: f32 = [Some(l.hip), Some(l.knee), l.ankle]
-        .into_iter()
-        .flatten()
-        .map(|j| {
-            let (a, b) = (now.angles[j], was.angles[j]);
-            (a.bend - b.bend).powi(2) + (a.askew - b.askew).powi(2) + (a.roll - b.roll).powi(2)
-        })
-        .sum();
-    moved + h.leg_length * turn.sqrt()
-}
-
-/// A lift straight up that turns no joint of the leg further than this (rad) is taken as it is
-/// by [`lift_let_go`]; one that snaps a joint further is weighed against bending hip and knee
-/// (the search is what costs: with it a scene's bodies take 1.6 times as long as without).
-const SNAP_TURN: f32 = 0.2;
 
 /// How far a held foot is from its anchors: the mean horizontal drift of the held sole points,
 /// and the yaw (rad) by which the hip must roll the leg back so the foot keeps `facing`.

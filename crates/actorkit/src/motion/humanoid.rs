@@ -366,6 +366,72 @@ pub fn bend_clear(
     best.map(|(cost, _, p)| (cost.sqrt(), p))
 }
 
+/// Lifts foot `k` (one the bake let go) to `clear` over `ground`, whichever changes the leg
+/// less (see [`leg_change`]): as [`clear_foot`] does (straight up, or up and forward), or the
+/// hip and the knee bent together (the best of the [`BEND_WAYS`]) and the ankle tipped, as
+/// [`bend_clear`] finds. A foot let go on the spot goes straight up; one let go in late stance,
+/// a long foot hanging from an ankle at its limit, swings on (on RobotExpressive, straight up
+/// took the knee from 22° to 87° in a frame, the capture's at 21°).
+pub fn lift_least(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32, clear: f32) {
+    let height = ground + clear;
+    if h.lowest_sole(pose, k) >= height {
+        return;
+    }
+    let mut up = pose.clone();
+    clear_foot(h, &mut up, k, ground, clear);
+    // Straight up turns no joint much: no bend does better by enough to look for (and a gait's
+    // small lifts stay cheap).
+    if most_turn(h, k, pose, &up) < SNAP_TURN {
+        *pose = up;
+        return;
+    }
+    // A bend changing the leg more than straight up does is not looked for (its joints' turn
+    // alone, times the leg's length, would be more), nor one changing it more than a better way.
+    let mut most = leg_change(h, k, pose, &up) / h.leg_length;
+    let mut bent = None;
+    for i in 0..BEND_WAYS {
+        if let Some((c, p)) = bend_clear(h, pose, k, height, bend_way(i), TIP_ANYWHERE, most) {
+            (most, bent) = (c, Some((c, p)));
+        }
+    }
+    *pose = match bent {
+        Some((_, bent)) if leg_change(h, k, pose, &bent) < leg_change(h, k, pose, &up) => bent,
+        _ => up,
+    };
+}
+
+/// The most any of leg `k`'s joints turns from `was` to `now`, about any axis (rad).
+fn most_turn(h: &Humanoid, k: usize, was: &Pose, now: &Pose) -> f32 {
+    let l = &h.legs[k];
+    let turn = |j: usize| {
+        let (a, b) = (now.angles[j], was.angles[j]);
+        (a.bend - b.bend).abs().max((a.askew - b.askew).abs()).max((a.roll - b.roll).abs())
+    };
+    [Some(l.hip), Some(l.knee), l.ankle].into_iter().flatten().map(turn).fold(0.0, f32::max)
+}
+
+/// How much leg `k` changes from `was` to `now`: how far its heel and toe move, plus its
+/// joints' turn (rad, their angles' root sum of squares) times the leg's length — a knee
+/// snapping up and a foot flung forward both count.
+fn leg_change(h: &Humanoid, k: usize, was: &Pose, now: &Pose) -> f32 {
+    let l = &h.legs[k];
+    let moved: f32 = h.sole(now, k).iter().zip(h.sole(was, k)).map(|(a, b)| a.distance(b)).sum();
+    let turn: f32 = [Some(l.hip), Some(l.knee), l.ankle]
+        .into_iter()
+        .flatten()
+        .map(|j| {
+            let (a, b) = (now.angles[j], was.angles[j]);
+            (a.bend - b.bend).powi(2) + (a.askew - b.askew).powi(2) + (a.roll - b.roll).powi(2)
+        })
+        .sum();
+    moved + h.leg_length * turn.sqrt()
+}
+
+/// A lift straight up that turns no joint of the leg further than this (rad) is taken as it is
+/// by [`lift_least`]; one that snaps a joint further is weighed against bending hip and knee
+/// (the search is what costs: with it a scene's bodies take 1.6 times as long as without).
+const SNAP_TURN: f32 = 0.2;
+
 /// The most (rad) [`tip_clear`] tips a foot, and its step.
 const MOST_TIP: f32 = 1.0;
 const TIP_STEP: f32 = 0.0175;
