@@ -315,10 +315,11 @@ const BEND_CLEAR_REFINE: usize = 4;
 /// by `r` — the hip by r·cos `way`, the knee by r·sin `way` (either may straighten) — and then
 /// tipping the ankle within `bends` the least that reaches ([`tip_clear`]): the `r` that changes
 /// the leg least (the root of the bend and the tip squared and summed, rad), with that change;
-/// none if no bend up to [`MOST_BEND_CLEAR`] clears for a change under `most` (rad). A long foot hanging from an ankle at its limit
-/// (RobotExpressive's, a whole-limb boot) is not lifted by the knee alone: bending it tips the
-/// toe further down, and the hip must swing the shank upright. The caller keeps one way over a
-/// swing, so the leg does not snap from one way to another between frames.
+/// none if no bend up to [`MOST_BEND_CLEAR`] clears for a change under `most` (rad). A long
+/// foot hanging from an ankle at its limit (RobotExpressive's, a whole-limb boot) is not lifted
+/// by the knee alone: bending it tips the toe further down, and the hip must swing the shank
+/// upright. The caller keeps one way over a swing, so the leg does not snap from one way to
+/// another between frames.
 pub fn bend_clear(
     h: &Humanoid,
     pose: &Pose,
