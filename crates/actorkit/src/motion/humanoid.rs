@@ -401,30 +401,27 @@ pub fn lift_least(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32, clear: f
     };
 }
 
+/// How far each of leg `k`'s joints (hip, knee, ankle) turns from `was` to `now`, per axis
+/// (rad: bend, askew, roll).
+fn leg_turns<'a>(h: &Humanoid, k: usize, was: &'a Pose, now: &'a Pose) -> impl Iterator<Item = [f32; 3]> + 'a {
+    let l = &h.legs[k];
+    [Some(l.hip), Some(l.knee), l.ankle].into_iter().flatten().map(move |j| {
+        let (a, b) = (now.angles[j], was.angles[j]);
+        [a.bend - b.bend, a.askew - b.askew, a.roll - b.roll]
+    })
+}
+
 /// The most any of leg `k`'s joints turns from `was` to `now`, about any axis (rad).
 fn most_turn(h: &Humanoid, k: usize, was: &Pose, now: &Pose) -> f32 {
-    let l = &h.legs[k];
-    let turn = |j: usize| {
-        let (a, b) = (now.angles[j], was.angles[j]);
-        (a.bend - b.bend).abs().max((a.askew - b.askew).abs()).max((a.roll - b.roll).abs())
-    };
-    [Some(l.hip), Some(l.knee), l.ankle].into_iter().flatten().map(turn).fold(0.0, f32::max)
+    leg_turns(h, k, was, now).flatten().map(f32::abs).fold(0.0, f32::max)
 }
 
 /// How much leg `k` changes from `was` to `now`: how far its heel and toe move, plus its
 /// joints' turn (rad, their angles' root sum of squares) times the leg's length — a knee
 /// snapping up and a foot flung forward both count.
 fn leg_change(h: &Humanoid, k: usize, was: &Pose, now: &Pose) -> f32 {
-    let l = &h.legs[k];
     let moved: f32 = h.sole(now, k).iter().zip(h.sole(was, k)).map(|(a, b)| a.distance(b)).sum();
-    let turn: f32 = [Some(l.hip), Some(l.knee), l.ankle]
-        .into_iter()
-        .flatten()
-        .map(|j| {
-            let (a, b) = (now.angles[j], was.angles[j]);
-            (a.bend - b.bend).powi(2) + (a.askew - b.askew).powi(2) + (a.roll - b.roll).powi(2)
-        })
-        .sum();
+    let turn: f32 = leg_turns(h, k, was, now).flatten().map(|d| d * d).sum();
     moved + h.leg_length * turn.sqrt()
 }
 
