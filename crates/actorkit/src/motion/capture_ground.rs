@@ -34,8 +34,7 @@ fn stand_on_ground(h: &Humanoid, poses: &mut [Pose], contact: &[Feet]) {
                 [false, true] => 1,
                 _ => return None,
             };
-            let sole = h.soles(p)[k];
-            Some(sole[0].y.min(sole[1].y) - h.ground)
+            Some(h.lowest_sole(p, k) - h.ground)
         })
         .collect();
     if heights.is_empty() {
@@ -82,17 +81,12 @@ fn clear_swings(h: &Humanoid, poses: &mut [Pose], contact: &[Feet], fps: f32) {
         }
     }
     let targets: Vec<f32> = sink.iter().map(|down| clear + down).collect();
+    let frames: Vec<usize> = (0..poses.len()).collect();
     for s in 0..2 {
-        let mut f = 0;
-        while f < poses.len() {
-            let start = f;
-            while f < poses.len() && !contact[f][s] {
-                f += 1;
-            }
-            if f > start {
-                lift_swing(h, &mut poses[start..f], s, &targets[start..f]);
-            }
-            f += 1;
+        // Each run of frames with the foot up is one swing.
+        for run in frames.chunk_by(|&a, &b| contact[a][s] == contact[b][s]).filter(|r| !contact[r[0]][s]) {
+            let span = run[0]..run[run.len() - 1] + 1;
+            lift_swing(h, &mut poses[span.clone()], s, &targets[span]);
         }
     }
 }
