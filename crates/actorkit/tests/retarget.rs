@@ -156,16 +156,29 @@ fn knee_at(t: &actorkit::motion::measure::Trace, k: usize, f: usize) -> f32 {
     a.normalize().dot(b.normalize()).clamp(-1.0, 1.0).acos().to_degrees()
 }
 
-/// Per leg, the RMS (°) between our knee and the capture's over the frames where none of the
-/// leg's joints is at a limit (where `at_limit` says a clamp was not needed), and how many
-/// frames those are; and the RMS over all frames.
-fn knee_rms_unclamped(
+/// The hip's flexion (°) of leg `k` at frame `f`: the thigh forward of straight down.
+fn hip_at(t: &actorkit::motion::measure::Trace, k: usize, f: usize) -> f32 {
+    let th = (t.knee[k][f] - t.hip[k][f]).normalize();
+    th.z.atan2(-th.y).to_degrees()
+}
+
+/// Per leg, over the frames where none of the leg's joints is at a limit (where `at_a_limit`
+/// says a clamp was not needed): the RMS (°) between our knee and the capture's, between our
+/// hip and the capture's, and how many frames those are; and the knee's RMS over all frames.
+struct Unclamped {
+    knee: f32,
+    hip: f32,
+    frames: usize,
+    knee_all: f32,
+}
+
+fn rms_unclamped(
     h: &Humanoid,
     r: &retarget::Retargeted,
     baked: &actorkit::motion::bake::Baked,
     b: &bvh::Bvh,
     theirs: &actorkit::motion::measure::Trace,
-) -> [(f32, usize, f32); 2] {
+) -> [Unclamped; 2] {
     use actorkit::motion::measure::{at_a_limit, track};
     let ours = track(h, baked);
     // Frame f of ours is frame f + first of the capture's trace (which lost a T-pose frame 0 too).
@@ -175,12 +188,17 @@ fn knee_rms_unclamped(
         let joints: Vec<usize> = [Some(l.hip), Some(l.knee), l.ankle].into_iter().flatten().collect();
         let free: Vec<usize> =
             (0..ours.root.len()).filter(|&f| !at_a_limit(&h.body, &baked.poses[f], &joints)).collect();
-        let rms = |frames: &mut dyn Iterator<Item = usize>| {
-            let sq: Vec<f32> =
-                frames.map(|f| (knee_at(&ours, k, f) - knee_at(theirs, k, f + offset)).powi(2)).collect();
-            (sq.iter().sum::<f32>() / sq.len().max(1) as f32).sqrt()
+        let rms = |frames: &[usize], at: &dyn Fn(&actorkit::motion::measure::Trace, usize, usize) -> f32| {
+            let sq: f32 = frames.iter().map(|&f| (at(&ours, k, f) - at(theirs, k, f + offset)).powi(2)).sum();
+            (sq / frames.len().max(1) as f32).sqrt()
         };
-        (rms(&mut free.iter().copied()), free.len(), rms(&mut (0..ours.root.len())))
+        let all: Vec<usize> = (0..ours.root.len()).collect();
+        Unclamped {
+            knee: rms(&free, &knee_at),
+            hip: rms(&free, &hip_at),
+            frames: free.len(),
+            knee_all: rms(&all, &knee_at),
+        }
     })
 }
 
@@ -190,8 +208,10 @@ fn onto_robot_expressive_the_knee_follows_the_capture_where_no_limit_decides() {
     // ankle, with a person's ankle limits: at push-off and in early swing its toe can only be
     // kept out of the floor at the ankle's limit and by swinging hip and knee further (one way
     // for each swing, the least bend), and in terminal stance, held on its far toe, the knee
-    // bends more than the capture's. Over the frames no limit decides, today 3.0–7.0° RMS; over
-    // all frames 3.1–9.6° (17.8° before the swings were lifted by hip and knee together).
+    // bends more than the capture's. Over the frames no limit decides, today 2.7–4.4° RMS
+    // (3.0–7.0° until a foot let go late in its stance was lifted by the least change of the
+    // leg, not as a swing: its knee went from 8° to 60° in a frame), the hip 1.6–2.4°; over
+    // all frames 5.8–7.1° (17.8° before the swings were lifted by hip and knee together).
     let Some(bytes) = common::asset("gltf/RobotExpressive.glb") else { return };
     let m = actorkit::import::import(actorkit::import::Format::Gltf, &bytes, &|_| None).unwrap();
     let rig = actorkit::rig::rig(&m, &actorkit::rig::RigOptions { metric: true, ..Default::default() }).unwrap();
@@ -208,13 +228,22 @@ fn onto_robot_expressive_the_knee_follows_the_capture_where_no_limit_decides() {
             "{capture}: {} against {cadence}",
             r.source.cadence_spm
         );
-        for (k, (rms, frames, all)) in knee_rms_unclamped(&h, &r, &baked, &b, &theirs).into_iter().enumerate() {
+        for (k, u) in rms_unclamped(&h, &r, &baked, &b, &theirs).into_iter().enumerate() {
             let n = baked.poses.len();
-            println!("{capture} leg {k}: knee RMS {rms:.1}° over {frames} of {n} frames, {all:.1}° over all");
-            assert!(frames * 10 >= n * 7, "{capture} leg {k}: {frames} frames free of limits");
-            assert!(rms < 8.0, "{capture} leg {k}: knee RMS {rms:.1}° where no limit decides");
-            assert!(all < 10.5, "{capture} leg {k}: knee RMS {all:.1}° over all frames");
+            println!(
+                "{capture} leg {k}: knee RMS {:.1}°, hip {:.1}° over {} of {n} frames, knee {:.1}° over all",
+                u.knee, u.hip, u.frames, u.knee_all
+            );
+            assert!(u.frames * 10 >= n * 7, "{capture} leg {k}: {} frames free of limits", u.frames);
+            assert!(u.hip < 3.0, "{capture} leg {k}: hip RMS {:.1}° where no limit decides", u.hip);
+            assert!(u.knee < 5.0, "{capture} leg {k}: knee RMS {:.1}° where no limit decides", u.knee);
+            assert!(u.knee_all < 7.5, "{capture} leg {k}: knee RMS {:.1}° over all frames", u.knee_all);
         }
+        // Its steps as the capture's: a foot let go early in its stance steps again (116 steps
+        // a minute on 07_02 against 109.9, until the root settled over the newest foot).
+        let ours = actorkit::motion::measure::measure(&actorkit::motion::measure::track(&h, &baked));
+        let off = (ours.cadence_spm / r.source.cadence_spm - 1.0).abs();
+        assert!(off < 0.02, "{capture}: cadence {} against {}", ours.cadence_spm, r.source.cadence_spm);
     }
 }
 
@@ -237,23 +266,25 @@ fn the_knee_follows_the_captured_curve_frame_by_frame() {
             let sq: f32 = (0..n).map(|f| (knee_at(&ours, k, f) - knee_at(&theirs, k, f + offset)).powi(2)).sum();
             let rms = (sq / n as f32).sqrt();
             println!("{capture} leg {k}: knee RMS {rms:.1}° frame by frame");
-            // Today 1.3–2.2° (6.9–9.5° before the pelvis took up what the hips' limits leave
+            // Today 0.8–2.4° (6.9–9.5° before the pelvis took up what the hips' limits leave
             // out, the soles stayed above the floor, a swinging toe was tipped up at the
             // ankle (a skimming foot else lifted at the hip or the knee), the body moved toward a
             // lone stance foot out of the hip's reach instead of the foot letting go, the
             // capture's pelvis moved the rig's hips, the swings were cleared at the heights the
-            // bake gives, and a foot let go was lifted by the least change of the leg); the
-            // issue's aim is 3°.
+            // bake gives, a foot let go was lifted by the least change of the leg, and the
+            // root settled over the newest foot down); the aim is 3°.
             assert!(rms < 2.5, "{capture} leg {k}: knee RMS {rms:.1}° frame by frame");
         }
         // As `check --against` compares them: the curves over the gait cycle, phase aligned
-        // (today knee 1.8–3.0°, hip 2.5–3.2°), and the cadence (within 1.5 %).
+        // (today knee 1.3–3.0°, hip 1.6–2.3°: 2.5–3.2° until a swinging leg took the
+        // capture's thigh and shank directions, not its scaled ankle place), and the cadence
+        // (within 1.5 %).
         use actorkit::motion::curves;
         let (a, c) = (curves::of(&ours).unwrap(), curves::of(&theirs).unwrap());
         let cmp = curves::compare(&a, &c);
         println!("{capture}: {cmp:?}");
-        assert!(cmp.knee_rms.iter().all(|r| *r < 3.0) && cmp.hip_rms.iter().all(|r| *r < 3.5), "{capture}: {cmp:?}");
-        // The ankle follows less closely (today 9.3–13.5°): the rig's foot is one rigid piece
+        assert!(cmp.knee_rms.iter().chain(&cmp.hip_rms).all(|r| *r < 3.0), "{capture}: {cmp:?}");
+        // The ankle follows less closely (today 9.0–13.9°): the rig's foot is one rigid piece
         // reaching past the capture's toe joint, tipped up where its toe would meet the floor.
         assert!(cmp.ankle_rms.unwrap().iter().all(|r| *r < 14.0), "{capture}: {cmp:?}");
         let (m, source) = (actorkit::motion::measure::measure(&ours), actorkit::motion::measure::measure(&theirs));
@@ -261,7 +292,7 @@ fn the_knee_follows_the_captured_curve_frame_by_frame() {
         assert!(off < 0.02, "{capture}: cadence {} against {}", m.cadence_spm, source.cadence_spm);
         // The knee turns no faster than the capture's (either knee's fastest), give or take: a
         // lift that snapped it (straight up from a foot let go, 30° in a frame: 1816°/s) shows
-        // here. Today 882 / 805°/s against 934 (walk), 1330 / 1006 against 1146 (brisk walk).
+        // here. Today 884 / 855°/s against 934 (walk), 1307 / 1050 against 1146 (brisk walk).
         let theirs = source.knee_speed_dps[0].max(source.knee_speed_dps[1]);
         for (k, ours) in m.knee_speed_dps.into_iter().enumerate() {
             println!("{capture} leg {k}: the knee's fastest turn {ours:.0}°/s, the capture's {theirs:.0}°/s");
@@ -390,7 +421,10 @@ fn a_capture_with_meaningless_names_is_read_by_its_shape_as_by_its_names() {
             }
         }
         println!("{capture}: by shape within {:.3}° of by name", worst.to_degrees());
-        // Each clip is within 0.5° of its every frame (the keys reduced): 1° between the two.
-        assert!(worst.to_degrees() < 1.0, "{capture}: {:.2}° apart", worst.to_degrees());
+        // Each clip is within 0.5° of its every frame (the keys reduced), and a leg eases from
+        // the capture's ankle place (stance) to its thigh and shank (swing) by the contacts,
+        // which the toe's share bone may move by a frame (a fifteenth of the ease): 1.5°
+        // between the two (1.02° today).
+        assert!(worst.to_degrees() < 1.5, "{capture}: {:.2}° apart", worst.to_degrees());
     }
 }

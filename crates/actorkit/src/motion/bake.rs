@@ -63,37 +63,47 @@ pub fn bake(body: &Body, h: Option<&Humanoid>, clip: &Clip) -> Baked {
 pub(super) fn planted_roots(h: &Humanoid, poses: &[Pose], contact: &[Feet], fps: f32) -> Vec<Vec3> {
     // Sole points with the root at the origin: where the feet are relative to the root.
     let rel = at_origin(poses, |q| h.soles(q));
-    let mut root = ground_travel(poses, contact, &rel);
+    let mut root = ground_travel(poses, contact, &rel, fps);
     root_heights(h.ground, poses, contact, &rel, fps, &mut root);
     root
 }
 
 /// The root's travel over the ground: each frame it moves as the planted foot (the one down
-/// longer, when both are) moves back relative to it; with no foot down, as the keys say.
-fn ground_travel(poses: &[Pose], contact: &[Feet], rel: &[[[Vec3; 2]; 2]]) -> Vec<Vec3> {
+/// longer, when both are) moves back relative to it, and settles toward where the foot down
+/// for the shorter time alone would put it (over [`ROOT_SETTLE_S`]); with no foot down, as the
+/// keys say. Keys whose feet drift apart in double support (a capture's skating) so leave the
+/// difference with the foot about to lift, not with the one whose stance is starting (which
+/// would carry it, bent or stretched, through that stance).
+fn ground_travel(poses: &[Pose], contact: &[Feet], rel: &[[[Vec3; 2]; 2]], fps: f32) -> Vec<Vec3> {
     let last = poses.len() - 1;
+    let settle = 1.0 - (-1.0 / (fps * ROOT_SETTLE_S).max(1e-3)).exp();
     let mut planted_for = [0usize; 2];
     let mut root = vec![poses[0].root; last + 1];
+    // Where each foot down alone would put the root (its own chain since it came down).
+    let mut alone: [Option<Vec3>; 2] = [None; 2];
     for f in 1..=last {
+        let mut moved = [Vec3::ZERO; 2];
         for k in 0..2 {
             planted_for[k] = if contact[f - 1][k] { planted_for[k] + 1 } else { 0 };
+            // The sole point lowest now is the one the foot rolls on.
+            let i = if rel[f][k][0].y <= rel[f][k][1].y { 0 } else { 1 };
+            let d = rel[f - 1][k][i] - rel[f][k][i];
+            moved[k] = Vec3::new(d.x, 0.0, d.z);
+            let down = contact[f - 1][k] && contact[f][k];
+            alone[k] = down.then(|| alone[k].unwrap_or(root[f - 1]) + moved[k]);
         }
-        let both = |k: usize| contact[f - 1][k] && contact[f][k];
-        let pivot = match (both(0), both(1)) {
-            (true, true) => Some(if planted_for[0] >= planted_for[1] { 0 } else { 1 }),
-            (true, false) => Some(0),
-            (false, true) => Some(1),
-            _ => None,
-        };
-        root[f] = match pivot {
-            Some(k) => {
-                // The sole point lowest now is the one the foot rolls on.
-                let i = if rel[f][k][0].y <= rel[f][k][1].y { 0 } else { 1 };
-                let d = rel[f - 1][k][i] - rel[f][k][i];
-                root[f - 1] + Vec3::new(d.x, 0.0, d.z)
+        root[f] = match alone {
+            [Some(_), Some(_)] => {
+                let (longer, shorter) = if planted_for[0] >= planted_for[1] { (0, 1) } else { (1, 0) };
+                let follow = root[f - 1] + moved[longer];
+                follow.lerp(alone[shorter].unwrap_or(follow), settle)
+            }
+            [Some(a), None] | [None, Some(a)] => {
+                let k = usize::from(alone[0].is_none());
+                (root[f - 1] + moved[k]).lerp(a, settle)
             }
             // No foot down: travel as the keys say (a gait's planned flight).
-            None => {
+            [None, None] => {
                 let d = poses[f].root - poses[f - 1].root;
                 root[f - 1] + Vec3::new(d.x, 0.0, d.z)
             }
@@ -101,6 +111,10 @@ fn ground_travel(poses: &[Pose], contact: &[Feet], rel: &[[[Vec3; 2]; 2]]) -> Ve
     }
     root
 }
+
+/// How long (s) the root takes to settle (to 1/e) over the foot down for the shorter time,
+/// from where the foot down longer carried it.
+const ROOT_SETTLE_S: f32 = 0.1;
 
 /// The root's height: the lowest planted sole point on the ground; ballistic through flights
 /// between two landings; as the keys say before the first or after the last.
@@ -341,7 +355,15 @@ impl FootLock {
             self.carry[k] = (left > 1).then_some((shift, roll, left - 1));
         }
         if low || self.carry[k].is_some() {
-            lift_swinging(h, pose, k, ground);
+            // A foot let go while its keys still hold it down (late in its stance, out of
+            // reach) is lifted by the least change of the leg: lifted as a swing, a long foot
+            // hanging from an ankle at its limit took RobotExpressive's knee from 8° to 60°
+            // in a frame, the capture's at 9°.
+            if self.released[k].is_some() {
+                lift_least(h, pose, k, ground, swing_clearance(h.leg_length));
+            } else {
+                lift_swinging(h, pose, k, ground);
+            }
         }
     }
 

@@ -14,7 +14,7 @@ use super::capture_names::Segment;
 use super::capture_shape::labels_of_motion;
 use super::humanoid::{set_foot, solve_leg_turned, solve_leg_turned_from, Humanoid};
 use super::measure::{measure, Report};
-use crate::clip::{Clip, Interp, Key};
+use crate::clip::{Clip, Feet, Interp, Key};
 use crate::import::bvh::Bvh;
 use crate::import::motion::{from_bvh, Motion};
 use crate::pose::Pose;
@@ -171,18 +171,22 @@ pub fn retarget(h: &Humanoid, b: &Bvh, o: &Options) -> Result<Retargeted> {
     let start = frame.align * reference[found.pelvis];
     let root_at_start = frame.align * m.world[a][found.pelvis];
     let hips_at_rest = hips_middle(h, &h.body.rest_pose());
-    let mut poses: Vec<Pose> = (a..=z)
-        .map(|f| {
-            let w: Vec<Vec3> = m.world[f].iter().map(|p| frame.align * *p).collect();
-            let rot: Vec<Quat> = m.rot[f].iter().map(|q| frame.align * *q).collect();
-            let travel = frame.scale * (w[found.pelvis] - root_at_start);
-            // Height above the capture's ground, which may slope: the rig's is level.
-            let rise = ground.at(m.world[f][found.pelvis]) - ground.at(reference[found.pelvis]);
-            let up = frame.scale * (w[found.pelvis].y - start.y - rise);
-            let moved = if o.in_place { Vec3::new(0.0, up, 0.0) } else { Vec3::new(travel.x, up, travel.z) };
-            pose_of(h, &found, &frame, &w, &rot, hips_at_rest + moved)
-        })
-        .collect();
+    let stance = stance_weights(&contact, m.fps);
+    let mut roll = [0.0; 2];
+    let mut poses: Vec<Pose> = Vec::with_capacity(z + 1 - a);
+    for f in a..=z {
+        let w: Vec<Vec3> = m.world[f].iter().map(|p| frame.align * *p).collect();
+        let rot: Vec<Quat> = m.rot[f].iter().map(|q| frame.align * *q).collect();
+        let travel = frame.scale * (w[found.pelvis] - root_at_start);
+        // Height above the capture's ground, which may slope: the rig's is level.
+        let rise = ground.at(m.world[f][found.pelvis]) - ground.at(reference[found.pelvis]);
+        let up = frame.scale * (w[found.pelvis].y - start.y - rise);
+        let moved = if o.in_place { Vec3::new(0.0, up, 0.0) } else { Vec3::new(travel.x, up, travel.z) };
+        let c = Captured { w: &w, rot: &rot, stance: stance[f - a], roll, free_roll: FREE_ROLL_SPEED / m.fps };
+        let (pose, rolled) = pose_of(h, &found, &frame, &c, hips_at_rest + moved);
+        poses.push(pose);
+        roll = rolled;
+    }
     capture_ground::put_on_ground(h, &mut poses, &contact, m.fps);
     let mut clamps = 0;
     for (k, pose) in poses.iter_mut().enumerate() {
@@ -275,24 +279,57 @@ fn is_t_pose(f: &Found, w: &[Vec3]) -> bool {
     span > 2.5 * w[sl].distance(w[sr]) && level < 0.25 * w[sl].distance(w[l])
 }
 
-/// The rig's pose for one frame of the capture (`w`, `rot`: its joints' world positions and
-/// rotations, turned to face +Z). Where a thigh goes further than the rig's hip allows (GB
-/// 10000-88 allows 15° of extension and of adduction, less than many people walk with), the
-/// pelvis turns by what is missing, as people's pelvis and lower back do — tipped forward for
-/// a trailing thigh, dropped on one side for a stance leg under the body: the thighs keep
-/// their lines and the feet their places, the chest its turn.
+/// One frame of the capture, turned to face +Z: its joints' world positions and rotations, how
+/// far each foot is in its stance (1 down, 0 mid-swing), and the hips' rolls of the last frame.
+struct Captured<'a> {
+    w: &'a [Vec3],
+    rot: &'a [Quat],
+    stance: [f32; 2],
+    roll: [f32; 2],
+    /// How far (rad) a hip's roll turns from the last frame's at no cost.
+    free_roll: f32,
+}
+
+/// Per frame and foot, 1 where the capture's foot is down, falling to 0 over [`STANCE_EASE_S`]
+/// either side of its stances.
+fn stance_weights(contact: &[Feet], fps: f32) -> Vec<[f32; 2]> {
+    let ease = (STANCE_EASE_S * fps).max(1.0);
+    let mut weights = vec![[0.0f32; 2]; contact.len()];
+    for s in 0..2 {
+        let down: Vec<usize> = (0..contact.len()).filter(|&j| contact[j].has(s)).collect();
+        for (k, w) in weights.iter_mut().enumerate() {
+            let i = down.partition_point(|&j| j < k);
+            let near = [i.checked_sub(1), Some(i)].into_iter().flatten().filter_map(|i| down.get(i));
+            let d = near.map(|&j| j.abs_diff(k)).min();
+            w[s] = d.map_or(0.0, |d| (1.0 - d as f32 / ease).max(0.0));
+        }
+    }
+    weights
+}
+
+/// How long (s) a leg takes to go over from following the capture's ankle (stance) to its
+/// thigh and shank (swing).
+const STANCE_EASE_S: f32 = 0.25;
+
+/// The rig's pose for one frame of the capture, and its hips' rolls. Where a thigh goes
+/// further than the rig's hip allows (GB 10000-88 allows 15° of extension and of adduction,
+/// less than many people walk with), the pelvis turns by what is missing, as people's pelvis
+/// and lower back do — tipped forward for a trailing thigh, dropped on one side for a stance
+/// leg under the body: the thighs keep their lines and the feet their places, the chest its
+/// turn.
 ///
 /// The capture's pelvis moves the rig's hips (their middle goes to `hips_at`), not its root:
 /// a rig's root may be its chest (RobotExpressive's, 0.8 m above its hips), which the trunk's
 /// lean would swing the hips about.
-fn pose_of(h: &Humanoid, f: &Found, r: &Reference, w: &[Vec3], rot: &[Quat], hips_at: Vec3) -> Pose {
+fn pose_of(h: &Humanoid, f: &Found, r: &Reference, c: &Captured, hips_at: Vec3) -> (Pose, [f32; 2]) {
+    let w = c.w;
     let (l, rr) = (w[f.limb[0][3].unwrap()], w[f.limb[1][3].unwrap()]);
     let left = Vec3::new(l.x - rr.x, 0.0, l.z - rr.z).normalize_or(Vec3::X);
     let forward = left.cross(Vec3::Y);
-    let level = level_hips(h, f, r, rot, l.y - rr.y, forward);
-    let mut plain = pose_turned(h, f, r, w, rot, level);
-    plain.root += hips_at - hips_middle(h, &plain);
-    let (tilt, lean) = hips_beyond(h, &plain);
+    let level = level_hips(h, f, r, c.rot, l.y - rr.y, forward);
+    let mut plain = pose_turned(h, f, r, c, level);
+    plain.0.root += hips_at - hips_middle(h, &plain.0);
+    let (tilt, lean) = hips_beyond(h, &plain.0);
     if tilt <= 0.0 && lean <= 0.0 {
         return plain;
     }
@@ -303,15 +340,15 @@ fn pose_of(h: &Humanoid, f: &Found, r: &Reference, w: &[Vec3], rot: &[Quat], hip
     // RobotExpressive's wide hips), the other side's hip goes down or up.
     let stance = usize::from(w[f.limb[1][5].unwrap()].y < w[f.limb[0][5].unwrap()].y);
     let pivot = |p: &Pose| h.body.world(p, h.legs[stance].hip).pos;
-    let at = pivot(&plain);
-    let mut best = (hips_excess(h, &plain), plain);
+    let at = pivot(&plain.0);
+    let mut best = (hips_excess(h, &plain.0), plain);
     for &side in leans {
         let turn = Quat::from_axis_angle(forward, side * lean.min(MOST_PELVIS_TURN)) * tip * level;
-        let mut pose = pose_turned(h, f, r, w, rot, turn);
-        pose.root += at - pivot(&pose);
-        let e = hips_excess(h, &pose);
+        let mut turned = pose_turned(h, f, r, c, turn);
+        turned.0.root += at - pivot(&turned.0);
+        let e = hips_excess(h, &turned.0);
         if e < best.0 {
-            best = (e, pose);
+            best = (e, turned);
         }
     }
     best.1
@@ -361,10 +398,10 @@ fn hips_excess(h: &Humanoid, pose: &Pose) -> f32 {
 }
 
 /// [`pose_of`] with the capture's pelvis turned by `turn` (world).
-fn pose_turned(h: &Humanoid, f: &Found, r: &Reference, w: &[Vec3], rot: &[Quat], turn: Quat) -> Pose {
-    let mut pose = trunk_turned(h, f, r, rot, turn);
+fn pose_turned(h: &Humanoid, f: &Found, r: &Reference, c: &Captured, turn: Quat) -> (Pose, [f32; 2]) {
+    let (w, mut pose, mut rolls) = (c.w, trunk_turned(h, f, r, c.rot, turn), [0.0; 2]);
     for s in 0..2 {
-        leg(h, f, r, w, &mut pose, s);
+        rolls[s] = leg(h, f, r, c, &mut pose, s);
         if let Some(arm) = &h.arms[s] {
             let [sh, el, wr] = [0, 1, 2].map(|k| f.limb[s][k].map(|j| w[j]));
             if let (Some(sh), Some(el)) = (sh, el) {
@@ -375,7 +412,7 @@ fn pose_turned(h: &Humanoid, f: &Found, r: &Reference, w: &[Vec3], rot: &[Quat],
             }
         }
     }
-    pose
+    (pose, rolls)
 }
 
 /// The rig's rest pose with its trunk turned as the capture's, its pelvis turned by `turn`
@@ -425,20 +462,27 @@ fn point(h: &Humanoid, pose: &mut Pose, j: usize, dir: Vec3) {
     pose.angles[j] = b.frames[j].angles_to(b.bone[j], up.inverse() * dir);
 }
 
-/// Leg `s`: the ankle where the capture's is (from the hip, scaled), the knee turned toward the
-/// capture's knee, the sole turned from its rest as the capture's foot has turned from its own.
-fn leg(h: &Humanoid, f: &Found, r: &Reference, w: &[Vec3], pose: &mut Pose, s: usize) {
-    let leg = h.legs[s].clone();
+/// Leg `s`: the knee and ankle where the capture's are from the hip — in stance scaled, so
+/// that the foot stays where the capture's does; in swing along the capture's thigh and shank
+/// at the rig's lengths, so that hip and knee turn as the capture's (a rig whose thigh is
+/// shorter than the capture's for its leg would else swing it further); blended by
+/// `c.stance` — the knee turned toward the capture's knee, the sole turned from its rest as
+/// the capture's foot has turned from its own. Returns the hip's roll about the leg's line.
+fn leg(h: &Humanoid, f: &Found, r: &Reference, c: &Captured, pose: &mut Pose, s: usize) -> f32 {
+    let (leg, w) = (h.legs[s].clone(), c.w);
     let [hip, knee, ankle] = [3, 4, 5].map(|k| w[f.limb[s][k].unwrap()]);
     let rig_hip = h.body.world(pose, leg.hip).pos;
-    let target = rig_hip + r.scale * (ankle - hip);
-    let knee_at = rig_hip + r.scale * (knee - hip);
+    let knee_along = rig_hip + leg.thigh * (knee - hip).normalize_or(Vec3::NEG_Y);
+    let ankle_along = knee_along + leg.shank * (ankle - knee).normalize_or(Vec3::NEG_Y);
+    let knee_at = knee_along.lerp(rig_hip + r.scale * (knee - hip), c.stance[s]);
+    let target = ankle_along.lerp(rig_hip + r.scale * (ankle - hip), c.stance[s]);
     let rest_sole = Vec3::new(leg.toe.x - leg.heel.x, 0.0, leg.toe.z - leg.heel.z).normalize_or(Vec3::Z);
     let turned = Quat::from_rotation_arc(r.foot[s], foot_dir(f, w, s)) * rest_sole;
     let heading = |v: Vec3| Vec3::new(v.x, 0.0, v.z).normalize_or_zero();
     // The hip's roll that puts the knee nearest the capture's and the foot pointing as its foot
-    // does (coarse, then fine): a straight knee is as near whatever the roll, and the foot then
-    // tells which way the leg faces. Only the leg moves: the chain above it is read once.
+    // does (coarse, then fine; turning it from the last frame's faster than a hip turns costs):
+    // a straight knee is as near whatever the roll, and the foot then tells which way the leg
+    // faces. Only the leg moves: the chain above it is read once.
     let parent = h.body.parent[leg.hip].expect("a hip has a parent");
     let above = (parent, h.body.world(pose, parent));
     let miss = |roll: f32, p: &mut Pose| {
@@ -447,7 +491,10 @@ fn leg(h: &Humanoid, f: &Found, r: &Reference, w: &[Vec3], pose: &mut Pose, s: u
         let foot = h.body.world_from(p, leg.sole_joint, above);
         let place = |q: Vec3| foot.pos + foot.rot * (q - h.body.bind[leg.sole_joint]);
         let facing = heading(place(leg.toe) - place(leg.heel)).distance(heading(turned));
-        h.body.world_from(p, leg.knee, above).pos.distance(knee_at) + FOOT_HEADING_WEIGHT * leg.shank * facing
+        let knee_miss = h.body.world_from(p, leg.knee, above).pos.distance(knee_at);
+        knee_miss
+            + FOOT_HEADING_WEIGHT * leg.shank * facing
+            + ROLL_WEIGHT * leg.shank * ((roll - c.roll[s]).abs() - c.free_roll).max(0.0)
     };
     let mut best = (f32::INFINITY, 0.0);
     for step in [12.0f32, 3.0, 0.75, 0.19, 0.05] {
@@ -463,11 +510,21 @@ fn leg(h: &Humanoid, f: &Found, r: &Reference, w: &[Vec3], pose: &mut Pose, s: u
     }
     solve_leg_turned(h, pose, &leg, target, best.1);
     set_foot(h, pose, &leg, turned);
+    best.1
 }
 
 /// How much a foot pointing off the capture's counts against the knee's miss, per shank length
 /// and unit of heading difference (about a radian): a tenth.
 const FOOT_HEADING_WEIGHT: f32 = 0.1;
+
+/// And how much turning the hip's roll from the last frame's by more than [`FREE_ROLL_SPEED`]
+/// allows counts (per shank length and radian): a hip at its limit may put the knee nearly as
+/// near the capture's at rolls 100° apart (the knight's, frame by frame: its foot then jumps
+/// 13 cm sideways under it), and a straight leg on a peg of a foot whatever its roll.
+const ROLL_WEIGHT: f32 = 0.2;
+/// How fast (rad/s) a hip's roll turns freely: about 10° a frame at 60 frames/s; a walker's
+/// turns by some 20° over a step.
+const FREE_ROLL_SPEED: f32 = 10.0;
 
 fn mapping(h: &Humanoid, b: &Bvh, f: &Found) -> Mapping {
     let name = |j: usize| b.joints[j].name.clone();
