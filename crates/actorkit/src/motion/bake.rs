@@ -6,7 +6,9 @@
 //! the keys' travel and follows a ballistic arc. A second planted foot is held where it is by the leg
 //! solver (foot locking), so edits that change the legs never make a foot slide.
 
-use super::humanoid::{cheapest_lift, clear_foot, lift_least, set_foot, solve_leg_turned, tip_clear, Humanoid};
+use super::humanoid::{
+    cheapest_lift, clear_foot, lift_least, most_turn, set_foot, solve_leg_turned, tip_clear, Humanoid, SNAP_TURN,
+};
 use super::locomotion::{stance_height, swing_clearance};
 use crate::clip::{Clip, Feet};
 use crate::pose::{Body, Pose};
@@ -201,6 +203,9 @@ pub struct FootLock {
     short: [Vec3; 2],
     /// The body keeps to a scheduled track (a scene's): it is not moved toward a lone foot.
     on_track: bool,
+    /// The way ([`super::humanoid::bend_way`]) a foot let go was last lifted, tried first the
+    /// next frame.
+    lift_way: [Option<usize>; 2],
 }
 
 impl FootLock {
@@ -259,7 +264,7 @@ impl FootLock {
         for k in 0..2 {
             if held[k] == Held::OutOfReach {
                 self.released[k] = Some(self.frame);
-                lift_least(h, pose, k, h.ground, swing_clearance(h.leg_length));
+                self.lift_way[k] = lift_least(h, pose, k, h.ground, swing_clearance(h.leg_length), None);
             }
         }
         self.frame += 1;
@@ -356,13 +361,14 @@ impl FootLock {
         }
         if low || self.carry[k].is_some() {
             // A foot let go while its keys still hold it down (late in its stance, out of
-            // reach) is lifted by the least change of the leg: lifted as a swing, a long foot
-            // hanging from an ankle at its limit took RobotExpressive's knee from 8° to 60°
-            // in a frame, the capture's at 9°.
-            if self.released[k].is_some() {
-                lift_least(h, pose, k, ground, swing_clearance(h.leg_length));
-            } else {
-                lift_swinging(h, pose, k, ground);
+            // reach) and snapped by lifting it as a swing is lifted by the least change of the
+            // leg instead: lifted as a swing, a long foot hanging from an ankle at its limit
+            // took RobotExpressive's knee from 8° to 60° in a frame, the capture's at 9°.
+            let was = self.released[k].is_some().then(|| pose.clone());
+            lift_swinging(h, pose, k, ground);
+            if let Some(mut least) = was.filter(|was| most_turn(h, k, was, pose) >= SNAP_TURN) {
+                let way = lift_least(h, &mut least, k, ground, swing_clearance(h.leg_length), self.lift_way[k]);
+                (*pose, self.lift_way[k]) = (least, way);
             }
         }
     }

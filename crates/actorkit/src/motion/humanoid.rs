@@ -373,10 +373,21 @@ pub fn bend_clear(
 /// [`bend_clear`] finds. A foot let go on the spot goes straight up; one let go in late stance,
 /// a long foot hanging from an ankle at its limit, swings on (on RobotExpressive, straight up
 /// took the knee from 22° to 87° in a frame, the capture's at 21°).
-pub fn lift_least(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32, clear: f32) {
+///
+/// `keep`: the way the last frame's lift took; then only it and the two beside it are tried
+/// (the leg does not snap from one way to another between frames, and the search costs a
+/// fifth). Returns the way taken (none straight up).
+pub fn lift_least(
+    h: &Humanoid,
+    pose: &mut Pose,
+    k: usize,
+    ground: f32,
+    clear: f32,
+    keep: Option<usize>,
+) -> Option<usize> {
     let height = ground + clear;
     if h.lowest_sole(pose, k) >= height {
-        return;
+        return None;
     }
     let mut up = pose.clone();
     clear_foot(h, &mut up, k, ground, clear);
@@ -384,21 +395,31 @@ pub fn lift_least(h: &Humanoid, pose: &mut Pose, k: usize, ground: f32, clear: f
     // small lifts stay cheap).
     if most_turn(h, k, pose, &up) < SNAP_TURN {
         *pose = up;
-        return;
+        return None;
     }
     // A bend changing the leg more than straight up does is not looked for (its joints' turn
     // alone, times the leg's length, would be more), nor one changing it more than a better way.
     let mut most = leg_change(h, k, pose, &up) / h.leg_length;
     let mut bent = None;
-    for i in 0..BEND_WAYS {
+    let ways: Vec<usize> = match keep.filter(|&i| i < BEND_WAYS) {
+        Some(i) => vec![i, (i + 1) % BEND_WAYS, (i + BEND_WAYS - 1) % BEND_WAYS],
+        None => (0..BEND_WAYS).collect(),
+    };
+    for i in ways {
         if let Some((c, p)) = bend_clear(h, pose, k, height, bend_way(i), TIP_ANYWHERE, most) {
-            (most, bent) = (c, Some((c, p)));
+            (most, bent) = (c, Some((i, p)));
         }
     }
-    *pose = match bent {
-        Some((_, bent)) if leg_change(h, k, pose, &bent) < leg_change(h, k, pose, &up) => bent,
-        _ => up,
-    };
+    match bent {
+        Some((i, bent)) if leg_change(h, k, pose, &bent) < leg_change(h, k, pose, &up) => {
+            *pose = bent;
+            Some(i)
+        }
+        _ => {
+            *pose = up;
+            None
+        }
+    }
 }
 
 /// How far each of leg `k`'s joints (hip, knee, ankle) turns from `was` to `now`, per axis
@@ -412,7 +433,7 @@ fn leg_turns<'a>(h: &Humanoid, k: usize, was: &'a Pose, now: &'a Pose) -> impl I
 }
 
 /// The most any of leg `k`'s joints turns from `was` to `now`, about any axis (rad).
-fn most_turn(h: &Humanoid, k: usize, was: &Pose, now: &Pose) -> f32 {
+pub(super) fn most_turn(h: &Humanoid, k: usize, was: &Pose, now: &Pose) -> f32 {
     leg_turns(h, k, was, now).flatten().map(f32::abs).fold(0.0, f32::max)
 }
 
@@ -428,7 +449,7 @@ fn leg_change(h: &Humanoid, k: usize, was: &Pose, now: &Pose) -> f32 {
 /// A lift straight up that turns no joint of the leg further than this (rad) is taken as it is
 /// by [`lift_least`]; one that snaps a joint further is weighed against bending hip and knee
 /// (the search is what costs: with it a scene's bodies take 1.6 times as long as without).
-const SNAP_TURN: f32 = 0.2;
+pub(super) const SNAP_TURN: f32 = 0.2;
 
 /// The most (rad) [`tip_clear`] tips a foot, and its step.
 const MOST_TIP: f32 = 1.0;
