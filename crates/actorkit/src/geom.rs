@@ -342,6 +342,9 @@ pub fn acos(x: f32) -> f32 {
 pub fn powf(x: f32, y: f32) -> f32 {
     libm::powf(x, y)
 }
+pub fn exp(x: f32) -> f32 {
+    libm::expf(x)
+}
 
 #[cfg(test)]
 mod tests {

@@ -78,7 +78,7 @@ pub(super) fn planted_roots(h: &Humanoid, poses: &[Pose], contact: &[Feet], fps:
 /// would carry it, bent or stretched, through that stance).
 fn ground_travel(poses: &[Pose], contact: &[Feet], rel: &[[[Vec3; 2]; 2]], fps: f32) -> Vec<Vec3> {
     let last = poses.len() - 1;
-    let settle = 1.0 - (-1.0 / (fps * ROOT_SETTLE_S).max(1e-3)).exp();
+    let settle = 1.0 - crate::geom::exp(-1.0 / (fps * ROOT_SETTLE_S).max(1e-3));
     let mut planted_for = [0usize; 2];
     let mut root = vec![poses[0].root; last + 1];
     // Where each foot down alone would put the root (its own chain since it came down).
