@@ -95,10 +95,9 @@ fn ground_travel(poses: &[Pose], contact: &[Feet], rel: &[[[Vec3; 2]; 2]], fps: 
             alone[k] = down.then(|| alone[k].unwrap_or(root[f - 1]) + moved[k]);
         }
         root[f] = match alone {
-            [Some(_), Some(_)] => {
-                let (longer, shorter) = if planted_for[0] >= planted_for[1] { (0, 1) } else { (1, 0) };
-                let follow = root[f - 1] + moved[longer];
-                follow.lerp(alone[shorter].unwrap_or(follow), settle)
+            [Some(a), Some(b)] => {
+                let (longer, newer) = if planted_for[0] >= planted_for[1] { (0, b) } else { (1, a) };
+                (root[f - 1] + moved[longer]).lerp(newer, settle)
             }
             [Some(a), None] | [None, Some(a)] => {
                 let k = usize::from(alone[0].is_none());
@@ -203,8 +202,8 @@ pub struct FootLock {
     short: [Vec3; 2],
     /// The body keeps to a scheduled track (a scene's): it is not moved toward a lone foot.
     on_track: bool,
-    /// The way ([`super::humanoid::bend_way`]) a foot let go was last lifted, tried first the
-    /// next frame.
+    /// The way ([`super::humanoid::bend_way`]) a foot let go was last lifted: the next frame's
+    /// lift keeps it or a way beside it.
     lift_way: [Option<usize>; 2],
 }
 
