@@ -208,10 +208,12 @@ fn onto_robot_expressive_the_knee_follows_the_capture_where_no_limit_decides() {
     // ankle, with a person's ankle limits: at push-off and in early swing its toe can only be
     // kept out of the floor at the ankle's limit and by swinging hip and knee further (one way
     // for each swing, the least bend), and in terminal stance, held on its far toe, the knee
-    // bends more than the capture's. Over the frames no limit decides, today 2.7–4.4° RMS
+    // bends more than the capture's. Over the frames no limit decides, today 2.1–3.4° RMS
     // (3.0–7.0° until a foot let go late in its stance was lifted by the least change of the
-    // leg, not as a swing: its knee went from 8° to 60° in a frame), the hip 1.6–2.4°; over
-    // all frames 5.8–7.1° (17.8° before the swings were lifted by hip and knee together).
+    // leg, not as a swing — its knee went from 8° to 60° in a frame — and a heel about to land
+    // was cleared by the ankle alone where that is least: a bend took the knee 21° past the
+    // capture's for a frame), the hip 1.4–2.4°; over all frames 3.8–5.8° (17.8° before the
+    // swings were lifted by hip and knee together).
     let Some(bytes) = common::asset("gltf/RobotExpressive.glb") else { return };
     let m = actorkit::import::import(actorkit::import::Format::Gltf, &bytes, &|_| None).unwrap();
     let rig = actorkit::rig::rig(&m, &actorkit::rig::RigOptions { metric: true, ..Default::default() }).unwrap();
@@ -236,8 +238,8 @@ fn onto_robot_expressive_the_knee_follows_the_capture_where_no_limit_decides() {
             );
             assert!(u.frames * 10 >= n * 7, "{capture} leg {k}: {} frames free of limits", u.frames);
             assert!(u.hip < 3.0, "{capture} leg {k}: hip RMS {:.1}° where no limit decides", u.hip);
-            assert!(u.knee < 5.0, "{capture} leg {k}: knee RMS {:.1}° where no limit decides", u.knee);
-            assert!(u.knee_all < 7.5, "{capture} leg {k}: knee RMS {:.1}° over all frames", u.knee_all);
+            assert!(u.knee < 4.0, "{capture} leg {k}: knee RMS {:.1}° where no limit decides", u.knee);
+            assert!(u.knee_all < 6.5, "{capture} leg {k}: knee RMS {:.1}° over all frames", u.knee_all);
         }
         // Its steps as the capture's: a foot let go early in its stance steps again (116 steps
         // a minute on 07_02 against 109.9, until the root settled over the newest foot).

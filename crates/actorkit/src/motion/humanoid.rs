@@ -314,7 +314,9 @@ const BEND_CLEAR_REFINE: usize = 4;
 /// Foot `k` raised until its lowest sole point is at `height` by bending hip and knee together
 /// by `r` — the hip by r·cos `way`, the knee by r·sin `way` (either may straighten) — and then
 /// tipping the ankle within `bends` the least that reaches ([`tip_clear`]): the `r` that changes
-/// the leg least (the root of the bend and the tip squared and summed, rad), with that change;
+/// the leg least (the root of the bend and the tip squared and summed, rad; `r` = 0 too, the
+/// ankle alone: RobotExpressive's heel, lowest just before it lands, clears by tipping the toe
+/// a few degrees down where a bend took the knee 21° past the capture's), with that change;
 /// none if no bend up to [`MOST_BEND_CLEAR`] clears for a change under `most` (rad). A long
 /// foot hanging from an ankle at its limit (RobotExpressive's, a whole-limb boot) is not lifted
 /// by the knee alone: bending it tips the toe further down, and the hip must swing the shank
@@ -348,7 +350,7 @@ pub fn bend_clear(
         }
     };
     let steps = (MOST_BEND_CLEAR.min(most) / BEND_CLEAR_STEP).ceil() as usize;
-    for i in 1..=steps {
+    for i in 0..=steps {
         let r = i as f32 * BEND_CLEAR_STEP;
         // A bend costs its square at the least: past the best cost, no bend does better.
         if best.as_ref().is_some_and(|b| r * r >= b.0) {
