@@ -171,7 +171,7 @@ pub fn retarget(h: &Humanoid, b: &Bvh, o: &Options) -> Result<Retargeted> {
     let start = frame.align * reference[found.pelvis];
     let root_at_start = frame.align * m.world[a][found.pelvis];
     let hips_at_rest = hips_middle(h, &h.body.rest_pose());
-    let stance = stance_weights(&contact, m.fps);
+    let (stance, free_roll) = (stance_weights(&contact, m.fps), FREE_ROLL_SPEED / m.fps);
     let mut roll = [0.0; 2];
     let mut poses: Vec<Pose> = Vec::with_capacity(z + 1 - a);
     for f in a..=z {
@@ -182,7 +182,7 @@ pub fn retarget(h: &Humanoid, b: &Bvh, o: &Options) -> Result<Retargeted> {
         let rise = ground.at(m.world[f][found.pelvis]) - ground.at(reference[found.pelvis]);
         let up = frame.scale * (w[found.pelvis].y - start.y - rise);
         let moved = if o.in_place { Vec3::new(0.0, up, 0.0) } else { Vec3::new(travel.x, up, travel.z) };
-        let c = Captured { w: &w, rot: &rot, stance: stance[f - a], roll, free_roll: FREE_ROLL_SPEED / m.fps };
+        let c = Captured { w: &w, rot: &rot, stance: stance[f - a], roll, free_roll };
         let (pose, rolled) = pose_of(h, &found, &frame, &c, hips_at_rest + moved);
         poses.push(pose);
         roll = rolled;
