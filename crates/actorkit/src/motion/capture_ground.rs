@@ -86,42 +86,90 @@ fn clear_swings(h: &Humanoid, poses: &mut [Pose], contact: &[Feet], fps: f32) {
         // Each run of frames with the foot up is one swing.
         for run in frames.chunk_by(|&a, &b| contact[a][s] == contact[b][s]).filter(|r| !contact[r[0]][s]) {
             let span = run[0]..run[run.len() - 1] + 1;
-            lift_swing(h, &mut poses[span.clone()], s, &targets[span]);
+            lift_swing(h, &mut poses[span.clone()], s, &targets[span], fps);
         }
     }
 }
 
-/// What a frame of a swing that one way of bending cannot clear counts, against the sum of the
-/// squared bends and tips (rad², see [`bend_clear`]) of those it can.
+/// What a frame of a swing left unlifted though its sole skims the ground counts, against the
+/// squared changes (rad², see [`bend_clear`]) of the lifts.
 const UNCLEARED: f32 = 100.0;
 
+/// A swing's lift changes smoothly: between neighbouring frames a change of the lift counts
+/// (`SMOOTH_LIFT_S` · fps)² times its square, as a lift held for that long does.
+const SMOOTH_LIFT_S: f32 = 0.1;
+
+/// How much a lift bends hip, knee and ankle (rad).
+type Lift = [f32; 3];
+
 /// One swing of foot `s` (`poses`), each frame's lowest sole point brought up to its target by
-/// [`bend_clear`], all frames one way: the way whose changes, squared and summed, are least. A
-/// frame no way clears is left to the bake.
-fn lift_swing(h: &Humanoid, poses: &mut [Pose], s: usize, targets: &[f32]) {
-    let needy: Vec<usize> = (0..poses.len()).filter(|&f| h.lowest_sole(&poses[f], s) < targets[f]).collect();
-    if needy.is_empty() {
+/// [`bend_clear`]. Its ways differ as the swing goes on: just after push-off only bending the
+/// knee clears a long foot's toe (a whole-limb boot longer than the leg), later straightening
+/// it does, and one way for the whole swing would fold the knee 45° past the capture's and
+/// snap it back in a frame. So each frame takes the way whose changes, squared and summed over
+/// the swing with the changes between neighbouring frames (see [`SMOOTH_LIFT_S`]), are least.
+fn lift_swing(h: &Humanoid, poses: &mut [Pose], s: usize, targets: &[f32], fps: f32) {
+    let needs: Vec<bool> = poses.iter().zip(targets).map(|(p, &t)| h.lowest_sole(p, s) < t).collect();
+    if !needs.contains(&true) {
         return;
     }
-    // Each way's lifts and their cost, given up once past the best way's so far.
-    let mut best: Option<(f32, Vec<Option<(f32, Pose)>>)> = None;
-    for i in 0..BEND_WAYS {
-        let (mut cost, mut lifts) = (0.0, Vec::with_capacity(needy.len()));
-        for &f in &needy {
-            let lift = bend_clear(h, &poses[f], s, targets[f], bend_way(i), TIP_ANYWHERE, f32::INFINITY);
-            cost += lift.as_ref().map_or(UNCLEARED, |(r, _)| r * r);
-            lifts.push(lift);
-            if best.as_ref().is_some_and(|b| cost >= b.0) {
-                break;
+    // Each frame's options: no lift (costly where the sole skims), or each way's least lift.
+    let options: Vec<Vec<(f32, Lift)>> = (poses.iter().zip(targets).zip(&needs))
+        .map(|((pose, &target), &need)| {
+            let mut o = vec![(if need { UNCLEARED } else { 0.0 }, [0.0; 3])];
+            if need {
+                let ways = (0..BEND_WAYS).filter_map(|i| bend_clear(h, pose, s, target, bend_way(i), TIP_ANYWHERE, f32::INFINITY));
+                o.extend(ways.map(|(r, p)| (r * r, lift_of(h, s, pose, &p))));
             }
-        }
-        if best.as_ref().is_none_or(|b| cost < b.0) {
-            best = Some((cost, lifts));
+            o
+        })
+        .collect();
+    let chosen = smoothest(&options, (SMOOTH_LIFT_S * fps).powi(2));
+    for ((pose, &i), o) in poses.iter_mut().zip(&chosen).zip(&options) {
+        *pose = lifted(h, s, pose, o[i].1);
+    }
+}
+
+/// The option per frame whose costs, plus `weight` times the squared change of the lift
+/// between neighbouring frames, sum least (Viterbi); each frame has one option at least.
+fn smoothest(options: &[Vec<(f32, Lift)>], weight: f32) -> Vec<usize> {
+    let change = |a: &Lift, b: &Lift| a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f32>();
+    // Per frame and option: the least total up to it, and the option before it on that path.
+    let mut paths: Vec<Vec<(f32, usize)>> = vec![options[0].iter().map(|o| (o.0, 0)).collect()];
+    for f in 1..options.len() {
+        let last = &paths[f - 1];
+        let here = (options[f].iter())
+            .map(|(cost, lift)| {
+                let from = |k: usize| last[k].0 + weight * change(&options[f - 1][k].1, lift);
+                let k = (0..last.len()).min_by(|&a, &b| from(a).total_cmp(&from(b))).unwrap_or(0);
+                (from(k) + cost, k)
+            })
+            .collect();
+        paths.push(here);
+    }
+    let end = paths.last().map(|p| (0..p.len()).min_by(|&a, &b| p[a].0.total_cmp(&p[b].0)).unwrap_or(0));
+    let mut chosen = vec![end.unwrap_or(0); options.len()];
+    for f in (1..options.len()).rev() {
+        chosen[f - 1] = paths[f][chosen[f]].1;
+    }
+    chosen
+}
+
+/// How much `lifted` bends leg `s`'s hip, knee and ankle past `pose`.
+fn lift_of(h: &Humanoid, s: usize, pose: &Pose, lifted: &Pose) -> Lift {
+    let l = &h.legs[s];
+    let bend = |j: Option<usize>| j.map_or(0.0, |j| lifted.angles[j].bend - pose.angles[j].bend);
+    [bend(Some(l.hip)), bend(Some(l.knee)), bend(l.ankle)]
+}
+
+/// `pose` with leg `s` bent by `lift`, within the limits.
+fn lifted(h: &Humanoid, s: usize, pose: &Pose, lift: Lift) -> Pose {
+    let l = &h.legs[s];
+    let mut p = pose.clone();
+    for (j, by) in [Some(l.hip), Some(l.knee), l.ankle].into_iter().zip(lift) {
+        if let Some(j) = j {
+            p.angles[j].bend += by;
         }
     }
-    for (&f, lift) in needy.iter().zip(best.map(|b| b.1).unwrap_or_default()) {
-        if let Some((_, p)) = lift {
-            poses[f] = p;
-        }
-    }
+    h.body.clamp(&p).0
 }
