@@ -67,7 +67,7 @@ fn the_foot_lock_holds_planted_feet_where_they_landed_while_the_body_moves_on() 
         })
         .collect();
     let contact = vec![Feet::all(2); poses.len()];
-    lock_feet(&h, &mut poses, &contact);
+    lock_feet(&h, &mut poses, &contact, 30.0);
     for p in &poses {
         let now = h.soles(p);
         for k in 0..2 {

@@ -4,6 +4,7 @@ mod common;
 
 use actorkit::import::bvh;
 use actorkit::motion::capture_names::{read_name, Segment};
+use actorkit::motion::curves;
 use actorkit::motion::humanoid::Humanoid;
 use actorkit::motion::retarget::{self, Options};
 
@@ -208,11 +209,11 @@ fn onto_robot_expressive_the_knee_follows_the_capture_where_no_limit_decides() {
     // ankle, with a person's ankle limits: at push-off and in early swing its toe can only be
     // kept out of the floor at the ankle's limit and by swinging hip and knee further (one way
     // for each swing, the least bend), and in terminal stance, held on its far toe, the knee
-    // bends more than the capture's. Over the frames no limit decides, today 2.1–3.4° RMS
+    // bends more than the capture's. Over the frames no limit decides, today 2.3–3.5° RMS
     // (3.0–7.0° until a foot let go late in its stance was lifted by the least change of the
     // leg, not as a swing — its knee went from 8° to 60° in a frame — and a heel about to land
     // was cleared by the ankle alone where that is least: a bend took the knee 21° past the
-    // capture's for a frame), the hip 1.4–2.4°; over all frames 3.8–5.8° (17.8° before the
+    // capture's for a frame), the hip 1.3–2.2°; over all frames 3.9–4.9° (17.8° before the
     // swings were lifted by hip and knee together).
     let Some(bytes) = common::asset("gltf/RobotExpressive.glb") else { return };
     let m = actorkit::import::import(actorkit::import::Format::Gltf, &bytes, &|_| None).unwrap();
@@ -241,9 +242,22 @@ fn onto_robot_expressive_the_knee_follows_the_capture_where_no_limit_decides() {
             assert!(u.knee < 4.0, "{capture} leg {k}: knee RMS {:.1}° where no limit decides", u.knee);
             assert!(u.knee_all < 6.5, "{capture} leg {k}: knee RMS {:.1}° over all frames", u.knee_all);
         }
+        // The cycle curves as `check --against` reads them, every frame counted: today knee
+        // 4.0 / 3.8° and 5.0 / 5.1°, hip 2.7 / 3.7° and 2.3 / 2.4°. (20–31° knee until a foot
+        // let go late in its stance was no longer set down again after 8 frames — at the
+        // capture's 60 frames/s, before its stance ended, a second step — and the measure took
+        // a heel lifting off mid-stance as no step at all.)
+        let track = actorkit::motion::measure::track(&h, &baked);
+        let (a, c) = (curves::of(&track).unwrap(), curves::of(&theirs).unwrap());
+        let cmp = curves::compare(&a, &c);
+        println!("{capture}: curves knee {:?}, hip {:?}", cmp.knee_rms, cmp.hip_rms);
+        for k in 0..2 {
+            assert!(cmp.knee_rms[k] < 5.5, "{capture} leg {k}: knee curve RMS {}°", cmp.knee_rms[k]);
+            assert!(cmp.hip_rms[k] < 4.0, "{capture} leg {k}: hip curve RMS {}°", cmp.hip_rms[k]);
+        }
         // Its steps as the capture's: a foot let go early in its stance steps again (116 steps
         // a minute on 07_02 against 109.9, until the root settled over the newest foot).
-        let ours = actorkit::motion::measure::measure(&actorkit::motion::measure::track(&h, &baked));
+        let ours = actorkit::motion::measure::measure(&track);
         let off = (ours.cadence_spm / r.source.cadence_spm - 1.0).abs();
         assert!(off < 0.02, "{capture}: cadence {} against {}", ours.cadence_spm, r.source.cadence_spm);
     }

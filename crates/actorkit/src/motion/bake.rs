@@ -57,7 +57,7 @@ pub fn bake(body: &Body, h: Option<&Humanoid>, clip: &Clip) -> Baked {
     for (p, r) in poses.iter_mut().zip(&root) {
         p.root = *r;
     }
-    lock_feet(h, &mut poses, &contact);
+    lock_feet(h, &mut poses, &contact, clip.fps);
     Baked { name, fps: clip.fps, poses, contact }
 }
 
@@ -161,8 +161,8 @@ fn root_heights(ground: f32, poses: &[Pose], contact: &[Feet], rel: &[[[Vec3; 2]
 
 /// Holds feet still (see [`bake`]): a planted foot — by `contact` or within 2 cm of the ground —
 /// stays where it came down while it stays down; a swinging foot that skims the ground is lifted.
-pub fn lock_feet(h: &Humanoid, poses: &mut [Pose], contact: &[Feet]) {
-    let mut lock = FootLock::default();
+pub fn lock_feet(h: &Humanoid, poses: &mut [Pose], contact: &[Feet], fps: f32) {
+    let mut lock = FootLock::new(fps);
     for (pose, c) in poses.iter_mut().zip(contact) {
         lock.hold(h, pose, c.pair());
     }
@@ -175,7 +175,7 @@ pub fn lock_feet(h: &Humanoid, poses: &mut [Pose], contact: &[Feet]) {
 /// foot rolling heel → toe rolls, a foot whose pose changes under it stays put. Anchors, not the
 /// previous frame, so small solver errors never add up. Only earlier frames matter, so live
 /// control goes on from the last frame.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct FootLock {
     /// Frames held so far.
     frame: usize,
@@ -185,8 +185,9 @@ pub struct FootLock {
     facing: [Option<Vec3>; 2],
     /// The frame a held foot let go because its anchor fell out of the leg's reach (the outer
     /// foot late in a tight turn): an early toe-off, not a drag. It may set down again a step
-    /// later.
+    /// later (after [`RESTEP_S`], `restep` frames).
     released: [Option<usize>; 2],
+    restep: usize,
     /// What holding last did to a foot (sole shift, hip roll); when the foot lets go this fades
     /// out over the first frames of the swing, so the foot leaves its place smoothly.
     fix: [Option<(Vec3, f32)>; 2],
@@ -208,9 +209,29 @@ pub struct FootLock {
 }
 
 impl FootLock {
+    /// A lock for a motion at `fps` frames a second.
+    pub fn new(fps: f32) -> FootLock {
+        let restep = if fps.is_finite() && fps > 0.0 { (RESTEP_S * fps).round().max(1.0) as usize } else { 1 };
+        FootLock {
+            frame: 0,
+            anchor: [[None; 2]; 2],
+            facing: [None; 2],
+            released: [None; 2],
+            restep,
+            fix: [None; 2],
+            carry: [None; 2],
+            early: [false; 2],
+            keyed: None,
+            body_shift: Vec3::ZERO,
+            short: [Vec3::ZERO; 2],
+            on_track: false,
+            lift_way: [None; 2],
+        }
+    }
+
     /// A lock for a body that keeps to a scheduled track: a lone foot out of reach lets go.
-    pub fn on_track() -> FootLock {
-        FootLock { on_track: true, ..Default::default() }
+    pub fn on_track(fps: f32) -> FootLock {
+        FootLock { on_track: true, ..FootLock::new(fps) }
     }
 
     /// Holds the feet of the next frame's pose, planted as `contact` says.
@@ -315,7 +336,7 @@ impl FootLock {
     /// Holds foot `k` where it came down, or lets it swing (lifted clear if it skims the ground).
     fn hold_foot(&mut self, h: &Humanoid, pose: &mut Pose, k: usize, contact: bool) -> Held {
         let f = self.frame;
-        if !contact || self.released[k].is_some_and(|at| f >= at + RESTEP) {
+        if !contact || self.released[k].is_some_and(|at| f >= at + self.restep) {
             self.released[k] = None;
         }
         let now = h.soles(pose)[k];
@@ -477,9 +498,11 @@ const RELEASE_OVER: f32 = 1.5;
 /// before it lets go.
 const UNTURNABLE: f32 = 0.015;
 
-/// Frames after which a foot that let go, still meant to be down (a long stand after the
-/// stop that left it out of reach), sets down again where the pose puts it: a small step.
-const RESTEP: usize = 8;
+/// How long (s) after letting go a foot still meant to be down (a long stand after the stop
+/// that left it out of reach) sets down again where the pose puts it: a small step. Longer than
+/// what is left of a stance let go late (a capture's, at 60 frames/s: a quarter of a second),
+/// which would else step twice.
+const RESTEP_S: f32 = 0.27;
 
 /// Frames over which a released foot's last hold fades out.
 const CARRY: usize = 5;

@@ -16,7 +16,7 @@ fn lowest(h: &Humanoid, pose: &Pose, k: usize) -> f32 {
 #[test]
 fn a_planted_foot_stays_where_it_came_down_while_the_body_moves_over_it() {
     let h = mannequin();
-    let mut lock = FootLock::default();
+    let mut lock = FootLock::new(30.0);
     let rest = h.body.rest_pose();
     let mut first = rest.clone();
     lock.hold(&h, &mut first, [true, true]);
@@ -44,7 +44,7 @@ fn a_planted_foot_stays_where_it_came_down_while_the_body_moves_over_it() {
 #[test]
 fn a_swinging_foot_that_skims_the_ground_is_lifted_just_clear() {
     let h = mannequin();
-    let mut lock = FootLock::default();
+    let mut lock = FootLock::new(30.0);
     let mut pose = h.body.rest_pose();
     lock.hold(&h, &mut pose, [true, true]);
     // Foot 1 swings but its keys leave it on the ground: lifted to the swing clearance.
@@ -64,7 +64,7 @@ fn a_swinging_foot_that_skims_the_ground_is_lifted_just_clear() {
 #[test]
 fn a_foot_that_must_let_go_while_the_other_lands_has_the_other_set_down_first() {
     let h = mannequin();
-    let mut lock = FootLock::default();
+    let mut lock = FootLock::new(30.0);
     // Foot 0 planted; foot 1 coming down, keyed 2 cm over the ground and still.
     let mut landing = h.body.rest_pose();
     clear_foot(&h, &mut landing, 1, h.ground, 0.02);

@@ -118,7 +118,8 @@ fn lift_swing(h: &Humanoid, poses: &mut [Pose], s: usize, targets: &[f32], fps: 
         .map(|((pose, &target), &need)| {
             let mut o = vec![(if need { UNCLEARED } else { 0.0 }, [0.0; 3])];
             if need {
-                let ways = (0..BEND_WAYS).filter_map(|i| bend_clear(h, pose, s, target, bend_way(i), TIP_ANYWHERE, f32::INFINITY));
+                let ways = (0..BEND_WAYS)
+                    .filter_map(|i| bend_clear(h, pose, s, target, bend_way(i), TIP_ANYWHERE, f32::INFINITY));
                 o.extend(ways.map(|(r, p)| (r * r, lift_of(h, s, pose, &p))));
             }
             o

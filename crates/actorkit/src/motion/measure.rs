@@ -202,17 +202,36 @@ fn above(ground: &Ground, sole: &[Vec3]) -> f32 {
 const SHORTEST_PHASE_S: f32 = 0.1;
 
 /// Strikes of foot `k`: the frames where its lowest sole point comes down to the ground (within
-/// the stance height) and stays down, after a swing; touches and bounces shorter than
-/// [`SHORTEST_PHASE_S`] do not count.
+/// the stance height) and stays down, after a swing. A bounce (the foot up for less than
+/// [`SHORTEST_PHASE_S`] within a stance: a long foot rolling about its ankle from heel to flat
+/// lifts its heel) is part of the stance, and then a touch (down as briefly, within a swing) is
+/// part of the swing.
 pub(crate) fn strikes(t: &Trace, ground: &Ground, k: usize) -> Vec<usize> {
     let frames = t.root.len();
     let near = super::locomotion::stance_height(leg_of(t));
-    let down: Vec<bool> = (0..frames).map(|f| above(ground, &t.sole[k][f]) <= near).collect();
+    let mut down: Vec<bool> = (0..frames).map(|f| above(ground, &t.sole[k][f]) <= near).collect();
     let n = ((SHORTEST_PHASE_S * t.fps).round() as usize).max(1);
+    fill_short(&mut down, false, n);
+    fill_short(&mut down, true, n);
     let held = |from: usize, to: usize, v: bool| (from..to.min(frames)).all(|f| down[f] == v);
     (n..frames.saturating_sub(n))
         .filter(|&f| down[f] && !down[f - 1] && held(f, f + n, true) && held(f - n, f, false))
         .collect()
+}
+
+/// Turns each run of `v` shorter than `n` frames with the other value on both sides into the
+/// other value.
+fn fill_short(flags: &mut [bool], v: bool, n: usize) {
+    let mut f = 0;
+    while f < flags.len() {
+        let start = f;
+        while f < flags.len() && flags[f] == flags[start] {
+            f += 1;
+        }
+        if flags[start] == v && start > 0 && f < flags.len() && f - start < n {
+            flags[start..f].fill(!v);
+        }
+    }
 }
 
 pub fn measure(t: &Trace) -> Report {
@@ -340,6 +359,35 @@ mod tests {
         let r = measure(&t);
         assert!((r.knee_speed_dps[0] - 360.0).abs() < 1.0, "{:?}", r.knee_speed_dps);
         assert!((r.knee_peak_deg[0] - 70.0).abs() < 0.1, "{:?}", r.knee_peak_deg);
+    }
+
+    #[test]
+    fn a_heel_lifting_off_within_a_stance_is_one_step_and_a_toe_scuff_in_a_swing_none() {
+        // Foot 0 at 60 frames/s: up 30 frames, down from 30, lifted 3 cm over frames 33–36 (a
+        // long foot rolling about its ankle from heel to flat), down to 70, up to 100, down
+        // again from 100; a 2-frame scuff of the ground at 85.
+        let mut t = Trace { fps: 60.0, ..Default::default() };
+        let up = |f: usize| f < 30 || (33..37).contains(&f) || ((70..100).contains(&f) && !(85..87).contains(&f));
+        for f in 0..140 {
+            let y = if (33..37).contains(&f) {
+                0.03
+            } else if up(f) {
+                0.1
+            } else {
+                0.0
+            };
+            let hip = Vec3::new(0.0, 0.9, f as f32 * 0.01);
+            t.root.push(hip);
+            for k in 0..2 {
+                let sole = Vec3::new(0.0, if k == 0 { y } else { 0.0 }, hip.z);
+                t.hip[k].push(hip);
+                t.knee[k].push(hip - Vec3::Y * 0.45);
+                t.ankle[k].push(sole + Vec3::Y * 0.07);
+                t.sole[k].push(vec![sole]);
+            }
+        }
+        let g = ground_of(&t);
+        assert_eq!(strikes(&t, &g, 0), vec![30, 100]);
     }
 
     #[test]

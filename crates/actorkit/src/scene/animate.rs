@@ -307,7 +307,7 @@ impl Stepper {
             t0: 0.0,
             u0: 0.0,
             phase: 0.0,
-            lock: FootLock::on_track(),
+            lock: FootLock::on_track(fps),
             clips: Vec::new(),
         }
     }
