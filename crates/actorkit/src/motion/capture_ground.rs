@@ -97,7 +97,7 @@ const UNCLEARED: f32 = 100.0;
 
 /// A swing's lift changes smoothly: between neighbouring frames a change of the lift counts
 /// (`SMOOTH_LIFT_S` · fps)² times its square, as a lift held for that long does.
-const SMOOTH_LIFT_S: f32 = 0.1;
+const SMOOTH_LIFT_S: f32 = 0.07;
 
 /// How much a lift bends hip, knee and ankle (rad).
 type Lift = [f32; 3];
