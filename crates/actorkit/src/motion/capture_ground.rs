@@ -72,7 +72,7 @@ fn keep_sole_above_ground(h: &Humanoid, pose: &mut Pose, s: usize, swinging: boo
 /// orc's boot) steps higher, as people with a dropped foot do, instead of the bake snapping the
 /// knee up in a frame.
 fn clear_swings(h: &Humanoid, poses: &mut [Pose], contact: &[Feet], fps: f32) {
-    let roots = super::bake::planted_roots(h, poses, contact, fps);
+    let roots = super::root_travel::planted_roots(h, poses, contact, fps);
     let clear = h.ground + swing_clearance(h.leg_length);
     let sink: Vec<f32> = poses.iter().zip(&roots).map(|(p, r)| p.root.y - r.y).collect();
     for ((pose, c), &down) in poses.iter_mut().zip(contact).zip(&sink) {

@@ -179,7 +179,7 @@ pub fn bake(g: &Legged, clip: &Clip) -> super::bake::Baked {
         return super::bake::Baked { name, fps: clip.fps, poses, contact };
     }
     // Root travel: the mean horizontal drift of the feet planted in both frames, undone.
-    let rel = super::bake::at_origin(&poses, |q| g.feet(q));
+    let rel = super::root_travel::at_origin(&poses, |q| g.feet(q));
     let mut root = vec![poses[0].root; last + 1];
     for f in 1..=last {
         let both: Vec<usize> = (0..g.legs.len()).filter(|&k| contact[f - 1][k] && contact[f][k]).collect();

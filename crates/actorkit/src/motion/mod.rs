@@ -17,6 +17,7 @@ pub mod locomotion;
 pub mod measure;
 pub mod measure_legs;
 pub mod retarget;
+mod root_travel;
 mod shape;
 pub mod spec;
 mod swing;
