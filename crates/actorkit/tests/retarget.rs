@@ -135,9 +135,21 @@ fn a_capture_onto_robot_expressive_and_a_whole_limb_character_keeps_its_feet_and
         let m = actorkit::import::import(actorkit::import::Format::from_file_name(model).unwrap(), &bytes, &|_| None)
             .unwrap();
         let rig = actorkit::rig::rig(&m, &actorkit::rig::RigOptions { metric: true, ..Default::default() }).unwrap();
+        let h = Humanoid::new(&rig).unwrap();
         for &capture in captures {
-            let Some((r, _, m, violations)) = onto(&rig, capture) else { return };
+            let Some((r, baked, m, violations)) = onto(&rig, capture) else { return };
             assert!(r.mapping.pairs.len() >= 11, "{model}: {:?}", r.mapping.pairs);
+            // The knee where no limit decides: today 2.5–10.9° RMS on the whole-limb
+            // characters (their feet as long as their legs are lifted clear of the floor by
+            // bending hip and knee; 5.5–22.2° while each swing was lifted one way throughout,
+            // the knee folding 45° past the capture's and snapping back), 2.2–3.5° on
+            // RobotExpressive.
+            let b = bvh::read(&common::asset(capture).unwrap()).unwrap();
+            let theirs = actorkit::motion::check::trace(&actorkit::import::motion::from_bvh(&b)).unwrap();
+            for (k, u) in rms_unclamped(&h, &r, &baked, &b, &theirs).into_iter().enumerate() {
+                println!("{model}, {capture} leg {k}: knee RMS {:.1}° over {} frames", u.knee, u.frames);
+                assert!(u.knee < 12.0, "{model}, {capture} leg {k}: knee RMS {:.1}° where no limit decides", u.knee);
+            }
             // 1 cm at a person's size (1.7 m): RobotExpressive stands 4.46 m, its feet slip
             // proportionally further (1.31 cm on the brisk walk).
             let allowed = 1.0 * (rig.height / 1.7).max(1.0);
