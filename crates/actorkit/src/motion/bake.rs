@@ -162,7 +162,8 @@ impl FootLock {
         // the air but about to land, it lands now, so that one foot stays on the ground (no hop).
         if let Some(k) = (0..2).find(|&k| held[k] == Held::OutOfReach && held[1 - k] == Held::Up && landing[1 - k]) {
             *self = before;
-            self.early[1 - k] = true;
+            // (A foot let go earlier, its keys still down, is set down again too.)
+            (self.early[1 - k], self.released[1 - k]) = (true, None);
             let contact = [contact[0] || k == 1, contact[1] || k == 0];
             held = self.hold_shifted(h, pose, &unshifted, contact);
         }
