@@ -99,6 +99,11 @@ const UNCLEARED: f32 = 100.0;
 /// (`SMOOTH_LIFT_S` · fps)² times its square, as a lift held for that long does.
 const SMOOTH_LIFT_S: f32 = 0.07;
 
+/// A frame's ways of lifting are looked for up to this many times the least change so far,
+/// plus `WAY_SLACK` (rad).
+const WAY_OVER_LEAST: f32 = 1.5;
+const WAY_SLACK: f32 = 0.05;
+
 /// How much a lift bends hip, knee and ankle (rad).
 type Lift = [f32; 3];
 
@@ -118,9 +123,16 @@ fn lift_swing(h: &Humanoid, poses: &mut [Pose], s: usize, targets: &[f32], fps: 
         .map(|((pose, &target), &need)| {
             let mut o = vec![(if need { UNCLEARED } else { 0.0 }, [0.0; 3])];
             if need {
-                let ways = (0..BEND_WAYS)
-                    .filter_map(|i| bend_clear(h, pose, s, target, bend_way(i), TIP_ANYWHERE, f32::INFINITY));
-                o.extend(ways.map(|(r, p)| (r * r, lift_of(h, s, pose, &p))));
+                // A way changing the leg far more than the least so far is not looked for: the
+                // smoothness it might buy costs less than it does.
+                let mut least = f32::INFINITY;
+                for i in 0..BEND_WAYS {
+                    let most = WAY_OVER_LEAST * least + WAY_SLACK;
+                    if let Some((r, p)) = bend_clear(h, pose, s, target, bend_way(i), TIP_ANYWHERE, most) {
+                        least = least.min(r);
+                        o.push((r * r, lift_of(h, s, pose, &p)));
+                    }
+                }
             }
             o
         })
