@@ -146,6 +146,9 @@ fn lift_swing(h: &Humanoid, poses: &mut [Pose], s: usize, targets: &[f32], fps: 
 /// The option per frame whose costs, plus `weight` times the squared change of the lift
 /// between neighbouring frames, sum least (Viterbi); each frame has one option at least.
 fn smoothest(options: &[Vec<(f32, Lift)>], weight: f32) -> Vec<usize> {
+    if options.is_empty() {
+        return Vec::new();
+    }
     let change = |a: &Lift, b: &Lift| a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f32>();
     // Per frame and option: the least total up to it, and the option before it on that path.
     let mut paths: Vec<Vec<(f32, usize)>> = vec![options[0].iter().map(|o| (o.0, 0)).collect()];
@@ -185,4 +188,23 @@ fn lifted(h: &Humanoid, s: usize, pose: &Pose, lift: Lift) -> Pose {
         }
     }
     h.body.clamp(&p).0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::smoothest;
+
+    #[test]
+    fn the_smoothest_path_keeps_one_way_where_the_cheapest_frame_by_frame_jumps() {
+        // Three frames, each with a knee lift of 0.5 rad; the middle one may also take a hip
+        // lift of 0.4 rad, cheaper alone (0.16 against 0.25) but 0.64 rad² away from both
+        // neighbours. Weighted by 1, the knee throughout costs 0.75, the jump 0.66 + 1.28.
+        let knee = (0.25, [0.0, 0.5, 0.0]);
+        let hip = (0.16, [0.4, 0.0, 0.0]);
+        let options = vec![vec![knee], vec![hip, knee], vec![knee]];
+        assert_eq!(smoothest(&options, 1.0), vec![0, 1, 0]);
+        // Without the weight, each frame its cheapest.
+        assert_eq!(smoothest(&options, 0.0), vec![0, 0, 0]);
+        assert!(smoothest(&[], 1.0).is_empty());
+    }
 }
