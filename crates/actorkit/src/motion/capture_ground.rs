@@ -197,8 +197,8 @@ mod tests {
     #[test]
     fn the_smoothest_path_keeps_one_way_where_the_cheapest_frame_by_frame_jumps() {
         // Three frames, each with a knee lift of 0.5 rad; the middle one may also take a hip
-        // lift of 0.4 rad, cheaper alone (0.16 against 0.25) but 0.64 rad² away from both
-        // neighbours. Weighted by 1, the knee throughout costs 0.75, the jump 0.66 + 1.28.
+        // lift of 0.4 rad, cheaper alone (0.16 against 0.25) but 0.41 rad² away from both
+        // neighbours. Weighted by 1, the knee throughout costs 0.75, the jump 0.66 + 0.82.
         let knee = (0.25, [0.0, 0.5, 0.0]);
         let hip = (0.16, [0.4, 0.0, 0.0]);
         let options = vec![vec![knee], vec![hip, knee], vec![knee]];
