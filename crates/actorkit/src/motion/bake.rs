@@ -259,6 +259,7 @@ impl FootLock {
         if let Some(done) = self.fix[k].take() {
             self.carry[k] = Some((done.0, done.1, CARRY));
         }
+        let keyed = self.carry[k].is_some().then(|| pose.clone());
         if let Some((shift, roll, left)) = self.carry[k] {
             let w = left as f32 / (CARRY + 1) as f32;
             let r = pose.angles[h.legs[k].hip].roll + roll * w;
@@ -270,11 +271,23 @@ impl FootLock {
             // reach) and snapped by lifting it as a swing is lifted by the least change of the
             // leg instead: lifted as a swing, a long foot hanging from an ankle at its limit
             // took RobotExpressive's knee from 8° to 60° in a frame, the capture's at 9°.
-            let was = self.released[k].is_some().then(|| pose.clone());
+            let was = pose.clone();
             lift_swinging(h, pose, k, ground);
-            if let Some(mut least) = was.filter(|was| most_turn(h, k, was, pose) >= SNAP_TURN) {
+            if most_turn(h, k, &was, pose) < SNAP_TURN {
+                return;
+            }
+            if self.released[k].is_some() {
+                let mut least = was;
                 let way = lift_least(h, &mut least, k, ground, swing_clearance(h.leg_length), self.lift_way[k]);
                 (*pose, self.lift_way[k]) = (least, way);
+            } else if let Some(mut own) = keyed {
+                // The fading hold put the foot back where lifting it snaps the leg (the
+                // platformer character's knee from 30° to 116° in a frame, its keys' already
+                // clear): the keys' own swing instead, the hold dropped.
+                lift_swinging(h, &mut own, k, ground);
+                if most_turn(h, k, &was, &own) < most_turn(h, k, &was, pose) {
+                    (*pose, self.carry[k]) = (own, None);
+                }
             }
         }
     }
