@@ -151,20 +151,22 @@ fn smoothest(options: &[Vec<(f32, Lift)>], weight: f32) -> Vec<usize> {
     }
     let change = |a: &Lift, b: &Lift| a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f32>();
     // Per frame and option: the least total up to it, and the option before it on that path.
+    let least = |totals: &mut dyn Iterator<Item = (f32, usize)>| totals.min_by(|a, b| a.0.total_cmp(&b.0));
     let mut paths: Vec<Vec<(f32, usize)>> = vec![options[0].iter().map(|o| (o.0, 0)).collect()];
     for f in 1..options.len() {
         let last = &paths[f - 1];
         let here = (options[f].iter())
             .map(|(cost, lift)| {
-                let from = |k: usize| last[k].0 + weight * change(&options[f - 1][k].1, lift);
-                let k = (0..last.len()).min_by(|&a, &b| from(a).total_cmp(&from(b))).unwrap_or(0);
-                (from(k) + cost, k)
+                let mut from = (last.iter().zip(&options[f - 1]).enumerate())
+                    .map(|(k, (path, before))| (path.0 + weight * change(&before.1, lift), k));
+                let (total, k) = least(&mut from).unwrap_or((f32::INFINITY, 0));
+                (total + cost, k)
             })
             .collect();
         paths.push(here);
     }
-    let end = paths.last().map(|p| (0..p.len()).min_by(|&a, &b| p[a].0.total_cmp(&p[b].0)).unwrap_or(0));
-    let mut chosen = vec![end.unwrap_or(0); options.len()];
+    let end = paths.last().and_then(|p| least(&mut p.iter().enumerate().map(|(i, t)| (t.0, i)))).map_or(0, |e| e.1);
+    let mut chosen = vec![end; options.len()];
     for f in (1..options.len()).rev() {
         chosen[f - 1] = paths[f][chosen[f]].1;
     }
