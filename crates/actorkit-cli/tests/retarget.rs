@@ -112,7 +112,7 @@ fn check_against_a_capture_compares_the_knee_and_hip_curves() {
     let (walk, v) = default_walk_against("against", &cmu);
     let c = &v["comparison"];
     // The synthesised walk against this brisker capture (1.56 m/s, a 40° loading knee): knee
-    // 12.9° RMS, hip 7.5–8.7° (before the walk straightened its stance knee: 22°, 12°).
+    // 11.0 / 13.7° RMS, hip 7.7 / 9.1° (before the walk straightened its stance knee: 22°, 12°).
     for side in ["left", "right"] {
         let knee = c["knee_rms_deg"][side].as_f64().unwrap();
         assert!((8.0..14.0).contains(&knee), "knee RMS {knee}");
@@ -136,8 +136,9 @@ fn check_against_a_capture_compares_the_knee_and_hip_curves() {
 }
 
 /// #13's targets, against the DeepMimic walk (a loop of a person walking at 0.98 m/s): the
-/// default actor's walk within 8° RMS at the knee and the hip (today 6.7 / 7.0° and 5.2 / 6.4°;
-/// before its stance knee straightened, 16–18° at the knee).
+/// default actor's walk within 8° RMS at the knee and the hip and 10° at the ankle (today knee
+/// 6.3 / 7.1°, hip 5.7 / 6.4°, ankle 8.8 / 9.4°; before its stance knee straightened, 16–18° at
+/// the knee; before its swinging foot hung from the ankle, 19.2 / 19.8° at the ankle).
 #[test]
 fn the_default_walk_is_within_eight_degrees_of_a_captured_walk() {
     let Some(reference) = capture("deepmimic_walk.txt") else { return };
@@ -147,12 +148,9 @@ fn the_default_walk_is_within_eight_degrees_of_a_captured_walk() {
         let knee = c["knee_rms_deg"][side].as_f64().unwrap();
         let hip = c["hip_rms_deg"][side].as_f64().unwrap();
         assert!(knee <= 8.0 && hip <= 8.0, "{side}: knee {knee}°, hip {hip}° RMS");
-        // The ankle (the shank's lean plus the foot's pitch from flat): today 19.2° / 19.8°,
-        // issue #13's 10° not met. At push-off the walk's foot is 25–33° dorsiflexed where the
-        // capture's is 8–19° plantarflexed (its rear foot ≈ 60° up, the toes bent; the rig's
-        // rigid foot rolls 25°), and in late swing it hangs 8–11° plantarflexed against ≈ 2°.
+        // The ankle: the shank's lean plus the foot's pitch from flat.
         let ankle = c["ankle_rms_deg"][side].as_f64().unwrap();
-        assert!((10.0..21.0).contains(&ankle), "{side}: ankle {ankle}° RMS");
+        assert!(ankle <= 10.0, "{side}: ankle {ankle}° RMS");
     }
     // The clip read as the loop it is (repeated): about 95 steps/min at 0.98 m/s.
     let (cadence, speed) = (c["cadence_spm"][1].as_f64().unwrap(), c["speed_mps"][1].as_f64().unwrap());
@@ -184,8 +182,10 @@ fn the_default_run_is_near_a_captured_run() {
     assert!((90.0..=130.0).contains(&peak), "swing knee peak {peak}°");
 }
 
-/// RobotExpressive's walk against the DeepMimic walk: today knee 11.9° / 14.9°, hip 11.6° /
-/// 14.9° RMS (its straight mid-stance knee and early swing; issue #13's 8° is not met yet).
+/// RobotExpressive's walk against the DeepMimic walk: today knee 13.4° / 15.1°, hip 13.2° /
+/// 15.6° RMS (its straight mid-stance knee, and its knee and hip snapping 45° and 25° as its
+/// long foot lets go at toe-off; issue #13's 8° is not met yet). The knee's later crest in
+/// people's swing (three tenths in) cost it 1–1.5° here (11.9 / 14.2°, 11.7 / 14.7° before).
 #[test]
 fn robot_expressive_walks_near_a_captured_walk() {
     let Some(reference) = capture("deepmimic_walk.txt") else { return };

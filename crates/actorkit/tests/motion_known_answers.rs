@@ -194,3 +194,49 @@ fn a_foot_is_lifted_by_the_least_bend_of_hip_and_knee_the_way_asked() {
     // Nor is a lift asked to cost less than it does.
     assert!(bend_clear(&h, &rest, 0, height, 0.0, held, 0.5 * r).is_none());
 }
+
+/// A walking foot hangs from its ankle as people's does (issue #13's ankle curve): from the
+/// dorsiflexion its roll onto the toe leaves it in at toe-off (about 25°, the shank leaning far
+/// forward over a foot pitched 21°) it turns to about neutral (−2°, toe down from square to the
+/// shank) by mid-swing. It used to stay 25–35° dorsiflexed a third into the swing, level with
+/// the ground, and then tip to 18° plantarflexed.
+/// (The stopping step, slower and lower, is left out.)
+#[test]
+fn a_walking_foot_turns_to_neutral_from_its_shank_by_mid_swing() {
+    use actorkit::motion::gait::{synthesize, Gait, Options};
+    let h = mannequin();
+    let clip = synthesize(&h, Gait::Walk, &Options { seconds: 6.0, ..Default::default() }).unwrap();
+    let n = clip.keys.last().unwrap().frame as usize + 1;
+    // The ankle's dorsiflexion (°): the shank's lean forward plus the sole's pitch (flat at rest).
+    let ankle = |f: usize, k: usize| -> f32 {
+        let pose = clip.sample(&h.body, f as f32);
+        let w = h.body.fk(&pose);
+        let leg = &h.legs[k];
+        let shank = w[leg.knee].pos - w[leg.ankle.unwrap()].pos;
+        let sole = h.sole(&pose, k);
+        let d = sole[1] - sole[0];
+        (shank.z.atan2(shank.y) + d.y.atan2(d.z)).to_degrees()
+    };
+    let (mut lift, mut early, mut middle) = (Vec::new(), Vec::new(), Vec::new());
+    for k in 0..2 {
+        let up: Vec<bool> = (0..n).map(|f| !clip.contact_at(f as u32).has(k)).collect();
+        let swings: Vec<(usize, usize)> =
+            (1..n).filter(|&f| up[f] && !up[f - 1]).map(|f| (f, (f..n).find(|&g| !up[g]).unwrap_or(n))).collect();
+        for &(a, b) in &swings[..swings.len() - 1] {
+            lift.push(ankle(a, k));
+            for g in a..b {
+                let share = (g - a) as f32 / (b - a) as f32;
+                if (0.25..0.35).contains(&share) {
+                    early.push(ankle(g, k));
+                } else if (0.45..0.7).contains(&share) {
+                    middle.push(ankle(g, k));
+                }
+            }
+        }
+    }
+    println!("toe-off {lift:.1?}\nearly swing {early:.1?}\nmid-swing {middle:.1?}");
+    assert!(lift.len() >= 4 && early.len() >= 4 && middle.len() >= 10, "{lift:?} {early:?} {middle:?}");
+    assert!(lift.iter().all(|a| (5.0..30.0).contains(a)), "dorsiflexed at toe-off: {lift:?}");
+    assert!(early.iter().all(|a| *a < 2.0), "past neutral a third into the swing: {early:?}");
+    assert!(middle.iter().all(|a| (a + 2.0).abs() < 2.0), "about neutral from mid-swing: {middle:?}");
+}

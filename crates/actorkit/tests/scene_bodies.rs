@@ -82,6 +82,12 @@ fn a_body_under_recorded_live_input_walks_turns_and_runs_in_limits() {
         let p = b.poses[f].root;
         assert!(((p.x - st.pos.x).powi(2) + (p.z - st.pos.y).powi(2)).sqrt() < 0.12, "frame {f}");
     }
+    // The stop hands the run over to a walk at a footfall. Handed over a frame early (in the
+    // run's flight, the walk's other foot down), the hips dropped 33 cm for a frame to put a
+    // foot 0.6 m up on the ground. (A run lands 4.7 cm lower a frame later.)
+    let drop = b.poses.windows(2).map(|w| (w[1].root.y - w[0].root.y).abs()).fold(0.0, f32::max);
+    println!("live: the hips' largest move between frames {:.1} cm", drop * 100.0);
+    assert!(drop < 0.05, "the hips move {drop} m in a frame");
 }
 
 #[test]

@@ -39,13 +39,16 @@ fn situations() -> Vec<(&'static str, String, usize, f32)> {
             0,
             50.0,
         ),
+        // Its largest (37.0) is the 1.6 m/s walk's own, once a stride: the hips dip 4.7 cm for
+        // the trailing leg to reach at its hip's limit, and the toe of the foot leaving, now
+        // hanging from its ankle, swings with the knee (32.0 before it hung).
         (
             "mark time to a fast walk",
             path(
                 r#"{"at": [0, 0]}, {"at": [0, 0], "action": "mark-time", "frames": 60}, {"at": [0, 8], "action": "walk", "speed": 1.6}"#,
             ),
             3,
-            34.0,
+            38.0,
         ),
         (
             "walk, stand, walk",
@@ -55,7 +58,7 @@ fn situations() -> Vec<(&'static str, String, usize, f32)> {
             0,
             22.0,
         ),
-        ("steady walk", path(r#"{"at": [0, 0]}, {"at": [0, 20], "action": "walk", "speed": 1.2}"#), 0, 25.0),
+        ("steady walk", path(r#"{"at": [0, 0]}, {"at": [0, 20], "action": "walk", "speed": 1.2}"#), 0, 23.0),
     ]
 }
 

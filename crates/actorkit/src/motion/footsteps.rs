@@ -5,9 +5,9 @@
 //! within their limits, ballistic through a flight), the key poses, and a bisection on the swing
 //! foot's lift for the gait's peak knee flexion.
 
-use super::humanoid::{clear_foot, set_foot, solve_leg, Humanoid, Leg};
-use super::shape::{foot_targets, min_jerk, pitch, smooth, upper_body, Gait, Options, Spec};
-use super::swing::{Swing, SwingShape, SLOW_SWING};
+use super::humanoid::{set_foot, solve_leg, Humanoid, Leg};
+use super::shape::{foot_targets, long_foot, min_jerk, pitch, smooth, upper_body, Gait, Options, Spec};
+use super::swing::{swing_foot, Swing, SwingFoot, SwingShape, SLOW_SWING};
 use crate::clip::{Clip, Interp, Key};
 use crate::pose::Pose;
 use crate::{Error, Result};
@@ -21,10 +21,18 @@ struct Stance {
     at: Vec3,
 }
 
-/// A foot at a moment: the solver's target, the sole's direction, whether it is planted, how far
-/// it is lifted, and for a planted foot the point it pivots on, its pitch and whether that is the
-/// heel.
-type FootState = (Vec3, Vec3, bool, f32, Option<(Vec3, f32, bool)>);
+/// A foot at a moment.
+struct FootState {
+    /// The leg solver's target (the ankle) and the sole's direction (heel → toe).
+    target: Vec3,
+    dir: Vec3,
+    planted: bool,
+    /// How far a swinging foot is lifted above its ground path, and its share of the swing.
+    lifted: f32,
+    swing_share: f32,
+    /// A planted foot's pivot, its pitch, and whether the pivot is the heel.
+    pivot: Option<(Vec3, f32, bool)>,
+}
 
 /// The footstep plan of one gait for one rig: timing and stances.
 struct Plan<'a> {
@@ -227,7 +235,14 @@ impl<'a> Plan<'a> {
             };
             let pivot = if heel_pivot { s.at } else { s.at + Vec3::Z * foot_len };
             let (a, d) = foot_targets(h, leg, pivot, p, heel_pivot);
-            return (a, d, true, 0.0, Some((pivot, p, heel_pivot)));
+            return FootState {
+                target: a,
+                dir: d,
+                planted: true,
+                lifted: 0.0,
+                swing_share: 0.0,
+                pivot: Some((pivot, p, heel_pivot)),
+            };
         }
         // In the air: from toe-off to the next heel strike. The foot travels ahead (coming to
         // rest over its footstep before it lands, so it does not skid in) while the knee follows
@@ -246,7 +261,7 @@ impl<'a> Plan<'a> {
         // Before the heights are planned (which only ask which feet are down): the ground path.
         let Some(ys) = ys else {
             a.y = ground;
-            return (a, dir, false, 0.0, None);
+            return FootState { target: a, dir, planted: false, lifted: 0.0, swing_share: w, pivot: None };
         };
         let hip_at = |t: f32| Vec3::new(self.root0.x, ys.at(t), self.root0.z + self.travel(t)) + self.hip_offsets[k];
         // The gait's peak is the rig's knee bend from its rest (an inferred knee may sit off the
@@ -262,7 +277,7 @@ impl<'a> Plan<'a> {
             leg: l,
         };
         a.y = swing.ankle_height(w, [hip_at(s.lift), hip_at(t), hip_at(next.land)], a, ground);
-        (a, dir, false, a.y - ground, None)
+        FootState { target: a, dir, planted: false, lifted: a.y - ground, swing_share: w, pivot: None }
     }
 
     /// Key frames: every `key_every` frames, the last one, and every landing and lift-off (and
@@ -325,7 +340,7 @@ impl<'a> Plan<'a> {
         let root_z = root0.z + self.travel(t);
         let mut y = root0.y - 0.004 * self.l;
         for k in 0..2 {
-            let (a, _, planted, _, _) = self.foot(k, t, None);
+            let FootState { target: a, planted, .. } = self.foot(k, t, None);
             if planted {
                 let hip = Vec3::new(root0.x, 0.0, root_z) + self.hip_offsets[k];
                 let r = 0.993 * (h.legs[k].thigh + h.legs[k].shank);
@@ -346,7 +361,7 @@ impl<'a> Plan<'a> {
         let mut dip = 0.0f32;
         let mut any = false;
         for k in 0..2 {
-            let planted = self.foot(k, t, None).2;
+            let planted = self.foot(k, t, None).planted;
             any |= planted;
             let st = &self.stances[k];
             let i = st.iter().rposition(|s| s.land <= t).unwrap_or(0);
@@ -363,7 +378,7 @@ impl<'a> Plan<'a> {
             pose.root = Vec3::new(root0.x, y, root0.z + self.travel(t));
             upper_body(h, &mut pose, [0.0, 0.0], 0.0, spec.lean * self.amount_at(t));
             (0..2).all(|k| {
-                let (a, _, planted, _, _) = self.foot(k, t, None);
+                let FootState { target: a, planted, .. } = self.foot(k, t, None);
                 if !planted {
                     return true;
                 }
@@ -420,24 +435,16 @@ impl<'a> Plan<'a> {
     /// contacts.
     fn key_pose(&self, t: f32, ys: &Heights) -> (Pose, [bool; 2]) {
         let (h, spec, root0) = (self.h, &self.spec, self.root0);
-        let mut contact = [false; 2];
-        let mut targets = [(Vec3::ZERO, Vec3::Z); 2];
-        let mut lifts = [0.0; 2];
-        let mut pivots = [None; 2];
-        for k in 0..2 {
-            let (a, d, planted, lifted, pivot) = self.foot(k, t, Some(ys));
-            contact[k] = planted;
-            targets[k] = (a, d);
-            lifts[k] = lifted;
-            pivots[k] = pivot;
-        }
+        let feet = [0, 1].map(|k| self.foot(k, t, Some(ys)));
+        let contact = feet.each_ref().map(|f| f.planted);
+        let lifts = feet.each_ref().map(|f| f.lifted);
         let amount = self.amount_at(t);
         let mut pose = h.body.rest_pose();
         pose.root = Vec3::new(root0.x, ys.at(t), root0.z + self.travel(t));
         // Arms swing against the legs: an arm goes back as its own foot goes ahead.
         let ahead = |k: usize| {
             if self.moving {
-                ((targets[k].0.z - pose.root.z) / (0.5 * self.step_len).max(1e-6)).clamp(-1.0, 1.0)
+                ((feet[k].target.z - pose.root.z) / (0.5 * self.step_len).max(1e-6)).clamp(-1.0, 1.0)
             } else {
                 ((lifts[1 - k] - lifts[k]) / (ARM_FULL_LIFT * self.l)).clamp(-1.0, 1.0)
             }
@@ -446,9 +453,19 @@ impl<'a> Plan<'a> {
         upper_body(h, &mut pose, swing, spec.elbow * amount.max(0.25), spec.lean * amount);
         for k in 0..2 {
             let leg = h.legs[k].clone();
-            match pivots[k] {
+            match feet[k].pivot {
                 Some((pivot, p, heel_pivot)) => place_foot(h, &mut pose, &leg, pivot, p, heel_pivot),
-                None => swing_foot(h, &mut pose, &leg, k, targets[k]),
+                None => {
+                    let f = &feet[k];
+                    swing_foot(
+                        h,
+                        spec,
+                        &mut pose,
+                        &leg,
+                        k,
+                        &SwingFoot { target: f.target, dir: f.dir, share: f.swing_share },
+                    )
+                }
             }
         }
         (h.body.clamp(&pose).0, contact)
@@ -511,16 +528,12 @@ impl Heights {
 /// the ankle does), mid-stance.
 fn under_hip_at(duty: f32, foot_len: f32, leg: f32) -> f32 {
     let person = if duty < 0.5 { RUN_UNDER_HIP } else { 0.25 / duty };
-    let long_foot = ((foot_len / leg.max(1e-6) - LONG_FOOT[0]) / (LONG_FOOT[1] - LONG_FOOT[0])).clamp(0.0, 1.0);
-    person + (0.5 - person) * long_foot
+    person + (0.5 - person) * long_foot(foot_len, leg)
 }
 
 /// A runner's foot lands close ahead of the hips and pushes off far behind them: the ankle is
 /// under the hip at this share of the stance.
 const RUN_UNDER_HIP: f32 = 0.3;
-
-/// Feet from this long to this long (in leg lengths) go from a person's placement to mid-stance.
-const LONG_FOOT: [f32; 2] = [0.3, 0.6];
 
 /// Heel-strike and toe-off pitch (radians), capped so that rolling over a long foot (a robot's)
 /// lifts the ankle no more than a tenth of the leg.
@@ -549,17 +562,5 @@ fn place_foot(h: &Humanoid, pose: &mut Pose, leg: &Leg, pivot: Vec3, p: f32, hee
             return;
         }
         p = achieved;
-    }
-}
-
-/// Puts a swinging foot at its ankle target with its sole direction. Where the ankle cannot turn
-/// the foot that far (at its limit early in a swing) a long foot's toe tips into the ground:
-/// the foot is then raised just clear of it (see [`clear_foot`]), as the foot locking would.
-fn swing_foot(h: &Humanoid, pose: &mut Pose, leg: &Leg, k: usize, (ankle, dir): (Vec3, Vec3)) {
-    solve_leg(h, pose, leg, ankle);
-    set_foot(h, pose, leg, dir);
-    let sole = h.soles(&h.body.clamp(pose).0)[k];
-    if sole[1].y < sole[0].y {
-        clear_foot(h, pose, k, h.ground, super::locomotion::swing_clearance(h.leg_length));
     }
 }

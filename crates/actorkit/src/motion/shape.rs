@@ -60,7 +60,17 @@ pub struct Spec {
     /// Heel-strike (toe up) and toe-off (toe down) foot pitch, degrees.
     pub heel_strike: f32,
     pub toe_off: f32,
+    /// The swinging ankle's dorsiflexion (°, toe up from square to the shank) against the
+    /// share of the swing, read smoothly between rows (see `swing::swing_sole`): captured
+    /// gaits' (DeepMimic's, CMU's) after push-off. None: the foot keeps its planned pitch (a
+    /// foot marking time lifts and lands flat).
+    pub swing_ankle: Option<[(f32, f32); 4]>,
 }
+
+/// A walking foot hangs plantarflexed after push-off and is back to neutral by mid-swing (the
+/// captured walks'). Turned in from the planned pitch over the first 0.3 of the swing, it reaches
+/// about −5° there rather than −18°.
+const WALK_SWING_ANKLE: [(f32, f32); 4] = [(0.0, -18.0), (0.15, -18.0), (0.4, -2.0), (1.0, -2.0)];
 
 impl Spec {
     pub fn of(g: Gait) -> Spec {
@@ -76,6 +86,10 @@ impl Spec {
                 elbow: 80.0,
                 heel_strike: 5.0,
                 toe_off: 25.0,
+                // Not yet: the run's trailing leg whips its heel up at the hip's extension limit
+                // (0.7 m, five frames after toe-off), and a foot hanging from that shank swings
+                // its toe 16 % harder (a sole point's second difference 47 → 55 cm/frame²).
+                swing_ankle: None,
             },
             Gait::MarkTime => Spec {
                 cadence: 110.0,
@@ -88,6 +102,7 @@ impl Spec {
                 elbow: 20.0,
                 heel_strike: 0.0,
                 toe_off: 10.0,
+                swing_ankle: None,
             },
             _ => Spec {
                 cadence: 116.0,
@@ -100,6 +115,7 @@ impl Spec {
                 elbow: 18.0,
                 heel_strike: 10.0,
                 toe_off: 25.0,
+                swing_ankle: Some(WALK_SWING_ANKLE),
             },
         }
     }
@@ -146,6 +162,15 @@ pub(super) fn min_jerk(x: f32) -> f32 {
     let x = x.clamp(0.0, 1.0);
     x * x * x * (10.0 - 15.0 * x + 6.0 * x * x)
 }
+
+/// How far a foot is from a person's (0) to a long one (1), by its length in leg lengths.
+pub(super) fn long_foot(foot_len: f32, leg: f32) -> f32 {
+    ((foot_len / leg.max(1e-6) - LONG_FOOT[0]) / (LONG_FOOT[1] - LONG_FOOT[0])).clamp(0.0, 1.0)
+}
+
+/// Feet from this long to this long (in leg lengths) go from a person's placement to mid-stance,
+/// and from hanging from the ankle in swing to keeping their planned pitch.
+const LONG_FOOT: [f32; 2] = [0.3, 0.6];
 
 /// Foot pitch (toe up positive) about the lateral axis.
 pub(super) fn pitch(p: f32) -> Quat {

@@ -2,10 +2,21 @@
 //! follows the swing's curve — up from its toe-off angle to the gait's peak, then down to its
 //! heel-strike angle — and the ankle sits as far below the hip as that knee makes it, taken over
 //! the line between the lift-off and landing heights (the footsteps' own where the two-bone
-//! model fits the leg exactly) and kept within bounds.
+//! model fits the leg exactly) and kept within bounds; and the swinging foot placed there, hanging
+//! from its ankle as people's does.
 
-use super::shape::{min_jerk, smooth, Gait};
+use super::humanoid::{clear_foot, set_foot, solve_leg, Humanoid, Leg};
+use super::shape::{long_foot, min_jerk, pitch, smooth, Gait, Spec};
+use crate::pose::Pose;
 use glam::Vec3;
+
+/// A swinging foot as planned: the leg solver's target (the ankle), the sole's direction
+/// (heel → toe) and the share of the swing gone.
+pub(super) struct SwingFoot {
+    pub target: Vec3,
+    pub dir: Vec3,
+    pub share: f32,
+}
 
 /// The swing foot's lift above its ground path, in leg lengths: at least this much at mid-swing
 /// (tapering to the ends), at most this much anywhere.
@@ -13,9 +24,9 @@ const SWING_LIFT: [f32; 2] = [0.06, 0.6];
 /// The share of the gait's peak knee flexion a swing from or to a standstill keeps.
 pub(super) const SLOW_SWING: f32 = 0.6;
 /// The knee's course through a swing (shares of the swing): from toe-off it flexes to its peak
-/// at `crest` (walking a fifth into the swing, ≈ 68 % of the cycle as people's; running two
-/// fifths), then straightens to its heel-strike angle by `settle`; the foot is over its footstep
-/// by `arrive`.
+/// at `crest` (walking three tenths into the swing, ≈ 70 % of the cycle as people's, which also
+/// keeps the knee from flexing 30° a frame after toe-off; running two fifths), then straightens
+/// to its heel-strike angle by `settle`; the foot is over its footstep by `arrive`.
 pub(super) struct SwingShape {
     crest: f32,
     settle: f32,
@@ -26,7 +37,7 @@ impl SwingShape {
     pub(super) fn of(g: Gait) -> SwingShape {
         match g {
             Gait::Run => SwingShape { crest: 0.4, settle: 0.95, arrive: 0.95 },
-            _ => SwingShape { crest: 0.2, settle: 0.95, arrive: 0.8 },
+            _ => SwingShape { crest: 0.3, settle: 0.95, arrive: 0.8 },
         }
     }
     /// The knee (radians) at share w of a swing from `k0` through `peak` to `k1`.
@@ -80,6 +91,54 @@ impl Swing {
         let floor =
             SWING_LIFT[0] * self.leg * crate::geom::sin(std::f32::consts::PI * crate::geom::powf(w, 0.6)).max(0.0);
         ground + lift.clamp(floor, SWING_LIFT[1] * self.leg)
+    }
+}
+
+/// A swinging foot's sole direction. Just after toe-off and just before heel strike, the pitch
+/// planned on the ground (rolling from toe-off to heel strike); in between, the ankle's angle to
+/// the shank from the gait's [`Spec::swing_ankle`], as people's foot hangs: plantarflexed after
+/// push-off, then back to neutral by mid-swing. `hang` (0…1) scales how far it turns so.
+fn swing_sole(h: &Humanoid, spec: &Spec, pose: &Pose, leg: &Leg, foot: &SwingFoot, hang: f32) -> Vec3 {
+    let (Some(ankle), Some(rows)) = (leg.ankle, spec.swing_ankle) else { return foot.dir };
+    let w = foot.share;
+    let weight = hang * smooth(w / SWING_ANKLE_IN) * (1.0 - smooth((w - (1.0 - SWING_ANKLE_OUT)) / SWING_ANKLE_OUT));
+    if weight <= 0.0 {
+        return foot.dir;
+    }
+    let shank = h.body.world(pose, leg.knee).pos - h.body.world(pose, ankle).pos;
+    let lean = crate::geom::atan2(shank.z, shank.y);
+    let planned = crate::geom::atan2(foot.dir.y, foot.dir.z);
+    let p = planned + weight * (swing_ankle(&rows, w).to_radians() - lean - planned);
+    pitch(p) * (leg.toe - leg.heel).normalize_or_zero()
+}
+
+/// The shares of the swing over which the foot turns from its planned pitch to the gait's
+/// swinging ankle ([`Spec::swing_ankle`]) and back before the heel strikes. Turning in over
+/// 0.12 of the swing fitted the captured walk's ankle best (6.2° RMS against 8.8°) but turned
+/// it 33° in a frame, where the capture's turns at most about 10° (at 30 frames/s).
+const SWING_ANKLE_IN: f32 = 0.3;
+const SWING_ANKLE_OUT: f32 = 0.25;
+
+/// The gait's swinging ankle (°) at share `w` of the swing.
+fn swing_ankle(rows: &[(f32, f32)], w: f32) -> f32 {
+    let i = rows.partition_point(|r| r.0 <= w).clamp(1, rows.len() - 1);
+    let ((w0, a0), (w1, a1)) = (rows[i - 1], rows[i]);
+    a0 + (a1 - a0) * smooth((w - w0) / (w1 - w0))
+}
+
+/// Puts a swinging foot at its ankle target with its sole direction. Where the ankle cannot turn
+/// the foot that far (at its limit early in a swing) a long foot's toe tips into the ground:
+/// the foot is then raised just clear of it (see [`clear_foot`]), as the foot locking would.
+pub(super) fn swing_foot(h: &Humanoid, spec: &Spec, pose: &mut Pose, leg: &Leg, k: usize, foot: &SwingFoot) {
+    solve_leg(h, pose, leg, foot.target);
+    // A person's foot hangs from its ankle and the knee lifts it clear; a foot as long as half
+    // the leg or longer (a robot's, a boot) would sweep the ground that way, and keeps its
+    // planned pitch.
+    let hang = 1.0 - long_foot(leg.toe.z - leg.heel.z, h.leg_length);
+    set_foot(h, pose, leg, swing_sole(h, spec, pose, leg, foot, hang));
+    let sole = h.soles(&h.body.clamp(pose).0)[k];
+    if sole[1].y < sole[0].y {
+        clear_foot(h, pose, k, h.ground, super::locomotion::swing_clearance(h.leg_length));
     }
 }
 

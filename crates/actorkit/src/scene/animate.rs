@@ -411,14 +411,20 @@ impl Stepper {
         if was.is_some() {
             self.since_change = 0.0;
         }
+        // The gait left at this frame's travel (`phase` is the last frame's: a run handed over
+        // at a footfall would hand over a frame early, in its flight).
+        let was_phase = match (was, was.and_then(|w| g.cycle(w))) {
+            (Some(w), Some(old)) if w.travels() => self.u0 + (st.travelled - self.d0) / old.stride.max(1e-6),
+            _ => self.phase,
+        };
         // Walking into running or back, the gait left goes on (at the same phase) through
         // the fade, so a foot is held where both have it down.
-        self.handover = was.filter(|w| w.travels() && now.travels()).map(|w| (w, self.phase, st.travelled));
+        self.handover = was.filter(|w| w.travels() && now.travels()).map(|w| (w, was_phase, st.travelled));
         (self.d0, self.t0) = (st.travelled, t);
         // Setting off (or landing) the body is over its left foot: the left mid-stance.
         self.u0 = match (was, cycle) {
             (Some(w), Some(c)) if w.travels() && now.travels() => {
-                g.cycle(w).map_or(self.phase, |old| c.matched(old, self.phase))
+                g.cycle(w).map_or(was_phase, |old| c.matched(old, was_phase))
             }
             (_, Some(c)) if now != Use::Mark => c.mid_stance,
             // Stepping round, the foot on the inside of the turn steps first: the outer
