@@ -112,7 +112,7 @@ fn check_against_a_capture_compares_the_knee_and_hip_curves() {
     let (walk, v) = default_walk_against("against", &cmu);
     let c = &v["comparison"];
     // The synthesised walk against this brisker capture (1.56 m/s, a 40° loading knee): knee
-    // 11.0 / 13.7° RMS, hip 7.7 / 9.1° (before the walk straightened its stance knee: 22°, 12°).
+    // 10.8 / 13.4° RMS, hip 7.3 / 8.2° (before the walk straightened its stance knee: 22°, 12°).
     for side in ["left", "right"] {
         let knee = c["knee_rms_deg"][side].as_f64().unwrap();
         assert!((8.0..14.0).contains(&knee), "knee RMS {knee}");
@@ -137,7 +137,7 @@ fn check_against_a_capture_compares_the_knee_and_hip_curves() {
 
 /// #13's targets, against the DeepMimic walk (a loop of a person walking at 0.98 m/s): the
 /// default actor's walk within 8° RMS at the knee and the hip and 10° at the ankle (today knee
-/// 6.3 / 7.1°, hip 5.7 / 6.4°, ankle 8.8 / 9.4°; before its stance knee straightened, 16–18° at
+/// 6.0 / 6.4°, hip 4.8 / 5.1°, ankle 8.9 / 9.5°; before its stance knee straightened, 16–18° at
 /// the knee; before its swinging foot hung from the ankle, 19.2 / 19.8° at the ankle).
 #[test]
 fn the_default_walk_is_within_eight_degrees_of_a_captured_walk() {
@@ -164,7 +164,7 @@ fn the_default_walk_is_within_eight_degrees_of_a_captured_walk() {
     assert!(err.contains("bad.txt") && err.contains("DeepMimic"), "{err}");
 }
 
-/// The run against the DeepMimic run (3.56 m/s): today knee 12.1° / 14.7°, hip 9.8° / 11.8°
+/// The run against the DeepMimic run (3.56 m/s): today knee 11.8° / 14.9°, hip 10.3° / 12.1°
 /// RMS (before the runner's foot placement and swing: 21–24° and 21°). Issue #13's 8° is not
 /// met yet: with the hip's 15° of extension the push-off knee cannot straighten as a runner's.
 #[test]
@@ -182,10 +182,10 @@ fn the_default_run_is_near_a_captured_run() {
     assert!((90.0..=130.0).contains(&peak), "swing knee peak {peak}°");
 }
 
-/// RobotExpressive's walk against the DeepMimic walk: today knee 13.4° / 15.1°, hip 13.2° /
-/// 15.6° RMS (its straight mid-stance knee, and its knee and hip snapping 45° and 25° as its
+/// RobotExpressive's walk against the DeepMimic walk: today knee 13.2° / 15.0°, hip 12.2° /
+/// 14.9° RMS (its straight mid-stance knee, and its knee and hip snapping 45° and 25° as its
 /// long foot lets go at toe-off; issue #13's 8° is not met yet). The knee's later crest in
-/// people's swing (three tenths in) cost it 1–1.5° here (11.9 / 14.2°, 11.7 / 14.7° before).
+/// people's swing (three tenths in) cost it about 1° here (11.9 / 14.2°, 11.7 / 14.7° before).
 #[test]
 fn robot_expressive_walks_near_a_captured_walk() {
     let Some(reference) = capture("deepmimic_walk.txt") else { return };

@@ -12,7 +12,9 @@ use actorkit::scene::animate::{animate, Gaits};
 use actorkit::scene::format::{parse, Action};
 use actorkit::scene::schedule::schedule;
 
-/// (situation, scene, most frames with both feet up, most sole acceleration in cm/frame²).
+/// (situation, scene, most frames with both feet up, most sole acceleration in cm/frame²). The
+/// accelerations halved (53.9 → 25.8 on example B, 23.9 → 14.8 on the steady walk) once a
+/// swinging foot set off along a smoothstep rather than a min-jerk path.
 fn situations() -> Vec<(&'static str, String, usize, f32)> {
     let live =
         |input: &str| format!(r#"{{"version": 1, "actors": [{{"name": "T", "model": "m.3ds", "input": [{input}]}}]}}"#);
@@ -20,8 +22,8 @@ fn situations() -> Vec<(&'static str, String, usize, f32)> {
         format!(r#"{{"version": 1, "actors": [{{"name": "P", "model": "m.3ds", "path": [{points}]}}]}}"#)
     };
     vec![
-        ("example A", one_of(include_str!("../../../examples/reconstruction.json"), 0), 13, 25.0),
-        ("example B", one_of(include_str!("../../../examples/reconstruction.json"), 1), 18, 56.0),
+        ("example A", one_of(include_str!("../../../examples/reconstruction.json"), 0), 13, 16.0),
+        ("example B", one_of(include_str!("../../../examples/reconstruction.json"), 1), 18, 28.0),
         (
             "turn left on the spot",
             live(
@@ -30,25 +32,22 @@ fn situations() -> Vec<(&'static str, String, usize, f32)> {
             0,
             8.0,
         ),
-        ("live run, then stop", live(r#"{"step": 0, "command": "run"}, {"step": 300, "command": "stop"}"#), 2, 40.0),
+        ("live run, then stop", live(r#"{"step": 0, "command": "run"}, {"step": 300, "command": "stop"}"#), 1, 25.0),
         (
             "run to a stop",
             path(
                 r#"{"at": [0, 0]}, {"at": [0, 12], "action": "run", "speed": 3.0}, {"at": [0, 12], "action": "stand", "frames": 60}"#,
             ),
             0,
-            50.0,
+            26.0,
         ),
-        // Its largest (37.0) is the 1.6 m/s walk's own, once a stride: the hips dip 4.7 cm for
-        // the trailing leg to reach at its hip's limit, and the toe of the foot leaving, now
-        // hanging from its ankle, swings with the knee (32.0 before it hung).
         (
             "mark time to a fast walk",
             path(
                 r#"{"at": [0, 0]}, {"at": [0, 0], "action": "mark-time", "frames": 60}, {"at": [0, 8], "action": "walk", "speed": 1.6}"#,
             ),
             3,
-            38.0,
+            27.0,
         ),
         (
             "walk, stand, walk",
@@ -56,9 +55,9 @@ fn situations() -> Vec<(&'static str, String, usize, f32)> {
                 r#"{"at": [0, 0]}, {"at": [0, 4], "action": "walk", "frames": 120}, {"at": [0, 4], "action": "stand", "frames": 60}, {"at": [0, 8], "action": "walk", "frames": 120}"#,
             ),
             0,
-            22.0,
+            15.0,
         ),
-        ("steady walk", path(r#"{"at": [0, 0]}, {"at": [0, 20], "action": "walk", "speed": 1.2}"#), 0, 23.0),
+        ("steady walk", path(r#"{"at": [0, 0]}, {"at": [0, 20], "action": "walk", "speed": 1.2}"#), 0, 16.0),
     ]
 }
 

@@ -245,7 +245,9 @@ impl<'a> Plan<'a> {
             };
         }
         // In the air: from toe-off to the next heel strike. The foot travels ahead (coming to
-        // rest over its footstep before it lands, so it does not skid in) while the knee follows
+        // rest over its footstep before it lands, so it does not skid in; at once from toe-off,
+        // on a smoothstep: on a min-jerk path it lagged behind the hips, where only the knee
+        // could lift it, and the run's heel whipped up 0.7 m) while the knee follows
         // the swing's curve: the ankle is as far from the hip as that knee makes it.
         let next = st[i + 1];
         let w = (t - s.lift) / (next.land - s.lift);
@@ -254,7 +256,7 @@ impl<'a> Plan<'a> {
         let (a0, _) = foot_targets(h, leg, s.at + Vec3::Z * foot_len, -to, false);
         let (a1, _) = foot_targets(h, leg, next.at, hs, true);
         let shape = SwingShape::of(self.gait);
-        let mut a = a0.lerp(a1, min_jerk(w / shape.arrive));
+        let mut a = a0.lerp(a1, smooth(w / shape.arrive));
         let ground = a0.y + (a1.y - a0.y) * min_jerk(w);
         let p = -to + (hs + to) * smooth(w);
         let dir = pitch(p) * (leg.toe - leg.heel).normalize_or_zero();

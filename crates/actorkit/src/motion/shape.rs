@@ -86,10 +86,8 @@ impl Spec {
                 elbow: 80.0,
                 heel_strike: 5.0,
                 toe_off: 25.0,
-                // Not yet: the run's trailing leg whips its heel up at the hip's extension limit
-                // (0.7 m, five frames after toe-off), and a foot hanging from that shank swings
-                // its toe 16 % harder (a sole point's second difference 47 → 55 cm/frame²).
-                swing_ankle: None,
+                // Plantarflexed after push-off, then dorsiflexed for a forefoot-flat landing.
+                swing_ankle: Some([(0.0, -18.0), (0.25, -18.0), (0.6, 12.0), (1.0, 12.0)]),
             },
             Gait::MarkTime => Spec {
                 cadence: 110.0,
