@@ -62,7 +62,7 @@ fn median_ms(mut f: impl FnMut()) -> f64 {
 }
 
 fn bipeds(dir: &std::path::Path) {
-    println!("bipeds (birds too): a 6 s walk synthesised + baked; the CMU walk 07_02 (164 frames at 60 fps) retargeted + baked (1 core, median of 5)");
+    println!("bipeds (birds too): a 4 s walk synthesised + baked; the CMU walk 07_02 (164 frames at 60 fps) retargeted + baked (1 core, median of 5)");
     let capture = std::fs::read(dir.join("motion/cmu_07_02_walk.bvh"))
         .ok()
         .map(|b| actorkit::import::bvh::read(&b).expect("reads"));
