@@ -176,6 +176,10 @@ fn the_default_run_is_near_a_captured_run() {
         let knee = c["knee_rms_deg"][side].as_f64().unwrap();
         let hip = c["hip_rms_deg"][side].as_f64().unwrap();
         assert!(knee <= 16.0 && hip <= 13.0, "{side}: knee {knee}°, hip {hip}° RMS");
+        // The ankle, its swinging foot hanging from it: 22.3° / 22.0° (34.1° / 34.6° level with
+        // the ground).
+        let ankle = c["ankle_rms_deg"][side].as_f64().unwrap();
+        assert!(ankle <= 25.0, "{side}: ankle {ankle}° RMS");
     }
     let peak = c["curves"]["motion"]["knee_deg"]["left"].as_array().unwrap();
     let peak = peak.iter().map(|x| x.as_f64().unwrap()).fold(0.0, f64::max);
