@@ -186,10 +186,10 @@ fn the_default_run_is_near_a_captured_run() {
     assert!((90.0..=130.0).contains(&peak), "swing knee peak {peak}°");
 }
 
-/// RobotExpressive's walk against the DeepMimic walk: today knee 13.2° / 15.0°, hip 12.2° /
-/// 14.9° RMS (its straight mid-stance knee, and its knee and hip snapping 45° and 25° as its
-/// long foot lets go at toe-off; issue #13's 8° is not met yet). The knee's later crest in
-/// people's swing (three tenths in) cost it about 1° here (11.9 / 14.2°, 11.7 / 14.7° before).
+/// RobotExpressive's walk against the DeepMimic walk: today knee 11.8° / 14.1°, hip 10.9° /
+/// 14.1° RMS (its straight mid-stance knee, and its knee and hip snapping 45° and 25° as its
+/// long foot lets go at toe-off; issue #13's 8° is not met yet). Its swing's knee crests a
+/// fifth in, people's three tenths: crested as people's, 13.2° / 15.0° and 12.2° / 14.9°.
 #[test]
 fn robot_expressive_walks_near_a_captured_walk() {
     let Some(reference) = capture("deepmimic_walk.txt") else { return };

@@ -255,7 +255,7 @@ impl<'a> Plan<'a> {
         let (hs, to) = rockers(spec, foot_len, l);
         let (a0, _) = foot_targets(h, leg, s.at + Vec3::Z * foot_len, -to, false);
         let (a1, _) = foot_targets(h, leg, next.at, hs, true);
-        let shape = SwingShape::of(self.gait);
+        let shape = SwingShape::of(self.gait, long_foot(foot_len, l));
         let mut a = a0.lerp(a1, smooth(w / shape.arrive));
         let ground = a0.y + (a1.y - a0.y) * min_jerk(w);
         let p = -to + (hs + to) * smooth(w);

@@ -25,8 +25,9 @@ const SWING_LIFT: [f32; 2] = [0.06, 0.6];
 pub(super) const SLOW_SWING: f32 = 0.6;
 /// The knee's course through a swing (shares of the swing): from toe-off it flexes to its peak
 /// at `crest` (walking three tenths into the swing, ≈ 70 % of the cycle as people's, which also
-/// keeps the knee from flexing 30° a frame after toe-off; running two fifths), then straightens
-/// to its heel-strike angle by `settle`; the foot is over its footstep by `arrive`.
+/// keeps the knee from flexing 30° a frame after toe-off; a fifth with a long foot, which the
+/// knee must lift sooner to clear its toe; running two fifths), then straightens to its
+/// heel-strike angle by `settle`; the foot is over its footstep by `arrive`.
 pub(super) struct SwingShape {
     crest: f32,
     settle: f32,
@@ -34,10 +35,12 @@ pub(super) struct SwingShape {
 }
 
 impl SwingShape {
-    pub(super) fn of(g: Gait) -> SwingShape {
+    /// The swing of gait `g` for a foot `long` (0 a person's … 1 half the leg or more:
+    /// [`super::shape::long_foot`]).
+    pub(super) fn of(g: Gait, long: f32) -> SwingShape {
         match g {
             Gait::Run => SwingShape { crest: 0.4, settle: 0.95, arrive: 0.95 },
-            _ => SwingShape { crest: 0.3, settle: 0.95, arrive: 0.8 },
+            _ => SwingShape { crest: 0.3 - 0.1 * long, settle: 0.95, arrive: 0.8 },
         }
     }
     /// The knee (radians) at share w of a swing from `k0` through `peak` to `k1`.
@@ -178,7 +181,7 @@ mod tests {
             bones: [t, s],
             rest: t + s,
             peak: 70f32.to_radians(),
-            shape: SwingShape::of(Gait::Walk),
+            shape: SwingShape::of(Gait::Walk, 0.0),
             leg: 0.9,
         };
         let hips = |w: f32| [hip(0.0), hip(0.6 * w), hip(0.6)];
