@@ -7,7 +7,7 @@
 
 use super::humanoid::{set_foot, solve_leg, Humanoid, Leg};
 use super::shape::{foot_targets, long_foot, min_jerk, pitch, smooth, upper_body, Gait, Options, Spec};
-use super::swing::{swing_foot, Swing, SwingFoot, SwingShape, SLOW_SWING};
+use super::swing::{swing_foot, FootAim, Swing, SwingShape, SLOW_SWING};
 use crate::clip::{Clip, Interp, Key};
 use crate::pose::Pose;
 use crate::{Error, Result};
@@ -23,13 +23,10 @@ struct Stance {
 
 /// A foot at a moment.
 struct FootState {
-    /// The leg solver's target (the ankle) and the sole's direction (heel → toe).
-    target: Vec3,
-    dir: Vec3,
+    aim: FootAim,
     planted: bool,
-    /// How far a swinging foot is lifted above its ground path, and its share of the swing.
+    /// How far a swinging foot is lifted above its ground path.
     lifted: f32,
-    swing_share: f32,
     /// A planted foot's pivot, its pitch, and whether the pivot is the heel.
     pivot: Option<(Vec3, f32, bool)>,
 }
@@ -235,14 +232,8 @@ impl<'a> Plan<'a> {
             };
             let pivot = if heel_pivot { s.at } else { s.at + Vec3::Z * foot_len };
             let (a, d) = foot_targets(h, leg, pivot, p, heel_pivot);
-            return FootState {
-                target: a,
-                dir: d,
-                planted: true,
-                lifted: 0.0,
-                swing_share: 0.0,
-                pivot: Some((pivot, p, heel_pivot)),
-            };
+            let aim = FootAim { target: a, dir: d, share: 0.0 };
+            return FootState { aim, planted: true, lifted: 0.0, pivot: Some((pivot, p, heel_pivot)) };
         }
         // In the air: from toe-off to the next heel strike. The foot travels ahead (coming to
         // rest over its footstep before it lands, so it does not skid in; at once from toe-off,
@@ -263,7 +254,7 @@ impl<'a> Plan<'a> {
         // Before the heights are planned (which only ask which feet are down): the ground path.
         let Some(ys) = ys else {
             a.y = ground;
-            return FootState { target: a, dir, planted: false, lifted: 0.0, swing_share: w, pivot: None };
+            return FootState { aim: FootAim { target: a, dir, share: w }, planted: false, lifted: 0.0, pivot: None };
         };
         let hip_at = |t: f32| Vec3::new(self.root0.x, ys.at(t), self.root0.z + self.travel(t)) + self.hip_offsets[k];
         // The gait's peak is the rig's knee bend from its rest (an inferred knee may sit off the
@@ -279,7 +270,7 @@ impl<'a> Plan<'a> {
             leg: l,
         };
         a.y = swing.ankle_height(w, [hip_at(s.lift), hip_at(t), hip_at(next.land)], a, ground);
-        FootState { target: a, dir, planted: false, lifted: a.y - ground, swing_share: w, pivot: None }
+        FootState { aim: FootAim { target: a, dir, share: w }, planted: false, lifted: a.y - ground, pivot: None }
     }
 
     /// Key frames: every `key_every` frames, the last one, and every landing and lift-off (and
@@ -342,7 +333,8 @@ impl<'a> Plan<'a> {
         let root_z = root0.z + self.travel(t);
         let mut y = root0.y - 0.004 * self.l;
         for k in 0..2 {
-            let FootState { target: a, planted, .. } = self.foot(k, t, None);
+            let FootState { aim, planted, .. } = self.foot(k, t, None);
+            let a = aim.target;
             if planted {
                 let hip = Vec3::new(root0.x, 0.0, root_z) + self.hip_offsets[k];
                 let r = 0.993 * (h.legs[k].thigh + h.legs[k].shank);
@@ -380,7 +372,8 @@ impl<'a> Plan<'a> {
             pose.root = Vec3::new(root0.x, y, root0.z + self.travel(t));
             upper_body(h, &mut pose, [0.0, 0.0], 0.0, spec.lean * self.amount_at(t));
             (0..2).all(|k| {
-                let FootState { target: a, planted, .. } = self.foot(k, t, None);
+                let FootState { aim, planted, .. } = self.foot(k, t, None);
+                let a = aim.target;
                 if !planted {
                     return true;
                 }
@@ -446,7 +439,7 @@ impl<'a> Plan<'a> {
         // Arms swing against the legs: an arm goes back as its own foot goes ahead.
         let ahead = |k: usize| {
             if self.moving {
-                ((feet[k].target.z - pose.root.z) / (0.5 * self.step_len).max(1e-6)).clamp(-1.0, 1.0)
+                ((feet[k].aim.target.z - pose.root.z) / (0.5 * self.step_len).max(1e-6)).clamp(-1.0, 1.0)
             } else {
                 ((lifts[1 - k] - lifts[k]) / (ARM_FULL_LIFT * self.l)).clamp(-1.0, 1.0)
             }
@@ -457,17 +450,7 @@ impl<'a> Plan<'a> {
             let leg = h.legs[k].clone();
             match feet[k].pivot {
                 Some((pivot, p, heel_pivot)) => place_foot(h, &mut pose, &leg, pivot, p, heel_pivot),
-                None => {
-                    let f = &feet[k];
-                    swing_foot(
-                        h,
-                        spec,
-                        &mut pose,
-                        &leg,
-                        k,
-                        &SwingFoot { target: f.target, dir: f.dir, share: f.swing_share },
-                    )
-                }
+                None => swing_foot(h, spec, &mut pose, &leg, k, &feet[k].aim),
             }
         }
         (h.body.clamp(&pose).0, contact)

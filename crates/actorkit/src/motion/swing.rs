@@ -10,9 +10,9 @@ use super::shape::{long_foot, min_jerk, pitch, smooth, Gait, Spec};
 use crate::pose::Pose;
 use glam::Vec3;
 
-/// A swinging foot as planned: the leg solver's target (the ankle), the sole's direction
-/// (heel → toe) and the share of the swing gone.
-pub(super) struct SwingFoot {
+/// Where a foot is put: the leg solver's target (the ankle), the sole's direction (heel → toe)
+/// and the share of the swing gone (0 on the ground).
+pub(super) struct FootAim {
     pub target: Vec3,
     pub dir: Vec3,
     pub share: f32,
@@ -101,7 +101,7 @@ impl Swing {
 /// planned on the ground (rolling from toe-off to heel strike); in between, the ankle's angle to
 /// the shank from the gait's [`Spec::swing_ankle`], as people's foot hangs: plantarflexed after
 /// push-off, then back to neutral by mid-swing. `hang` (0…1) scales how far it turns so.
-fn swing_sole(h: &Humanoid, spec: &Spec, pose: &Pose, leg: &Leg, foot: &SwingFoot, hang: f32) -> Vec3 {
+fn swing_sole(h: &Humanoid, spec: &Spec, pose: &Pose, leg: &Leg, foot: &FootAim, hang: f32) -> Vec3 {
     let (Some(ankle), Some(rows)) = (leg.ankle, spec.swing_ankle) else { return foot.dir };
     let w = foot.share;
     let weight = hang * smooth(w / SWING_ANKLE_IN) * (1.0 - smooth((w - (1.0 - SWING_ANKLE_OUT)) / SWING_ANKLE_OUT));
@@ -132,7 +132,7 @@ fn swing_ankle(rows: &[(f32, f32)], w: f32) -> f32 {
 /// Puts a swinging foot at its ankle target with its sole direction. Where the ankle cannot turn
 /// the foot that far (at its limit early in a swing) a long foot's toe tips into the ground:
 /// the foot is then raised just clear of it (see [`clear_foot`]), as the foot locking would.
-pub(super) fn swing_foot(h: &Humanoid, spec: &Spec, pose: &mut Pose, leg: &Leg, k: usize, foot: &SwingFoot) {
+pub(super) fn swing_foot(h: &Humanoid, spec: &Spec, pose: &mut Pose, leg: &Leg, k: usize, foot: &FootAim) {
     solve_leg(h, pose, leg, foot.target);
     // A person's foot hangs from its ankle and the knee lifts it clear; a foot as long as half
     // the leg or longer (a robot's, a boot) would sweep the ground that way, and keeps its

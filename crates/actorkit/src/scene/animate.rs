@@ -314,7 +314,12 @@ impl Stepper {
 
     /// The phase running would be at, `travelled` metres along (the current gait being a run).
     fn run_phase(&self, g: &Gaits, travelled: f32) -> f32 {
-        self.u0 + (travelled - self.d0) / g.run.stride.max(1e-6)
+        self.phase_at(g.run.stride, travelled)
+    }
+
+    /// The current travelling gait's phase `travelled` metres along, for its `stride`.
+    fn phase_at(&self, stride: f32, travelled: f32) -> f32 {
+        self.u0 + (travelled - self.d0) / stride.max(1e-6)
     }
 
     /// Frames made so far.
@@ -414,7 +419,7 @@ impl Stepper {
         // The gait left at this frame's travel (`phase` is the last frame's: a run handed over
         // at a footfall would hand over a frame early, in its flight).
         let was_phase = match (was, was.and_then(|w| g.cycle(w))) {
-            (Some(w), Some(old)) if w.travels() => self.u0 + (st.travelled - self.d0) / old.stride.max(1e-6),
+            (Some(w), Some(old)) if w.travels() => self.phase_at(old.stride, st.travelled),
             _ => self.phase,
         };
         // Walking into running or back, the gait left goes on (at the same phase) through
@@ -449,7 +454,7 @@ impl Stepper {
     ) -> (Pose, [bool; 2]) {
         match (now, cycle) {
             (Use::Walk(_) | Use::Run, Some(cy)) => {
-                self.phase = self.u0 + (st.travelled - self.d0) / cy.stride.max(1e-6);
+                self.phase = self.phase_at(cy.stride, st.travelled);
                 cy.at(self.phase)
             }
             (_, Some(cy)) => {
